@@ -3,7 +3,11 @@ add_library(railopt_options INTERFACE)
 target_compile_options(railopt_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
-  -Wnull-dereference -Wdouble-promotion -Wimplicit-fallthrough)
+  -Wnull-dereference -Wdouble-promotion -Wimplicit-fallthrough
+  # Nothing in railopt reads errno after a math call; without errno, sqrt is one
+  # instruction instead of an instruction, a test and a library call on the hot
+  # paths (the orifice flow, the complex solves). IEEE semantics are unchanged.
+  -fno-math-errno)
 if(RAILOPT_WERROR)
   target_compile_options(railopt_options INTERFACE -Werror)
 endif()

@@ -65,8 +65,13 @@ class OrificeFlow {
   bool air_;  // k == 1.4: fast exponents
   // r^(1/7) for k = 1.4: Taylor polynomial about r0 (degree 8, error < 4e-7 on
   // [r_crit, 1]) refined by one Newton step (error < 1e-12).
-  double seventh_root_center_ = 0.0;
-  double seventh_root_poly_[9] = {};
+  // r^(1/7) on [r_crit, 1] as kSeventhRootPieces Taylor polynomials of degree 7,
+  // one per equal piece about its centre: 3.6e-15 relative at worst, no Newton
+  // step (a division on the flow's critical path).
+  static constexpr int kSeventhRootPieces = 16;
+  double seventh_root_inv_width_ = 0.0;
+  double seventh_root_center_[kSeventhRootPieces] = {};
+  double seventh_root_poly_[kSeventhRootPieces][8] = {};
   double SeventhRoot(double r) const;
 };
 
@@ -90,5 +95,50 @@ double IsoWeightFlow(const IsoValve& valve, double g, double p_from, double p_to
 // eq 4.4.10 with effective area `area`:  C = area c2 / (g rho0 sqrt(T0)).
 double SonicConductanceForArea(const OrificeFlow& flow, double area, double reference_density,
                                double reference_temperature);
+
+// The hot path, inline so that a valve's two orifices overlap in the pipeline.
+inline double OrificeFlow::SeventhRoot(double r) const {
+  int piece = static_cast<int>((r - critical_ratio_) * seventh_root_inv_width_);
+  piece = piece < 0 ? 0 : (piece >= kSeventhRootPieces ? kSeventhRootPieces - 1 : piece);
+  const double x = r - seventh_root_center_[piece];
+  const double* a = seventh_root_poly_[piece];
+  // Estrin's scheme: short dependency chains.
+  const double x2 = x * x, x4 = x2 * x2;
+  const double p01 = a[0] + a[1] * x, p23 = a[2] + a[3] * x, p45 = a[4] + a[5] * x,
+               p67 = a[6] + a[7] * x;
+  return (p01 + p23 * x2) + (p45 + p67 * x2) * x4;
+}
+
+inline double OrificeFlow::SubsonicShape(double r) const {
+  if (air_) {
+    // 1/k = 5/7 and (k-1)/k = 2/7: one seventh root.
+    const double q = SeventhRoot(r);
+    const double q2 = q * q;
+    const double q5 = q2 * q2 * q;
+    const double rest = 1.0 - q2;
+    return q5 * std::sqrt(rest > 0.0 ? rest : 0.0);
+  }
+  const double rest = 1.0 - std::pow(r, (gas_.k - 1.0) / gas_.k);
+  return std::pow(r, 1.0 / gas_.k) * std::sqrt(rest > 0.0 ? rest : 0.0);
+}
+
+inline double OrificeFlow::WeightFlowInvSqrtT(double area, double p_from, double p_to,
+                                              double inv_sqrt_t_upstream) const {
+  if (area <= 0.0) return 0.0;
+  double sign = 1.0;
+  double pu = p_from;
+  double pd = p_to;
+  if (pd > pu) {  // reverse flow: the upstream side is p_to
+    sign = -1.0;
+    pu = p_to;
+    pd = p_from;
+  }
+  const double r = pd / pu;
+  const double scale = area * pu * inv_sqrt_t_upstream;
+  if (r <= critical_ratio_) return sign * scale * c2_;  // eq 4.4.10 with f1 = 1
+  // Equal pressures: exactly no flow (the polynomial root is 1 only to 4e-15).
+  if (r >= 1.0) return 0.0;
+  return sign * scale * c1_ * SubsonicShape(r);  // eq 4.4.10-4.4.11
+}
 
 }  // namespace railopt::pneumatic

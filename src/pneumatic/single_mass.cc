@@ -1,6 +1,8 @@
 #include "pneumatic/single_mass.h"
 
 #include <cmath>
+#include <cstddef>
+#include <iterator>
 #include <optional>
 
 #include "core/error.h"
@@ -47,9 +49,13 @@ struct Held {
   double force = 0, desired = 0;  // actual and desired actuator force
   double accel = 0;               // carbody acceleration
   ValveFlows flows;               // valve area and flows
-  // n/V_a, n/V_b of eq 4.4.8, formed once per step (the volumes are held too) so
-  // that the per-stage block has no division.
-  double gain_a = 0, gain_b = 0;
+  // Eq 4.4.8 and the force, factored once per step so that the per-stage block
+  // is a short chain (the run is latency-bound: four dependent stages a step):
+  // dP_a/dt = source_a - (bulk_a P_a) v_rel with source_a = n/V_a H W_a and
+  // bulk_a = n/V_a A_vo; likewise b with the opposite sign of v_rel; the force
+  // per unit mass is P_a area_a/M - P_b area_b/M.
+  double source_a = 0, source_b = 0, bulk_a = 0, bulk_b = 0;
+  double area_a_per_mass = 0, area_b_per_mass = 0;
 };
 
 class SingleMass {
@@ -101,8 +107,14 @@ class SingleMass {
           command = state * o_.valve.max_area;
         }
         h->flows = valve_.Flows(command, y[2], y[3]);
-        h->gain_a = o_.polytropic_n / h->geo.volume_a;
-        h->gain_b = o_.polytropic_n / h->geo.volume_b;
+        const double gain_a = o_.polytropic_n / h->geo.volume_a;  // n/V of eq 4.4.8
+        const double gain_b = o_.polytropic_n / h->geo.volume_b;
+        h->source_a = gain_a * head_ * h->flows.w_a;
+        h->source_b = gain_b * head_ * h->flows.w_b;
+        h->bulk_a = gain_a * actuator_.avo();
+        h->bulk_b = gain_b * actuator_.avo();
+        h->area_a_per_mass = h->geo.area_a * inv_mass_;
+        h->area_b_per_mass = h->geo.area_b * inv_mass_;
         break;
       }
     }
@@ -114,12 +126,11 @@ class SingleMass {
     dydt[0] = y[1];
     const double vrel = y[1] - h.vt;
     if (o_.mode == ActuatorMode::kPneumatic) {
-      dydt[1] = a_ * (h.yt - y[0]) + b_ * (h.vt - y[1]) +
-                (y[2] * h.geo.area_a - y[3] * h.geo.area_b) * inv_mass_;
-      // eq 4.4.8 in AIRMASS.FOR's form k/Va (H Wa - Pa Avo (Vc - Vt)).
-      const double avo = actuator_.avo();
-      dydt[2] = h.gain_a * (head_ * h.flows.w_a - y[2] * avo * vrel);
-      dydt[3] = h.gain_b * (head_ * h.flows.w_b + y[3] * avo * vrel);
+      dydt[1] = (a_ * (h.yt - y[0]) + b_ * (h.vt - y[1])) +
+                (y[2] * h.area_a_per_mass - y[3] * h.area_b_per_mass);
+      // eq 4.4.8 in AIRMASS.FOR's form k/Va (H Wa - Pa Avo (Vc - Vt)), factored.
+      dydt[2] = h.source_a - (h.bulk_a * y[2]) * vrel;
+      dydt[3] = h.source_b + (h.bulk_b * y[3]) * vrel;
     } else {
       dydt[1] = a_ * (h.yt - y[0]) + b_ * (h.vt - y[1]) + h.force * inv_mass_;
       dydt[2] = 0.0;
@@ -191,6 +202,9 @@ SingleMassResult SimulateSingleMass(const SingleMassOptions& options) {
   }
 
   // Statistics of one sample from the held (block-20) quantities, as AIRMASS.FOR.
+  // Fed as blocks (one count, vectorized update), unpacked into `result` at the end.
+  RunningStatsBlock<11> stats;  // the order of the unpacking below
+  PeakBlock<5> settled;
   auto record = [&](double t, const State& y, const Held& h) -> bool {
     const double stroke = y[0] - h.yt;
     if (options.mode == ActuatorMode::kPneumatic) {
@@ -207,24 +221,11 @@ SingleMassResult SimulateSingleMass(const SingleMassOptions& options) {
         return false;
       }
     }
-    result.carbody_displacement.Add(y[0]);
-    result.truck_displacement.Add(h.yt);
-    result.stroke.Add(stroke);
-    result.stroke_velocity.Add(y[1] - h.vt);
-    result.force.Add(h.force);
-    result.desired_force.Add(h.desired);
-    result.area.Add(h.flows.area);
-    result.supply_flow.Add(h.flows.supply * lbm_per_weight);
-    result.accel.Add(h.accel / g);
-    result.pressure_a.Add(y[2]);
-    result.pressure_b.Add(y[3]);
-    if (t >= options.peak_after) {
-      result.settled_stroke.Add(stroke);
-      result.settled_force.Add(h.force);
-      result.settled_area.Add(h.flows.area);
-      result.settled_flow.Add(h.flows.supply * lbm_per_weight);
-      result.settled_accel.Add(h.accel / g);
-    }
+    const double flow = h.flows.supply * lbm_per_weight;
+    const double accel_g = h.accel / g;
+    stats.Add({y[0], h.yt, stroke, y[1] - h.vt, h.force, h.desired, h.flows.area, flow, accel_g,
+               y[2], y[3]});
+    if (t >= options.peak_after) settled.Add({stroke, h.force, h.flows.area, flow, accel_g});
     if (options.record_trace) {
       const double row[] = {t,
                             h.yt,
@@ -282,6 +283,22 @@ SingleMassResult SimulateSingleMass(const SingleMassOptions& options) {
       break;
     }
   }
+  RunningStats* const columns[] = {&result.carbody_displacement,
+                                   &result.truck_displacement,
+                                   &result.stroke,
+                                   &result.stroke_velocity,
+                                   &result.force,
+                                   &result.desired_force,
+                                   &result.area,
+                                   &result.supply_flow,
+                                   &result.accel,
+                                   &result.pressure_a,
+                                   &result.pressure_b};
+  for (std::size_t j = 0; j < std::size(columns); ++j) *columns[j] = stats.Column(j);
+  PeakTracker* const peaks[] = {&result.settled_stroke, &result.settled_force, &result.settled_area,
+                                &result.settled_flow, &result.settled_accel};
+  for (std::size_t j = 0; j < std::size(peaks); ++j)
+    *peaks[j] = PeakTracker::FromPeak(settled.PeakAbs(j));
   if (result.ok && !result.integration.ok()) {
     result.ok = false;
     result.reason = std::string("integrator: ") + result.integration.BriefReport();

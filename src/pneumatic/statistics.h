@@ -5,7 +5,9 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
 
 namespace railopt::pneumatic {
 
@@ -42,6 +44,17 @@ class RunningStats {
   }
   double PeakAbs() const { return peak_; }
 
+  // The statistics of accumulated parts (RunningStatsBlock's columns).
+  static RunningStats FromParts(long n, double shift, double sum, double sum2, double peak) {
+    RunningStats s;
+    s.n_ = n;
+    s.shift_ = shift;
+    s.sum_ = sum;
+    s.sum2_ = sum2;
+    s.peak_ = peak;
+    return s;
+  }
+
  private:
   long n_ = 0;
   double shift_ = 0.0;
@@ -58,9 +71,59 @@ class PeakTracker {
     peak_ = a > peak_ ? a : peak_;
   }
   double PeakAbs() const { return peak_; }
+  static PeakTracker FromPeak(double peak) {
+    PeakTracker p;
+    p.peak_ = peak;
+    return p;
+  }
 
  private:
   double peak_ = 0.0;
+};
+
+// N running statistics fed together, one sample of each per Add: one count and
+// column arrays, so the per-step update of a simulation's statistics is one
+// vectorizable loop instead of N separate objects (the once-per-step
+// statistics were 15 % of a pneumatic run). Column j equals a RunningStats fed
+// the same samples, bit for bit.
+template <std::size_t N>
+class RunningStatsBlock {
+ public:
+  void Add(const std::array<double, N>& x) {
+    if (n_ == 0) shift_ = x;
+    ++n_;
+    for (std::size_t j = 0; j < N; ++j) {
+      const double d = x[j] - shift_[j];
+      sum_[j] += d;
+      sum2_[j] += d * d;
+      const double a = std::abs(x[j]);
+      peak_[j] = a > peak_[j] ? a : peak_[j];
+    }
+  }
+  long count() const { return n_; }
+  RunningStats Column(std::size_t j) const {
+    return RunningStats::FromParts(n_, shift_[j], sum_[j], sum2_[j], peak_[j]);
+  }
+
+ private:
+  long n_ = 0;
+  std::array<double, N> shift_{}, sum_{}, sum2_{}, peak_{};
+};
+
+// N peak trackers fed together (see RunningStatsBlock).
+template <std::size_t N>
+class PeakBlock {
+ public:
+  void Add(const std::array<double, N>& x) {
+    for (std::size_t j = 0; j < N; ++j) {
+      const double a = std::abs(x[j]);
+      peak_[j] = a > peak_[j] ? a : peak_[j];
+    }
+  }
+  double PeakAbs(std::size_t j) const { return peak_[j]; }
+
+ private:
+  std::array<double, N> peak_{};
 };
 
 }  // namespace railopt::pneumatic

@@ -6,6 +6,7 @@
 // in^2, psia, degR, lbf, lbf/s (weight flow), s.
 #pragma once
 
+#include <algorithm>
 #include <string>
 
 #include "pneumatic/orifice_flow.h"
@@ -139,6 +140,64 @@ class BangBangValve {
 inline double MeasuredForce(ForceFeedback feedback, double actual_force, double pa, double pb,
                             double nominal_area) {
   return feedback == ForceFeedback::kLoadCell ? actual_force : (pa - pb) * nominal_area;
+}
+
+// The per-step path, inline (see orifice_flow.h).
+inline double ServoValve::Orifice(double area, double p_from, double p_to, double t_up) const {
+  if (options_.flow_model == FlowModel::kThesis) {
+    (void)t_up;  // every flow is at the supply temperature: 1/sqrt(T_s) precomputed
+    return orifice_.WeightFlowInvSqrtT(area, p_from, p_to, inv_sqrt_t_);
+  }
+  IsoValve valve = iso_per_area_;
+  valve.sonic_conductance *= area;
+  return IsoWeightFlow(valve, orifice_.gas().g, p_from, p_to, t_up);
+}
+
+inline double ServoValve::FillFrom(double area, double p) const {
+  return Orifice(area, supply_.supply_pressure, p, supply_.temperature);
+}
+
+inline double ServoValve::ExhaustTo(double area, double p) const {
+  return Orifice(area, p, supply_.exhaust_pressure, supply_.temperature);
+}
+
+inline ValveFlows ServoValve::Flows(double area_command, double pa, double pb) const {
+  ValveFlows f;
+  const double amax = options_.max_area;
+  switch (failure_) {
+    case Failure::kClosed:
+      return f;
+    case Failure::kSupply:
+      f.area = amax;
+      f.w_a = FillFrom(amax, pa);
+      f.w_b = FillFrom(amax, pb);
+      f.supply = f.w_a + f.w_b;
+      return f;
+    case Failure::kAtmosphere:
+      f.area = amax;
+      f.w_a = -ExhaustTo(amax, pa);
+      f.w_b = -ExhaustTo(amax, pb);
+      return f;
+    case Failure::kSplit:
+      area_command = amax;
+      break;
+    case Failure::kNone:
+    case Failure::kZeroCommand:
+      break;
+  }
+  // Spool saturation (Figure 5.2.1); AIRMASS.FOR's IF(Aeff.GT.Amax) blocks.
+  const double area = std::clamp(area_command, -amax, amax);
+  f.area = area;
+  if (area > 0.0) {  // a fills from the supply, b exhausts
+    f.w_a = FillFrom(area, pa);
+    f.w_b = -ExhaustTo(area, pb);
+    f.supply = f.w_a;
+  } else if (area < 0.0) {  // b fills, a exhausts
+    f.w_a = -ExhaustTo(-area, pa);
+    f.w_b = FillFrom(-area, pb);
+    f.supply = f.w_b;
+  }
+  return f;
 }
 
 }  // namespace railopt::pneumatic

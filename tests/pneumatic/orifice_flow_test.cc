@@ -97,11 +97,12 @@ namespace {
 TEST(OrificeFlowTest, FastSeventhRootIsAccurateOverTheSubsonicRange) {
   const OrificeFlow flow;
   const double rc = flow.critical_ratio();
-  for (double r = rc + 1e-6; r < 1.0; r += 0.001) {
+  for (double r = rc + 1e-6; r < 1.0; r += 0.0001) {
     const double exact = std::pow(r, 5.0 / 7.0) * std::sqrt(1.0 - std::pow(r, 2.0 / 7.0));
-    // 1e-9 of the choked value c2 = 0.53: the root is good to 1e-12, amplified
-    // near r = 1 by the square root.
-    EXPECT_NEAR(flow.WeightFlow(1.0, 1.0, r, 1.0), flow.c1() * exact, 1e-9) << r;
+    // 1e-11 of the choked value c2 = 0.53: the piecewise root is good to 4e-15
+    // relative (every piece edge is crossed at this step), amplified up to ~1e3
+    // near r = 1 by the square root of 1 - r^(2/7).
+    EXPECT_NEAR(flow.WeightFlow(1.0, 1.0, r, 1.0), flow.c1() * exact, 1e-11) << r;
   }
 }
 
