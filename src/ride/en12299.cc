@@ -132,11 +132,24 @@ double ChiSquareQuantile(double nu, double p) {
   double hi = 2.0 * guess;
   while (cdf(lo) > p && lo > 1e-300) lo *= 0.25;
   while (cdf(hi) < p) hi *= 4.0;
+  // Safeguarded Newton on cdf(x) = p from the Wilson-Hilferty estimate (the
+  // density is known in closed form: a few steps instead of ~50 bisections, as
+  // this runs twice in every vehicle evaluation); a step leaving the bracket
+  // bisects instead.
+  const double log_norm = a * std::log(2.0) + LogGamma(a);
+  double x = std::clamp(guess, lo, hi);
   for (int i = 0; i < 200 && hi - lo > 1e-14 * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (cdf(mid) < p ? lo : hi) = mid;
+    const double f = cdf(x) - p;
+    if (f == 0.0) return x;
+    (f < 0.0 ? lo : hi) = x;
+    const double density = std::exp((a - 1.0) * std::log(x) - 0.5 * x - log_norm);
+    const double step = f / density;
+    const double next = x - step;
+    const bool newton = density > 0.0 && std::isfinite(next) && next > lo && next < hi;
+    x = newton ? next : 0.5 * (lo + hi);
+    if (newton && std::abs(step) <= 1e-15 * x) return x;
   }
-  return 0.5 * (lo + hi);
+  return x;
 }
 
 double PercentileOfWindowRms(const Spectrum& spectrum, const En12299Options& options) {

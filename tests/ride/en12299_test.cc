@@ -1,5 +1,6 @@
 #include "ride/en12299.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -37,6 +38,19 @@ TEST(ChiSquareTest, QuantilesMatchTheTables) {
               ChiSquareQuantile(1e5 * (1.0 + 1e-12), 0.95), 1e-7 * 1e5);
   // Non-integer nu is monotonic in nu.
   EXPECT_LT(ChiSquareQuantile(3.3, 0.95), ChiSquareQuantile(3.4, 0.95));
+}
+
+TEST(ChiSquareTest, QuantilesAreExactWhereTheCdfHasAClosedForm) {
+  // nu = 2: F(x) = 1 - exp(-x/2); nu = 4: F(x) = 1 - exp(-x/2) (1 + x/2). The
+  // root finder stops at 1e-14 relative: tolerance 1e-12 relative (for p near 1
+  // the lower cdf itself limits x to eps / density: not tested there).
+  for (double p : {1e-6, 0.01, 0.05, 0.5, 0.95, 0.99, 0.999}) {
+    const double x2 = ChiSquareQuantile(2.0, p);
+    EXPECT_NEAR(x2, -2.0 * std::log1p(-p), 1e-12 * x2) << p;
+    const double x4 = ChiSquareQuantile(4.0, p);
+    const double f4 = 1.0 - std::exp(-0.5 * x4) * (1.0 + 0.5 * x4);
+    EXPECT_NEAR(f4, p, 1e-12 * std::max(p, 1e-3)) << p;
+  }
 }
 
 // A narrow band of white noise of level s0 ((m/s^2)^2/Hz) on [f0, f0 + b] Hz,
