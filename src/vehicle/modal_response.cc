@@ -25,11 +25,14 @@ ModalResponse::ModalResponse(const LateralMatrices& m, const ClosedLoop& cl, dou
   // units of the states (in, in/s, lbf).
   Eigen::MatrixXd balanced = cl.a;
   const Eigen::VectorXd scale = BalanceInPlace(&balanced);
-  Eigen::EigenSolver<Eigen::MatrixXd> es(balanced, /*computeEigenvectors=*/true);
-  if (es.info() != Eigen::Success) return;
-  abscissa_ = es.eigenvalues().real().maxCoeff();
-  const Eigen::MatrixXd p = es.pseudoEigenvectors();
-  const Eigen::MatrixXd d = es.pseudoEigenvalueMatrix();
+  Eigen::MatrixXd p, d;
+  if (!RealPseudoEigen(balanced, &p, &d)) {  // QR did not converge: Eigen's solver
+    Eigen::EigenSolver<Eigen::MatrixXd> es(balanced, /*computeEigenvectors=*/true);
+    if (es.info() != Eigen::Success) return;
+    p = es.pseudoEigenvectors();
+    d = es.pseudoEigenvalueMatrix();
+  }
+  abscissa_ = d.diagonal().maxCoeff();  // the real parts of the eigenvalues
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(p);
   rcond_ = lu.rcond();
   if (!(rcond_ >= min_rcond) || !p.allFinite()) return;

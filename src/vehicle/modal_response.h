@@ -23,7 +23,8 @@ namespace railopt::vehicle {
 
 class ModalResponse {
  public:
-  // Decomposes cl.a (Eigen::EigenSolver with eigenvectors). ok() is false when
+  // Decomposes the balanced cl.a (RealPseudoEigen; Eigen::EigenSolver if its QR
+  // iteration does not converge). ok() is false when
   // the decomposition failed or the reciprocal condition number of P is below
   // `min_rcond` (nearly defective closed loop): then use the direct solve.
   ModalResponse(const LateralMatrices& m, const ClosedLoop& cl, double min_rcond = 1e-11);

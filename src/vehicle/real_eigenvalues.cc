@@ -1,6 +1,8 @@
 #include "vehicle/real_eigenvalues.h"
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <utility>
 
@@ -215,6 +217,267 @@ bool HessenbergQr(Eigen::MatrixXd* h_ptr, Eigen::VectorXcd* out) {
   return true;
 }
 
+// Francis double-shift QR of the upper Hessenberg *h_ptr to real Schur form,
+// accumulating the transformations into *z_ptr (EISPACK hqr2, first part): the
+// row transformations run over the full width, the column ones from row 0, so
+// that *h_ptr ends as T with A = Z T Z^T. 2x2 blocks of real pairs are split
+// by a rotation; complex pairs stay as 2x2 blocks.
+bool SchurQr(Eigen::MatrixXd* h_ptr, Eigen::MatrixXd* z_ptr) {
+  Eigen::MatrixXd& a = *h_ptr;
+  Eigen::MatrixXd& zz = *z_ptr;
+  const Eigen::Index n = a.rows();
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  constexpr int kMaxIterations = 60;  // per eigenvalue (EISPACK uses 30)
+  double anorm = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = std::max<Eigen::Index>(i - 1, 0); j < n; ++j) anorm += std::abs(a(i, j));
+  Eigen::Index nn = n - 1;
+  double t = 0.0;  // accumulated exceptional shifts
+  while (nn >= 0) {
+    int its = 0;
+    Eigen::Index l = 0;
+    do {
+      for (l = nn; l > 0; --l) {
+        double s = std::abs(a(l - 1, l - 1)) + std::abs(a(l, l));
+        if (s == 0.0) s = anorm;
+        if (std::abs(a(l, l - 1)) <= kEps * s) {
+          a(l, l - 1) = 0.0;
+          break;
+        }
+      }
+      double x = a(nn, nn);
+      if (l == nn) {  // one root
+        a(nn, nn) = x + t;
+        --nn;
+      } else {
+        double y = a(nn - 1, nn - 1);
+        double w = a(nn, nn - 1) * a(nn - 1, nn);
+        if (l == nn - 1) {  // two roots
+          double p = 0.5 * (y - x);
+          double q = p * p + w;
+          double z = std::sqrt(std::abs(q));
+          x += t;
+          a(nn, nn) = x;
+          a(nn - 1, nn - 1) = y + t;
+          if (q >= 0.0) {  // real pair: rotate the block to triangular form
+            z = p + Sign(z, p);
+            x = a(nn, nn - 1);
+            const double s = std::abs(x) + std::abs(z);
+            p = x / s;
+            q = z / s;
+            const double r = std::sqrt(p * p + q * q);
+            p /= r;
+            q /= r;
+            for (Eigen::Index j = nn - 1; j < n; ++j) {
+              z = a(nn - 1, j);
+              a(nn - 1, j) = q * z + p * a(nn, j);
+              a(nn, j) = q * a(nn, j) - p * z;
+            }
+            for (Eigen::Index i = 0; i <= nn; ++i) {
+              z = a(i, nn - 1);
+              a(i, nn - 1) = q * z + p * a(i, nn);
+              a(i, nn) = q * a(i, nn) - p * z;
+            }
+            for (Eigen::Index i = 0; i < n; ++i) {
+              z = zz(i, nn - 1);
+              zz(i, nn - 1) = q * z + p * zz(i, nn);
+              zz(i, nn) = q * zz(i, nn) - p * z;
+            }
+            a(nn, nn - 1) = 0.0;
+          }
+          nn -= 2;
+        } else {  // no root yet: one double-shift step
+          if (its == kMaxIterations) return false;
+          if (its == 10 || its == 20 || its == 40) {  // exceptional shift
+            t += x;
+            for (Eigen::Index i = 0; i <= nn; ++i) a(i, i) -= x;
+            const double s = std::abs(a(nn, nn - 1)) + std::abs(a(nn - 1, nn - 2));
+            y = x = 0.75 * s;
+            w = -0.4375 * s * s;
+          }
+          ++its;
+          Eigen::Index m = nn - 2;
+          double p = 0.0, q = 0.0, r = 0.0, z = 0.0;
+          for (; m >= l; --m) {
+            z = a(m, m);
+            r = x - z;
+            double s = y - z;
+            p = (r * s - w) / a(m + 1, m) + a(m, m + 1);
+            q = a(m + 1, m + 1) - z - r - s;
+            r = a(m + 2, m + 1);
+            s = std::abs(p) + std::abs(q) + std::abs(r);
+            p /= s;
+            q /= s;
+            r /= s;
+            if (m == l) break;
+            const double u = std::abs(a(m, m - 1)) * (std::abs(q) + std::abs(r));
+            const double v =
+                std::abs(p) * (std::abs(a(m - 1, m - 1)) + std::abs(z) + std::abs(a(m + 1, m + 1)));
+            if (u <= kEps * v) break;
+          }
+          for (Eigen::Index i = m + 2; i <= nn; ++i) {
+            a(i, i - 2) = 0.0;
+            if (i != m + 2) a(i, i - 3) = 0.0;
+          }
+          for (Eigen::Index k = m; k <= nn - 1; ++k) {
+            if (k != m) {
+              p = a(k, k - 1);
+              q = a(k + 1, k - 1);
+              r = (k + 1 != nn) ? a(k + 2, k - 1) : 0.0;
+              x = std::abs(p) + std::abs(q) + std::abs(r);
+              if (x != 0.0) {
+                p /= x;
+                q /= x;
+                r /= x;
+              }
+            }
+            const double s = Sign(std::sqrt(p * p + q * q + r * r), p);
+            if (s == 0.0) continue;
+            if (k == m) {
+              if (l != m) a(k, k - 1) = -a(k, k - 1);
+            } else {
+              a(k, k - 1) = -s * x;
+            }
+            p += s;
+            x = p / s;
+            y = q / s;
+            z = r / s;
+            q /= p;
+            r /= p;
+            const bool three = k + 1 != nn;
+            for (Eigen::Index j = k; j < n; ++j) {  // rows k..k+2, full width
+              double u = a(k, j) + q * a(k + 1, j);
+              if (three) {
+                u += r * a(k + 2, j);
+                a(k + 2, j) -= u * z;
+              }
+              a(k + 1, j) -= u * y;
+              a(k, j) -= u * x;
+            }
+            const Eigen::Index mmin = nn < k + 3 ? nn : k + 3;
+            double* c0 = &a(0, k);
+            double* c1 = &a(0, k + 1);
+            double* c2 = three ? &a(0, k + 2) : nullptr;
+            for (Eigen::Index i = 0; i <= mmin; ++i) {  // columns k..k+2, from row 0
+              double u = x * c0[i] + y * c1[i];
+              if (three) {
+                u += z * c2[i];
+                c2[i] -= u * r;
+              }
+              c1[i] -= u * q;
+              c0[i] -= u;
+            }
+            double* z0 = &zz(0, k);
+            double* z1 = &zz(0, k + 1);
+            double* z2 = three ? &zz(0, k + 2) : nullptr;
+            for (Eigen::Index i = 0; i < n; ++i) {  // accumulate Z
+              double u = x * z0[i] + y * z1[i];
+              if (three) {
+                u += z * z2[i];
+                z2[i] -= u * r;
+              }
+              z1[i] -= u * q;
+              z0[i] -= u;
+            }
+          }
+        }
+      }
+    } while (l < nn - 1);
+  }
+  return true;
+}
+
+// Eigenvector of the quasi-triangular T for its eigenvalue lambda whose block
+// ends at row `last` (a 1x1 block at `last`, or the 2x2 block last-1..last),
+// by back-substitution: x(j) = 0 below the block.
+void SchurEigenvector(const Eigen::MatrixXd& t, Eigen::Index first, Eigen::Index last,
+                      std::complex<double> lambda, double small, Eigen::VectorXcd* x_ptr) {
+  using Cx = std::complex<double>;
+  Eigen::VectorXcd& x = *x_ptr;
+  x.setZero();
+  // |re| + |im| (no hypot on this path) as the size of a pivot.
+  auto guard = [small](Cx v) {
+    return std::abs(v.real()) + std::abs(v.imag()) < small ? Cx(small, 0.0) : v;
+  };
+  // a / b written out: std::complex division guards inf/nan through a library
+  // call, once per component here.
+  auto divide = [](Cx num, Cx den) {
+    const double inv = 1.0 / (den.real() * den.real() + den.imag() * den.imag());
+    return Cx((num.real() * den.real() + num.imag() * den.imag()) * inv,
+              (num.imag() * den.real() - num.real() * den.imag()) * inv);
+  };
+  double big = 1.0;  // bound on the |re| + |im| of the components so far
+  if (first == last) {
+    x(last) = 1.0;
+  } else {  // null vector of the 2x2 block [a b; c d] - lambda I
+    const Cx a = t(first, first) - lambda, b = t(first, last);
+    const Cx c = t(last, first), d = t(last, last) - lambda;
+    if (std::abs(b) + std::abs(a) >= std::abs(c) + std::abs(d)) {
+      x(first) = b;
+      x(last) = -a;
+    } else {
+      x(first) = -d;
+      x(last) = c;
+    }
+  }
+  for (Eigen::Index i = first - 1; i >= 0;) {
+    const bool pair = i > 0 && t(i, i - 1) != 0.0;
+    if (!pair) {
+      Cx sum = 0.0;
+      for (Eigen::Index j = i + 1; j <= last; ++j) sum += t(i, j) * x(j);
+      x(i) = divide(-sum, guard(t(i, i) - lambda));
+      big = std::max(big, std::abs(x(i).real()) + std::abs(x(i).imag()));
+      --i;
+    } else {  // 2x2 diagonal block rows i-1, i
+      Cx s0 = 0.0, s1 = 0.0;
+      for (Eigen::Index j = i + 1; j <= last; ++j) {
+        s0 += t(i - 1, j) * x(j);
+        s1 += t(i, j) * x(j);
+      }
+      // Gaussian elimination with complete pivoting (as LAPACK's dlaln2): a
+      // block whose eigenvalues are close to lambda (the front and rear truck
+      // modes) makes the system nearly singular, and Cramer's rule would lose
+      // the backward stability there.
+      Cx m[2][2] = {{t(i - 1, i - 1) - lambda, t(i - 1, i)}, {t(i, i - 1), t(i, i) - lambda}};
+      Cx r[2] = {-s0, -s1};
+      int pr = 0, pc = 0;
+      double best = -1.0;
+      for (int u = 0; u < 2; ++u)
+        for (int v = 0; v < 2; ++v) {
+          const double size = std::abs(m[u][v].real()) + std::abs(m[u][v].imag());
+          if (size > best) {
+            best = size;
+            pr = u;
+            pc = v;
+          }
+        }
+      if (pr == 1) {
+        std::swap(m[0], m[1]);
+        std::swap(r[0], r[1]);
+      }
+      if (pc == 1) {
+        std::swap(m[0][0], m[0][1]);
+        std::swap(m[1][0], m[1][1]);
+      }
+      const Cx pivot = guard(m[0][0]);
+      const Cx l = divide(m[1][0], pivot);
+      const Cx u22 = guard(m[1][1] - l * m[0][1]);
+      const Cx y1 = divide(r[1] - l * r[0], u22);
+      const Cx y0 = divide(r[0] - m[0][1] * y1, pivot);
+      x(i - 1) = pc == 1 ? y1 : y0;
+      x(i) = pc == 1 ? y0 : y1;
+      big = std::max({big, std::abs(x(i - 1).real()) + std::abs(x(i - 1).imag()),
+                      std::abs(x(i).real()) + std::abs(x(i).imag())});
+      i -= 2;
+    }
+    // Rescale if the components grow (near-equal eigenvalues): keeps them finite.
+    if (big > 1e100) {
+      x /= big;
+      big = 1.0;
+    }
+  }
+}
+
 }  // namespace
 
 Eigen::VectorXd BalanceInPlace(Eigen::MatrixXd* a) {
@@ -232,6 +495,53 @@ bool RealEigenvalues(Eigen::MatrixXd* a, Eigen::VectorXcd* eigenvalues) {
   Balance(a);
   Hessenberg(a);
   return HessenbergQr(a, eigenvalues);
+}
+
+bool RealPseudoEigen(const Eigen::MatrixXd& a, Eigen::MatrixXd* p, Eigen::MatrixXd* d) {
+  const Eigen::Index n = a.rows();
+  if (a.cols() != n || !a.allFinite()) return false;
+  p->setZero(n, n);
+  d->setZero(n, n);
+  if (n == 0) return true;
+  const Eigen::HessenbergDecomposition<Eigen::MatrixXd> hessenberg(a);
+  Eigen::MatrixXd t = hessenberg.matrixH();
+  Eigen::MatrixXd z = hessenberg.matrixQ();
+  if (!SchurQr(&t, &z) || !t.allFinite()) return false;
+  // Back-substitution pivots below eps |T| are replaced by it (LAPACK dtrevc's
+  // smin): a defective or nearly defective T gives large but finite vectors,
+  // and the caller's condition check on P decides.
+  const double small = std::max(std::numeric_limits<double>::epsilon() * t.cwiseAbs().maxCoeff(),
+                                std::numeric_limits<double>::min());
+  Eigen::MatrixXd x_real = Eigen::MatrixXd::Zero(n, n);  // pseudo-eigenvectors of T
+  Eigen::VectorXcd x(n);
+  for (Eigen::Index k = 0; k < n;) {
+    const bool pair = k + 1 < n && t(k + 1, k) != 0.0;
+    if (!pair) {
+      const double lambda = t(k, k);
+      SchurEigenvector(t, k, k, lambda, small, &x);
+      const double norm = x.real().norm();  // = |Z x|: Z is orthogonal
+      x_real.col(k) = x.real() / norm;
+      (*d)(k, k) = lambda;
+      k += 1;
+    } else {
+      // Eigenvalues of the 2x2 block [a b; c d]: re +- j im.
+      const double ta = t(k, k), tb = t(k, k + 1), tc = t(k + 1, k), td = t(k + 1, k + 1);
+      const double re = 0.5 * (ta + td);
+      const double disc = 0.25 * (ta - td) * (ta - td) + tb * tc;  // < 0
+      const double im = std::sqrt(std::max(-disc, 0.0));
+      SchurEigenvector(t, k, k + 1, {re, im}, small, &x);
+      const double norm = x.norm();  // = |Z x|
+      x_real.col(k) = x.real() / norm;
+      x_real.col(k + 1) = x.imag() / norm;
+      (*d)(k, k) = re;
+      (*d)(k, k + 1) = im;
+      (*d)(k + 1, k) = -im;
+      (*d)(k + 1, k + 1) = re;
+      k += 2;
+    }
+  }
+  p->noalias() = z * x_real;
+  return p->allFinite();
 }
 
 double FastSpectralAbscissa(const Eigen::MatrixXd& a) {

@@ -1,6 +1,8 @@
 #include "vehicle/real_eigenvalues.h"
 
 #include <algorithm>
+#include <cmath>
+#include <complex>
 #include <random>
 #include <vector>
 
@@ -79,6 +81,107 @@ TEST(RealEigenvaluesTest, VehicleStateMatricesAgreeWithEigenSolver) {
       const Eigen::EigenSolver<Eigen::MatrixXd> es(a, false);
       EXPECT_NEAR(FastSpectralAbscissa(a), es.eigenvalues().real().maxCoeff(), 1e-6)
           << mph << " " << active;
+    }
+  }
+}
+
+// |A P - P D| / (|A| |P|): the backward error of a pseudo-eigendecomposition.
+double Residual(const Eigen::MatrixXd& a, const Eigen::MatrixXd& p, const Eigen::MatrixXd& d) {
+  return (a * p - p * d).norm() / (std::max(a.norm(), 1e-300) * std::max(p.norm(), 1e-300));
+}
+
+// The eigenvalues held in a pseudo-eigenvalue matrix D.
+Eigen::VectorXcd EigenvaluesOf(const Eigen::MatrixXd& d) {
+  const Eigen::Index n = d.rows();
+  Eigen::VectorXcd l(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double im = k + 1 < n ? d(k, k + 1) : 0.0;
+    if (im != 0.0) {
+      l(k) = {d(k, k), im};
+      l(k + 1) = {d(k, k), -im};
+      ++k;
+    } else {
+      l(k) = d(k, k);
+    }
+  }
+  return l;
+}
+
+TEST(RealPseudoEigenTest, DecomposesRandomMatrices) {
+  // Backward error at rounding level (1e-13 of |A| |P|, n <= 40) and the same
+  // eigenvalues as Eigen::EigenSolver; unit-norm pseudo-eigenvector pairs.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal;
+  for (int trial = 0; trial < 120; ++trial) {
+    const int n = 1 + trial % 40;
+    Eigen::MatrixXd a(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) a(i, j) = normal(rng);
+    Eigen::MatrixXd p, d;
+    ASSERT_TRUE(RealPseudoEigen(a, &p, &d)) << trial;
+    EXPECT_LT(Residual(a, p, d), 1e-13) << trial;
+    const Eigen::EigenSolver<Eigen::MatrixXd> es(a, false);
+    EXPECT_LT(MatchError(EigenvaluesOf(d), es.eigenvalues()), 1e-11 * a.norm()) << trial;
+    for (int k = 0; k < n; ++k) {
+      const bool pair = k + 1 < n && d(k, k + 1) != 0.0;
+      const double norm = pair ? std::hypot(p.col(k).norm(), p.col(k + 1).norm()) : p.col(k).norm();
+      EXPECT_NEAR(norm, 1.0, 1e-12) << trial << " " << k;
+      if (pair) {
+        EXPECT_GT(d(k, k + 1), 0.0);
+        EXPECT_EQ(d(k + 1, k), -d(k, k + 1));
+        ++k;
+      }
+    }
+  }
+}
+
+TEST(RealPseudoEigenTest, KnownAndDefectiveSpectra) {
+  // -1 +- 2j and 3: the block and the vector pair in the documented form.
+  Eigen::MatrixXd a(3, 3);
+  a << -1, 2, 0, -2, -1, 0, 0, 0, 3;
+  Eigen::MatrixXd p, d;
+  ASSERT_TRUE(RealPseudoEigen(a, &p, &d));
+  Eigen::VectorXcd expect(3);
+  expect << std::complex<double>(-1, 2), std::complex<double>(-1, -2), 3.0;
+  EXPECT_LT(MatchError(EigenvaluesOf(d), expect), 1e-13);
+  EXPECT_LT(Residual(a, p, d), 1e-15);
+  // A Jordan block (defective): finite vectors, and P is (numerically)
+  // singular, which the modal response's condition check turns into a direct solve.
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(4, 4);
+  j.diagonal().setConstant(-2.0);
+  j.diagonal(1).setOnes();
+  ASSERT_TRUE(RealPseudoEigen(j, &p, &d));
+  EXPECT_TRUE(p.allFinite());
+  EXPECT_LT(Eigen::PartialPivLU<Eigen::MatrixXd>(p).rcond(), 1e-11);
+  // Empty and 1x1.
+  ASSERT_TRUE(RealPseudoEigen(Eigen::MatrixXd(0, 0), &p, &d));
+  ASSERT_TRUE(RealPseudoEigen(Eigen::MatrixXd::Constant(1, 1, -4.0), &p, &d));
+  EXPECT_EQ(d(0, 0), -4.0);
+  EXPECT_EQ(std::abs(p(0, 0)), 1.0);
+  // Non-finite input is refused.
+  Eigen::MatrixXd bad = a;
+  bad(1, 1) = std::nan("");
+  EXPECT_FALSE(RealPseudoEigen(bad, &p, &d));
+}
+
+TEST(RealPseudoEigenTest, VehicleClosedLoopsAgreeWithEigenSolver) {
+  // The balanced closed-loop matrices the modal response decomposes, passive
+  // and active over speed: backward error at rounding level of |A| |P| and
+  // eigenvalues as Eigen's to 1e-9 of |A| (|A| ~ 1e3 1/s).
+  for (double mph : {10.0, 60.0, 100.0, 190.0}) {
+    for (int active = 0; active < 2; ++active) {
+      const LateralMatrices m = AssembleLateral(VehicleParameters{}, mph * 17.6);
+      Actuator act;
+      act.kind = Actuator::Kind::kLag1;
+      act.bandwidth_hz = 3.0;
+      const ControlGains g = active ? LocalController(m, 750.0, 33.3) : ControlGains{};
+      Eigen::MatrixXd a = StateMatrix(m, g, act);
+      BalanceInPlace(&a);
+      Eigen::MatrixXd p, d;
+      ASSERT_TRUE(RealPseudoEigen(a, &p, &d)) << mph;
+      EXPECT_LT(Residual(a, p, d), 1e-13) << mph << " " << active;
+      const Eigen::EigenSolver<Eigen::MatrixXd> es(a, false);
+      EXPECT_LT(MatchError(EigenvaluesOf(d), es.eigenvalues()), 1e-9 * a.norm()) << mph;
     }
   }
 }
