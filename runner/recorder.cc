@@ -43,6 +43,10 @@ struct Statement {
   void Text(int index, const std::string& value) {
     sqlite3_bind_text(stmt, index, value.c_str(), static_cast<int>(value.size()), SQLITE_TRANSIENT);
   }
+  // Text that outlives the step (no copy by SQLite).
+  void StaticText(int index, const std::string& value) {
+    sqlite3_bind_text(stmt, index, value.c_str(), static_cast<int>(value.size()), SQLITE_STATIC);
+  }
   void Real(int index, double value) { sqlite3_bind_double(stmt, index, value); }
   void Integer(int index, std::int64_t value) { sqlite3_bind_int64(stmt, index, value); }
   std::string ColumnText(int index) const {
@@ -132,7 +136,6 @@ std::string ObjectText(const Pairs& pairs) {
   return out + "}";
 }
 
-
 EvaluationStatus StatusFromString(const std::string& text) {
   for (auto status :
        {EvaluationStatus::kOk, EvaluationStatus::kUnstable, EvaluationStatus::kIntegratorFailure,
@@ -152,7 +155,6 @@ std::vector<double> Doubles(const std::string& text) {
   }
   return out;
 }
-
 
 RecordedCase CaseFromRow(const Statement& s) {
   RecordedCase c;
@@ -304,11 +306,28 @@ CaseRecorder::~CaseRecorder() {
   sqlite3_close(db_);
 }
 
-void CaseRecorder::Record(RecordedCase record) {
+CaseRecorder::Row CaseRecorder::Render(const RecordedCase& c, const Metrics& metrics) {
+  Row row;
+  row.point = NumbersText(c.point);
+  row.inputs = ObjectText(c.inputs);
+  row.status = ToString(c.status);
+  row.reason = c.reason;
+  row.metrics = ObjectText(metrics.items());
+  row.objective = c.objective;
+  row.objectives = NumbersText(c.objectives);
+  row.constraints = NumbersText(c.constraints);
+  row.equalities = NumbersText(c.equalities);
+  row.wall_time_s = c.wall_time_s;
+  row.thread = c.thread;
+  return row;
+}
+
+void CaseRecorder::Record(const RecordedCase& record, const Metrics* metrics) {
+  Row row = Render(record, metrics != nullptr ? *metrics : record.metrics);
   bool wake = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    queue_.push_back(std::move(record));
+    queue_.push_back(std::move(row));
     ++pushed_;
     wake = queue_.size() >= kBatchSize;
   }
@@ -317,11 +336,14 @@ void CaseRecorder::Record(RecordedCase record) {
   if (wake) wake_.notify_one();
 }
 
-void CaseRecorder::RecordBatch(std::vector<RecordedCase> records) {
+void CaseRecorder::RecordBatch(const std::vector<RecordedCase>& records) {
+  std::vector<Row> rows;
+  rows.reserve(records.size());
+  for (const auto& r : records) rows.push_back(Render(r, r.metrics));
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    pushed_ += static_cast<std::int64_t>(records.size());
-    for (auto& r : records) queue_.push_back(std::move(r));
+    pushed_ += static_cast<std::int64_t>(rows.size());
+    for (auto& r : rows) queue_.push_back(std::move(r));
   }
   wake_.notify_one();
 }
@@ -347,11 +369,10 @@ void CaseRecorder::WriterLoop() {
   const auto interval = std::chrono::duration<double>(options_.flush_interval_s);
   std::unique_lock<std::mutex> lock(mutex_);
   while (true) {
-    wake_.wait_for(lock, interval, [this] {
-      return stop_ || flush_requested_ || queue_.size() >= kBatchSize;
-    });
+    wake_.wait_for(lock, interval,
+                   [this] { return stop_ || flush_requested_ || queue_.size() >= kBatchSize; });
     if (!queue_.empty()) {
-      std::vector<RecordedCase> batch;
+      std::vector<Row> batch;
       batch.swap(queue_);
       lock.unlock();
       WriteBatch(batch);  // one transaction; producers keep pushing meanwhile
@@ -366,22 +387,22 @@ void CaseRecorder::WriterLoop() {
   }
 }
 
-void CaseRecorder::WriteBatch(const std::vector<RecordedCase>& batch) {
+void CaseRecorder::WriteBatch(const std::vector<Row>& batch) {
   Exec(db_, path_, "BEGIN");
   Statement insert(db_, path_,
                    "INSERT OR IGNORE INTO cases(point, inputs, status, reason, metrics, objective,"
                    " objectives, constraints, equalities, wall_time_s, thread, recorded_at)"
                    " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, julianday('now'))");
-  for (const auto& c : batch) {
-    insert.Text(1, NumbersText(c.point));
-    insert.Text(2, ObjectText(c.inputs));
-    insert.Text(3, ToString(c.status));
-    insert.Text(4, c.reason);
-    insert.Text(5, ObjectText(c.metrics.items()));
+  for (const Row& c : batch) {
+    insert.StaticText(1, c.point);
+    insert.StaticText(2, c.inputs);
+    insert.StaticText(3, c.status);
+    insert.StaticText(4, c.reason);
+    insert.StaticText(5, c.metrics);
     insert.Real(6, c.objective);
-    insert.Text(7, NumbersText(c.objectives));
-    insert.Text(8, NumbersText(c.constraints));
-    insert.Text(9, NumbersText(c.equalities));
+    insert.StaticText(7, c.objectives);
+    insert.StaticText(8, c.constraints);
+    insert.StaticText(9, c.equalities);
     insert.Real(10, c.wall_time_s);
     insert.Integer(11, c.thread);
     sqlite3_step(insert.stmt);

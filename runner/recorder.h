@@ -81,9 +81,12 @@ class CaseRecorder {
   CaseRecorder(const CaseRecorder&) = delete;
   CaseRecorder& operator=(const CaseRecorder&) = delete;
 
-  // Thread-safe; returns at once (the writer thread commits).
-  void Record(RecordedCase record);
-  void RecordBatch(std::vector<RecordedCase> records);
+  // Thread-safe; returns at once (the writer thread commits). The case is
+  // rendered to its column texts on the calling thread (the evaluation threads
+  // run in parallel; the one writer thread then only binds and commits).
+  // `metrics`, when given, is recorded instead of record.metrics (no copy).
+  void Record(const RecordedCase& record, const Metrics* metrics = nullptr);
+  void RecordBatch(const std::vector<RecordedCase>& records);
   // Blocks until everything recorded so far is committed.
   void Flush();
   // Study-level state (status "running"/"complete", summary JSON, ...).
@@ -96,8 +99,15 @@ class CaseRecorder {
 
  private:
   CaseRecorder(std::string path, sqlite3* db, RecorderMetadata metadata, Options options);
+  // A case as its column values, ready to bind.
+  struct Row {
+    std::string point, inputs, status, reason, metrics, objectives, constraints, equalities;
+    double objective = 0.0, wall_time_s = 0.0;
+    int thread = 0;
+  };
+  static Row Render(const RecordedCase& record, const Metrics& metrics);
   void WriterLoop();
-  void WriteBatch(const std::vector<RecordedCase>& batch);
+  void WriteBatch(const std::vector<Row>& batch);
 
   std::string path_;
   sqlite3* db_;
@@ -106,7 +116,7 @@ class CaseRecorder {
   std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable flushed_;
-  std::vector<RecordedCase> queue_;
+  std::vector<Row> queue_;
   std::int64_t pushed_ = 0;
   bool flush_requested_ = false;
   static constexpr size_t kBatchSize = 256;  // evaluations per transaction at most

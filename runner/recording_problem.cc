@@ -94,7 +94,8 @@ std::unique_ptr<optim::Problem> RecordingProblem::Clone() const {
 }
 
 optim::FitnessResult RecordingProblem::Fitness(const std::vector<double>& x) const {
-  const auto hit = monitor_->replay.find(PointKey(x));
+  const auto hit =
+      monitor_->replay.empty() ? monitor_->replay.end() : monitor_->replay.find(PointKey(x));
   if (hit != monitor_->replay.end()) {
     ++monitor_->replayed;
     optim::FitnessResult f = FromRecord(hit->second);
@@ -122,14 +123,13 @@ optim::FitnessResult RecordingProblem::Fitness(const std::vector<double>& x) con
     }
     record.status = f.ok ? EvaluationStatus::kOk : f.status;
     record.reason = f.reason;
-    record.metrics = f.metrics;
     record.objective = f.objective;
     record.objectives = f.objectives;
     record.constraints = f.constraints;
     record.equalities = f.equalities;
     record.wall_time_s = wall;
     record.thread = omp_get_thread_num();
-    monitor_->recorder->Record(std::move(record));
+    monitor_->recorder->Record(record, &f.metrics);  // rendered here, in parallel
   }
   monitor_->MaybeReport();
   return f;
