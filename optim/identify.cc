@@ -618,8 +618,6 @@ IdentifySummary Identify(const SpectralModel& model, const std::vector<FitRun>& 
       summary.channels.push_back(std::move(fit));
     }
   }
-  const double dof = static_cast<double>(summary.residuals) - static_cast<double>(n);
-  summary.reduced_chi_square = dof > 0.0 ? chi_square / dof : kNaN;
 
   // Meat: J^T R J with the correlation R of the residuals (window and channels).
   Eigen::MatrixXd cov_x;
@@ -683,7 +681,19 @@ IdentifySummary Identify(const SpectralModel& model, const std::vector<FitRun>& 
     }
     cov_x = bread * meat * bread;
     summary.covariance_ok = true;
+    // Effective number of fitted parameters under the residual correlation R:
+    // the fitted residuals are e = (I - H) r with the hat matrix H = J B J^T, so
+    // E[e^T e] = tr((I - H) R) = N - tr(H R), and tr(H R) = tr(B J^T R J) =
+    // tr(B meat). Equal to p for independent residuals (R = I); here larger,
+    // because the fit absorbs the correlated (smooth, common to the channels)
+    // part of the noise along the Jacobian's columns (docs/identification.md,
+    // "Goodness of fit": 9.7 instead of 3 for the coverage case).
+    summary.effective_parameters = (bread * meat).trace();
   }
+  if (!summary.covariance_ok) summary.effective_parameters = static_cast<double>(n);
+  summary.chi_square_dof = static_cast<double>(summary.residuals) - summary.effective_parameters;
+  summary.reduced_chi_square =
+      summary.chi_square_dof > 0.0 ? chi_square / summary.chi_square_dof : kNaN;
 
   // Identifiability: singular values of the column-normalized Jacobian.
   std::vector<std::string> key_names;
@@ -809,9 +819,11 @@ std::string IdentifySummary::FullReport() const {
   std::ostringstream out;
   out << BriefReport();
   out << "termination: " << termination << "\n";
-  out << "residuals: " << residuals << ", initial cost " << Number(initial_cost, 6)
-      << ", condition number " << Number(condition_number, 4) << ", wall time "
-      << Number(wall_time_s, 3) << " s\n";
+  out << "residuals: " << residuals << " (chi-square degrees of freedom "
+      << Number(chi_square_dof, 5) << ": " << Number(effective_parameters, 4)
+      << " effective parameters)"
+      << ", initial cost " << Number(initial_cost, 6) << ", condition number "
+      << Number(condition_number, 4) << ", wall time " << Number(wall_time_s, 3) << " s\n";
   out << "singular values (normalized Jacobian):";
   for (double s : singular_values) out << " " << Number(s, 4);
   out << "\n";

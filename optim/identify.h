@@ -174,8 +174,17 @@ struct IdentifySummary {
   int residuals = 0;
   int model_evaluations = 0;
   // chi-square (log-spectral: sum r^2; Whittle: the deviance 2 x cost) per degree
-  // of freedom (residuals - parameters): about 1 for a correct model and noise.
+  // of freedom, chi_square_dof = residuals - effective_parameters: about 1 for a
+  // correct model and noise model.
   double reduced_chi_square = 0.0;
+  // tr(H R): the hat matrix H = J (J^T J)^-1 J^T times the residual correlation R
+  // of the covariance (window and channels), i.e. tr(bread x meat). The expected
+  // sum of squared fitted residuals is residuals - tr(H R); it is the number of
+  // parameters for independent residuals and larger for correlated ones (the fit
+  // absorbs the correlated part of the noise). The parameter count if the
+  // covariance failed.
+  double effective_parameters = 0.0;
+  double chi_square_dof = 0.0;              // residuals - effective_parameters
   std::vector<double> channel_correlation;  // per run (mean over channel pairs)
   bool converged = false;
   bool covariance_ok = false;

@@ -84,12 +84,65 @@ void Hessenberg(Eigen::MatrixXd* a_ptr) {
   }
 }
 
-// Francis double-shift QR on an upper Hessenberg matrix, eigenvalues only:
-// every transformation is applied to the active block [l, nn] alone.
-bool HessenbergQr(Eigen::MatrixXd* h_ptr, Eigen::VectorXcd* out) {
-  Eigen::MatrixXd& a = *h_ptr;
+// Columns k..k+2 (k..k+1 unless `three`), rows [first, last], times the
+// double-shift step's reflector (hqr's x, y, z, q, r form).
+void ApplyReflectorToColumns(Eigen::MatrixXd* a, Eigen::Index k, bool three, Eigen::Index first,
+                             Eigen::Index last, double x, double y, double z, double q, double r) {
+  double* c0 = &(*a)(0, k);
+  double* c1 = &(*a)(0, k + 1);
+  double* c2 = three ? &(*a)(0, k + 2) : nullptr;
+  for (Eigen::Index i = first; i <= last; ++i) {
+    double u = x * c0[i] + y * c1[i];
+    if (three) {
+      u += z * c2[i];
+      c2[i] -= u * r;
+    }
+    c1[i] -= u * q;
+    c0[i] -= u;
+  }
+}
+
+// The Schur form's real pair in rows/columns nn-1, nn: the rotation that makes
+// the 2x2 block upper triangular, applied to T (full width) and Z (hqr2).
+void RotateRealPair(Eigen::Index nn, double z, Eigen::MatrixXd* t, Eigen::MatrixXd* zz) {
+  Eigen::MatrixXd& a = *t;
   const Eigen::Index n = a.rows();
-  out->resize(n);
+  const double x = a(nn, nn - 1);
+  const double s = std::abs(x) + std::abs(z);
+  double p = x / s, q = z / s;
+  const double r = std::sqrt(p * p + q * q);
+  p /= r;
+  q /= r;
+  for (Eigen::Index j = nn - 1; j < n; ++j) {
+    const double u = a(nn - 1, j);
+    a(nn - 1, j) = q * u + p * a(nn, j);
+    a(nn, j) = q * a(nn, j) - p * u;
+  }
+  for (Eigen::Index i = 0; i <= nn; ++i) {
+    const double u = a(i, nn - 1);
+    a(i, nn - 1) = q * u + p * a(i, nn);
+    a(i, nn) = q * a(i, nn) - p * u;
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double u = (*zz)(i, nn - 1);
+    (*zz)(i, nn - 1) = q * u + p * (*zz)(i, nn);
+    (*zz)(i, nn) = q * (*zz)(i, nn) - p * u;
+  }
+  a(nn, nn - 1) = 0.0;
+}
+
+// Francis double-shift QR on the upper Hessenberg *h_ptr (EISPACK hqr/hqr2).
+// Without `z_ptr` (eigenvalues only, into *out): every transformation is
+// applied to the active block [l, nn] alone. With it (Schur form): the row
+// transformations run over the full width and the column ones from row 0, and
+// they are accumulated into *z_ptr, so that *h_ptr ends as T with A = Z T Z^T
+// (2x2 blocks of real pairs split by a rotation, complex pairs left as 2x2
+// blocks; entries below the subdiagonal are left stale, to be ignored).
+bool FrancisQr(Eigen::MatrixXd* h_ptr, Eigen::MatrixXd* z_ptr, Eigen::VectorXcd* out) {
+  Eigen::MatrixXd& a = *h_ptr;
+  const bool schur = z_ptr != nullptr;
+  const Eigen::Index n = a.rows();
+  if (out != nullptr) out->resize(n);
   constexpr double kEps = std::numeric_limits<double>::epsilon();
   constexpr int kMaxIterations = 60;  // per eigenvalue (EISPACK uses 30)
   double anorm = 0.0;
@@ -112,21 +165,29 @@ bool HessenbergQr(Eigen::MatrixXd* h_ptr, Eigen::VectorXcd* out) {
       }
       double x = a(nn, nn);
       if (l == nn) {  // one root
-        (*out)(nn) = {x + t, 0.0};
+        if (out != nullptr) (*out)(nn) = {x + t, 0.0};
+        if (schur) a(nn, nn) = x + t;
         --nn;
       } else {
         double y = a(nn - 1, nn - 1);
         double w = a(nn, nn - 1) * a(nn - 1, nn);
         if (l == nn - 1) {  // two roots
-          const double p = 0.5 * (y - x);
-          const double q = p * p + w;
+          double p = 0.5 * (y - x);
+          double q = p * p + w;
           double z = std::sqrt(std::abs(q));
           x += t;
+          if (schur) {
+            a(nn, nn) = x;
+            a(nn - 1, nn - 1) = y + t;
+          }
           if (q >= 0.0) {  // real pair
             z = p + Sign(z, p);
-            (*out)(nn - 1) = {x + z, 0.0};
-            (*out)(nn) = {z != 0.0 ? x - w / z : x + z, 0.0};
-          } else {  // complex pair
+            if (out != nullptr) {
+              (*out)(nn - 1) = {x + z, 0.0};
+              (*out)(nn) = {z != 0.0 ? x - w / z : x + z, 0.0};
+            }
+            if (schur) RotateRealPair(nn, z, &a, z_ptr);
+          } else if (out != nullptr) {  // complex pair
             (*out)(nn - 1) = {x + p, z};
             (*out)(nn) = {x + p, -z};
           }
@@ -165,160 +226,8 @@ bool HessenbergQr(Eigen::MatrixXd* h_ptr, Eigen::VectorXcd* out) {
             a(i, i - 2) = 0.0;
             if (i != m + 2) a(i, i - 3) = 0.0;
           }
-          for (Eigen::Index k = m; k <= nn - 1; ++k) {
-            if (k != m) {
-              p = a(k, k - 1);
-              q = a(k + 1, k - 1);
-              r = (k + 1 != nn) ? a(k + 2, k - 1) : 0.0;
-              x = std::abs(p) + std::abs(q) + std::abs(r);
-              if (x != 0.0) {
-                p /= x;
-                q /= x;
-                r /= x;
-              }
-            }
-            const double s = Sign(std::sqrt(p * p + q * q + r * r), p);
-            if (s == 0.0) continue;
-            if (k == m) {
-              if (l != m) a(k, k - 1) = -a(k, k - 1);
-            } else {
-              a(k, k - 1) = -s * x;
-            }
-            p += s;
-            x = p / s;
-            y = q / s;
-            z = r / s;
-            q /= p;
-            r /= p;
-            for (Eigen::Index j = k; j <= nn; ++j) {  // rows k..k+2
-              p = a(k, j) + q * a(k + 1, j);
-              if (k + 1 != nn) {
-                p += r * a(k + 2, j);
-                a(k + 2, j) -= p * z;
-              }
-              a(k + 1, j) -= p * y;
-              a(k, j) -= p * x;
-            }
-            const Eigen::Index mmin = nn < k + 3 ? nn : k + 3;
-            for (Eigen::Index i = l; i <= mmin; ++i) {  // columns k..k+2
-              p = x * a(i, k) + y * a(i, k + 1);
-              if (k + 1 != nn) {
-                p += z * a(i, k + 2);
-                a(i, k + 2) -= p * r;
-              }
-              a(i, k + 1) -= p * q;
-              a(i, k) -= p;
-            }
-          }
-        }
-      }
-    } while (l < nn - 1);
-  }
-  return true;
-}
-
-// Francis double-shift QR of the upper Hessenberg *h_ptr to real Schur form,
-// accumulating the transformations into *z_ptr (EISPACK hqr2, first part): the
-// row transformations run over the full width, the column ones from row 0, so
-// that *h_ptr ends as T with A = Z T Z^T. 2x2 blocks of real pairs are split
-// by a rotation; complex pairs stay as 2x2 blocks.
-bool SchurQr(Eigen::MatrixXd* h_ptr, Eigen::MatrixXd* z_ptr) {
-  Eigen::MatrixXd& a = *h_ptr;
-  Eigen::MatrixXd& zz = *z_ptr;
-  const Eigen::Index n = a.rows();
-  constexpr double kEps = std::numeric_limits<double>::epsilon();
-  constexpr int kMaxIterations = 60;  // per eigenvalue (EISPACK uses 30)
-  double anorm = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = std::max<Eigen::Index>(i - 1, 0); j < n; ++j) anorm += std::abs(a(i, j));
-  Eigen::Index nn = n - 1;
-  double t = 0.0;  // accumulated exceptional shifts
-  while (nn >= 0) {
-    int its = 0;
-    Eigen::Index l = 0;
-    do {
-      for (l = nn; l > 0; --l) {
-        double s = std::abs(a(l - 1, l - 1)) + std::abs(a(l, l));
-        if (s == 0.0) s = anorm;
-        if (std::abs(a(l, l - 1)) <= kEps * s) {
-          a(l, l - 1) = 0.0;
-          break;
-        }
-      }
-      double x = a(nn, nn);
-      if (l == nn) {  // one root
-        a(nn, nn) = x + t;
-        --nn;
-      } else {
-        double y = a(nn - 1, nn - 1);
-        double w = a(nn, nn - 1) * a(nn - 1, nn);
-        if (l == nn - 1) {  // two roots
-          double p = 0.5 * (y - x);
-          double q = p * p + w;
-          double z = std::sqrt(std::abs(q));
-          x += t;
-          a(nn, nn) = x;
-          a(nn - 1, nn - 1) = y + t;
-          if (q >= 0.0) {  // real pair: rotate the block to triangular form
-            z = p + Sign(z, p);
-            x = a(nn, nn - 1);
-            const double s = std::abs(x) + std::abs(z);
-            p = x / s;
-            q = z / s;
-            const double r = std::sqrt(p * p + q * q);
-            p /= r;
-            q /= r;
-            for (Eigen::Index j = nn - 1; j < n; ++j) {
-              z = a(nn - 1, j);
-              a(nn - 1, j) = q * z + p * a(nn, j);
-              a(nn, j) = q * a(nn, j) - p * z;
-            }
-            for (Eigen::Index i = 0; i <= nn; ++i) {
-              z = a(i, nn - 1);
-              a(i, nn - 1) = q * z + p * a(i, nn);
-              a(i, nn) = q * a(i, nn) - p * z;
-            }
-            for (Eigen::Index i = 0; i < n; ++i) {
-              z = zz(i, nn - 1);
-              zz(i, nn - 1) = q * z + p * zz(i, nn);
-              zz(i, nn) = q * zz(i, nn) - p * z;
-            }
-            a(nn, nn - 1) = 0.0;
-          }
-          nn -= 2;
-        } else {  // no root yet: one double-shift step
-          if (its == kMaxIterations) return false;
-          if (its == 10 || its == 20 || its == 40) {  // exceptional shift
-            t += x;
-            for (Eigen::Index i = 0; i <= nn; ++i) a(i, i) -= x;
-            const double s = std::abs(a(nn, nn - 1)) + std::abs(a(nn - 1, nn - 2));
-            y = x = 0.75 * s;
-            w = -0.4375 * s * s;
-          }
-          ++its;
-          Eigen::Index m = nn - 2;
-          double p = 0.0, q = 0.0, r = 0.0, z = 0.0;
-          for (; m >= l; --m) {
-            z = a(m, m);
-            r = x - z;
-            double s = y - z;
-            p = (r * s - w) / a(m + 1, m) + a(m, m + 1);
-            q = a(m + 1, m + 1) - z - r - s;
-            r = a(m + 2, m + 1);
-            s = std::abs(p) + std::abs(q) + std::abs(r);
-            p /= s;
-            q /= s;
-            r /= s;
-            if (m == l) break;
-            const double u = std::abs(a(m, m - 1)) * (std::abs(q) + std::abs(r));
-            const double v =
-                std::abs(p) * (std::abs(a(m - 1, m - 1)) + std::abs(z) + std::abs(a(m + 1, m + 1)));
-            if (u <= kEps * v) break;
-          }
-          for (Eigen::Index i = m + 2; i <= nn; ++i) {
-            a(i, i - 2) = 0.0;
-            if (i != m + 2) a(i, i - 3) = 0.0;
-          }
+          const Eigen::Index last_column = schur ? n - 1 : nn;
+          const Eigen::Index first_row = schur ? 0 : l;
           for (Eigen::Index k = m; k <= nn - 1; ++k) {
             if (k != m) {
               p = a(k, k - 1);
@@ -345,7 +254,7 @@ bool SchurQr(Eigen::MatrixXd* h_ptr, Eigen::MatrixXd* z_ptr) {
             q /= p;
             r /= p;
             const bool three = k + 1 != nn;
-            for (Eigen::Index j = k; j < n; ++j) {  // rows k..k+2, full width
+            for (Eigen::Index j = k; j <= last_column; ++j) {  // rows k..k+2
               double u = a(k, j) + q * a(k + 1, j);
               if (three) {
                 u += r * a(k + 2, j);
@@ -354,31 +263,10 @@ bool SchurQr(Eigen::MatrixXd* h_ptr, Eigen::MatrixXd* z_ptr) {
               a(k + 1, j) -= u * y;
               a(k, j) -= u * x;
             }
+            // Columns k..k+2 of A (rows first_row..min(nn, k+3)) and of Z.
             const Eigen::Index mmin = nn < k + 3 ? nn : k + 3;
-            double* c0 = &a(0, k);
-            double* c1 = &a(0, k + 1);
-            double* c2 = three ? &a(0, k + 2) : nullptr;
-            for (Eigen::Index i = 0; i <= mmin; ++i) {  // columns k..k+2, from row 0
-              double u = x * c0[i] + y * c1[i];
-              if (three) {
-                u += z * c2[i];
-                c2[i] -= u * r;
-              }
-              c1[i] -= u * q;
-              c0[i] -= u;
-            }
-            double* z0 = &zz(0, k);
-            double* z1 = &zz(0, k + 1);
-            double* z2 = three ? &zz(0, k + 2) : nullptr;
-            for (Eigen::Index i = 0; i < n; ++i) {  // accumulate Z
-              double u = x * z0[i] + y * z1[i];
-              if (three) {
-                u += z * z2[i];
-                z2[i] -= u * r;
-              }
-              z1[i] -= u * q;
-              z0[i] -= u;
-            }
+            ApplyReflectorToColumns(&a, k, three, first_row, mmin, x, y, z, q, r);
+            if (schur) ApplyReflectorToColumns(z_ptr, k, three, 0, n - 1, x, y, z, q, r);
           }
         }
       }
@@ -494,7 +382,7 @@ bool RealEigenvalues(Eigen::MatrixXd* a, Eigen::VectorXcd* eigenvalues) {
   if (!a->allFinite()) return false;
   Balance(a);
   Hessenberg(a);
-  return HessenbergQr(a, eigenvalues);
+  return FrancisQr(a, nullptr, eigenvalues);
 }
 
 bool RealPseudoEigen(const Eigen::MatrixXd& a, Eigen::MatrixXd* p, Eigen::MatrixXd* d) {
@@ -506,7 +394,7 @@ bool RealPseudoEigen(const Eigen::MatrixXd& a, Eigen::MatrixXd* p, Eigen::Matrix
   const Eigen::HessenbergDecomposition<Eigen::MatrixXd> hessenberg(a);
   Eigen::MatrixXd t = hessenberg.matrixH();
   Eigen::MatrixXd z = hessenberg.matrixQ();
-  if (!SchurQr(&t, &z) || !t.allFinite()) return false;
+  if (!FrancisQr(&t, &z, nullptr) || !t.allFinite()) return false;
   // Back-substitution pivots below eps |T| are replaced by it (LAPACK dtrevc's
   // smin): a defective or nearly defective T gives large but finite vectors,
   // and the caller's condition check on P decides.

@@ -8,11 +8,11 @@ railopt_test(railopt_pareto_test
   DEPS railopt_optim)
 
 # Identification from measured PSDs (issue 6): fits, synthetic ride tests and the
-# coverage of the reported intervals (the 100-trial coverage is "slow").
+# coverage of the reported intervals (20 trials in the unit test).
 if(TARGET railopt_identify)
   railopt_test(railopt_identify_test SOURCES identify_test.cc DEPS railopt_identify)
-  # The 100-trial coverage check: label "coverage", not in the default suite while
-  # it fails for track.scale (86 of 100 intervals hold the truth; issue 6 stays open).
+  # The 1000-trial coverage check (about 2.5 min on one core): label "coverage",
+  # kept out of the default suite for its run time; run with `ctest -L coverage`.
   railopt_test(railopt_identify_slow_test SOURCES identify_test.cc DEPS railopt_identify LABELS coverage)
   target_compile_definitions(railopt_identify_slow_test PRIVATE RAILOPT_IDENTIFY_SLOW_TESTS=1)
 endif()

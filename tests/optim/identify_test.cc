@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <boost/math/distributions/binomial.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -167,8 +170,15 @@ struct Coverage {
 Coverage RunCoverage(int trials, std::uint64_t first_seed) {
   const std::vector<std::pair<std::string, double>> truth = {
       {"vehicle.conicity", 0.1}, {"vehicle.kpy", 170000.0}, {"track.scale", 1.0}};
+  constexpr int kBlock = 100;  // per-block counts are printed for the record
   Coverage coverage;
   coverage.inside.assign(truth.size(), 0);
+  std::vector<int> block(truth.size(), 0);
+  std::vector<std::string> block_counts(truth.size());
+  // Scatter of ln(fitted / truth) against the reported standard error of ln(value)
+  // (printed only: one fit in a local minimum inflates a standard deviation, while
+  // the coverage, which is what is asserted, is robust to it).
+  std::vector<double> sum(truth.size(), 0.0), sum2(truth.size(), 0.0), se(truth.size(), 0.0);
   for (int t = 0; t < trials; ++t) {
     const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(t);
     const std::vector<FitRun> runs = {SyntheticRun("60mph", Base(60.0, truth), 2 * seed),
@@ -179,44 +189,88 @@ Coverage RunCoverage(int trials, std::uint64_t first_seed) {
     coverage.mean_reduced_chi_square += s.reduced_chi_square / trials;
     for (size_t i = 0; i < truth.size(); ++i) {
       const auto& p = s.parameters[i];
-      if (p.interval_lower <= truth[i].second && truth[i].second <= p.interval_upper)
+      if (p.interval_lower <= truth[i].second && truth[i].second <= p.interval_upper) {
         ++coverage.inside[i];
+        ++block[i];
+      }
+      const double error = std::log(p.value / truth[i].second);
+      sum[i] += error;
+      sum2[i] += error * error;
+      se[i] += p.std_error / p.value;
     }
     ++coverage.trials;
+    if (coverage.trials % kBlock == 0) {
+      for (size_t i = 0; i < truth.size(); ++i) {
+        char count[16];
+        std::snprintf(count, sizeof(count), " %d", block[i]);
+        block_counts[i] += count;
+        block[i] = 0;
+      }
+    }
   }
   for (size_t i = 0; i < truth.size(); ++i) {
-    std::printf("coverage %-18s %d / %d\n", truth[i].first.c_str(), coverage.inside[i],
-                coverage.trials);
+    const double mean = sum[i] / trials;
+    std::printf(
+        "coverage %-18s %d / %d  (mean ln(fit/truth) %+.4f, sd %.4f, mean reported se %.4f)\n",
+        truth[i].first.c_str(), coverage.inside[i], coverage.trials, mean,
+        std::sqrt(std::max(0.0, sum2[i] / trials - mean * mean)), se[i] / trials);
+    if (!block_counts[i].empty())
+      std::printf("  per %d trials:%s\n", kBlock, block_counts[i].c_str());
   }
-  std::printf("mean reduced chi-square %.3f\n", coverage.mean_reduced_chi_square);
+  std::printf("mean reduced chi-square %.4f\n", coverage.mean_reduced_chi_square);
   return coverage;
+}
+
+// Acceptance range of a coverage count for n trials of a correct 95 % interval:
+// [lo, hi] with P(X < lo) <= alpha and P(X > hi) <= alpha, X ~ Binomial(n, 0.95).
+[[maybe_unused]] std::pair<int, int> CoverageAcceptance(int n, double alpha) {
+  const boost::math::binomial_distribution<double> binomial(n, 0.95);
+  int lo = 0;
+  while (lo < n && boost::math::cdf(binomial, lo) <= alpha) ++lo;  // P(X <= lo - 1) <= alpha
+  int hi = n;
+  while (hi > 0 && boost::math::cdf(boost::math::complement(binomial, hi - 1)) <= alpha) --hi;
+  return {lo, hi};
 }
 
 #ifndef RAILOPT_IDENTIFY_SLOW_TESTS
 TEST(IdentifyTest, CoverageOfIntervalsShort) {
   // 20 seeded trials: each parameter's interval must hold the truth in >= 16 of 20.
-  // For a correct 95 % interval P(X <= 15) = 1.6 %, and for an interval that is
+  // For a correct 95 % interval P(X <= 15) = 0.26 %, and for an interval that is
   // really an 80 % one (the covariance without the window/channel correlation)
   // P(X >= 16) = 63 %: this short version is a smoke test; the slow one decides.
   const Coverage c = RunCoverage(20, 1000);
   for (int inside : c.inside) EXPECT_GE(inside, 16);
-  // Reduced chi-square of standardized log residuals: 1 for a correct noise model.
+  // Reduced chi-square (with the effective degrees of freedom N - tr(H R)): 1 for a
+  // correct noise model; one trial's value scatters by 0.15, a 20-trial mean by
+  // 0.034, so 0.1 is 3 sigma.
   EXPECT_NEAR(c.mean_reduced_chi_square, 1.0, 0.1);
 }
 
 #else
 TEST(IdentifyTest, SlowCoverageOfIntervals) {
-  // 100 seeded trials. Binomial(100, 0.95): P(X <= 88) = 0.1 %, so >= 89 is the
-  // acceptance; over-coverage (too wide intervals) is rejected at X = 100 for all
-  // three parameters together (P = 0.6 %^3 if independent).
-  const Coverage c = RunCoverage(100, 5000);
-  int all = 0;
+  // 1000 seeded trials (seeds 5000-5999; the first 100 are the former 100-trial
+  // test). Each count must lie in [lo, hi] with P(X < lo) and P(X > hi) <= 0.1 % for
+  // a correct 95 % interval: [927, 970], i.e. 92.7-97.0 %. A 100-trial count has a
+  // binomial scatter of 2.2 trials: its acceptance (>= 89, P(X <= 88) = 0.43 %)
+  // would still pass intervals that are really 92 % ones with probability 90 %, and
+  // seeds 5000-5099 are in the 0.05 % tail for track.scale (86 / 100) while 9000
+  // further trials and the exact covariance of the synthetic data give 94.8 %
+  // (docs/identification.md, "Coverage"). At n = 1000 a 92 % interval fails with
+  // probability 77 %, a 90 % one surely; intervals too wide by 12 % (97 %) fail
+  // with probability 48 %.
+  constexpr int kTrials = 1000;
+  const auto [lo, hi] = CoverageAcceptance(kTrials, 1e-3);
+  EXPECT_EQ(lo, 927);  // the binomial bounds quoted above
+  EXPECT_EQ(hi, 970);
+  const Coverage c = RunCoverage(kTrials, 5000);
   for (int inside : c.inside) {
-    EXPECT_GE(inside, 89);
-    all += inside == 100 ? 1 : 0;
+    EXPECT_GE(inside, lo);
+    EXPECT_LE(inside, hi);
   }
-  EXPECT_LT(all, 3);
-  EXPECT_NEAR(c.mean_reduced_chi_square, 1.0, 0.05);
+  // Reduced chi-square with the effective degrees of freedom: its 1000-trial mean
+  // scatters by 0.15 / sqrt(1000) = 0.005, so 0.02 (4 sigma) detects a 2 % error of
+  // the per-bin variance (trigamma(nu/2)) or of tr(H R).
+  EXPECT_NEAR(c.mean_reduced_chi_square, 1.0, 0.02);
 }
 
 #endif  // RAILOPT_IDENTIFY_SLOW_TESTS

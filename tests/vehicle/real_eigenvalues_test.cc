@@ -31,15 +31,20 @@ double MatchError(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
   return worst;
 }
 
+// An n x n matrix of independent normal entries times `scale`.
+Eigen::MatrixXd RandomMatrix(int n, double scale, std::mt19937* rng) {
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd a(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) a(i, j) = scale * normal(*rng);
+  return a;
+}
+
 TEST(RealEigenvaluesTest, MatchesEigenSolverOnRandomMatrices) {
   std::mt19937 rng(7);
-  std::normal_distribution<double> normal;
   for (int trial = 0; trial < 120; ++trial) {
     const int n = 1 + trial % 40;
-    const double scale = std::pow(10.0, trial % 5 - 2);
-    Eigen::MatrixXd a(n, n);
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) a(i, j) = scale * normal(rng);
+    const Eigen::MatrixXd a = RandomMatrix(n, std::pow(10.0, trial % 5 - 2), &rng);
     Eigen::MatrixXd work = a;
     Eigen::VectorXcd lambda;
     ASSERT_TRUE(RealEigenvalues(&work, &lambda)) << trial;
@@ -66,18 +71,24 @@ TEST(RealEigenvaluesTest, KnownSpectra) {
   EXPECT_NEAR(FastSpectralAbscissa(t), 4.0, 1e-13);
 }
 
+// The Table 3.4.1 car's state matrix at `mph`, passive or with the local
+// controller (Cv 750 lb-s/in, Ca 33.3 lb-s^2/in) and 3 Hz first-order actuators.
+Eigen::MatrixXd TableCarStateMatrix(double mph, bool active) {
+  const LateralMatrices m = AssembleLateral(VehicleParameters{}, mph * 17.6);
+  Actuator act;
+  act.kind = Actuator::Kind::kLag1;
+  act.bandwidth_hz = 3.0;
+  const ControlGains g = active ? LocalController(m, 750.0, 33.3) : ControlGains{};
+  return StateMatrix(m, g, act);
+}
+
 TEST(RealEigenvaluesTest, VehicleStateMatricesAgreeWithEigenSolver) {
   // The abscissa decides stability and the critical speed: 1e-6 1/s is far
   // below anything the search resolves (0.05 mph ~ 4e-4 1/s near the
   // crossing). The two solvers differ by ~1e-7 (balancing vs none).
   for (double mph : {10.0, 60.0, 100.0, 190.0, 400.0}) {
     for (int active = 0; active < 2; ++active) {
-      const LateralMatrices m = AssembleLateral(VehicleParameters{}, mph * 17.6);
-      Actuator act;
-      act.kind = Actuator::Kind::kLag1;
-      act.bandwidth_hz = 3.0;
-      const ControlGains g = active ? LocalController(m, 750.0, 33.3) : ControlGains{};
-      const Eigen::MatrixXd a = StateMatrix(m, g, act);
+      const Eigen::MatrixXd a = TableCarStateMatrix(mph, active != 0);
       const Eigen::EigenSolver<Eigen::MatrixXd> es(a, false);
       EXPECT_NEAR(FastSpectralAbscissa(a), es.eigenvalues().real().maxCoeff(), 1e-6)
           << mph << " " << active;
@@ -111,12 +122,9 @@ TEST(RealPseudoEigenTest, DecomposesRandomMatrices) {
   // Backward error at rounding level (1e-13 of |A| |P|, n <= 40) and the same
   // eigenvalues as Eigen::EigenSolver; unit-norm pseudo-eigenvector pairs.
   std::mt19937 rng(11);
-  std::normal_distribution<double> normal;
   for (int trial = 0; trial < 120; ++trial) {
     const int n = 1 + trial % 40;
-    Eigen::MatrixXd a(n, n);
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) a(i, j) = normal(rng);
+    const Eigen::MatrixXd a = RandomMatrix(n, 1.0, &rng);
     Eigen::MatrixXd p, d;
     ASSERT_TRUE(RealPseudoEigen(a, &p, &d)) << trial;
     EXPECT_LT(Residual(a, p, d), 1e-13) << trial;
@@ -170,12 +178,7 @@ TEST(RealPseudoEigenTest, VehicleClosedLoopsAgreeWithEigenSolver) {
   // eigenvalues as Eigen's to 1e-9 of |A| (|A| ~ 1e3 1/s).
   for (double mph : {10.0, 60.0, 100.0, 190.0}) {
     for (int active = 0; active < 2; ++active) {
-      const LateralMatrices m = AssembleLateral(VehicleParameters{}, mph * 17.6);
-      Actuator act;
-      act.kind = Actuator::Kind::kLag1;
-      act.bandwidth_hz = 3.0;
-      const ControlGains g = active ? LocalController(m, 750.0, 33.3) : ControlGains{};
-      Eigen::MatrixXd a = StateMatrix(m, g, act);
+      Eigen::MatrixXd a = TableCarStateMatrix(mph, active != 0);
       BalanceInPlace(&a);
       Eigen::MatrixXd p, d;
       ASSERT_TRUE(RealPseudoEigen(a, &p, &d)) << mph;
