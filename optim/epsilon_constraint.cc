@@ -215,14 +215,7 @@ ParetoSummary MinimizeEpsilonConstraint(const Problem& problem,
     }
   }
   summary.generations = static_cast<int>(subproblems.size());
-  summary.front = ParetoFront::FromEvaluations(points, results, tolerance);
-  if (!summary.reference_point.empty()) {
-    summary.hypervolume = summary.front.feasible
-                              ? Hypervolume(summary.front.objectives, summary.reference_point)
-                              : 0.0;
-  } else {
-    summary.hypervolume = std::numeric_limits<double>::quiet_NaN();
-  }
+  summary.SetFront(ParetoFront::FromEvaluations(points, results, tolerance));
   std::ostringstream message;
   if (!summary.front.feasible) {
     summary.termination = ParetoTermination::kNoFeasiblePoint;

@@ -364,8 +364,8 @@ ParetoSummary Nsga2::Run() {
   }
 
   if (options_.archive) {
-    summary.front = ParetoFront::FromEvaluations(archive_points, archive_results,
-                                                 options_.constraint_tolerance);
+    summary.SetFront(ParetoFront::FromEvaluations(archive_points, archive_results,
+                                                  options_.constraint_tolerance));
   } else {
     std::vector<std::vector<double>> xs;
     std::vector<FitnessResult> results;
@@ -373,14 +373,7 @@ ParetoSummary Nsga2::Run() {
       xs.push_back(to_problem(member.u));
       results.push_back(member.fitness);
     }
-    summary.front = ParetoFront::FromEvaluations(xs, results, options_.constraint_tolerance);
-  }
-  if (!summary.reference_point.empty()) {
-    summary.hypervolume = summary.front.feasible
-                              ? Hypervolume(summary.front.objectives, summary.reference_point)
-                              : 0.0;
-  } else {
-    summary.hypervolume = std::numeric_limits<double>::quiet_NaN();
+    summary.SetFront(ParetoFront::FromEvaluations(xs, results, options_.constraint_tolerance));
   }
   std::ostringstream message;
   if (!summary.front.feasible) {

@@ -6,6 +6,7 @@
 #include <map>
 #include <numeric>
 #include <sstream>
+#include <utility>
 
 #include "core/error.h"
 
@@ -346,6 +347,15 @@ std::string CheckReferencePoint(const std::vector<double>& reference, size_t obj
     if (!std::isfinite(r)) return "reference_point entries must be finite numbers";
   }
   return "";
+}
+
+void ParetoSummary::SetFront(ParetoFront new_front) {
+  front = std::move(new_front);
+  if (reference_point.empty()) {
+    hypervolume = std::numeric_limits<double>::quiet_NaN();
+  } else {
+    hypervolume = front.feasible ? Hypervolume(front.objectives, reference_point) : 0.0;
+  }
 }
 
 std::string ParetoSummary::BriefReport() const {

@@ -101,6 +101,10 @@ struct ParetoSummary {
   std::vector<double> reference_point;  // empty: no hypervolume
   double hypervolume = 0.0;             // of `front` against reference_point; NaN without one
 
+  // Sets `front` and its hypervolume: against reference_point, 0 for an
+  // infeasible front, NaN without a reference point.
+  void SetFront(ParetoFront new_front);
+
   std::string BriefReport() const;
   std::string FullReport() const;  // brief report, message and the front's designs
 };

@@ -26,15 +26,7 @@ ParameterSchema CommonSchema(double duration) {
 
 ValveActuatorOptions CommonOptions(const ParameterSet& p) {
   ValveActuatorOptions o;
-  o.geometry = internal::ReadGeometry(p);
-  o.polytropic_n = p.Real("actuator.polytropic_n");
-  o.initial_pressure = Internal(p, "actuator.initial_pressure");
-  o.gas = internal::ReadGas(p);
-  o.supply = internal::ReadSupply(p);
-  o.valve = internal::ReadValve(p);
-  o.feedback = internal::ReadFeedback(p);
-  o.failure = internal::ReadFailure(p);
-  o.kf = Internal(p, "actuator.kf");
+  internal::ReadActuatorCommon(p, &o);
   o.fortran_pi = p.Flag("sim.fortran_pi");
   o.duration = Internal(p, "sim.duration");
   o.dt = Internal(p, "sim.dt");

@@ -185,15 +185,7 @@ class AirmassModel final : public Model {
     // The passive vehicle: the thesis zeroes C_v, C_a and the actuator constants.
     o.cv = o.mode == ActuatorMode::kPassive ? 0.0 : Internal(p, "control.cv");
     o.ca = o.mode == ActuatorMode::kPassive ? 0.0 : Internal(p, "control.ca");
-    o.kf = Internal(p, "actuator.kf");
-    o.geometry = internal::ReadGeometry(p);
-    o.polytropic_n = p.Real("actuator.polytropic_n");
-    o.initial_pressure = Internal(p, "actuator.initial_pressure");
-    o.gas = internal::ReadGas(p);
-    o.supply = internal::ReadSupply(p);
-    o.valve = internal::ReadValve(p);
-    o.feedback = internal::ReadFeedback(p);
-    o.failure = internal::ReadFailure(p);
+    internal::ReadActuatorCommon(p, &o);
     o.input.scale = p.Real("input.scale");
     for (int j = 0; j < 6; ++j) {
       const std::string n = std::to_string(j + 1);

@@ -38,4 +38,19 @@ Table MakeTable(const std::string& name, const Trace& trace);
 // The integrator's statistics as metrics.
 void AddIntegratorMetrics(const ode::IntegrationSummary& summary, Metrics* metrics);
 
+// The actuator, valve and gas keys shared by every pneumatic model, into any
+// options struct with those fields (SingleMassOptions, ValveActuatorOptions).
+template <class ActuatorOptions>
+void ReadActuatorCommon(const ParameterSet& p, ActuatorOptions* o) {
+  o->geometry = ReadGeometry(p);
+  o->polytropic_n = p.Real("actuator.polytropic_n");
+  o->initial_pressure = Internal(p, "actuator.initial_pressure");
+  o->gas = ReadGas(p);
+  o->supply = ReadSupply(p);
+  o->valve = ReadValve(p);
+  o->feedback = ReadFeedback(p);
+  o->failure = ReadFailure(p);
+  o->kf = Internal(p, "actuator.kf");
+}
+
 }  // namespace railopt::pneumatic::internal
