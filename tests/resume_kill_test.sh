@@ -11,9 +11,11 @@ source_dir=$(cd "$2" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-cat > "$work/sweep.toml" <<TOML
+# The pneumatic single-mass model over kf and valve size, shared by both studies.
+header() {  # header KIND
+  cat <<TOML
 [study]
-kind = "sweep"
+kind = "$1"
 model = "$source_dir/studies/airmass.toml"
 set = { "sim.integrator" = "dysys-rk4", "sim.dt" = 0.001 }
 [[variables]]
@@ -25,26 +27,18 @@ scale = "log"
 key = "valve.max_area"
 lower = 0.05
 upper = 0.3
+TOML
+}
+
+{ header sweep; cat <<TOML
 [sweep]
 method = "lhs"
 samples = 3000
 seed = 5
 TOML
+} > "$work/sweep.toml"
 
-cat > "$work/optimize.toml" <<TOML
-[study]
-kind = "optimize"
-model = "$source_dir/studies/airmass.toml"
-set = { "sim.integrator" = "dysys-rk4", "sim.dt" = 0.001 }
-[[variables]]
-key = "actuator.kf"
-lower = 0.00005
-upper = 0.003
-scale = "log"
-[[variables]]
-key = "valve.max_area"
-lower = 0.05
-upper = 0.3
+{ header optimize; cat <<TOML
 [objective]
 terms = [{ metric = "rms_accel_g", weight = 1.0, scale = 0.03 }, { metric = "avg_flow_lbm_s", weight = 1.0, scale = 0.1 }]
 [[constraints]]
@@ -56,6 +50,7 @@ starts = 2
 seed = 3
 max_evaluations = 3000
 TOML
+} > "$work/optimize.toml"
 
 compare() {  # compare REFERENCE.json RESUMED.json DB
   python3 - "$@" <<'PY'
