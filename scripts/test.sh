@@ -11,8 +11,7 @@ if [ "${1:-}" = "--sanitize" ]; then
     ctest --test-dir build-asan -L unit --output-on-failure -j"$(nproc)"
 else
   bash scripts/build.sh
-  # Every label except "coverage": the 100-trial interval-coverage check of the
-  # identification (issue 6) currently fails for track.scale (86 of 100) and is
-  # run on its own with `ctest --test-dir build -L coverage`.
-  ctest --test-dir build --output-on-failure -j"$(nproc)" -LE coverage
+  # Every label, the 1000-trial interval-coverage check of the identification
+  # ("coverage", ~150 s on one core) included.
+  ctest --test-dir build --output-on-failure -j"$(nproc)"
 fi

@@ -213,7 +213,8 @@ void AddCommonSchema(ParameterSchema* s) {
                              "log-grid density (convergence: docs/vehicle.md)")
              .Range(2.0, 10000.0));
   s->Add(ParameterSpec::Flag("solver.compute_critical_speed", true,
-                             "search the critical speed (costs ~20-30 eigenvalue solves)"));
+                             "search the critical speed (~18 eigenvalue solves, ~1 ms); false: "
+                             "critical_speed_mph is 0, meaning not computed"));
   s->Add(ParameterSpec::Real("solver.critical_v_max_mph", "mph", 1000.0, "",
                              "upper end of the critical-speed search")
              .Positive());

@@ -11,8 +11,8 @@ railopt_test(railopt_pareto_test
 # coverage of the reported intervals (20 trials in the unit test).
 if(TARGET railopt_identify)
   railopt_test(railopt_identify_test SOURCES identify_test.cc DEPS railopt_identify)
-  # The 1000-trial coverage check (about 2.5 min on one core): label "coverage",
-  # kept out of the default suite for its run time; run with `ctest -L coverage`.
+  # The 1000-trial coverage check (about 2.5 min on one core): label "coverage";
+  # scripts/test.sh (and CI) runs it, `ctest -LE coverage` skips it.
   railopt_test(railopt_identify_slow_test SOURCES identify_test.cc DEPS railopt_identify LABELS coverage)
   target_compile_definitions(railopt_identify_slow_test PRIVATE RAILOPT_IDENTIFY_SLOW_TESTS=1)
 endif()

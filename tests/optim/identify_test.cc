@@ -256,7 +256,7 @@ TEST(IdentifyTest, SlowCoverageOfIntervals) {
   // seeds 5000-5099 are in the 0.05 % tail for track.scale (86 / 100) while 9000
   // further trials and the exact covariance of the synthetic data give 94.8 %
   // (docs/identification.md, "Coverage"). At n = 1000 a 92 % interval fails with
-  // probability 77 %, a 90 % one surely; intervals too wide by 12 % (97 %) fail
+  // probability 77 %, a 90 % one surely; intervals 11 % too wide (97 %) fail
   // with probability 48 %.
   constexpr int kTrials = 1000;
   const auto [lo, hi] = CoverageAcceptance(kTrials, 1e-3);
