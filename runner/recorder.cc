@@ -1,6 +1,11 @@
 #include "runner/recorder.h"
 
 #include <sqlite3.h>
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
 
 #include <charconv>
 #include <chrono>
@@ -44,8 +49,8 @@ struct Statement {
     sqlite3_bind_text(stmt, index, value.c_str(), static_cast<int>(value.size()), SQLITE_TRANSIENT);
   }
   // Text that outlives the step (no copy by SQLite).
-  void StaticText(int index, const std::string& value) {
-    sqlite3_bind_text(stmt, index, value.c_str(), static_cast<int>(value.size()), SQLITE_STATIC);
+  void StaticText(int index, const char* text, size_t size) {
+    sqlite3_bind_text(stmt, index, text, static_cast<int>(size), SQLITE_STATIC);
   }
   void Real(int index, double value) { sqlite3_bind_double(stmt, index, value); }
   void Integer(int index, std::int64_t value) { sqlite3_bind_int64(stmt, index, value); }
@@ -113,27 +118,29 @@ void AppendString(std::string* out, const std::string& text) {
   *out += '"';
 }
 
-std::string NumbersText(const std::vector<double>& values) {
-  std::string out = "[";
+// The JSON texts into *out, reusing its capacity (the recorder recycles its
+// row buffers: no allocation per case in steady state).
+void AssignNumbers(std::string* out, const std::vector<double>& values) {
+  out->assign(1, '[');
   for (size_t i = 0; i < values.size(); ++i) {
-    if (i) out += ',';
-    AppendNumber(&out, values[i]);
+    if (i) *out += ',';
+    AppendNumber(out, values[i]);
   }
-  return out + "]";
+  *out += ']';
 }
 
 template <typename Pairs>
-std::string ObjectText(const Pairs& pairs) {
-  std::string out = "{";
+void AssignObject(std::string* out, const Pairs& pairs) {
+  out->assign(1, '{');
   bool first = true;
   for (const auto& [key, value] : pairs) {
-    if (!first) out += ',';
+    if (!first) *out += ',';
     first = false;
-    AppendString(&out, key);
-    out += ':';
-    AppendNumber(&out, value);
+    AppendString(out, key);
+    *out += ':';
+    AppendNumber(out, value);
   }
-  return out + "}";
+  *out += '}';
 }
 
 EvaluationStatus StatusFromString(const std::string& text) {
@@ -242,8 +249,15 @@ std::unique_ptr<CaseRecorder> CaseRecorder::Create(const std::string& directory,
   }
   sqlite3* db = OpenDatabase(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   try {
+    // 64 KiB pages (set before the first table): a case row is ~1.3 KB and a
+    // study writes tens of MB, which the default 4 KiB pages turn into ~50 000
+    // page writes (WAL and checkpoint) for 20 000 cases.
+    Exec(db, path, "PRAGMA page_size=65536");
     Exec(db, path, "PRAGMA journal_mode=WAL");
     Exec(db, path, "PRAGMA synchronous=NORMAL");
+    // Checkpoint every 4 MiB of WAL (64 pages), in the writer thread during the
+    // run, rather than the default 1000 pages (64 MiB here) left for close.
+    Exec(db, path, "PRAGMA wal_autocheckpoint=64");
     Exec(
         db, path,
         "CREATE TABLE railopt_meta(key TEXT PRIMARY KEY, value TEXT);"
@@ -306,28 +320,29 @@ CaseRecorder::~CaseRecorder() {
   sqlite3_close(db_);
 }
 
-CaseRecorder::Row CaseRecorder::Render(const RecordedCase& c, const Metrics& metrics) {
-  Row row;
-  row.point = NumbersText(c.point);
-  row.inputs = ObjectText(c.inputs);
-  row.status = ToString(c.status);
-  row.reason = c.reason;
-  row.metrics = ObjectText(metrics.items());
-  row.objective = c.objective;
-  row.objectives = NumbersText(c.objectives);
-  row.constraints = NumbersText(c.constraints);
-  row.equalities = NumbersText(c.equalities);
-  row.wall_time_s = c.wall_time_s;
-  row.thread = c.thread;
-  return row;
-}
-
-void CaseRecorder::Record(const RecordedCase& record, const Metrics* metrics) {
-  Row row = Render(record, metrics != nullptr ? *metrics : record.metrics);
+void CaseRecorder::Append(const RecordedCase& c, const Metrics& metrics) {
+  // The columns rendered into this thread's scratch (capacity kept), then
+  // copied into the shared buffer under the lock.
+  thread_local std::array<std::string, kTextColumns> scratch;
+  AssignNumbers(&scratch[0], c.point);
+  AssignObject(&scratch[1], c.inputs);
+  scratch[2] = ToString(c.status);
+  scratch[3] = c.reason;
+  AssignObject(&scratch[4], metrics.items());
+  AssignNumbers(&scratch[5], c.objectives);
+  AssignNumbers(&scratch[6], c.constraints);
+  AssignNumbers(&scratch[7], c.equalities);
   bool wake = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    queue_.push_back(std::move(row));
+    std::array<std::size_t, kTextColumns + 1> span;
+    for (int k = 0; k < kTextColumns; ++k) {
+      span[static_cast<size_t>(k)] = queue_.text.size();
+      queue_.text += scratch[static_cast<size_t>(k)];
+    }
+    span[kTextColumns] = queue_.text.size();
+    queue_.spans.push_back(span);
+    queue_.rows.push_back({c.objective, c.wall_time_s, c.thread});
     ++pushed_;
     wake = queue_.size() >= kBatchSize;
   }
@@ -336,16 +351,12 @@ void CaseRecorder::Record(const RecordedCase& record, const Metrics* metrics) {
   if (wake) wake_.notify_one();
 }
 
+void CaseRecorder::Record(const RecordedCase& record, const Metrics* metrics) {
+  Append(record, metrics != nullptr ? *metrics : record.metrics);
+}
+
 void CaseRecorder::RecordBatch(const std::vector<RecordedCase>& records) {
-  std::vector<Row> rows;
-  rows.reserve(records.size());
-  for (const auto& r : records) rows.push_back(Render(r, r.metrics));
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    pushed_ += static_cast<std::int64_t>(rows.size());
-    for (auto& r : rows) queue_.push_back(std::move(r));
-  }
-  wake_.notify_one();
+  for (const auto& r : records) Append(r, r.metrics);
 }
 
 void CaseRecorder::Flush() {
@@ -366,18 +377,26 @@ void CaseRecorder::SetState(const std::string& key, const std::string& value) {
 }
 
 void CaseRecorder::WriterLoop() {
+#ifdef __linux__
+  // The lowest priority for this thread alone (Linux nice is per thread): the
+  // evaluation threads keep the cores, and a commit runs in their idle moments
+  // (between generations, at the end of a batch) instead of stalling a batch
+  // whose other threads then wait at its barrier. Best effort: ignored if refused.
+  (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19);
+#endif
   const auto interval = std::chrono::duration<double>(options_.flush_interval_s);
   std::unique_lock<std::mutex> lock(mutex_);
   while (true) {
     wake_.wait_for(lock, interval,
                    [this] { return stop_ || flush_requested_ || queue_.size() >= kBatchSize; });
     if (!queue_.empty()) {
-      std::vector<Row> batch;
-      batch.swap(queue_);
+      std::swap(batch_, queue_);  // queue_ takes the committed buffers back
+      queue_.clear();
       lock.unlock();
-      WriteBatch(batch);  // one transaction; producers keep pushing meanwhile
+      WriteBatch(batch_);  // one transaction; producers keep pushing meanwhile
       lock.lock();
-      committed_ += static_cast<std::int64_t>(batch.size());
+      committed_ += static_cast<std::int64_t>(batch_.size());
+      batch_.clear();
       flushed_.notify_all();
       continue;
     }
@@ -387,24 +406,23 @@ void CaseRecorder::WriterLoop() {
   }
 }
 
-void CaseRecorder::WriteBatch(const std::vector<Row>& batch) {
+void CaseRecorder::WriteBatch(const Queue& batch) {
   Exec(db_, path_, "BEGIN");
   Statement insert(db_, path_,
                    "INSERT OR IGNORE INTO cases(point, inputs, status, reason, metrics, objective,"
                    " objectives, constraints, equalities, wall_time_s, thread, recorded_at)"
                    " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, julianday('now'))");
-  for (const Row& c : batch) {
-    insert.StaticText(1, c.point);
-    insert.StaticText(2, c.inputs);
-    insert.StaticText(3, c.status);
-    insert.StaticText(4, c.reason);
-    insert.StaticText(5, c.metrics);
-    insert.Real(6, c.objective);
-    insert.StaticText(7, c.objectives);
-    insert.StaticText(8, c.constraints);
-    insert.StaticText(9, c.equalities);
-    insert.Real(10, c.wall_time_s);
-    insert.Integer(11, c.thread);
+  // Parameter index of each text column (objective is parameter 6).
+  constexpr int kParameter[kTextColumns] = {1, 2, 3, 4, 5, 7, 8, 9};
+  for (size_t i = 0; i < batch.size(); ++i) {
+    const auto& span = batch.spans[i];
+    for (int k = 0; k < kTextColumns; ++k) {
+      const size_t begin = span[static_cast<size_t>(k)], end = span[static_cast<size_t>(k) + 1];
+      insert.StaticText(kParameter[k], batch.text.data() + begin, end - begin);
+    }
+    insert.Real(6, batch.rows[i].objective);
+    insert.Real(10, batch.rows[i].wall_time_s);
+    insert.Integer(11, batch.rows[i].thread);
     sqlite3_step(insert.stmt);
     sqlite3_reset(insert.stmt);
   }

@@ -13,6 +13,7 @@
 //   takes every recorded point from the database instead of recomputing it.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -99,15 +100,34 @@ class CaseRecorder {
 
  private:
   CaseRecorder(std::string path, sqlite3* db, RecorderMetadata metadata, Options options);
-  // A case as its column values, ready to bind.
+  // Pending cases, as one contiguous text buffer: each case's eight text
+  // columns are appended to `text` (offsets in `spans`) with its numbers in
+  // `rows`. The producers render into a thread-local scratch and append under
+  // the lock; the writer swaps the whole queue out. In steady state no case
+  // allocates: per-case strings interleaved with the models' own allocations
+  // in the evaluation threads' heaps made their malloc ~3x slower and the
+  // study ~10-20 % slower (measured with perf on the 20 000-case study).
   struct Row {
-    std::string point, inputs, status, reason, metrics, objectives, constraints, equalities;
     double objective = 0.0, wall_time_s = 0.0;
     int thread = 0;
   };
-  static Row Render(const RecordedCase& record, const Metrics& metrics);
+  static constexpr int kTextColumns =
+      8;  // point inputs status reason metrics objectives constraints equalities
+  struct Queue {
+    std::string text;
+    std::vector<std::array<std::size_t, kTextColumns + 1>> spans;  // column starts, end
+    std::vector<Row> rows;
+    size_t size() const { return rows.size(); }
+    bool empty() const { return rows.empty(); }
+    void clear() {
+      text.clear();
+      spans.clear();
+      rows.clear();
+    }
+  };
+  void Append(const RecordedCase& record, const Metrics& metrics);
   void WriterLoop();
-  void WriteBatch(const std::vector<Row>& batch);
+  void WriteBatch(const Queue& batch);
 
   std::string path_;
   sqlite3* db_;
@@ -116,7 +136,8 @@ class CaseRecorder {
   std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable flushed_;
-  std::vector<Row> queue_;
+  Queue queue_;
+  Queue batch_;  // the writer's: swapped with queue_, capacity kept
   std::int64_t pushed_ = 0;
   bool flush_requested_ = false;
   static constexpr size_t kBatchSize = 256;  // evaluations per transaction at most
