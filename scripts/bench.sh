@@ -17,7 +17,21 @@ run() {  # run NAME BINARY [taskset] ARGS...
 }
 run pneumatic "$build/bench/pneumatic/railopt_pneumatic_bench" taskset -c 0
 run vehicle "$build/bench/vehicle/vehicle_bench" taskset -c 0
-run engine "$build/bench/runner/railopt_engine_bench" env
+run engine "$build/bench/runner/railopt_engine_bench" env --benchmark_filter=-Pareto \
+  --benchmark_repetitions=3
+# The recorder's cost: the 20 000-case Pareto study without and with the
+# recorder, in alternating pairs (host noise drifts over minutes: pairs cancel it).
+pairs=${RAILOPT_BENCH_PAIRS:-6}
+if [ -x "$build/bench/runner/railopt_engine_bench" ]; then
+  echo "== recorder ($pairs alternating pairs)" >&2
+  for i in $(seq 1 "$pairs"); do
+    for f in 0 1; do
+      "$build/bench/runner/railopt_engine_bench" --benchmark_filter="Pareto.*recorder:$f\$" \
+        --benchmark_format=json 2>/dev/null |
+        python3 -c "import json,sys; b=json.load(sys.stdin)['benchmarks'][0]; print($f, b['real_time'])"
+    done
+  done > "$out/recorder_pairs.txt"
+fi
 run optim "$build/bench/optim/railopt_optim_bench" env
 run identify "$build/bench/identify/railopt_identify_bench" taskset -c 0
 python3 - "$out" <<'PY'
@@ -46,6 +60,37 @@ lines = ["# Benchmarks", "",
          "| suite | benchmark | wall | cpu | counters |", "|---|---|---:|---:|---|"]
 for suite, name, real, cpu, unit, counters in rows:
     lines.append(f"| {suite} | `{name}` | {real:.4g} {unit} | {cpu:.4g} {unit} | {counters} |")
+def median(v):
+    v = sorted(v)
+    return 0.5 * (v[(len(v) - 1) // 2] + v[len(v) // 2])
+def real(suite, name):
+    for s_, n, r, c, u, _ in rows:
+        if s_ == suite and n == name:
+            return r
+    return None
+lines += ["", "## Derived figures against the targets", "",
+          "| figure | value | target |", "|---|---:|---|"]
+for label, b1, b2 in (("vehicle batch of 1000", "BM_VehicleBatch1000/1/real_time_median",
+                       "BM_VehicleBatch1000/2/real_time_median"),
+                      ("pneumatic batch of 200", "BM_AirmassBatch200/1/real_time_median",
+                       "BM_AirmassBatch200/2/real_time_median")):
+    t1, t2 = real("engine", b1), real("engine", b2)
+    if t1 and t2:
+        lines.append(f"| parallel efficiency, {label}, 2 threads: t1 / (2 t2) | "
+                     f"{100 * t1 / (2 * t2):.1f} % (speedup {t1 / t2:.2f}x) | >= 90 % (1.8x) |")
+pairs_path = os.path.join(out, "recorder_pairs.txt")
+if os.path.exists(pairs_path):
+    pairs = [l.split() for l in open(pairs_path) if l.strip()]
+    off = [float(t) for f, t in pairs if f == "0"]
+    on = [float(t) for f, t in pairs if f == "1"]
+    if off and on:
+        diffs = [b - a for a, b in zip(off, on)]
+        lines.append(f"| 20 000-case vehicle Pareto study, wall, median of {len(off)} "
+                     f"alternating pairs: without / with recorder | {median(off):.2f} s / "
+                     f"{median(on):.2f} s | < 60 s |")
+        lines.append(f"| recorder cost: median of the pairs' differences / median without | "
+                     f"{100 * median(diffs) / median(off):.1f} % (pairs: "
+                     + ", ".join(f"{d:+.2f}" for d in diffs) + " s) | < 5 % |")
 open("results/benchmarks.md", "w").write("\n".join(lines) + "\n")
 print("wrote results/benchmarks.md")
 PY
