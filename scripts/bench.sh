@@ -26,7 +26,7 @@ if [ -x "$build/bench/runner/railopt_engine_bench" ]; then
   echo "== recorder ($pairs alternating pairs)" >&2
   for i in $(seq 1 "$pairs"); do
     for f in 0 1; do
-      "$build/bench/runner/railopt_engine_bench" --benchmark_filter="Pareto.*recorder:$f\$" \
+      "$build/bench/runner/railopt_engine_bench" --benchmark_filter="Pareto.*recorder:$f/" \
         --benchmark_format=json 2>/dev/null |
         python3 -c "import json,sys; b=json.load(sys.stdin)['benchmarks'][0]; print($f, b['real_time'])"
     done
