@@ -64,7 +64,8 @@ struct Statement {
 
 sqlite3* OpenDatabase(const std::string& path, int flags) {
   sqlite3* db = nullptr;
-  if (sqlite3_open_v2(path.c_str(), &db, flags, nullptr) != SQLITE_OK) {
+  // Serialized: the writer thread checkpoints while SetState() may write.
+  if (sqlite3_open_v2(path.c_str(), &db, flags | SQLITE_OPEN_FULLMUTEX, nullptr) != SQLITE_OK) {
     const std::string message = db ? sqlite3_errmsg(db) : "cannot open";
     sqlite3_close(db);
     Fail(path, "cannot open case database: " + message);
@@ -255,9 +256,6 @@ std::unique_ptr<CaseRecorder> CaseRecorder::Create(const std::string& directory,
     Exec(db, path, "PRAGMA page_size=65536");
     Exec(db, path, "PRAGMA journal_mode=WAL");
     Exec(db, path, "PRAGMA synchronous=NORMAL");
-    // Checkpoint every 4 MiB of WAL (64 pages), in the writer thread during the
-    // run, rather than the default 1000 pages (64 MiB here) left for close.
-    Exec(db, path, "PRAGMA wal_autocheckpoint=64");
     Exec(
         db, path,
         "CREATE TABLE railopt_meta(key TEXT PRIMARY KEY, value TEXT);"
@@ -376,7 +374,22 @@ void CaseRecorder::SetState(const std::string& key, const std::string& value) {
   sqlite3_step(s.stmt);
 }
 
+namespace {
+// Pages in the WAL after the writer's last commit (SQLite's WAL hook).
+int CountWalPages(void* pages, sqlite3*, const char*, int count) {
+  *static_cast<int*>(pages) = count;
+  return SQLITE_OK;
+}
+}  // namespace
+
 void CaseRecorder::WriterLoop() {
+  // Checkpoints are the writer's, every kCheckpointPages (4 MiB at 64 KiB
+  // pages) and after the committed batch has been reported (a Flush() does not
+  // wait for one): SQLite's automatic checkpoint would run inside the commit.
+  constexpr int kCheckpointPages = 64;
+  int wal_pages = 0;
+  sqlite3_wal_autocheckpoint(db_, 0);
+  sqlite3_wal_hook(db_, CountWalPages, &wal_pages);
 #ifdef __linux__
   // The lowest priority for this thread alone (Linux nice is per thread): the
   // evaluation threads keep the cores, and a commit runs in their idle moments
@@ -398,6 +411,12 @@ void CaseRecorder::WriterLoop() {
       committed_ += static_cast<std::int64_t>(batch_.size());
       batch_.clear();
       flushed_.notify_all();
+      if (wal_pages >= kCheckpointPages) {
+        lock.unlock();
+        sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
+        wal_pages = 0;
+        lock.lock();
+      }
       continue;
     }
     flush_requested_ = false;

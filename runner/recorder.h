@@ -106,13 +106,14 @@ class CaseRecorder {
   // the lock; the writer swaps the whole queue out. In steady state no case
   // allocates: per-case strings interleaved with the models' own allocations
   // in the evaluation threads' heaps made their malloc ~3x slower and the
-  // study ~10-20 % slower (measured with perf on the 20 000-case study).
+  // study ~10-20 % slower (measured with perf on the 20 000-case study; see
+  // docs/recorder.md).
   struct Row {
     double objective = 0.0, wall_time_s = 0.0;
     int thread = 0;
   };
-  static constexpr int kTextColumns =
-      8;  // point inputs status reason metrics objectives constraints equalities
+  // point, inputs, status, reason, metrics, objectives, constraints, equalities
+  static constexpr int kTextColumns = 8;
   struct Queue {
     std::string text;
     std::vector<std::array<std::size_t, kTextColumns + 1>> spans;  // column starts, end
