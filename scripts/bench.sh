@@ -8,17 +8,21 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-run() {  # run NAME BINARY [taskset] ARGS...
-  local name=$1 binary=$2; shift 2
+run() {  # run NAME BINARY "LAUNCHER" [BENCHMARK ARGUMENTS...]
+  local name=$1 binary=$2 launcher=$3; shift 3
   if [ ! -x "$binary" ]; then echo "skip $name: $binary not built" >&2; return; fi
   echo "== $name" >&2
-  "$@" "$binary" --benchmark_format=json --benchmark_out="$out/$name.json" \
+  # shellcheck disable=SC2086  # the launcher is words ("taskset -c 0" or none)
+  $launcher "$binary" "$@" --benchmark_format=json --benchmark_out="$out/$name.json" \
     --benchmark_out_format=json > /dev/null
 }
-run pneumatic "$build/bench/pneumatic/railopt_pneumatic_bench" taskset -c 0
-run vehicle "$build/bench/vehicle/vehicle_bench" taskset -c 0
-run engine "$build/bench/runner/railopt_engine_bench" env --benchmark_filter=-Pareto \
-  --benchmark_repetitions=3
+run pneumatic "$build/bench/pneumatic/railopt_pneumatic_bench" "taskset -c 0"
+run vehicle "$build/bench/vehicle/vehicle_bench" "taskset -c 0" --benchmark_repetitions=5 \
+  --benchmark_report_aggregates_only=true
+run engine "$build/bench/runner/railopt_engine_bench" "" --benchmark_filter=-Pareto \
+  --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+run optim "$build/bench/optim/railopt_optim_bench" ""
+run identify "$build/bench/identify/railopt_identify_bench" "taskset -c 0"
 # The recorder's cost: the 20 000-case Pareto study without and with the
 # recorder, in alternating pairs (host noise drifts over minutes: pairs cancel it).
 pairs=${RAILOPT_BENCH_PAIRS:-6}
@@ -32,8 +36,6 @@ if [ -x "$build/bench/runner/railopt_engine_bench" ]; then
     done
   done > "$out/recorder_pairs.txt"
 fi
-run optim "$build/bench/optim/railopt_optim_bench" env
-run identify "$build/bench/identify/railopt_identify_bench" taskset -c 0
 python3 - "$out" <<'PY'
 import glob, json, os, platform, sys
 out = sys.argv[1]
