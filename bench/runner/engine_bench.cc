@@ -53,20 +53,20 @@ void BM_VehicleBatch1000(benchmark::State& state) {
 }
 BENCHMARK(BM_VehicleBatch1000)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_AirmassBatch200(benchmark::State& state) {
+void BM_AirmassBatch1000(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const auto problem =
       MakeProblem("studies/airmass.toml", {"sim.integrator=dysys-rk4", "sim.dt=0.001"},
                   {{"actuator.kf", 0.00005, 0.003, optim::Variable::Scale::kLog, {}},
                    {"valve.max_area", 0.05, 0.3, {}, {}}},
                   "rms_accel_g");
-  const auto points = optim::LatinHypercube(200, 2, 1);
+  const auto points = optim::LatinHypercube(1000, 2, 1);
   const optim::BatchEvaluator evaluator(*problem, threads);
   for (auto _ : state) benchmark::DoNotOptimize(evaluator.Evaluate(points));
   state.counters["evaluations_per_s"] =
-      benchmark::Counter(200.0, benchmark::Counter::kIsIterationInvariantRate);
+      benchmark::Counter(1000.0, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_AirmassBatch200)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_AirmassBatch1000)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // studies/optimize-gains.toml: Cv, Ca under the bump-stop bound, 8 COBYLA starts.
 void BM_GainOptimization(benchmark::State& state) {
