@@ -1,11 +1,45 @@
 #include "pneumatic/single_mass.h"
+#include "pneumatic/statistics.h"
 
+#include <array>
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 
 namespace railopt::pneumatic {
 namespace {
+
+TEST(StatisticsTest, BlockColumnsEqualSeparateRunningStatsExactly) {
+  // The simulation feeds its eleven statistics as one block; each column must
+  // be the RunningStats of the same samples, bit for bit (same operations in
+  // the same order), peaks included.
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal(0.5, 2.0);
+  RunningStatsBlock<3> block;
+  PeakBlock<3> peaks;
+  std::array<RunningStats, 3> separate;
+  std::array<PeakTracker, 3> separate_peaks;
+  for (int i = 0; i < 1000; ++i) {
+    const std::array<double, 3> x = {normal(rng), 1e3 + normal(rng), -1e-3 * normal(rng)};
+    block.Add(x);
+    peaks.Add(x);
+    for (size_t j = 0; j < 3; ++j) {
+      separate[j].Add(x[j]);
+      separate_peaks[j].Add(x[j]);
+    }
+  }
+  EXPECT_EQ(block.count(), 1000);
+  for (size_t j = 0; j < 3; ++j) {
+    const RunningStats c = block.Column(j);
+    EXPECT_EQ(c.count(), separate[j].count());
+    EXPECT_EQ(c.Mean(), separate[j].Mean());
+    EXPECT_EQ(c.Rms(), separate[j].Rms());
+    EXPECT_EQ(c.RootMeanSquare(), separate[j].RootMeanSquare());
+    EXPECT_EQ(c.PeakAbs(), separate[j].PeakAbs());
+    EXPECT_EQ(peaks.PeakAbs(j), separate_peaks[j].PeakAbs());
+  }
+}
 
 SingleMassOptions Passive() {
   SingleMassOptions o;
