@@ -32,13 +32,9 @@ optim::Variable ParseVariable(const std::string& path, const toml::node& node, s
   v.lower = GetNumber(path, *table, "lower", context, true);
   v.upper = GetNumber(path, *table, "upper", context, true);
   v.where = Where(path, *table->get("key"));
-  const std::string scale = GetString(path, *table, "scale", context, false, "linear");
-  if (scale == "log") {
-    v.scale = optim::Variable::Scale::kLog;
-  } else if (scale != "linear") {
-    throw UserError(Where(path, *table->get("scale")), context + "scale",
-                    "expected \"linear\" or \"log\", got \"" + scale + "\"");
-  }
+  v.scale = GetChoice<optim::Variable::Scale>(
+      path, *table, "scale", context, "linear",
+      {{"linear", optim::Variable::Scale::kLinear}, {"log", optim::Variable::Scale::kLog}});
   const std::int64_t level_count = GetInteger(path, *table, "levels", context, false, 5);
   if (level_count < 2) {
     throw UserError(Where(path, *table->get("levels")), context + "levels", "levels must be >= 2");

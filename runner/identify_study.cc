@@ -30,11 +30,9 @@ std::string OutputUnit(const std::string& output) {
 }
 
 optim::SpectralCost ParseCost(const std::string& path, const toml::table& fit) {
-  const std::string cost = GetString(path, fit, "cost", "fit.", false, "log-spectral");
-  if (cost == "log-spectral") return optim::SpectralCost::kLogSpectral;
-  if (cost == "whittle") return optim::SpectralCost::kWhittle;
-  throw UserError(Where(path, *fit.get("cost")), "fit.cost",
-                  "expected \"log-spectral\" or \"whittle\", got \"" + cost + "\"");
+  return GetChoice<optim::SpectralCost>(path, fit, "cost", "fit.", "log-spectral",
+                                        {{"log-spectral", optim::SpectralCost::kLogSpectral},
+                                         {"whittle", optim::SpectralCost::kWhittle}});
 }
 
 struct PlannedRun {
@@ -89,29 +87,16 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
   optim::IdentifyOptions fit_options;
   fit_options.cost = ParseCost(path, *fit);
   {
-    const std::string loss = GetString(path, *fit, "loss", "fit.", false, "none");
-    if (loss == "huber") {
-      fit_options.loss = optim::RobustLoss::kHuber;
-    } else if (loss == "cauchy") {
-      fit_options.loss = optim::RobustLoss::kCauchy;
-    } else if (loss != "none") {
-      throw UserError(Where(path, *fit->get("loss")), "fit.loss",
-                      "expected \"none\", \"huber\" or \"cauchy\", got \"" + loss + "\"");
-    }
-    const std::string derivatives = GetString(path, *fit, "derivatives", "fit.", false, "central");
-    if (derivatives == "ridders") {
-      fit_options.derivatives = optim::Derivatives::kRidders;
-    } else if (derivatives != "central") {
-      throw UserError(Where(path, *fit->get("derivatives")), "fit.derivatives",
-                      "expected \"central\" or \"ridders\", got \"" + derivatives + "\"");
-    }
-    const std::string bins = GetString(path, *fit, "bin_correlation", "fit.", false, "hann");
-    if (bins == "none") {
-      fit_options.bin_correlation = optim::BinCorrelation::kNone;
-    } else if (bins != "hann") {
-      throw UserError(Where(path, *fit->get("bin_correlation")), "fit.bin_correlation",
-                      "expected \"hann\" or \"none\", got \"" + bins + "\"");
-    }
+    fit_options.loss = GetChoice<optim::RobustLoss>(path, *fit, "loss", "fit.", "none",
+                                                    {{"none", optim::RobustLoss::kNone},
+                                                     {"huber", optim::RobustLoss::kHuber},
+                                                     {"cauchy", optim::RobustLoss::kCauchy}});
+    fit_options.derivatives = GetChoice<optim::Derivatives>(
+        path, *fit, "derivatives", "fit.", "central",
+        {{"central", optim::Derivatives::kCentral}, {"ridders", optim::Derivatives::kRidders}});
+    fit_options.bin_correlation = GetChoice<optim::BinCorrelation>(
+        path, *fit, "bin_correlation", "fit.", "hann",
+        {{"hann", optim::BinCorrelation::kHann}, {"none", optim::BinCorrelation::kNone}});
   }
   fit_options.loss_scale =
       GetNumber(path, *fit, "loss_scale", "fit.", false, fit_options.loss_scale);

@@ -3,8 +3,10 @@
 #pragma once
 
 #include <toml++/toml.h>
+#include <initializer_list>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -23,6 +25,25 @@ double GetNumber(const std::string& file, const toml::table& table, const std::s
                  const std::string& context, bool required, double fallback = 0.0);
 std::int64_t GetInteger(const std::string& file, const toml::table& table, const std::string& key,
                         const std::string& context, bool required, std::int64_t fallback = 0);
+// A string key that must name one of `choices` ({name, value} pairs): the
+// value of the name given, or of `fallback` when the key is absent. Otherwise a
+// UserError at the key: expected "a", "b" or "c", got "x".
+template <class T>
+T GetChoice(const std::string& file, const toml::table& table, const std::string& key,
+            const std::string& context, const std::string& fallback,
+            std::initializer_list<std::pair<const char*, T>> choices) {
+  const std::string given = GetString(file, table, key, context, false, fallback);
+  std::string expected;
+  size_t index = 0;
+  for (const auto& [name, value] : choices) {
+    if (given == name) return value;
+    expected += (index == 0 ? "" : (index + 1 == choices.size() ? " or " : ", "));
+    expected += std::string("\"") + name + "\"";
+    ++index;
+  }
+  throw UserError(Where(file, *table.get(key)), context + key,
+                  "expected " + expected + ", got \"" + given + "\"");
+}
 // A number, boolean or string leaf as a ParameterValue (NaN and other types refused).
 ParameterValue LeafValue(const std::string& file, const std::string& key, const toml::node& node);
 // `set = { "a.b" = 1, ... }` as assignments.

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "table_2_4_1.h"
+
 #include "vehicle/real_eigenvalues.h"
 
 namespace railopt::vehicle {
@@ -65,19 +67,8 @@ TEST(EigenAnalysisTest, LowestInstabilityWindowIsFound) {
   // Table 2.4.1 with the printed f33 = 8.0e6 lb: unstable from ~53.7 mph in a
   // window that closes again below ~74 mph; the search must return the start
   // of that window, not the high-speed critical speed.
-  VehicleParameters q;
-  q.a11 = q.delta0 = q.conicity = 0.025;
-  q.f11 = 1.0e6;
-  q.f12 = 8500 * 12.0;
-  q.f22 = 80 * 144.0;
+  VehicleParameters q = Table241();
   q.f33 = 8.0e6;
-  q.kpy = 480000 / 12.0;
-  q.kpx = 960000 / 12.0;
-  q.cpy = 2020 / 12.0;
-  q.cpx = 2850 / 12.0;
-  q.ksy = 24000 / 12.0;
-  q.kz = 22200 / 12.0;
-  q.csz = 2000 / 12.0;
   const CriticalSpeedResult r = CriticalSpeed(q, {}, 0, 0, Actuator{}, {});
   ASSERT_TRUE(r.found);
   EXPECT_NEAR(r.speed_mph, 53.7, 0.5);

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "table_2_4_1.h"
+
 #include "track/track_psd.h"
 #include "vehicle/frequency_response.h"
 #include "vehicle/vehicle_model.h"
@@ -27,24 +29,6 @@ struct Case {
   double cv = 750.0, ca = 33.3;  // 9000 lb-s/ft, 400 lb-s^2/ft
   Actuator act;
 };
-
-VehicleParameters Table241() {
-  VehicleParameters q;
-  q.a11 = q.delta0 = q.conicity = 0.025;
-  q.f11 = 1.0e6;
-  q.f12 = 8500 * 12.0;
-  q.f22 = 80 * 144.0;
-  q.f33 = 1.0e6;
-  q.kpy = 480000 / 12.0;
-  q.kpx = 960000 / 12.0;
-  q.cpy = 2020 / 12.0;
-  q.cpx = 2850 / 12.0;
-  q.ksy = 24000 / 12.0;
-  q.kz = 22200 / 12.0;
-  q.csz = 2000 / 12.0;
-  q.passenger_z = -1.7 * 12.0;
-  return q;
-}
 
 std::vector<Case> Cases() {
   std::vector<Case> cs;

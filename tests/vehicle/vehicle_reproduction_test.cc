@@ -7,32 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include "table_2_4_1.h"
+
 #include "vehicle/vehicle_model.h"
 
 namespace railopt::vehicle {
 namespace {
 
 constexpr double kMph = 17.6;
-
-VehicleParameters Table241() {
-  VehicleParameters q;  // defaults are Table 3.4.1; the differences of Table 2.4.1:
-  q.a11 = 0.025;
-  q.delta0 = 0.025;
-  q.f11 = 1.0e6;
-  q.f12 = 8500 * 12.0;
-  q.f22 = 80 * 144.0;
-  q.f33 = 1.0e6;  // printed 8.0e6: an OCR slip (docs/vehicle.md)
-  q.conicity = 0.025;
-  q.kpy = 480000 / 12.0;
-  q.kpx = 960000 / 12.0;
-  q.cpy = 2020 / 12.0;
-  q.cpx = 2850 / 12.0;
-  q.ksy = 24000 / 12.0;
-  q.kz = 22200 / 12.0;
-  q.csz = 2000 / 12.0;
-  q.passenger_z = -1.7 * 12.0;
-  return q;
-}
 
 Evaluation RunCase(double mph, bool active, Actuator::Kind kind, double bw,
                    double cv_lb_s_ft = 9000, double ca_lb_s2_ft = 400) {
