@@ -99,16 +99,30 @@ StudyRecording OpenRecording(const std::string& path, const std::string& kind,
   return recording;
 }
 
-void StudyRecording::Finish(const StudyResult& result) {
+void StudyRecording::Finish(StudyResult* result) {
   if (!recorder) return;
-  recorder->Flush();
-  const bool stopped = monitor->budget_spent || StopRequested();
-  recorder->SetState("status", StopRequested()
-                                   ? "interrupted"
-                                   : (monitor->budget_spent ? "budget-spent" : "complete"));
-  nlohmann::json summary = result.summary;
-  summary["stopped"] = stopped;
-  recorder->SetState("summary", summary.dump());
+  try {
+    recorder->Flush();
+    const bool stopped = monitor->budget_spent || StopRequested();
+    recorder->SetState("status", StopRequested()
+                                     ? "interrupted"
+                                     : (monitor->budget_spent ? "budget-spent" : "complete"));
+    const CaseRecorder::Statistics stats = recorder->statistics();
+    result->summary["recorder"] = {{"cases", stats.cases},
+                                   {"duplicates", stats.duplicates},
+                                   {"transactions", stats.transactions},
+                                   {"checkpoints", stats.checkpoints},
+                                   {"writer_cpu_s", stats.writer_cpu_s},
+                                   {"render_s", stats.render_s}};
+    nlohmann::json summary = result->summary;
+    summary["stopped"] = stopped;
+    recorder->SetState("summary", summary.dump());
+  } catch (const UserError& error) {
+    // The study's result is complete; only the record of it is not. Report
+    // both rather than lose the result.
+    std::fprintf(stderr, "[railopt] error: %s\n", error.what());
+    result->summary["recorder_error"] = error.what();
+  }
 }
 
 DesignStudy LoadDesignStudy(const std::string& path, const std::vector<Assignment>& overrides,
@@ -282,7 +296,7 @@ StudyResult RunOptimize(const std::string& path, const RunOptions& options) {
   result.summary["replayed_evaluations"] = recording.monitor->replayed.load();
   if (recording.monitor->budget_spent) result.summary["termination"] = "wall-time-budget";
   if (StopRequested()) result.summary["termination"] = "interrupted";
-  recording.Finish(result);
+  recording.Finish(&result);
   if (options.show_progress) std::fprintf(stderr, "%s\n", summary.FullReport().c_str());
   return result;
 }
@@ -346,7 +360,7 @@ StudyResult RunSweep(const std::string& path, const RunOptions& options) {
       {"sweep_wall_time_s",
        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()},
       {"replayed_evaluations", recording.monitor->replayed.load()}};
-  recording.Finish(result);
+  recording.Finish(&result);
   return result;
 }
 

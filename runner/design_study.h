@@ -37,7 +37,9 @@ DesignStudy LoadDesignStudy(const std::string& path, const std::vector<Assignmen
 struct StudyRecording {
   std::unique_ptr<CaseRecorder> recorder;
   std::unique_ptr<StudyMonitor> monitor;
-  void Finish(const StudyResult& result);  // records the summary and final status
+  // Records the summary and final status; a recorder that failed is reported
+  // on stderr and in result->summary["recorder_error"], not thrown.
+  void Finish(StudyResult* result);
 };
 StudyRecording OpenRecording(const std::string& path, const std::string& kind,
                              const RunOptions& options, std::uint64_t seed, long expected_total,

@@ -202,7 +202,7 @@ StudyResult RunPareto(const std::string& path, const RunOptions& options) {
   if (!weighted_json.is_null()) result.summary["weighted_objectives"] = weighted_json;
   if (recording.monitor->budget_spent) result.summary["termination"] = "wall-time-budget";
   if (StopRequested()) result.summary["termination"] = "interrupted";
-  recording.Finish(result);
+  recording.Finish(&result);
   if (options.show_progress) std::fprintf(stderr, "%s\n", summary.BriefReport().c_str());
   return result;
 }

@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 #ifdef __linux__
+#include <pthread.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -11,7 +12,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <ctime>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -21,7 +25,9 @@ namespace railopt::runner {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr int kSchemaVersion = 1;
+// 2: inputs and metrics as JSON arrays of values with their names stored once
+// (table name_sets, view case_values); 1 stored a JSON object per case.
+constexpr int kSchemaVersion = 2;
 
 [[noreturn]] void Fail(const std::string& path, const std::string& what) {
   throw UserError(SourceLocation{path, 0}, "", what);
@@ -130,18 +136,63 @@ void AssignNumbers(std::string* out, const std::vector<double>& values) {
   *out += ']';
 }
 
-template <typename Pairs>
-void AssignObject(std::string* out, const Pairs& pairs) {
-  out->assign(1, '{');
-  bool first = true;
-  for (const auto& [key, value] : pairs) {
-    if (!first) *out += ',';
-    first = false;
-    AppendString(out, key);
-    *out += ':';
-    AppendNumber(out, value);
+// The values of named values as a JSON array (their names are stored once, in
+// name_sets: a metric name is ~25 bytes against ~19 for its value, so this
+// halves what a case writes).
+void AssignValues(std::string* out, const std::vector<std::pair<std::string, double>>& pairs) {
+  out->assign(1, '[');
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    if (i) *out += ',';
+    AppendNumber(out, pairs[i].second);
   }
-  *out += '}';
+  *out += ']';
+}
+
+std::string NamesJson(const std::vector<std::string>& names) {
+  std::string out = "[";
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (i) out += ',';
+    AppendString(&out, names[i]);
+  }
+  return out + "]";
+}
+
+std::string QuotedIdentifier(const std::string& name) {
+  std::string quoted = "\"";
+  for (char ch : name) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return quoted + "\"";
+}
+
+// The view case_values: the scalar columns of a case and one column per input
+// and metric name, picked out of the case's value arrays by its name lists
+// (a name in several lists: a CASE over the list ids). Names equal to a scalar
+// column are left out; a name both an input and a metric reads the metric.
+std::string CaseValuesViewSql(const std::vector<std::vector<std::string>>& name_sets) {
+  static const std::set<std::string> kScalar = {"id",          "status", "reason",     "objective",
+                                                "wall_time_s", "thread", "recorded_at"};
+  std::map<std::string, std::vector<std::pair<size_t, size_t>>> where;  // name -> (id, index)
+  for (size_t set = 0; set < name_sets.size(); ++set) {
+    for (size_t i = 0; i < name_sets[set].size(); ++i) {
+      where[name_sets[set][i]].emplace_back(set + 1, i);
+    }
+  }
+  std::string sql =
+      "DROP VIEW IF EXISTS case_values; CREATE VIEW case_values AS SELECT id, status, reason, "
+      "objective, wall_time_s, thread, recorded_at";
+  for (const auto& [name, places] : where) {
+    if (kScalar.count(name)) continue;
+    auto pick = [&places = places](const char* ids, const char* values) {
+      std::string expr = std::string("CASE ") + ids;
+      for (const auto& [id, index] : places) {
+        expr += " WHEN " + std::to_string(id) + " THEN json_extract(" + values + ", '$[" +
+                std::to_string(index) + "]')";
+      }
+      return expr + " END";
+    };
+    sql += ", coalesce(" + pick("metric_names", "metrics") + ", " + pick("input_names", "inputs") +
+           ") AS " + QuotedIdentifier(name);
+  }
+  return sql + " FROM cases;";
 }
 
 EvaluationStatus StatusFromString(const std::string& text) {
@@ -164,36 +215,72 @@ std::vector<double> Doubles(const std::string& text) {
   return out;
 }
 
-RecordedCase CaseFromRow(const Statement& s) {
+using NameSets = std::vector<std::vector<std::string>>;  // id - 1 -> names
+
+// Every name list, by id (ids are 1, 2, ... in registration order).
+NameSets LoadNameSets(sqlite3* db, const std::string& path) {
+  NameSets sets;
+  Statement s(db, path, "SELECT id, names FROM name_sets ORDER BY id");
+  while (sqlite3_step(s.stmt) == SQLITE_ROW) {
+    if (sqlite3_column_int64(s.stmt, 0) != static_cast<std::int64_t>(sets.size()) + 1) {
+      Fail(path, "corrupt case database: name_sets ids are not 1, 2, ...");
+    }
+    sets.push_back(nlohmann::json::parse(s.ColumnText(1)).get<std::vector<std::string>>());
+  }
+  return sets;
+}
+
+// A case's values (JSON array in `values_column`) paired with the names of the
+// list in `id_column`.
+std::vector<std::pair<std::string, double>> Named(const Statement& s, const NameSets& sets,
+                                                  int id_column, int values_column) {
+  const std::int64_t id = sqlite3_column_int64(s.stmt, id_column);
+  const std::vector<double> values = Doubles(s.ColumnText(values_column));
+  if (id < 1 || id > static_cast<std::int64_t>(sets.size()) ||
+      sets[static_cast<size_t>(id - 1)].size() != values.size()) {
+    Fail(s.path_, "corrupt case database: case " + std::to_string(sqlite3_column_int64(s.stmt, 0)) +
+                      " has " + std::to_string(values.size()) + " values for name list " +
+                      std::to_string(id));
+  }
+  std::vector<std::pair<std::string, double>> named;
+  named.reserve(values.size());
+  for (size_t i = 0; i < values.size(); ++i) {
+    named.emplace_back(sets[static_cast<size_t>(id - 1)][i], values[i]);
+  }
+  return named;
+}
+
+RecordedCase CaseFromRow(const Statement& s, const NameSets& sets) {
   RecordedCase c;
   c.id = sqlite3_column_int64(s.stmt, 0);
   c.point = Doubles(s.ColumnText(1));
-  const nlohmann::json inputs = nlohmann::json::parse(s.ColumnText(2));
-  for (auto it = inputs.begin(); it != inputs.end(); ++it) {
-    c.inputs.emplace_back(it.key(), it.value().get<double>());
-  }
-  c.status = StatusFromString(s.ColumnText(3));
-  c.reason = s.ColumnText(4);
-  const std::string metrics = s.ColumnText(5);
-  if (!metrics.empty()) {
-    const nlohmann::json parsed = nlohmann::json::parse(metrics);
-    for (auto it = parsed.begin(); it != parsed.end(); ++it) {
-      c.metrics.Add(it.key(), it.value().is_null() ? std::numeric_limits<double>::quiet_NaN()
-                                                   : it.value().get<double>());
-    }
-  }
-  c.objective = sqlite3_column_double(s.stmt, 6);
-  c.objectives = Doubles(s.ColumnText(7));
-  c.constraints = Doubles(s.ColumnText(8));
-  c.equalities = Doubles(s.ColumnText(9));
-  c.wall_time_s = sqlite3_column_double(s.stmt, 10);
-  c.thread = sqlite3_column_int(s.stmt, 11);
+  c.inputs = Named(s, sets, 2, 3);
+  c.status = StatusFromString(s.ColumnText(4));
+  c.reason = s.ColumnText(5);
+  for (auto& [name, value] : Named(s, sets, 6, 7)) c.metrics.Add(std::move(name), value);
+  c.objective = sqlite3_column_double(s.stmt, 8);
+  c.objectives = Doubles(s.ColumnText(9));
+  c.constraints = Doubles(s.ColumnText(10));
+  c.equalities = Doubles(s.ColumnText(11));
+  c.wall_time_s = sqlite3_column_double(s.stmt, 12);
+  c.thread = sqlite3_column_int(s.stmt, 13);
   return c;
 }
 
 const char* kCaseColumns =
-    "id, point, inputs, status, reason, metrics, objective, objectives, constraints, equalities, "
-    "wall_time_s, thread";
+    "id, point, input_names, inputs, status, reason, metric_names, metrics, objective, objectives,"
+    " constraints, equalities, wall_time_s, thread";
+
+std::atomic<std::uint64_t> g_next_recorder_serial{1};
+
+std::uint64_t Fnv1a(const char* text, size_t size) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (size_t i = 0; i < size; ++i) {
+    h ^= static_cast<unsigned char>(text[i]);
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
 
 RecorderMetadata ReadMetadata(sqlite3* db, const std::string& path) {
   RecorderMetadata m;
@@ -256,13 +343,15 @@ std::unique_ptr<CaseRecorder> CaseRecorder::Create(const std::string& directory,
     Exec(db, path, "PRAGMA page_size=65536");
     Exec(db, path, "PRAGMA journal_mode=WAL");
     Exec(db, path, "PRAGMA synchronous=NORMAL");
-    Exec(
-        db, path,
-        "CREATE TABLE railopt_meta(key TEXT PRIMARY KEY, value TEXT);"
-        "CREATE TABLE railopt_state(key TEXT PRIMARY KEY, value TEXT);"
-        "CREATE TABLE cases(id INTEGER PRIMARY KEY AUTOINCREMENT, point TEXT NOT NULL UNIQUE,"
-        " inputs TEXT, status TEXT, reason TEXT, metrics TEXT, objective REAL, objectives TEXT,"
-        " constraints TEXT, equalities TEXT, wall_time_s REAL, thread INTEGER, recorded_at REAL);");
+    Exec(db, path,
+         "CREATE TABLE railopt_meta(key TEXT PRIMARY KEY, value TEXT);"
+         "CREATE TABLE railopt_state(key TEXT PRIMARY KEY, value TEXT);"
+         "CREATE TABLE name_sets(id INTEGER PRIMARY KEY, names TEXT NOT NULL);"
+         "CREATE TABLE cases(id INTEGER PRIMARY KEY, point TEXT NOT NULL,"
+         " input_names INTEGER, inputs TEXT, status TEXT, reason TEXT, metric_names INTEGER,"
+         " metrics TEXT, objective REAL, objectives TEXT, constraints TEXT, equalities TEXT,"
+         " wall_time_s REAL, thread INTEGER, recorded_at REAL);" +
+             CaseValuesViewSql({}));
     Statement insert(db, path, "INSERT INTO railopt_meta(key, value) VALUES (?, ?)");
     const std::vector<std::pair<std::string, std::string>> rows = {
         {"schema_version", std::to_string(kSchemaVersion)},
@@ -294,8 +383,14 @@ std::unique_ptr<CaseRecorder> CaseRecorder::OpenForResume(const std::string& dir
   try {
     CheckSchema(db, path);
     Exec(db, path, "PRAGMA journal_mode=WAL");
-    return std::unique_ptr<CaseRecorder>(
+    const NameSets sets = LoadNameSets(db, path);
+    std::unique_ptr<CaseRecorder> recorder(
         new CaseRecorder(path, db, ReadMetadata(db, path), Options{}));
+    std::lock_guard<std::mutex> lock(recorder->mutex_);
+    recorder->name_sets_ = sets;
+    recorder->name_sets_in_database_ = sets.size();
+    recorder->writer_name_sets_ = sets;  // the writer reads it only with new lists
+    return recorder;
   } catch (...) {
     sqlite3_close(db);
     throw;
@@ -304,7 +399,11 @@ std::unique_ptr<CaseRecorder> CaseRecorder::OpenForResume(const std::string& dir
 
 CaseRecorder::CaseRecorder(std::string path, sqlite3* db, RecorderMetadata metadata,
                            Options options)
-    : path_(std::move(path)), db_(db), metadata_(std::move(metadata)), options_(options) {
+    : path_(std::move(path)),
+      db_(db),
+      metadata_(std::move(metadata)),
+      options_(options),
+      serial_(g_next_recorder_serial++) {
   writer_ = std::thread([this] { WriterLoop(); });
 }
 
@@ -318,21 +417,63 @@ CaseRecorder::~CaseRecorder() {
   sqlite3_close(db_);
 }
 
+int CaseRecorder::NameSetId(const NamedValues& values) {
+  struct Known {
+    std::uint64_t recorder;
+    int id;
+    std::vector<std::string> names;
+  };
+  thread_local std::vector<Known> known;  // this thread's copy of the lists it has met
+  auto same = [&values](const std::vector<std::string>& names) {
+    if (names.size() != values.size()) return false;
+    for (size_t i = 0; i < names.size(); ++i) {
+      if (names[i] != values[i].first) return false;
+    }
+    return true;
+  };
+  for (const auto& k : known) {
+    if (k.recorder == serial_ && same(k.names)) return k.id;
+  }
+  std::erase_if(known, [this](const Known& k) { return k.recorder != serial_; });
+  std::vector<std::string> names;
+  names.reserve(values.size());
+  for (const auto& [name, value] : values) names.push_back(name);
+  int id = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (size_t i = 0; i < name_sets_.size() && id == 0; ++i) {
+      if (same(name_sets_[i])) id = static_cast<int>(i) + 1;
+    }
+    if (id == 0) {
+      name_sets_.push_back(names);
+      id = static_cast<int>(name_sets_.size());
+    }
+  }
+  known.push_back({serial_, id, std::move(names)});
+  return id;
+}
+
 void CaseRecorder::Append(const RecordedCase& c, const Metrics& metrics) {
+  const auto start = std::chrono::steady_clock::now();
+  // The name lists first: a case is queued only after its lists are
+  // registered, so every list a queued case names is in name_sets_.
+  const int input_names = NameSetId(c.inputs);
+  const int metric_names = NameSetId(metrics.items());
   // The columns rendered into this thread's scratch (capacity kept), then
   // copied into the shared buffer under the lock.
   thread_local std::array<std::string, kTextColumns> scratch;
   AssignNumbers(&scratch[0], c.point);
-  AssignObject(&scratch[1], c.inputs);
+  AssignValues(&scratch[1], c.inputs);
   scratch[2] = ToString(c.status);
   scratch[3] = c.reason;
-  AssignObject(&scratch[4], metrics.items());
+  AssignValues(&scratch[4], metrics.items());
   AssignNumbers(&scratch[5], c.objectives);
   AssignNumbers(&scratch[6], c.constraints);
   AssignNumbers(&scratch[7], c.equalities);
   bool wake = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (!writer_error_.empty()) return;  // nothing more can be committed (Flush reports why)
     std::array<std::size_t, kTextColumns + 1> span;
     for (int k = 0; k < kTextColumns; ++k) {
       span[static_cast<size_t>(k)] = queue_.text.size();
@@ -340,8 +481,11 @@ void CaseRecorder::Append(const RecordedCase& c, const Metrics& metrics) {
     }
     span[kTextColumns] = queue_.text.size();
     queue_.spans.push_back(span);
-    queue_.rows.push_back({c.objective, c.wall_time_s, c.thread});
+    queue_.rows.push_back({c.objective, c.wall_time_s, c.thread, input_names, metric_names});
     ++pushed_;
+    ++statistics_.cases;
+    statistics_.render_s +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     wake = queue_.size() >= kBatchSize;
   }
   // The writer commits a full batch at once, or whatever is queued every
@@ -362,7 +506,8 @@ void CaseRecorder::Flush() {
   const std::int64_t target = pushed_;
   flush_requested_ = true;
   wake_.notify_one();
-  flushed_.wait(lock, [&] { return committed_.load() >= target; });
+  flushed_.wait(lock, [&] { return committed_.load() >= target || !writer_error_.empty(); });
+  if (!writer_error_.empty()) Fail(path_, writer_error_);
 }
 
 void CaseRecorder::SetState(const std::string& key, const std::string& value) {
@@ -374,7 +519,18 @@ void CaseRecorder::SetState(const std::string& key, const std::string& value) {
   sqlite3_step(s.stmt);
 }
 
+CaseRecorder::Statistics CaseRecorder::statistics() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return statistics_;
+}
+
 namespace {
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 // Pages in the WAL after the writer's last commit (SQLite's WAL hook).
 int CountWalPages(void* pages, sqlite3*, const char*, int count) {
   *static_cast<int*>(pages) = count;
@@ -386,16 +542,28 @@ void CaseRecorder::WriterLoop() {
   // Checkpoints are the writer's, every kCheckpointPages (4 MiB at 64 KiB
   // pages) and after the committed batch has been reported (a Flush() does not
   // wait for one): SQLite's automatic checkpoint would run inside the commit.
-  constexpr int kCheckpointPages = 64;
+  constexpr int kCheckpointPages = 256;
   int wal_pages = 0;
   sqlite3_wal_autocheckpoint(db_, 0);
   sqlite3_wal_hook(db_, CountWalPages, &wal_pages);
+  try {  // the points already recorded (a resumed study)
+    Statement points(db_, path_, "SELECT id, point FROM cases");
+    while (sqlite3_step(points.stmt) == SQLITE_ROW) {
+      const std::string point = points.ColumnText(1);
+      recorded_points_.emplace(Fnv1a(point.data(), point.size()),
+                               sqlite3_column_int64(points.stmt, 0));
+    }
+  } catch (const std::exception& e) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    writer_error_ = std::string("the case recorder stopped: ") + e.what();
+  }
 #ifdef __linux__
   // The lowest priority for this thread alone (Linux nice is per thread): the
   // evaluation threads keep the cores, and a commit runs in their idle moments
   // (between generations, at the end of a batch) instead of stalling a batch
   // whose other threads then wait at its barrier. Best effort: ignored if refused.
   (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19);
+  (void)pthread_setname_np(pthread_self(), "railopt-writer");  // for top and perf
 #endif
   const auto interval = std::chrono::duration<double>(options_.flush_interval_s);
   std::unique_lock<std::mutex> lock(mutex_);
@@ -405,10 +573,32 @@ void CaseRecorder::WriterLoop() {
     if (!queue_.empty()) {
       std::swap(batch_, queue_);  // queue_ takes the committed buffers back
       queue_.clear();
+      // The lists registered since the last batch (rarely any after the first).
+      std::vector<std::vector<std::string>> new_name_sets(
+          name_sets_.begin() + static_cast<std::ptrdiff_t>(name_sets_in_database_),
+          name_sets_.end());
+      name_sets_in_database_ = name_sets_.size();
       lock.unlock();
-      WriteBatch(batch_);  // one transaction; producers keep pushing meanwhile
+      std::string error;
+      try {
+        WriteBatch(batch_, new_name_sets);  // one transaction; producers keep pushing meanwhile
+      } catch (const std::exception& e) {
+        // A full disk, a removed folder: the study goes on, the cases from here
+        // are not recorded, and Flush() reports why (never a crash).
+        error = e.what();
+        sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+      }
       lock.lock();
+      if (!error.empty()) {
+        writer_error_ = "the case recorder stopped: " + error;
+        queue_.clear();
+        batch_.clear();
+        flushed_.notify_all();
+        continue;
+      }
       committed_ += static_cast<std::int64_t>(batch_.size());
+      ++statistics_.transactions;
+      statistics_.writer_cpu_s = ThreadCpuSeconds();
       batch_.clear();
       flushed_.notify_all();
       if (wal_pages >= kCheckpointPages) {
@@ -416,6 +606,8 @@ void CaseRecorder::WriterLoop() {
         sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
         wal_pages = 0;
         lock.lock();
+        ++statistics_.checkpoints;
+        statistics_.writer_cpu_s = ThreadCpuSeconds();
       }
       continue;
     }
@@ -425,33 +617,83 @@ void CaseRecorder::WriterLoop() {
   }
 }
 
-void CaseRecorder::WriteBatch(const Queue& batch) {
+void CaseRecorder::WriteBatch(const Queue& batch,
+                              const std::vector<std::vector<std::string>>& new_name_sets) {
   Exec(db_, path_, "BEGIN");
+  if (!new_name_sets.empty()) {
+    Statement names(db_, path_, "INSERT INTO name_sets(id, names) VALUES (?, ?)");
+    for (const auto& set : new_name_sets) {
+      writer_name_sets_.push_back(set);
+      names.Integer(1, static_cast<std::int64_t>(writer_name_sets_.size()));
+      names.Text(2, NamesJson(set));
+      sqlite3_step(names.stmt);
+      sqlite3_reset(names.stmt);
+    }
+    Exec(db_, path_, CaseValuesViewSql(writer_name_sets_));
+  }
   Statement insert(db_, path_,
-                   "INSERT OR IGNORE INTO cases(point, inputs, status, reason, metrics, objective,"
-                   " objectives, constraints, equalities, wall_time_s, thread, recorded_at)"
-                   " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, julianday('now'))");
-  // Parameter index of each text column (objective is parameter 6).
-  constexpr int kParameter[kTextColumns] = {1, 2, 3, 4, 5, 7, 8, 9};
+                   "INSERT OR IGNORE INTO cases(point, input_names, inputs, status, reason,"
+                   " metric_names, metrics, objective, objectives, constraints, equalities,"
+                   " wall_time_s, thread, recorded_at)"
+                   " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  // The batch's cases are committed together: one time stamp (Julian day, UTC).
+  const double recorded_at =
+      2440587.5 +
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() /
+          86400.0;
+  Statement stored_point(db_, path_, "SELECT point FROM cases WHERE id = ?");
+  std::int64_t duplicates = 0;
+  // Whether the point (text) is recorded already: its hash in the writer's
+  // map, then the text compared exactly (a hash collision is no duplicate).
+  auto recorded = [&](std::uint64_t hash, const char* text, size_t size) {
+    const auto [first, last] = recorded_points_.equal_range(hash);
+    for (auto it = first; it != last; ++it) {
+      stored_point.Integer(1, it->second);
+      const bool same = sqlite3_step(stored_point.stmt) == SQLITE_ROW &&
+                        static_cast<size_t>(sqlite3_column_bytes(stored_point.stmt, 0)) == size &&
+                        std::memcmp(sqlite3_column_text(stored_point.stmt, 0), text, size) == 0;
+      sqlite3_reset(stored_point.stmt);
+      if (same) return true;
+    }
+    return false;
+  };
+  // Parameter index of each text column.
+  constexpr int kParameter[kTextColumns] = {1, 3, 4, 5, 7, 9, 10, 11};
   for (size_t i = 0; i < batch.size(); ++i) {
     const auto& span = batch.spans[i];
+    const char* point = batch.text.data() + span[0];
+    const size_t point_size = span[1] - span[0];
+    const std::uint64_t hash = Fnv1a(point, point_size);
+    if (recorded(hash, point, point_size)) {  // evaluated twice: stored once
+      ++duplicates;
+      continue;
+    }
     for (int k = 0; k < kTextColumns; ++k) {
       const size_t begin = span[static_cast<size_t>(k)], end = span[static_cast<size_t>(k) + 1];
       insert.StaticText(kParameter[k], batch.text.data() + begin, end - begin);
     }
-    insert.Real(6, batch.rows[i].objective);
-    insert.Real(10, batch.rows[i].wall_time_s);
-    insert.Integer(11, batch.rows[i].thread);
-    sqlite3_step(insert.stmt);
+    insert.Integer(2, batch.rows[i].input_names);
+    insert.Integer(6, batch.rows[i].metric_names);
+    insert.Real(8, batch.rows[i].objective);
+    insert.Real(12, batch.rows[i].wall_time_s);
+    insert.Integer(13, batch.rows[i].thread);
+    insert.Real(14, recorded_at);
+    if (sqlite3_step(insert.stmt) != SQLITE_DONE) {
+      Fail(path_, std::string("case database error: ") + sqlite3_errmsg(db_));
+    }
     sqlite3_reset(insert.stmt);
+    recorded_points_.emplace(hash, sqlite3_last_insert_rowid(db_));
   }
   Exec(db_, path_, "COMMIT");
+  std::lock_guard<std::mutex> lock(mutex_);
+  statistics_.duplicates += duplicates;
 }
 
 std::vector<RecordedCase> CaseRecorder::LoadCases() const {
+  const NameSets sets = LoadNameSets(db_, path_);
   Statement s(db_, path_, std::string("SELECT ") + kCaseColumns + " FROM cases ORDER BY id");
   std::vector<RecordedCase> cases;
-  while (sqlite3_step(s.stmt) == SQLITE_ROW) cases.push_back(CaseFromRow(s));
+  while (sqlite3_step(s.stmt) == SQLITE_ROW) cases.push_back(CaseFromRow(s, sets));
   return cases;
 }
 
@@ -488,23 +730,9 @@ std::int64_t CaseReader::Count() const {
 std::vector<RecordedCase> CaseReader::Cases(const std::string& where) const {
   std::string sql = std::string("SELECT ") + kCaseColumns + " FROM cases";
   if (!where.empty()) {
-    // One column per input and metric name, so a condition reads naturally.
-    std::set<std::string> names;
-    for (const char* column : {"inputs", "metrics"}) {
-      Statement keys(
-          db_, path_,
-          std::string("SELECT DISTINCT j.key FROM cases, json_each(cases.") + column + ") AS j");
-      while (sqlite3_step(keys.stmt) == SQLITE_ROW) names.insert(keys.ColumnText(0));
-    }
-    std::string flat = "SELECT c.*";
-    for (const auto& name : names) {
-      std::string quoted;
-      for (char ch : name) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-      flat += ", coalesce(json_extract(c.metrics, '$.\"" + quoted +
-              "\"'), json_extract(c.inputs, '$.\"" + quoted + "\"')) AS \"" + quoted + "\"";
-    }
-    flat += " FROM cases AS c";
-    sql = std::string("SELECT ") + kCaseColumns + " FROM (" + flat + ") WHERE " + where;
+    // The view has one column per input and metric name, so a condition reads
+    // naturally (`rms_front_accel_g < 0.05`).
+    sql += " WHERE id IN (SELECT id FROM case_values WHERE " + where + ")";
   }
   sql += " ORDER BY id";
   sqlite3_stmt* stmt = nullptr;
@@ -515,9 +743,10 @@ std::vector<RecordedCase> CaseReader::Cases(const std::string& where) const {
                     "invalid condition '" + where + "': " + message);
   }
   sqlite3_finalize(stmt);
+  const NameSets sets = LoadNameSets(db_, path_);
   Statement s(db_, path_, sql);
   std::vector<RecordedCase> cases;
-  while (sqlite3_step(s.stmt) == SQLITE_ROW) cases.push_back(CaseFromRow(s));
+  while (sqlite3_step(s.stmt) == SQLITE_ROW) cases.push_back(CaseFromRow(s, sets));
   return cases;
 }
 

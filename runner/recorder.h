@@ -7,7 +7,10 @@
 //   database can be read while a study runs.
 // - Stored: the study file (text and SHA-256-like hash), the code version, the
 //   overrides, the seed; per case the unit-box point, inputs, every metric, the
-//   status and failure reason, wall time, thread.
+//   status and failure reason, wall time, thread. Names are stored once: a case
+//   holds its inputs and metrics as JSON arrays of values and the id of their
+//   name lists (table `name_sets`); the view `case_values` has one column per
+//   name (schema version 2, docs/recorder.md).
 // - A killed run (Ctrl-C, SIGTERM, SIGKILL, power cut) loses at most the cases
 //   of the last uncommitted transaction; `railopt resume` replays the study and
 //   takes every recorded point from the database instead of recomputing it.
@@ -23,6 +26,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <unordered_map>
 #include <vector>
 
 #include "model/model.h"
@@ -88,7 +92,8 @@ class CaseRecorder {
   // `metrics`, when given, is recorded instead of record.metrics (no copy).
   void Record(const RecordedCase& record, const Metrics* metrics = nullptr);
   void RecordBatch(const std::vector<RecordedCase>& records);
-  // Blocks until everything recorded so far is committed.
+  // Blocks until everything recorded so far is committed. Throws UserError if
+  // the writer failed (a full disk, say): cases from then on were not recorded.
   void Flush();
   // Study-level state (status "running"/"complete", summary JSON, ...).
   void SetState(const std::string& key, const std::string& value);
@@ -97,6 +102,17 @@ class CaseRecorder {
   // Cases already in the database (for resume), in evaluation order.
   std::vector<RecordedCase> LoadCases() const;
   std::int64_t committed() const { return committed_.load(); }
+
+  // What recording has cost so far (SUNDIALS-style integrator statistics).
+  struct Statistics {
+    std::int64_t cases = 0;         // recorded by the study (Record calls)
+    std::int64_t duplicates = 0;    // points already in the table, not stored again
+    std::int64_t transactions = 0;  // committed batches
+    std::int64_t checkpoints = 0;   // WAL checkpoints run by the writer
+    double writer_cpu_s = 0.0;      // CPU time of the writer thread, s
+    double render_s = 0.0;          // time evaluation threads spent rendering and queueing, s
+  };
+  Statistics statistics() const;
 
  private:
   CaseRecorder(std::string path, sqlite3* db, RecorderMetadata metadata, Options options);
@@ -111,6 +127,7 @@ class CaseRecorder {
   struct Row {
     double objective = 0.0, wall_time_s = 0.0;
     int thread = 0;
+    int input_names = 0, metric_names = 0;  // name_sets ids
   };
   // point, inputs, status, reason, metrics, objectives, constraints, equalities
   static constexpr int kTextColumns = 8;
@@ -126,24 +143,42 @@ class CaseRecorder {
       rows.clear();
     }
   };
+  using NamedValues = std::vector<std::pair<std::string, double>>;
+  // The id of the name list of `values` (registered on first sight). Threads
+  // keep a copy of the lists they have met, so the lock is taken only for a
+  // list new to the thread.
+  int NameSetId(const NamedValues& values);
   void Append(const RecordedCase& record, const Metrics& metrics);
   void WriterLoop();
-  void WriteBatch(const Queue& batch);
+  // One transaction: the name lists registered since the last batch (and the
+  // view over them), then the cases.
+  void WriteBatch(const Queue& batch, const std::vector<std::vector<std::string>>& new_name_sets);
 
   std::string path_;
   sqlite3* db_;
   RecorderMetadata metadata_;
   Options options_;
-  std::mutex mutex_;
+  const std::uint64_t serial_;  // tells recorders apart in the per-thread name caches
+  mutable std::mutex mutex_;
+  std::vector<std::vector<std::string>> name_sets_;         // id - 1 -> names; guarded by mutex_
+  size_t name_sets_in_database_ = 0;                        // guarded by mutex_
+  std::vector<std::vector<std::string>> writer_name_sets_;  // the writer's copy (for the view)
+  // The writer's: hash of a recorded point's text -> its case id. Points are
+  // unique in the table; an index on them would take random-order inserts,
+  // which at 64 KiB pages dirtied ~20 index pages per transaction (more than
+  // half of what a 20 000-case study wrote to the WAL).
+  std::unordered_multimap<std::uint64_t, std::int64_t> recorded_points_;
   std::condition_variable wake_;
   std::condition_variable flushed_;
   Queue queue_;
   Queue batch_;  // the writer's: swapped with queue_, capacity kept
   std::int64_t pushed_ = 0;
   bool flush_requested_ = false;
-  static constexpr size_t kBatchSize = 256;  // evaluations per transaction at most
+  static constexpr size_t kBatchSize = 1024;  // evaluations per transaction at most
   std::atomic<std::int64_t> committed_{0};
+  Statistics statistics_;  // guarded by mutex_
   bool stop_ = false;
+  std::string writer_error_;  // why the writer stopped, if it did; guarded by mutex_
   std::thread writer_;
 };
 

@@ -113,20 +113,24 @@ optim::FitnessResult RecordingProblem::Fitness(const std::vector<double>& x) con
   if (!f.ok) ++monitor_->failed;
   UpdateBest(monitor_, f, inner_->objective_count());
   if (monitor_->recorder != nullptr) {
-    RecordedCase record;
-    record.point = x;
-    if (space_ != nullptr) {
-      const auto values = space_->FromUnit(x);
-      for (size_t i = 0; i < values.size(); ++i) {
-        record.inputs.emplace_back(space_->variables()[i].key, values[i]);
-      }
+    // This thread's record, refilled in place: its vectors and strings keep
+    // their capacity, so recording a case allocates nothing in steady state
+    // (allocations interleaved with the models' own slow their malloc).
+    thread_local RecordedCase record;
+    record.point.assign(x.begin(), x.end());
+    const size_t inputs = space_ != nullptr ? space_->size() : 0;
+    record.inputs.resize(inputs);
+    for (size_t i = 0; i < inputs; ++i) {
+      const optim::Variable& variable = space_->variables()[i];
+      record.inputs[i].first = variable.key;
+      record.inputs[i].second = variable.FromUnit(x[i]);
     }
     record.status = f.ok ? EvaluationStatus::kOk : f.status;
     record.reason = f.reason;
     record.objective = f.objective;
-    record.objectives = f.objectives;
-    record.constraints = f.constraints;
-    record.equalities = f.equalities;
+    record.objectives.assign(f.objectives.begin(), f.objectives.end());
+    record.constraints.assign(f.constraints.begin(), f.constraints.end());
+    record.equalities.assign(f.equalities.begin(), f.equalities.end());
     record.wall_time_s = wall;
     record.thread = omp_get_thread_num();
     monitor_->recorder->Record(record, &f.metrics);  // rendered here, in parallel

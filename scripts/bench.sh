@@ -27,14 +27,14 @@ run optim "$build/bench/optim/railopt_optim_bench" ""
 run identify "$build/bench/identify/railopt_identify_bench" "$pin"
 # The recorder's cost: the 20 000-case Pareto study without and with the
 # recorder, in alternating pairs (host noise drifts over minutes: pairs cancel it).
-pairs=${RAILOPT_BENCH_PAIRS:-6}
+pairs=${RAILOPT_BENCH_PAIRS:-12}
 if [ -x "$build/bench/runner/railopt_engine_bench" ]; then
   echo "== recorder ($pairs alternating pairs)" >&2
   for i in $(seq 1 "$pairs"); do
     for f in 0 1; do
       "$build/bench/runner/railopt_engine_bench" --benchmark_filter="Pareto.*recorder:$f/" \
         --benchmark_format=json 2>/dev/null |
-        python3 -c "import json,sys; b=json.load(sys.stdin)['benchmarks'][0]; print($f, b['real_time'])"
+        python3 -c "import json,sys; b=json.load(sys.stdin)['benchmarks'][0]; print($f, b['real_time'], b.get('recorder_cpu_share_pct', ''))"
     done
   done > "$out/recorder_pairs.txt"
 fi
@@ -100,8 +100,9 @@ for label, b1, b2 in (("vehicle batch of 1000", "BM_VehicleBatch1000/1/real_time
 pairs_path = os.path.join(out, "recorder_pairs.txt")
 if os.path.exists(pairs_path):
     pairs = [l.split() for l in open(pairs_path) if l.strip()]
-    off = [float(t) for f, t in pairs if f == "0"]
-    on = [float(t) for f, t in pairs if f == "1"]
+    off = [float(p[1]) for p in pairs if p[0] == "0"]
+    on = [float(p[1]) for p in pairs if p[0] == "1"]
+    share = [float(p[2]) for p in pairs if p[0] == "1" and len(p) > 2]
     if off and on:
         diffs = [b - a for a, b in zip(off, on)]
         lines.append(f"| 20 000-case vehicle Pareto study, wall, median of {len(off)} "
@@ -113,6 +114,10 @@ if os.path.exists(pairs_path):
         lines.append(f"| recorder cost: least with / least without - 1 | "
                      f"{100 * (min(on) / min(off) - 1):.1f} % ({min(on):.2f} s / "
                      f"{min(off):.2f} s) | < 5 % |")
+        if share:
+            lines.append(f"| recorder's own CPU (writer thread + rendering) / the run's process "
+                         f"CPU, median of {len(share)} runs | {median(share):.2f} % (range "
+                         f"{min(share):.2f}-{max(share):.2f} %) | (direct part of the cost) |")
 open("results/benchmarks.md", "w").write("\n".join(lines) + "\n")
 print("wrote results/benchmarks.md")
 PY

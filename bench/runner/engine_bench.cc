@@ -4,9 +4,11 @@
 //   build/bench/runner/railopt_engine_bench --benchmark_repetitions=5
 // Parallel efficiency = time(1 thread) / (2 * time(2 threads)).
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "optim/batch_evaluator.h"
@@ -20,6 +22,15 @@ namespace {
 
 std::string Source(const std::string& relative) {
   return std::string(RAILOPT_SOURCE_DIR) + "/" + relative;
+}
+
+double ProcessCpuSeconds() {  // user + system, all threads
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
 }
 
 std::unique_ptr<optim::ModelProblem> MakeProblem(const std::string& study,
@@ -110,11 +121,26 @@ void BM_VehicleParetoStudy20k(benchmark::State& state) {
     options.overwrite = true;
   }
   double hypervolume = 0.0;
+  nlohmann::json recorder;
+  const double cpu_before = ProcessCpuSeconds();
   for (auto _ : state) {
     const auto result = runner::RunStudy(study, options);
     hypervolume = result.summary["hypervolume"].get<double>();
+    if (record) recorder = result.summary["recorder"];
   }
   state.counters["hypervolume"] = hypervolume;
+  if (record) {
+    // The recorder's own CPU (writer thread, rendering on the evaluation
+    // threads) as a share of the process's CPU over the run: the direct cost,
+    // which host noise scales alike in numerator and denominator.
+    const double process_cpu_s = ProcessCpuSeconds() - cpu_before;
+    const double writer = recorder["writer_cpu_s"].get<double>();
+    const double render = recorder["render_s"].get<double>();
+    state.counters["writer_cpu_s"] = writer;
+    state.counters["render_s"] = render;
+    state.counters["process_cpu_s"] = process_cpu_s;
+    state.counters["recorder_cpu_share_pct"] = 100.0 * (writer + render) / process_cpu_s;
+  }
 }
 BENCHMARK(BM_VehicleParetoStudy20k)
     ->ArgName("recorder")

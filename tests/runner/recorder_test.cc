@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -79,6 +80,98 @@ TEST(Recorder, DuplicatePointsAreStoredOnce) {
     recorder->Record(Case(0.5, 1.0));
   }
   EXPECT_EQ(CaseReader::Open(dir.path())->Count(), 1);
+}
+
+// Cases whose name lists differ (a failed case has no metrics; another model
+// reports other metrics) are stored with their own lists and read back with
+// their own names; the view and --where see every name.
+TEST(Recorder, CasesWithDifferentNameListsReadBackWithTheirOwnNames) {
+  TempDir dir;
+  {
+    auto recorder = CaseRecorder::Create(dir.path(), Meta(), false);
+    recorder->Record(Case(0.1, 1.0));
+    RecordedCase failed = Case(0.2, 0.0);
+    failed.metrics = Metrics();
+    failed.status = EvaluationStatus::kUnstable;
+    failed.reason = "closed loop unstable";
+    recorder->Record(failed);
+    RecordedCase other = Case(0.3, 2.0);
+    other.metrics.Add("avg_flow_lbm_s", 0.25);
+    recorder->Record(other);
+    recorder->Record(Case(0.4, 3.0));
+  }
+  const auto reader = CaseReader::Open(dir.path());
+  const auto cases = reader->Cases();
+  ASSERT_EQ(cases.size(), 4u);
+  EXPECT_EQ(cases[0].metrics.items().size(), 1u);
+  EXPECT_EQ(cases[1].metrics.items().size(), 0u);
+  EXPECT_EQ(cases[1].status, EvaluationStatus::kUnstable);
+  EXPECT_EQ(cases[1].reason, "closed loop unstable");
+  ASSERT_EQ(cases[2].metrics.items().size(), 2u);
+  EXPECT_EQ(cases[2].metrics.Get("avg_flow_lbm_s"), 0.25);
+  EXPECT_EQ(cases[3].metrics.Get("rms_x_in"), 3.0);
+  EXPECT_EQ(reader->Cases("avg_flow_lbm_s > 0").size(), 1u);
+  EXPECT_EQ(reader->Cases("rms_x_in >= 2").size(), 2u);
+  EXPECT_EQ(reader->Cases("status = 'unstable'").size(), 1u);
+  // The view is plain SQL, for sqlite3 and other tools.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(DatabasePath(dir.path()).c_str(), &db, SQLITE_OPEN_READONLY, nullptr),
+            SQLITE_OK);
+  sqlite3_stmt* stmt = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT \"a.b\", rms_x_in FROM case_values WHERE id = 4", -1,
+                               &stmt, nullptr),
+            SQLITE_OK)
+      << sqlite3_errmsg(db);
+  ASSERT_EQ(sqlite3_step(stmt), SQLITE_ROW);
+  EXPECT_DOUBLE_EQ(sqlite3_column_double(stmt, 0), 4.0);
+  EXPECT_DOUBLE_EQ(sqlite3_column_double(stmt, 1), 3.0);
+  sqlite3_finalize(stmt);
+  sqlite3_close(db);
+}
+
+TEST(Recorder, ResumedRecorderKeepsItsNameListsAndDuplicates) {
+  TempDir dir;
+  { CaseRecorder::Create(dir.path(), Meta(), false)->Record(Case(0.1, 1.0)); }
+  {
+    auto recorder = CaseRecorder::OpenForResume(dir.path());
+    recorder->Record(Case(0.1, 1.0));  // recorded before the interruption
+    RecordedCase other = Case(0.2, 2.0);
+    other.metrics.Add("avg_power_kw", 5.0);
+    recorder->Record(other);
+    recorder->Flush();
+    EXPECT_EQ(recorder->statistics().cases, 2);
+    EXPECT_EQ(recorder->statistics().duplicates, 1);
+  }
+  const auto cases = CaseReader::Open(dir.path())->Cases();
+  ASSERT_EQ(cases.size(), 2u);
+  EXPECT_EQ(cases[0].metrics.Get("rms_x_in"), 1.0);
+  EXPECT_EQ(cases[1].metrics.Get("avg_power_kw"), 5.0);
+}
+
+// A writer that cannot write (here: the table is gone) stops recording and
+// Flush() says why; nothing crashes and the study's thread carries on.
+TEST(Recorder, AWriterFailureIsReportedByFlushNotACrash) {
+  TempDir dir;
+  auto recorder = CaseRecorder::Create(dir.path(), Meta(), false);
+  recorder->Record(Case(0.1, 1.0));
+  recorder->Flush();
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(DatabasePath(dir.path()).c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "DROP VIEW case_values; DROP TABLE cases;", nullptr, nullptr, nullptr),
+            SQLITE_OK)
+      << sqlite3_errmsg(db);
+  sqlite3_close(db);
+  recorder->Record(Case(0.2, 2.0));
+  try {
+    recorder->Flush();
+    FAIL() << "expected UserError";
+  } catch (const UserError& error) {
+    EXPECT_NE(std::string(error.what()).find("case recorder stopped"), std::string::npos)
+        << error.what();
+    EXPECT_NE(std::string(error.what()).find("cases.sqlite"), std::string::npos) << error.what();
+  }
+  recorder->Record(Case(0.3, 3.0));  // dropped, not queued without bound
+  EXPECT_THROW(recorder->Flush(), UserError);
 }
 
 TEST(Recorder, CorruptOrForeignFileIsAClearErrorNotACrash) {
