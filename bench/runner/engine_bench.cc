@@ -14,6 +14,7 @@
 #include "optim/batch_evaluator.h"
 #include "optim/design_space.h"
 #include "optim/model_problem.h"
+#include "runner/recorder.h"
 #include "runner/run.h"
 #include "runner/study_file.h"
 
@@ -92,6 +93,34 @@ void BM_GainOptimization(benchmark::State& state) {
   state.counters["evaluations"] = static_cast<double>(evaluations);
 }
 BENCHMARK(BM_GainOptimization)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Issue 5: what recording one case costs the evaluation thread (rendering its
+// columns and queueing them; the writer thread commits meanwhile), for a case
+// shaped like the vehicle's: 3 inputs, 24 metrics, 2 objectives.
+void BM_RecorderRecordCase(benchmark::State& state) {
+  const std::string dir = "/tmp/railopt-bench-record";
+  std::filesystem::remove_all(dir);
+  runner::RecorderMetadata meta;
+  meta.kind = "pareto";
+  auto recorder = runner::CaseRecorder::Create(dir, meta, true);
+  runner::RecordedCase record;
+  record.inputs = {{"control.cv", 5631.1799933831335},
+                   {"control.ca", 2567.4767200030474},
+                   {"actuator.bandwidth_hz", 3.780593615587897}};
+  for (int i = 0; i < 24; ++i) {
+    record.metrics.Add("rms_metric_number_" + std::to_string(i) + "_g", 0.019074415450445782 * i);
+  }
+  record.objectives = {0.019074415450445782, 4.3530061093819095};
+  double u = 0.0;
+  for (auto _ : state) {
+    u += 1e-7;
+    record.point = {u, 0.8558255733343492, 0.5484126668239196};
+    recorder->Record(record);
+  }
+  recorder->Flush();
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_RecorderRecordCase);
 
 // Issue 5: a two-objective vehicle Pareto study of 20,000 evaluations, with
 // (recorder:1) and without (recorder:0) the case recorder; the recorder's cost
