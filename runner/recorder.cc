@@ -389,7 +389,6 @@ std::unique_ptr<CaseRecorder> CaseRecorder::OpenForResume(const std::string& dir
     std::lock_guard<std::mutex> lock(recorder->mutex_);
     recorder->name_sets_ = sets;
     recorder->name_sets_in_database_ = sets.size();
-    recorder->writer_name_sets_ = sets;  // the writer reads it only with new lists
     return recorder;
   } catch (...) {
     sqlite3_close(db);
@@ -539,7 +538,7 @@ int CountWalPages(void* pages, sqlite3*, const char*, int count) {
 }  // namespace
 
 void CaseRecorder::WriterLoop() {
-  // Checkpoints are the writer's, every kCheckpointPages (4 MiB at 64 KiB
+  // Checkpoints are the writer's, every kCheckpointPages (16 MiB at 64 KiB
   // pages) and after the committed batch has been reported (a Flush() does not
   // wait for one): SQLite's automatic checkpoint would run inside the commit.
   constexpr int kCheckpointPages = 256;
@@ -573,15 +572,17 @@ void CaseRecorder::WriterLoop() {
     if (!queue_.empty()) {
       std::swap(batch_, queue_);  // queue_ takes the committed buffers back
       queue_.clear();
-      // The lists registered since the last batch (rarely any after the first).
-      std::vector<std::vector<std::string>> new_name_sets(
-          name_sets_.begin() + static_cast<std::ptrdiff_t>(name_sets_in_database_),
-          name_sets_.end());
+      // Every list, when some were registered since the last batch (rarely
+      // after the first): the new ones are stored, and the view is remade.
+      std::vector<std::vector<std::string>> name_sets;
+      const size_t first_new_name_set = name_sets_in_database_;
+      if (name_sets_.size() > name_sets_in_database_) name_sets = name_sets_;
       name_sets_in_database_ = name_sets_.size();
       lock.unlock();
       std::string error;
       try {
-        WriteBatch(batch_, new_name_sets);  // one transaction; producers keep pushing meanwhile
+        // One transaction; producers keep pushing meanwhile.
+        WriteBatch(batch_, name_sets, first_new_name_set);
       } catch (const std::exception& e) {
         // A full disk, a removed folder: the study goes on, the cases from here
         // are not recorded, and Flush() reports why (never a crash).
@@ -618,18 +619,20 @@ void CaseRecorder::WriterLoop() {
 }
 
 void CaseRecorder::WriteBatch(const Queue& batch,
-                              const std::vector<std::vector<std::string>>& new_name_sets) {
+                              const std::vector<std::vector<std::string>>& name_sets,
+                              size_t first_new_name_set) {
   Exec(db_, path_, "BEGIN");
-  if (!new_name_sets.empty()) {
+  if (!name_sets.empty()) {
     Statement names(db_, path_, "INSERT INTO name_sets(id, names) VALUES (?, ?)");
-    for (const auto& set : new_name_sets) {
-      writer_name_sets_.push_back(set);
-      names.Integer(1, static_cast<std::int64_t>(writer_name_sets_.size()));
-      names.Text(2, NamesJson(set));
-      sqlite3_step(names.stmt);
+    for (size_t i = first_new_name_set; i < name_sets.size(); ++i) {
+      names.Integer(1, static_cast<std::int64_t>(i) + 1);
+      names.Text(2, NamesJson(name_sets[i]));
+      if (sqlite3_step(names.stmt) != SQLITE_DONE) {
+        Fail(path_, std::string("case database error: ") + sqlite3_errmsg(db_));
+      }
       sqlite3_reset(names.stmt);
     }
-    Exec(db_, path_, CaseValuesViewSql(writer_name_sets_));
+    Exec(db_, path_, CaseValuesViewSql(name_sets));
   }
   Statement insert(db_, path_,
                    "INSERT OR IGNORE INTO cases(point, input_names, inputs, status, reason,"

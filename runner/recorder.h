@@ -150,9 +150,10 @@ class CaseRecorder {
   int NameSetId(const NamedValues& values);
   void Append(const RecordedCase& record, const Metrics& metrics);
   void WriterLoop();
-  // One transaction: the name lists registered since the last batch (and the
-  // view over them), then the cases.
-  void WriteBatch(const Queue& batch, const std::vector<std::vector<std::string>>& new_name_sets);
+  // One transaction: the name lists from `first_new_name_set` on and the view
+  // over all of `name_sets` (empty: no new list), then the cases.
+  void WriteBatch(const Queue& batch, const std::vector<std::vector<std::string>>& name_sets,
+                  size_t first_new_name_set);
 
   std::string path_;
   sqlite3* db_;
@@ -160,9 +161,8 @@ class CaseRecorder {
   Options options_;
   const std::uint64_t serial_;  // tells recorders apart in the per-thread name caches
   mutable std::mutex mutex_;
-  std::vector<std::vector<std::string>> name_sets_;         // id - 1 -> names; guarded by mutex_
-  size_t name_sets_in_database_ = 0;                        // guarded by mutex_
-  std::vector<std::vector<std::string>> writer_name_sets_;  // the writer's copy (for the view)
+  std::vector<std::vector<std::string>> name_sets_;  // id - 1 -> names; guarded by mutex_
+  size_t name_sets_in_database_ = 0;                 // guarded by mutex_
   // The writer's: hash of a recorded point's text -> its case id. Points are
   // unique in the table; an index on them would take random-order inserts,
   // which at 64 KiB pages dirtied ~20 index pages per transaction (more than
