@@ -273,8 +273,9 @@ const char* kCaseColumns =
 
 std::atomic<std::uint64_t> g_next_recorder_serial{1};
 
-std::uint64_t Fnv1a(const char* text, size_t size) {
-  std::uint64_t h = 14695981039346656037ULL;
+// FNV-1a, 64-bit (the standard offset basis unless another is given).
+std::uint64_t Fnv1a(const char* text, size_t size, std::uint64_t basis = 14695981039346656037ULL) {
+  std::uint64_t h = basis;
   for (size_t i = 0; i < size; ++i) {
     h ^= static_cast<unsigned char>(text[i]);
     h *= 1099511628211ULL;
@@ -306,18 +307,11 @@ std::string DatabasePath(const std::string& directory) {
 }
 
 std::string ContentHash(const std::string& text) {
-  auto fnv = [&text](std::uint64_t basis) {
-    std::uint64_t h = basis;
-    for (unsigned char c : text) {
-      h ^= c;
-      h *= 1099511628211ULL;
-    }
-    return h;
-  };
   char out[40];
-  std::snprintf(out, sizeof out, "%016llx%016llx",
-                static_cast<unsigned long long>(fnv(14695981039346656037ULL)),
-                static_cast<unsigned long long>(fnv(0x84222325cbf29ce4ULL)));
+  std::snprintf(
+      out, sizeof out, "%016llx%016llx",
+      static_cast<unsigned long long>(Fnv1a(text.data(), text.size())),
+      static_cast<unsigned long long>(Fnv1a(text.data(), text.size(), 0x84222325cbf29ce4ULL)));
   return out;
 }
 
@@ -337,9 +331,9 @@ std::unique_ptr<CaseRecorder> CaseRecorder::Create(const std::string& directory,
   }
   sqlite3* db = OpenDatabase(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   try {
-    // 64 KiB pages (set before the first table): a case row is ~1.3 KB and a
-    // study writes tens of MB, which the default 4 KiB pages turn into ~50 000
-    // page writes (WAL and checkpoint) for 20 000 cases.
+    // 64 KiB pages (set before the first table): a case row is ~650 bytes and
+    // a study writes tens of MB; the default 4 KiB pages multiply the page
+    // writes (WAL and checkpoint) by 16.
     Exec(db, path, "PRAGMA page_size=65536");
     Exec(db, path, "PRAGMA journal_mode=WAL");
     Exec(db, path, "PRAGMA synchronous=NORMAL");
