@@ -410,17 +410,18 @@ CaseRecorder::~CaseRecorder() {
   sqlite3_close(db_);
 }
 
-int CaseRecorder::NameSetId(const NamedValues& values) {
+template <typename NameAt>
+int CaseRecorder::NameSetId(size_t count, NameAt name_at) {
   struct Known {
     std::uint64_t recorder;
     int id;
     std::vector<std::string> names;
   };
   thread_local std::vector<Known> known;  // this thread's copy of the lists it has met
-  auto same = [&values](const std::vector<std::string>& names) {
-    if (names.size() != values.size()) return false;
-    for (size_t i = 0; i < names.size(); ++i) {
-      if (names[i] != values[i].first) return false;
+  auto same = [count, &name_at](const std::vector<std::string>& names) {
+    if (names.size() != count) return false;
+    for (size_t i = 0; i < count; ++i) {
+      if (names[i] != name_at(i)) return false;
     }
     return true;
   };
@@ -429,8 +430,8 @@ int CaseRecorder::NameSetId(const NamedValues& values) {
   }
   std::erase_if(known, [this](const Known& k) { return k.recorder != serial_; });
   std::vector<std::string> names;
-  names.reserve(values.size());
-  for (const auto& [name, value] : values) names.push_back(name);
+  names.reserve(count);
+  for (size_t i = 0; i < count; ++i) names.push_back(name_at(i));
   int id = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -450,8 +451,10 @@ void CaseRecorder::Append(const RecordedCase& c, const Metrics& metrics) {
   const auto start = std::chrono::steady_clock::now();
   // The name lists first: a case is queued only after its lists are
   // registered, so every list a queued case names is in name_sets_.
-  const int input_names = NameSetId(c.inputs);
-  const int metric_names = NameSetId(metrics.items());
+  const int input_names = NameSetId(
+      c.inputs.size(), [&c](size_t i) -> const std::string& { return c.inputs[i].first; });
+  const int metric_names = NameSetId(
+      metrics.size(), [&metrics](size_t i) -> const std::string& { return metrics.name(i); });
   // The columns rendered into this thread's scratch (capacity kept), then
   // copied into the shared buffer under the lock.
   thread_local std::array<std::string, kTextColumns> scratch;
@@ -459,7 +462,7 @@ void CaseRecorder::Append(const RecordedCase& c, const Metrics& metrics) {
   AssignValues(&scratch[1], c.inputs);
   scratch[2] = ToString(c.status);
   scratch[3] = c.reason;
-  AssignValues(&scratch[4], metrics.items());
+  AssignNumbers(&scratch[4], metrics.values());
   AssignNumbers(&scratch[5], c.objectives);
   AssignNumbers(&scratch[6], c.constraints);
   AssignNumbers(&scratch[7], c.equalities);

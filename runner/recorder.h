@@ -143,11 +143,11 @@ class CaseRecorder {
       rows.clear();
     }
   };
-  using NamedValues = std::vector<std::pair<std::string, double>>;
-  // The id of the name list of `values` (registered on first sight). Threads
-  // keep a copy of the lists they have met, so the lock is taken only for a
-  // list new to the thread.
-  int NameSetId(const NamedValues& values);
+  // The id of the list of `count` names name_at(0..count-1) (registered on
+  // first sight). Threads keep a copy of the lists they have met, so the lock
+  // is taken only for a list new to the thread.
+  template <typename NameAt>
+  int NameSetId(size_t count, NameAt name_at);
   void Append(const RecordedCase& record, const Metrics& metrics);
   void WriterLoop();
   // One transaction: the name lists from `first_new_name_set` on and the view

@@ -21,8 +21,30 @@ run() {  # run NAME BINARY "LAUNCHER" [BENCHMARK ARGUMENTS...]
 }
 run pneumatic "$build/bench/pneumatic/railopt_pneumatic_bench" "$pin"
 run vehicle "$build/bench/vehicle/vehicle_bench" "$pin" --benchmark_repetitions=5
-run engine "$build/bench/runner/railopt_engine_bench" "" --benchmark_filter=-Pareto \
+run engine "$build/bench/runner/railopt_engine_bench" "" --benchmark_filter='-(Pareto|Batch)' \
   --benchmark_repetitions=5
+# Parallel efficiency of the batches of 1000: rounds of (1 thread, 2 threads)
+# for the vehicle and the pneumatic model in turn, so both thread counts see
+# the same host minutes. The 1-thread run is pinned to each core in turn and
+# the least time over all rounds is the reference: the fastest single core
+# the machine offered, so the efficiency is not flattered by a slow core.
+rounds=${RAILOPT_BENCH_ROUNDS:-12}
+if [ -x "$build/bench/runner/railopt_engine_bench" ]; then
+  echo "== batch efficiency ($rounds rounds)" >&2
+  for i in $(seq 1 "$rounds"); do
+    for model in Vehicle Airmass; do
+      for threads in 1 2; do
+        launcher=""
+        [ "$threads" = 1 ] && launcher="taskset -c $((i % $(nproc)))"
+        # shellcheck disable=SC2086  # the launcher is words
+        $launcher "$build/bench/runner/railopt_engine_bench" \
+          --benchmark_filter="${model}Batch1000/$threads/" --benchmark_min_time=1 \
+          --benchmark_format=json 2>/dev/null |
+          python3 -c "import json,sys; b=json.load(sys.stdin)['benchmarks'][0]; print('$i $model $threads', b['real_time'])"
+      done
+    done
+  done > "$out/batch_rounds.txt"
+fi
 run optim "$build/bench/optim/railopt_optim_bench" ""
 run identify "$build/bench/identify/railopt_identify_bench" "$pin"
 # The recorder's cost: the 20 000-case Pareto study without and with the
@@ -82,21 +104,29 @@ for suite, name, real_, cpu, unit, counters, least in rows:
 def median(v):
     v = sorted(v)
     return 0.5 * (v[(len(v) - 1) // 2] + v[len(v) // 2])
-def real(suite, name):  # the least time of a repeated benchmark, else its time
-    for s_, n, r, c, u, _, least in rows:
-        if s_ == suite and n == name:
-            return least if least is not None else r
-    return None
 lines += ["", "## Derived figures against the targets", "",
           "| figure | value | target |", "|---|---:|---|"]
-for label, b1, b2 in (("vehicle batch of 1000", "BM_VehicleBatch1000/1/real_time_median",
-                       "BM_VehicleBatch1000/2/real_time_median"),
-                      ("pneumatic batch of 1000", "BM_AirmassBatch1000/1/real_time_median",
-                       "BM_AirmassBatch1000/2/real_time_median")):
-    t1, t2 = real("engine", b1), real("engine", b2)
-    if t1 and t2:
-        lines.append(f"| parallel efficiency, {label}, 2 threads: t1 / (2 t2) | "
-                     f"{100 * t1 / (2 * t2):.1f} % (speedup {t1 / t2:.2f}x) | >= 90 % (1.8x) |")
+rounds_path = os.path.join(out, "batch_rounds.txt")
+if os.path.exists(rounds_path):
+    times = {}  # (model, threads) -> [ms per round]
+    for l in open(rounds_path):
+        if l.strip():
+            _, model, threads, ms = l.split()
+            times.setdefault((model, int(threads)), []).append(float(ms))
+    for model, label in (("Vehicle", "vehicle batch of 1000"),
+                         ("Airmass", "pneumatic batch of 1000")):
+        t1, t2 = times.get((model, 1), []), times.get((model, 2), [])
+        if not t1 or not t2:
+            continue
+        for threads, t in ((1, t1), (2, t2)):
+            lines.insert(lines.index("## Derived figures against the targets") - 1,
+                         f"| engine | `BM_{model}Batch1000/{threads}` ({len(t)} rounds) | "
+                         f"{median(t):.4g} ms | {min(t):.4g} ms | | |")
+        ratios = sorted(100 * a / (2 * b) for a, b in zip(t1, t2))
+        lines.append(f"| parallel efficiency, {label}, 2 threads: least t1 / (2 least t2) over "
+                     f"{len(t1)} rounds | {100 * min(t1) / (2 * min(t2)):.1f} % (speedup "
+                     f"{min(t1) / min(t2):.2f}x; per round: median {median(ratios):.1f} %, range "
+                     f"{ratios[0]:.1f}-{ratios[-1]:.1f} %) | >= 90 % (1.8x) |")
 pairs_path = os.path.join(out, "recorder_pairs.txt")
 if os.path.exists(pairs_path):
     pairs = [l.split() for l in open(pairs_path) if l.strip()]

@@ -20,14 +20,40 @@ const char* ToString(EvaluationStatus status) {
   return "unknown";
 }
 
-void Metrics::Add(std::string name, double value) {
-  RAILOPT_CHECK(Find(name) == nullptr, "metric reported twice: " + name);
-  items_.emplace_back(std::move(name), value);
+Metrics::Metrics(std::shared_ptr<const NameList> expected) : expected_(std::move(expected)) {
+  RAILOPT_CHECK(expected_ != nullptr, "Metrics: null name list");
+  values_.reserve(expected_->size());
+}
+
+std::shared_ptr<const Metrics::NameList> Metrics::MakeNameList(NameList names) {
+  for (size_t i = 0; i < names.size(); ++i) {
+    for (size_t j = 0; j < i; ++j)
+      RAILOPT_CHECK(names[i] != names[j], "metric name listed twice: " + names[i]);
+  }
+  return std::make_shared<const NameList>(std::move(names));
+}
+
+const std::string& Metrics::name(size_t i) const {
+  return own_names_.empty() ? (*expected_)[i] : own_names_[i];
+}
+
+void Metrics::Add(std::string_view name, double value) {
+  const size_t i = values_.size();
+  // The expected list has no repeats, so following it needs no duplicate check.
+  if (own_names_.empty() && expected_ != nullptr && i < expected_->size() &&
+      (*expected_)[i] == name) {
+    values_.push_back(value);
+    return;
+  }
+  RAILOPT_CHECK(Find(name) == nullptr, "metric reported twice: " + std::string(name));
+  if (own_names_.empty() && i > 0) own_names_.assign(expected_->begin(), expected_->begin() + i);
+  own_names_.emplace_back(name);
+  values_.push_back(value);
 }
 
 const double* Metrics::Find(std::string_view name) const {
-  for (const auto& [key, value] : items_) {
-    if (key == name) return &value;
+  for (size_t i = 0; i < values_.size(); ++i) {
+    if (this->name(i) == name) return &values_[i];
   }
   return nullptr;
 }
@@ -39,9 +65,9 @@ double Metrics::Get(std::string_view name) const {
 }
 
 bool Metrics::AllFinite(std::string* first_bad) const {
-  for (const auto& [key, value] : items_) {
-    if (!std::isfinite(value)) {
-      if (first_bad) *first_bad = key;
+  for (size_t i = 0; i < values_.size(); ++i) {
+    if (!std::isfinite(values_[i])) {
+      if (first_bad) *first_bad = name(i);
       return false;
     }
   }

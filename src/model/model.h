@@ -44,17 +44,71 @@ struct Table {
 };
 
 // Metrics in the order the model reports them. Names carry units.
+//
+// A model that reports the same names in the same order on every evaluation
+// passes that list (its metric_names()) to the constructor: while the Add()
+// calls follow it, the names are shared, not copied, so an evaluation's
+// metrics cost one vector of values and no string allocation, and releasing a
+// batch of results (on the thread that gathers them, after the parallel
+// loop) frees one block per result. An Add() that departs from the list is
+// still correct: from there on the names are owned.
 class Metrics {
  public:
-  void Add(std::string name, double value);
-  const std::vector<std::pair<std::string, double>>& items() const { return items_; }
+  using NameList = std::vector<std::string>;
+  Metrics() = default;
+  // `expected` must not repeat a name (checked: internal invariant).
+  explicit Metrics(std::shared_ptr<const NameList> expected);
+  static std::shared_ptr<const NameList> MakeNameList(NameList names);
+
+  void Add(std::string_view name, double value);
+  size_t size() const { return values_.size(); }
+  bool empty() const { return values_.empty(); }
+  const std::string& name(size_t i) const;
+  double value(size_t i) const { return values_[i]; }
+  const std::vector<double>& values() const { return values_; }
+  // True while every Add() has followed the list given to the constructor.
+  bool shares_names() const { return expected_ != nullptr && own_names_.empty(); }
+
+  // for (const auto& [name, value] : metrics.items())
+  class ItemRange {
+   public:
+    class Iterator {
+     public:
+      Iterator(const Metrics* m, size_t i) : m_(m), i_(i) {}
+      std::pair<const std::string&, double> operator*() const {
+        return {m_->name(i_), m_->value(i_)};
+      }
+      Iterator& operator++() {
+        ++i_;
+        return *this;
+      }
+      bool operator!=(const Iterator& other) const { return i_ != other.i_; }
+
+     private:
+      const Metrics* m_;
+      size_t i_;
+    };
+    explicit ItemRange(const Metrics* m) : m_(m) {}
+    Iterator begin() const { return {m_, 0}; }
+    Iterator end() const { return {m_, m_->size()}; }
+    size_t size() const { return m_->size(); }
+
+   private:
+    const Metrics* m_;
+  };
+  ItemRange items() const { return ItemRange(this); }
+
   // nullptr if absent.
   const double* Find(std::string_view name) const;
   double Get(std::string_view name) const;  // checks presence (internal invariant)
   bool AllFinite(std::string* first_bad) const;
 
  private:
-  std::vector<std::pair<std::string, double>> items_;
+  // The first values_.size() names are expected_'s while own_names_ is empty;
+  // after a departure own_names_ holds them all.
+  std::shared_ptr<const NameList> expected_;
+  NameList own_names_;
+  std::vector<double> values_;
 };
 
 struct Evaluation {

@@ -127,6 +127,10 @@ class AirmassModel final : public Model {
       return Evaluation::Failure(status, r.reason);
     }
     Evaluation e;
+    // Every evaluation reports kMetricNames in order: the names are shared.
+    static const auto kNames =
+        Metrics::MakeNameList({std::begin(kMetricNames), std::end(kMetricNames)});
+    e.metrics = Metrics(kNames);
     Metrics& m = e.metrics;
     m.Add("rms_displacement_in", r.carbody_displacement.Rms());
     m.Add("mean_displacement_in", r.carbody_displacement.Mean());

@@ -420,6 +420,10 @@ Evaluation VehicleModel::EvaluateDesign(const VehicleDesign& d, const Evaluation
   if (s.status != EvaluationStatus::kOk) return Evaluation::Failure(s.status, s.reason);
 
   Evaluation ev;
+  // Every evaluation reports kVehicleMetrics in order: the names are shared.
+  static const auto kNames =
+      Metrics::MakeNameList({std::begin(kVehicleMetrics), std::end(kVehicleMetrics)});
+  ev.metrics = Metrics(kNames);
   Metrics& mt = ev.metrics;
   const double rf = Rms(f, s.front_actuator_force_lb), rr = Rms(f, s.rear_actuator_force_lb);
   const double vf = Rms(f, s.front_actuator_velocity_ft_s),

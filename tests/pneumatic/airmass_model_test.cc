@@ -57,6 +57,8 @@ TEST(AirmassModelTest, EvaluatesWithTraceAndEveryDeclaredMetric) {
   for (const std::string& name : model->metric_names()) {
     EXPECT_NE(e.metrics.Find(name), nullptr) << name;
   }
+  // Reported in the declared order, so no name was copied.
+  EXPECT_TRUE(e.metrics.shares_names());
   ASSERT_EQ(e.tables.size(), 1u);
   EXPECT_EQ(e.tables[0].name, "trace");
   EXPECT_EQ(e.tables[0].columns[0], "time_s");

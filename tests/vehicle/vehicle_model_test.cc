@@ -77,7 +77,9 @@ TEST(VehicleModelTest, MetricsMatchDeclaredNamesAndAreFinite) {
   ASSERT_TRUE(ev.ok()) << ev.reason;
   const std::vector<std::string> names = model.metric_names();
   ASSERT_EQ(ev.metrics.items().size(), names.size());
-  for (size_t i = 0; i < names.size(); ++i) EXPECT_EQ(ev.metrics.items()[i].first, names[i]);
+  for (size_t i = 0; i < names.size(); ++i) EXPECT_EQ(ev.metrics.name(i), names[i]);
+  // Reported in the declared order, so no name was copied.
+  EXPECT_TRUE(ev.metrics.shares_names());
   std::string bad;
   EXPECT_TRUE(ev.metrics.AllFinite(&bad)) << bad;
   ASSERT_EQ(ev.tables.size(), 2u);
