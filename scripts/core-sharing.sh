@@ -38,6 +38,28 @@ for measured in vehicle pneumatic; do
     rows+=("| $measured | $load | $(printf '%.1f' "$alone") ms | $(printf '%.1f' "$with") ms | $(python3 -c "print(f'{100 * ($with / $alone - 1):+.1f} %')") |")
   done
 done
+# Threads against processes: the same 2000 evaluations as one 2-thread batch
+# (t2 per 1000) and as two 1-thread processes pinned to cores 0 and 1 at the
+# same time (a, b per 1000). Their ratio (a + b) / 2 / (2 t2) is the share of
+# two independent processes' throughput that the threaded engine delivers: the
+# loss that sharing one address space (heap, OpenMP, cache lines) adds to the
+# hardware's.
+mean_ms() {  # mean_ms LAUNCHER... : the benchmark's real time (ms) over >= 2 s
+  "$@" --benchmark_min_time=2 --benchmark_format=json 2>/dev/null |
+    python3 -c "import json,sys; print(json.load(sys.stdin)['benchmarks'][0]['real_time'])"
+}
+rounds=${RAILOPT_SHARING_ROUNDS:-6}
+thread_rows=()
+for i in $(seq 1 "$rounds"); do
+  t2=$(mean_ms "$bench" --benchmark_filter='BM_VehicleBatch1000/2/')
+  tmp=$(mktemp)
+  mean_ms taskset -c 0 "$bench" --benchmark_filter="$vehicle" > "$tmp" &
+  b=$(mean_ms taskset -c "$last" "$bench" --benchmark_filter="$vehicle")
+  wait
+  a=$(cat "$tmp")
+  rm -f "$tmp"
+  thread_rows+=("| $i | $(printf '%.1f' "$t2") ms | $(printf '%.1f' "$a") ms / $(printf '%.1f' "$b") ms | $(python3 -c "print(f'{100 * ($a + $b) / 2 / (2 * $t2):.1f} %')") |")
+done
 {
   echo "# Core sharing on this machine"
   echo
@@ -50,5 +72,17 @@ done
   echo "| measured batch | second process on core 0 | alone | beside it | slowdown |"
   echo "|---|---|---:|---:|---:|"
   printf '%s\n' "${rows[@]}"
+  echo
+  echo "## Two threads against two processes (vehicle batch)"
+  echo
+  echo "Each round: one 2-thread batch (t2, per 1000 evaluations), then two 1-thread processes at"
+  echo "once, pinned to core 0 and core $last (a, b). Throughput of the threads relative to the"
+  echo "processes: ((a + b) / 2) / (2 t2). Below 100 %: the loss that one shared address space adds"
+  echo "to the hardware's; the 2-thread efficiency t1 / (2 t2) is the product of this and the"
+  echo "co-run factor above."
+  echo
+  echo "| round | 2-thread batch t2 | processes a / b | threads / processes |"
+  echo "|---:|---:|---:|---:|"
+  printf '%s\n' "${thread_rows[@]}"
 } > results/core-sharing.md
 cat results/core-sharing.md
