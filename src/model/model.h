@@ -62,7 +62,6 @@ class Metrics {
 
   void Add(std::string_view name, double value);
   size_t size() const { return values_.size(); }
-  bool empty() const { return values_.empty(); }
   const std::string& name(size_t i) const;
   double value(size_t i) const { return values_[i]; }
   const std::vector<double>& values() const { return values_; }

@@ -46,6 +46,14 @@ const char* const kMetricNames[] = {"rms_displacement_in",
                                     "integrator_rejected_steps_count",
                                     "rhs_evaluations_count"};
 
+// The declared metric list, shared by every evaluation's Metrics (they report
+// it in this order).
+const std::shared_ptr<const Metrics::NameList>& MetricNames() {
+  static const auto names =
+      Metrics::MakeNameList({std::begin(kMetricNames), std::end(kMetricNames)});
+  return names;
+}
+
 ParameterSchema BuildSchema() {
   ParameterSchema s;
   s.Add(Spec::Choice("actuator.mode", {"passive", "ideal", "pneumatic"}, "pneumatic",
@@ -99,9 +107,7 @@ class AirmassModel final : public Model {
   }
   const ParameterSchema& schema() const override { return schema_; }
   ThreadSafety thread_safety() const override { return ThreadSafety::kConstant; }
-  std::vector<std::string> metric_names() const override {
-    return {std::begin(kMetricNames), std::end(kMetricNames)};
-  }
+  std::vector<std::string> metric_names() const override { return *MetricNames(); }
   void Validate(const ParameterSet& p) const override {
     internal::ValidateCommon(p);
     if (p.Choice("actuator.mode") == "ideal" &&
@@ -127,10 +133,7 @@ class AirmassModel final : public Model {
       return Evaluation::Failure(status, r.reason);
     }
     Evaluation e;
-    // Every evaluation reports kMetricNames in order: the names are shared.
-    static const auto kNames =
-        Metrics::MakeNameList({std::begin(kMetricNames), std::end(kMetricNames)});
-    e.metrics = Metrics(kNames);
+    e.metrics = Metrics(MetricNames());  // reported in the declared order
     Metrics& m = e.metrics;
     m.Add("rms_displacement_in", r.carbody_displacement.Rms());
     m.Add("mean_displacement_in", r.carbody_displacement.Mean());

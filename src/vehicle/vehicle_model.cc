@@ -146,6 +146,14 @@ const char* const kVehicleMetrics[] = {
     "sperling_wz_lateral_rear",
 };
 
+// The declared metric list, shared by every evaluation's Metrics (they report
+// it in this order).
+const std::shared_ptr<const Metrics::NameList>& VehicleMetricNames() {
+  static const auto names =
+      Metrics::MakeNameList({std::begin(kVehicleMetrics), std::end(kVehicleMetrics)});
+  return names;
+}
+
 // Largest ratio of a 1/3-octave band rms (1..80 Hz, the 1974 standard's range)
 // to the ISO 2631 1974 horizontal reduced-comfort boundary for `hours`.
 double IsoBandRatio(const ride::Spectrum& accel_in_s2, double hours) {
@@ -397,9 +405,7 @@ std::string_view VehicleModel::description() const {
          "App. A/B): ride, stroke, actuator force and power, critical speed, ride indices";
 }
 
-std::vector<std::string> VehicleModel::metric_names() const {
-  return {std::begin(kVehicleMetrics), std::end(kVehicleMetrics)};
-}
+std::vector<std::string> VehicleModel::metric_names() const { return *VehicleMetricNames(); }
 
 void VehicleModel::Validate(const ParameterSet& ps) const { ValidateCommon(ps); }
 
@@ -420,10 +426,7 @@ Evaluation VehicleModel::EvaluateDesign(const VehicleDesign& d, const Evaluation
   if (s.status != EvaluationStatus::kOk) return Evaluation::Failure(s.status, s.reason);
 
   Evaluation ev;
-  // Every evaluation reports kVehicleMetrics in order: the names are shared.
-  static const auto kNames =
-      Metrics::MakeNameList({std::begin(kVehicleMetrics), std::end(kVehicleMetrics)});
-  ev.metrics = Metrics(kNames);
+  ev.metrics = Metrics(VehicleMetricNames());  // reported in the declared order
   Metrics& mt = ev.metrics;
   const double rf = Rms(f, s.front_actuator_force_lb), rr = Rms(f, s.rear_actuator_force_lb);
   const double vf = Rms(f, s.front_actuator_velocity_ft_s),
