@@ -178,6 +178,14 @@ bool StudyResult::success() const {
   return true;
 }
 
+bool StudyResult::record_complete() const { return !summary.contains("recorder_error"); }
+
+ExitCode StudyExitCode(const StudyResult& result, bool interrupted) {
+  if (interrupted) return kExitInterrupted;
+  if (!result.record_complete()) return kExitRecordIncomplete;
+  return result.success() ? kExitSuccess : kExitFailedCase;
+}
+
 StudyResult RunStudy(const std::string& path, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const std::string kind = StudyKind(path);

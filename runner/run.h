@@ -65,7 +65,27 @@ struct StudyResult {
   bool goal_met = true;
   // All cases evaluated without failure and every asserted expectation within tolerance.
   bool success() const;
+  // False when the case recorder stopped during the study (a full disk, a folder
+  // removed under it): summary["recorder_error"] says why, and the database
+  // holds only the cases committed before it stopped.
+  bool record_complete() const;
 };
+
+// Exit codes of `railopt` (docs/cli.md). A script that runs studies overnight
+// tells the outcomes apart by these alone.
+enum ExitCode : int {
+  kExitSuccess = 0,
+  kExitFailedCase = 1,        // a case failed, a thesis figure is off, no feasible point
+  kExitBadInput = 2,          // file, key or line named on stderr
+  kExitUnexpected = 3,        // a bug
+  kExitRecordIncomplete = 4,  // the result is printed, but the case database is incomplete
+  kExitInterrupted = 130,     // SIGINT/SIGTERM; `railopt resume DIR` continues
+};
+
+// The exit code for a study that ran to its end (or was interrupted). An
+// interruption comes first, then an incomplete record (the one outcome a
+// rerun cannot reconstruct from the database), then the study's own success.
+ExitCode StudyExitCode(const StudyResult& result, bool interrupted);
 
 // Evaluates one resolved model (the building block of every study kind).
 CaseResult EvaluateCase(const std::string& name, const ResolvedModel& resolved,

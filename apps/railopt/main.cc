@@ -1,8 +1,5 @@
 // railopt command line. Parses arguments and calls the study runner; holds no
-// logic of its own. Exit codes: 0 success; 1 the study ran but a case failed, a
-// thesis figure fell outside its tolerance or an optimizer found no feasible
-// point; 2 bad input (file, key, line named on stderr); 3 an unexpected error;
-// 130 interrupted (the recorder keeps what was evaluated: `railopt resume DIR`).
+// logic of its own. Exit codes: runner::ExitCode (runner/run.h, docs/cli.md).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -19,11 +16,6 @@
 #include "runner/study_file.h"
 
 namespace {
-
-constexpr int kExitFailedCase = 1;
-constexpr int kExitBadInput = 2;
-constexpr int kExitUnexpected = 3;
-constexpr int kExitInterrupted = 130;
 
 std::vector<railopt::runner::Assignment> Overrides(const std::vector<std::string>& sets) {
   std::vector<railopt::runner::Assignment> overrides;
@@ -55,8 +47,7 @@ int Report(const railopt::runner::StudyResult& result, const std::string& out_di
   } else {
     std::cout << railopt::runner::HumanReport(result);
   }
-  if (railopt::runner::StopRequested()) return kExitInterrupted;
-  return result.success() ? 0 : kExitFailedCase;
+  return railopt::runner::StudyExitCode(result, railopt::runner::StopRequested());
 }
 
 }  // namespace
@@ -123,23 +114,23 @@ int main(int argc, char** argv) {
         const auto model = railopt::runner::MakeModel(name);
         std::printf("%-22s %s\n", name.c_str(), std::string(model->description()).c_str());
       }
-      return 0;
+      return railopt::runner::kExitSuccess;
     }
     if (keys->parsed()) {
       const auto study = railopt::runner::LoadModelStudy(study_path);
       const auto resolved = railopt::runner::Resolve(study, Overrides(sets));
       std::cout << railopt::runner::KeysListing(resolved);
-      return 0;
+      return railopt::runner::kExitSuccess;
     }
     if (report->parsed()) {
       railopt::runner::WriteReport(directory, railopt::runner::ReportOptions{});
       std::cerr << "railopt: wrote " << directory << "/report.html\n";
-      return 0;
+      return railopt::runner::kExitSuccess;
     }
     if (cases->parsed()) {
       const auto reader = railopt::runner::CaseReader::Open(directory);
       std::cout << railopt::runner::CasesTable(reader->Cases(where), csv);
-      return 0;
+      return railopt::runner::kExitSuccess;
     }
     railopt::runner::InstallStopHandlers();
     railopt::runner::RunOptions options;
@@ -167,9 +158,9 @@ int main(int argc, char** argv) {
                   "railopt run " + study_path + (out_dir.empty() ? "" : " --out " + out_dir), json);
   } catch (const railopt::UserError& error) {
     std::cerr << "railopt: error: " << error.what() << "\n";
-    return kExitBadInput;
+    return railopt::runner::kExitBadInput;
   } catch (const std::exception& error) {
     std::cerr << "railopt: unexpected error: " << error.what() << "\n";
-    return kExitUnexpected;
+    return railopt::runner::kExitUnexpected;
   }
 }

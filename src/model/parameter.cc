@@ -178,7 +178,7 @@ void ParameterSchema::Add(ParameterSpec spec) {
   specs_.push_back(std::move(spec));
 }
 
-const ParameterSpec* ParameterSchema::Find(const std::string& key) const {
+const ParameterSpec* ParameterSchema::Find(std::string_view key) const {
   const auto it = index_.find(key);
   return it == index_.end() ? nullptr : &specs_[it->second];
 }
@@ -190,9 +190,9 @@ ParameterSet::ParameterSet(const ParameterSchema* schema) : schema_(schema) {
   sources_.resize(values_.size());
 }
 
-size_t ParameterSet::IndexOf(const std::string& key) const {
+size_t ParameterSet::IndexOf(std::string_view key) const {
   const ParameterSpec* spec = schema_->Find(key);
-  RAILOPT_CHECK(spec != nullptr, "model asked for undeclared parameter " + key);
+  RAILOPT_CHECK(spec != nullptr, "model asked for undeclared parameter " + std::string(key));
   return static_cast<size_t>(spec - schema_->specs().data());
 }
 
@@ -214,44 +214,46 @@ void ParameterSet::Set(const std::string& key, const ParameterValue& value,
   sources_[index] = where;
 }
 
-double ParameterSet::Real(const std::string& key) const {
+double ParameterSet::Real(std::string_view key) const {
   const auto& value = values_[IndexOf(key)];
   if (const auto* integer = std::get_if<std::int64_t>(&value)) {
     return static_cast<double>(*integer);
   }
-  RAILOPT_CHECK(std::holds_alternative<double>(value), key + " is not a real parameter");
+  RAILOPT_CHECK(std::holds_alternative<double>(value),
+                std::string(key) + " is not a real parameter");
   return std::get<double>(value);
 }
 
-std::int64_t ParameterSet::Integer(const std::string& key) const {
+std::int64_t ParameterSet::Integer(std::string_view key) const {
   const auto& value = values_[IndexOf(key)];
-  RAILOPT_CHECK(std::holds_alternative<std::int64_t>(value), key + " is not an integer parameter");
+  RAILOPT_CHECK(std::holds_alternative<std::int64_t>(value),
+                std::string(key) + " is not an integer parameter");
   return std::get<std::int64_t>(value);
 }
 
-bool ParameterSet::Flag(const std::string& key) const {
+bool ParameterSet::Flag(std::string_view key) const {
   const auto& value = values_[IndexOf(key)];
-  RAILOPT_CHECK(std::holds_alternative<bool>(value), key + " is not a flag");
+  RAILOPT_CHECK(std::holds_alternative<bool>(value), std::string(key) + " is not a flag");
   return std::get<bool>(value);
 }
 
-const std::string& ParameterSet::Choice(const std::string& key) const {
+const std::string& ParameterSet::Choice(std::string_view key) const {
   const auto& value = values_[IndexOf(key)];
-  RAILOPT_CHECK(std::holds_alternative<std::string>(value), key + " is not a choice");
+  RAILOPT_CHECK(std::holds_alternative<std::string>(value), std::string(key) + " is not a choice");
   return std::get<std::string>(value);
 }
 
-const std::string& ParameterSet::Path(const std::string& key) const {
+const std::string& ParameterSet::Path(std::string_view key) const {
   const auto& value = values_[IndexOf(key)];
-  RAILOPT_CHECK(std::holds_alternative<std::string>(value), key + " is not a path");
+  RAILOPT_CHECK(std::holds_alternative<std::string>(value), std::string(key) + " is not a path");
   return std::get<std::string>(value);
 }
 
-const ParameterValue& ParameterSet::Value(const std::string& key) const {
+const ParameterValue& ParameterSet::Value(std::string_view key) const {
   return values_[IndexOf(key)];
 }
 
-const SourceLocation& ParameterSet::Source(const std::string& key) const {
+const SourceLocation& ParameterSet::Source(std::string_view key) const {
   return sources_[IndexOf(key)];
 }
 

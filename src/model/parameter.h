@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -66,12 +67,14 @@ class ParameterSchema {
   explicit ParameterSchema(std::vector<ParameterSpec> specs);
 
   void Add(ParameterSpec spec);
-  const ParameterSpec* Find(const std::string& key) const;
+  // Lookup by a string_view: the evaluation path asks with literals, and no
+  // temporary std::string (a heap block for keys over 15 characters) is built.
+  const ParameterSpec* Find(std::string_view key) const;
   const std::vector<ParameterSpec>& specs() const { return specs_; }
 
  private:
   std::vector<ParameterSpec> specs_;
-  std::map<std::string, size_t> index_;
+  std::map<std::string, size_t, std::less<>> index_;  // transparent: string_view lookup
 };
 
 // Values of every parameter of a schema for one evaluation: defaults first, then
@@ -86,19 +89,19 @@ class ParameterSet {
   // of range. An integer is accepted for a real parameter.
   void Set(const std::string& key, const ParameterValue& value, const SourceLocation& where);
 
-  double Real(const std::string& key) const;
-  std::int64_t Integer(const std::string& key) const;
-  bool Flag(const std::string& key) const;
-  const std::string& Choice(const std::string& key) const;
-  const std::string& Path(const std::string& key) const;  // "" when not set
-  const ParameterValue& Value(const std::string& key) const;
+  double Real(std::string_view key) const;
+  std::int64_t Integer(std::string_view key) const;
+  bool Flag(std::string_view key) const;
+  const std::string& Choice(std::string_view key) const;
+  const std::string& Path(std::string_view key) const;  // "" when not set
+  const ParameterValue& Value(std::string_view key) const;
   // Where the value came from; empty file for a default.
-  const SourceLocation& Source(const std::string& key) const;
+  const SourceLocation& Source(std::string_view key) const;
 
   const ParameterSchema& schema() const { return *schema_; }
 
  private:
-  size_t IndexOf(const std::string& key) const;
+  size_t IndexOf(std::string_view key) const;
 
   const ParameterSchema* schema_;
   std::vector<ParameterValue> values_;

@@ -37,6 +37,7 @@ std::vector<double> FrequencyGrid::Build() const {
   auto segment = [](double lo, double hi, double ppd, std::vector<double>* f) {
     const double decades = std::log10(hi / lo);
     const int n = std::max(1, static_cast<int>(std::ceil(decades * ppd)));
+    f->reserve(f->size() + static_cast<size_t>(n) + 1);  // one block per segment, not ~9
     for (int i = f->empty() ? 0 : 1; i <= n; ++i)
       f->push_back(lo * std::pow(10.0, decades * i / n));
   };

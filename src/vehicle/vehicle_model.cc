@@ -1,9 +1,12 @@
 #include "vehicle/vehicle_model.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "core/error.h"
 #include "core/units.h"
@@ -103,6 +106,18 @@ const VehicleKey kVehicleKeys[] = {
 
 double In(double v, const char* unit) {
   return std::string(unit).empty() ? v : units::ToInternal(v, unit);
+}
+
+// Internal units per study-file unit of each kVehicleKeys entry, parsed once:
+// parsing ~60 unit strings per design was ~3 % of an evaluation's instructions.
+// Every unit here is a pure factor (units::Unit has no offset).
+const std::array<double, std::size(kVehicleKeys)>& VehicleKeyFactors() {
+  static const auto factors = [] {
+    std::array<double, std::size(kVehicleKeys)> f{};
+    for (size_t i = 0; i < f.size(); ++i) f[i] = In(1.0, kVehicleKeys[i].unit);
+    return f;
+  }();
+  return factors;
 }
 
 // Metric and table helpers.
@@ -287,13 +302,17 @@ ParameterSchema VehicleSchema() {
 
 VehicleDesign DesignFromParameters(const ParameterSet& ps) {
   VehicleDesign d;
-  for (const VehicleKey& k : kVehicleKeys) d.vehicle.*(k.field) = In(ps.Real(k.key), k.unit);
-  d.speed_in_per_s = In(ps.Real("operation.speed_mph"), "mph");
+  const auto& factors = VehicleKeyFactors();
+  for (size_t i = 0; i < factors.size(); ++i)
+    d.vehicle.*(kVehicleKeys[i].field) = factors[i] * ps.Real(kVehicleKeys[i].key);
+  static const double in_per_s_per_mph = In(1.0, "mph");
+  static const double cv_factor = In(1.0, "lb-s/ft"), ca_factor = In(1.0, "lb-s^2/ft");
+  d.speed_in_per_s = in_per_s_per_mph * ps.Real("operation.speed_mph");
   d.track_class = static_cast<int>(ps.Integer("track.class"));
   d.track_scale = ps.Real("track.scale");
   d.local_control = ps.Choice("control.law") == "local";
-  d.cv = In(ps.Real("control.cv"), "lb-s/ft");
-  d.ca = In(ps.Real("control.ca"), "lb-s^2/ft");
+  d.cv = cv_factor * ps.Real("control.cv");
+  d.ca = ca_factor * ps.Real("control.ca");
   if (ps.Choice("track.kind") == "measured")
     d.measured_track.push_back(
         track::TabulatedSpatialPsd::FromCsv(RequiredPath(ps, "track.file", "track.kind")));
@@ -376,8 +395,9 @@ VehicleSpectra ComputeVehicleSpectra(const VehicleDesign& d, const std::vector<d
     return out;
   }
   const double g2 = units::kStandardGravity * units::kStandardGravity;
+  // psd is not read again: its vectors move into `out` (no copies).
   auto scaled = [&](Output o, double s) {
-    std::vector<double> v = psd.psd[o];
+    std::vector<double> v = std::move(psd.psd[o]);
     for (double& x : v) x *= s;
     return v;
   };
@@ -385,10 +405,10 @@ VehicleSpectra ComputeVehicleSpectra(const VehicleDesign& d, const std::vector<d
   out.front_accel_g = scaled(kFrontAccel, 1.0 / g2);
   out.rear_accel_g = scaled(kRearAccel, 1.0 / g2);
   out.cg_accel_g = scaled(kCgAccel, 1.0 / g2);
-  out.yaw_accel_rad_s2 = psd.psd[kYawAccel];
-  out.roll_accel_rad_s2 = psd.psd[kRollAccel];
-  out.front_stroke_in = psd.psd[kFrontStroke];
-  out.rear_stroke_in = psd.psd[kRearStroke];
+  out.yaw_accel_rad_s2 = std::move(psd.psd[kYawAccel]);
+  out.roll_accel_rad_s2 = std::move(psd.psd[kRollAccel]);
+  out.front_stroke_in = std::move(psd.psd[kFrontStroke]);
+  out.rear_stroke_in = std::move(psd.psd[kRearStroke]);
   out.front_actuator_force_lb = scaled(kFrontForce, 0.25);  // two actuators per truck
   out.rear_actuator_force_lb = scaled(kRearForce, 0.25);
   out.front_actuator_velocity_ft_s = scaled(kFrontStrokeRate, 1.0 / 144.0);
