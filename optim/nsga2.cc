@@ -7,6 +7,8 @@
 #include <numeric>
 #include <random>
 #include <sstream>
+#include <unordered_map>
+#include <utility>
 
 #include "core/error.h"
 #include "optim/batch_evaluator.h"
@@ -275,9 +277,17 @@ ParetoSummary Nsga2::Run() {
   std::vector<FitnessResult> archive_results;
   size_t next_index = 0;  // global index of the next evaluation
 
+  // Every design evaluated in this run, by its exact bits (problem
+  // coordinates), with its result: what reuse_repeated_designs answers from.
+  std::unordered_map<std::string, FitnessResult> evaluated;
+  auto key_of = [](const std::vector<double>& x) {
+    return std::string(reinterpret_cast<const char*>(x.data()), x.size() * sizeof(double));
+  };
+
   // Evaluates one generation's points: evaluations already in the record are
-  // taken from it (after checking that the record made the same point), the
-  // rest are computed as one batch.
+  // taken from it (after checking that the record made the same point), repeats
+  // of a design evaluated before (or earlier in this batch) from that result,
+  // the rest are computed as one batch.
   auto evaluate = [&](const std::vector<std::vector<double>>& units) {
     std::vector<std::vector<double>> xs;
     xs.reserve(units.size());
@@ -285,6 +295,9 @@ ParetoSummary Nsga2::Run() {
     std::vector<FitnessResult> results(units.size());
     std::vector<std::vector<double>> fresh_points;
     std::vector<size_t> fresh_slots;
+    std::vector<size_t> computed_slots;                   // of fresh_points: computed, not repeats
+    std::vector<std::pair<size_t, size_t>> repeats;       // (slot, slot it repeats)
+    std::unordered_map<std::string, size_t> batch_first;  // key -> first fresh slot
     for (size_t j = 0; j < units.size(); ++j) {
       const size_t k = next_index + j;
       if (k < record_.points.size()) {
@@ -304,20 +317,48 @@ ParetoSummary Nsga2::Run() {
         results[j] = record_.results[k];
         ++summary.reused_evaluations;
       } else {
-        fresh_points.push_back(xs[j]);
         fresh_slots.push_back(j);
+        if (options_.reuse_repeated_designs) {
+          const std::string key = key_of(xs[j]);
+          if (const auto it = evaluated.find(key); it != evaluated.end()) {
+            results[j] = it->second;
+            ++summary.repeated_evaluations;
+            continue;
+          }
+          if (const auto [it, inserted] = batch_first.emplace(key, j); !inserted) {
+            repeats.emplace_back(j, it->second);
+            ++summary.repeated_evaluations;
+            continue;
+          }
+        }
+        computed_slots.push_back(j);
+        fresh_points.push_back(xs[j]);
       }
     }
-    if (!fresh_points.empty()) {
-      auto fresh = evaluator.Evaluate(fresh_points);
-      for (size_t f = 0; f < fresh.size(); ++f) {
-        if (fresh[f].ok) {
-          RAILOPT_CHECK(fresh[f].objectives.size() == m,
+    if (!fresh_slots.empty()) {
+      auto computed = evaluator.Evaluate(fresh_points);
+      for (size_t f = 0; f < computed.size(); ++f) {
+        if (computed[f].ok) {
+          RAILOPT_CHECK(computed[f].objectives.size() == m,
                         "a multi-objective problem must fill objective_count() objectives");
         }
-        results[fresh_slots[f]] = fresh[f];
+        results[computed_slots[f]] = std::move(computed[f]);
       }
-      if (callback_) callback_(fresh_points, fresh);
+      for (const auto& [slot, first] : repeats) results[slot] = results[first];
+      // The callback sees every evaluation not taken from the record, repeats
+      // included, in evaluation order: as without reuse.
+      if (callback_) {
+        std::vector<std::vector<double>> points;
+        std::vector<FitnessResult> given;
+        for (size_t slot : fresh_slots) {
+          points.push_back(xs[slot]);
+          given.push_back(results[slot]);
+        }
+        callback_(points, given);
+      }
+    }
+    if (options_.reuse_repeated_designs) {
+      for (size_t j = 0; j < units.size(); ++j) evaluated.try_emplace(key_of(xs[j]), results[j]);
     }
     next_index += units.size();
     summary.evaluations += static_cast<int>(units.size());

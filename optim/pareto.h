@@ -94,6 +94,10 @@ struct ParetoSummary {
   std::string message;
   int evaluations = 0;         // problem evaluations in this run, reused ones included
   int reused_evaluations = 0;  // taken from a resume record instead of computed
+  // Repeats of a design already evaluated in this run, answered from that
+  // evaluation (NSGA-II: Nsga2Options::reuse_repeated_designs); counted in
+  // `evaluations`, not computed again.
+  int repeated_evaluations = 0;
   int failed_evaluations = 0;  // ok = false
   int generations = 0;         // NSGA-II generations (initial population included); subproblems
   double wall_time_s = 0.0;

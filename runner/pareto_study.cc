@@ -187,6 +187,7 @@ StudyResult RunPareto(const std::string& path, const RunOptions& options) {
   result.summary = {
       {"evaluations", summary.evaluations},
       {"failed_evaluations", summary.failed_evaluations},
+      {"repeated_evaluations", summary.repeated_evaluations},
       {"replayed_evaluations", recording.monitor->replayed.load()},
       {"method", method},
       {"algorithm", summary.algorithm},

@@ -45,7 +45,7 @@ TEST(Nsga2, Zdt1ReachesNinetyNinePercentOfTheTrueHypervolume) {
   EXPECT_EQ(summary.termination, ParetoTermination::kBudgetExhausted) << summary.BriefReport();
   EXPECT_EQ(summary.evaluations, 25000);
   EXPECT_EQ(summary.generations, 250);
-  EXPECT_EQ(problem.evaluations(), 25000);
+  EXPECT_EQ(problem.evaluations() + summary.repeated_evaluations, 25000);  // repeats not computed
   EXPECT_EQ(summary.failed_evaluations, 0);
   EXPECT_LE(summary.front.size(), 100u);
   ExpectNonDominated(summary.front);
@@ -295,10 +295,57 @@ TEST(Nsga2, ResumeFromAPartialRecordEqualsTheUninterruptedRun) {
     EXPECT_EQ(summary.reused_evaluations, static_cast<int>(kept));
     EXPECT_EQ(summary.failed_evaluations, uninterrupted.failed_evaluations);
     // Nothing recomputed, nothing lost, nothing recorded twice.
-    EXPECT_EQ(problem.evaluations(), static_cast<long>(2000 - kept)) << kept;
+    EXPECT_EQ(problem.evaluations() + summary.repeated_evaluations, static_cast<long>(2000 - kept))
+        << kept;
     ASSERT_EQ(appended.points.size(), 2000u) << kept;
     EXPECT_EQ(appended.points, full.points) << kept;
   }
+}
+
+// A child that repeats an evaluated design takes that result: the model is
+// called less, and nothing else changes (front, counts, failures, and the
+// evaluations the callback sees, repeats included and in order).
+TEST(Nsga2, RepeatedDesignsAreNotComputedAgainAndChangeNothingElse) {
+  Nsga2Options options;
+  options.population = 40;
+  options.max_evaluations = 2000;
+  options.seed = 5;
+  options.reference_point = {1.1, 1.1};
+  options.threads = 2;
+  options.crossover_probability = 0.5;  // more copied parents: more repeats
+  auto run = [&options](bool reuse, EvaluationRecord* seen, long* computed) {
+    options.reuse_repeated_designs = reuse;
+    Zdt1 problem(10, 0.6, 0.65, 2.0);  // with failures, so failed repeats are reused too
+    Nsga2 nsga2(problem, options);
+    nsga2.set_callback([seen](const auto& points, const auto& results) {
+      seen->points.insert(seen->points.end(), points.begin(), points.end());
+      seen->results.insert(seen->results.end(), results.begin(), results.end());
+    });
+    const auto summary = nsga2.Run();
+    *computed = problem.evaluations();
+    return summary;
+  };
+  EvaluationRecord with_reuse, without_reuse;
+  long computed_with = 0, computed_without = 0;
+  const auto a = run(true, &with_reuse, &computed_with);
+  const auto b = run(false, &without_reuse, &computed_without);
+  ExpectSameFront(a, b);
+  EXPECT_EQ(a.evaluations, 2000);
+  EXPECT_EQ(b.evaluations, 2000);
+  EXPECT_EQ(a.failed_evaluations, b.failed_evaluations);
+  EXPECT_GT(a.failed_evaluations, 0);
+  EXPECT_EQ(b.repeated_evaluations, 0);
+  EXPECT_GT(a.repeated_evaluations, 0) << "this setup copies parents unchanged";
+  EXPECT_EQ(computed_without, 2000);
+  EXPECT_EQ(computed_with + a.repeated_evaluations, 2000);
+  ASSERT_EQ(with_reuse.points, without_reuse.points);
+  ASSERT_EQ(with_reuse.results.size(), without_reuse.results.size());
+  for (size_t k = 0; k < with_reuse.results.size(); ++k) {
+    EXPECT_EQ(with_reuse.results[k].ok, without_reuse.results[k].ok) << k;
+    EXPECT_EQ(with_reuse.results[k].objectives, without_reuse.results[k].objectives) << k;
+  }
+  EXPECT_NE(a.BriefReport().find("repeated designs not computed again"), std::string::npos)
+      << a.BriefReport();
 }
 
 TEST(Nsga2, ResumeRefusesARecordOfAnotherRun) {
