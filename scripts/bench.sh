@@ -19,6 +19,19 @@ run() {  # run NAME BINARY "LAUNCHER" [BENCHMARK ARGUMENTS...]
   $launcher "$binary" "$@" --benchmark_format=json --benchmark_out="$out/$name.json" \
     --benchmark_out_format=json > /dev/null
 }
+# The host's state at the start and the end of the run: one single-core kernel
+# (the direct frequency loop, 154 complex 15x15 LU solves), pinned. On a quiet
+# host it reads ~950 us (session 3); a loaded host reads more, and every
+# figure below is then disturbed alike. Printed in the results' header.
+probe() {
+  if [ -x "$build/bench/vehicle/vehicle_bench" ]; then
+    $pin "$build/bench/vehicle/vehicle_bench" --benchmark_filter='BM_FrequencyLoopDirect$' \
+      --benchmark_min_time=0.5 --benchmark_format=json 2>/dev/null |
+      python3 -c "import json,sys; print(round(json.load(sys.stdin)['benchmarks'][0]['real_time']))"
+  fi
+}
+probe_start=$(probe)
+echo "== host probe: ${probe_start:-?} us" >&2
 run pneumatic "$build/bench/pneumatic/railopt_pneumatic_bench" "$pin"
 run vehicle "$build/bench/vehicle/vehicle_bench" "$pin" --benchmark_repetitions=5
 run engine "$build/bench/runner/railopt_engine_bench" "" --benchmark_filter='-(Pareto|Batch)' \
@@ -43,6 +56,17 @@ if [ -x "$build/bench/runner/railopt_engine_bench" ]; then
           python3 -c "import json,sys; b=json.load(sys.stdin)['benchmarks'][0]; print('$i $model $threads', b['real_time'])"
       done
     done
+    # The machine's own ceiling in the same minutes: two 1-thread vehicle
+    # batches in two processes at once, pinned to cores 0 and 1. They share no
+    # memory, heap or lock, so their slowdown against t1 is the hardware's (or
+    # the host's) and bounds what any threading code can reach.
+    for core in $(seq 0 $(($(nproc) - 1))); do
+      taskset -c "$core" "$build/bench/runner/railopt_engine_bench" \
+        --benchmark_filter="VehicleBatch1000/1/" --benchmark_min_time=1 \
+        --benchmark_format=json 2>/dev/null |
+        python3 -c "import json,sys; b=json.load(sys.stdin)['benchmarks'][0]; print('$i Vehicle pair', b['real_time'])" &
+    done
+    wait
   done > "$out/batch_rounds.txt"
 fi
 run optim "$build/bench/optim/railopt_optim_bench" ""
@@ -60,9 +84,12 @@ if [ -x "$build/bench/runner/railopt_engine_bench" ]; then
     done
   done > "$out/recorder_pairs.txt"
 fi
-python3 - "$out" <<'PY'
+probe_end=$(probe)
+echo "== host probe: ${probe_end:-?} us" >&2
+python3 - "$out" "${probe_start:-?}" "${probe_end:-?}" "$(date -u +%FT%TZ)" <<'PY'
 import glob, json, os, platform, sys
 out = sys.argv[1]
+probe_start, probe_end, finished = sys.argv[2], sys.argv[3], sys.argv[4]
 rows = []
 minimum = {}  # run_name -> least real time over the repetitions
 for path in sorted(glob.glob(os.path.join(out, "*.json"))):
@@ -95,6 +122,9 @@ lines = ["# Benchmarks", "",
          "Where repetitions were run: the median, and the least time of the repetitions (on a "
          "shared host, noise only ever adds time: the least is the figure least disturbed by "
          "other load; the derived figures below use it).", "",
+         f"Host probe (`BM_FrequencyLoopDirect`, pinned, 0.5 s) at the start and the end of the "
+         f"run: {probe_start} us and {probe_end} us; a quiet host reads about 950 us (session 3). "
+         f"Run finished {finished}.", "",
          "| suite | benchmark | wall (median) | least wall | cpu | counters |",
          "|---|---|---:|---:|---:|---|"]
 for suite, name, real_, cpu, unit, counters, least in rows:
@@ -109,10 +139,14 @@ lines += ["", "## Derived figures against the targets", "",
 rounds_path = os.path.join(out, "batch_rounds.txt")
 if os.path.exists(rounds_path):
     times = {}  # (model, threads) -> [ms per round]
+    pair = {}   # round -> [ms of each concurrent 1-thread vehicle process]
     for l in open(rounds_path):
         if l.strip():
-            _, model, threads, ms = l.split()
-            times.setdefault((model, int(threads)), []).append(float(ms))
+            i, model, threads, ms = l.split()
+            if threads == "pair":
+                pair.setdefault(i, []).append(float(ms))
+            else:
+                times.setdefault((model, int(threads)), []).append(float(ms))
     for model, label in (("Vehicle", "vehicle batch of 1000"),
                          ("Airmass", "pneumatic batch of 1000")):
         t1, t2 = times.get((model, 1), []), times.get((model, 2), [])
@@ -127,6 +161,16 @@ if os.path.exists(rounds_path):
                      f"{len(t1)} rounds | {100 * min(t1) / (2 * min(t2)):.1f} % (speedup "
                      f"{min(t1) / min(t2):.2f}x; per round: median {median(ratios):.1f} %, range "
                      f"{ratios[0]:.1f}-{ratios[-1]:.1f} %) | >= 90 % (1.8x) |")
+        pair_means = [sum(v) / len(v) for v in pair.values() if len(v) > 1]
+        if model == "Vehicle" and pair_means:
+            lines.append(f"| the machine's ceiling for it: least t1 / least mean time of two 1-thread "
+                         f"processes run at once, {len(pair_means)} rounds | "
+                         f"{100 * min(t1) / min(pair_means):.1f} % (per-round process slowdown: "
+                         f"median {100 * (median(pair_means) / median(t1) - 1):+.1f} %) | "
+                         f"(bounds the figure above) |")
+            lines.append(f"| the threaded batch against those two processes: least process mean "
+                         f"/ (2 least t2) | {100 * min(pair_means) / (2 * min(t2)):.1f} % | "
+                         f"(the engine's own share; 100 % = no loss of its own) |")
 pairs_path = os.path.join(out, "recorder_pairs.txt")
 if os.path.exists(pairs_path):
     pairs = [l.split() for l in open(pairs_path) if l.strip()]
