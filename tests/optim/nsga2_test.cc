@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "pareto_problems.h"
 
@@ -259,20 +260,31 @@ TEST(Nsga2, BasicThreadSafetyProblemsAreClonedPerThread) {
   ExpectSameFront(a, b);
 }
 
-TEST(Nsga2, ResumeFromAPartialRecordEqualsTheUninterruptedRun) {
+// The small ZDT1 runs of the resume and reuse tests: 50 generations of 40.
+Nsga2Options SmallRunOptions(std::uint64_t seed) {
   Nsga2Options options;
   options.population = 40;
   options.max_evaluations = 2000;
-  options.seed = 21;
+  options.seed = seed;
   options.reference_point = {1.1, 1.1};
   options.threads = 2;
+  return options;
+}
+
+// A callback that appends every evaluation it is given to *record.
+GenerationCallback AppendTo(EvaluationRecord* record) {
+  return [record](const auto& points, const auto& results) {
+    record->points.insert(record->points.end(), points.begin(), points.end());
+    record->results.insert(record->results.end(), results.begin(), results.end());
+  };
+}
+
+TEST(Nsga2, ResumeFromAPartialRecordEqualsTheUninterruptedRun) {
+  const Nsga2Options options = SmallRunOptions(21);
   EvaluationRecord full;
   Zdt1 reference_problem(30, 0.6, 0.65, 2.0);  // with failures, so they replay too
   Nsga2 reference(reference_problem, options);
-  reference.set_callback([&full](const auto& points, const auto& results) {
-    full.points.insert(full.points.end(), points.begin(), points.end());
-    full.results.insert(full.results.end(), results.begin(), results.end());
-  });
+  reference.set_callback(AppendTo(&full));
   const auto uninterrupted = reference.Run();
   ASSERT_EQ(full.points.size(), 2000u);
   ASSERT_GT(uninterrupted.failed_evaluations, 0);
@@ -286,10 +298,7 @@ TEST(Nsga2, ResumeFromAPartialRecordEqualsTheUninterruptedRun) {
     Zdt1 problem(30, 0.6, 0.65, 2.0);
     Nsga2 resumed(problem, options, partial);
     EvaluationRecord appended = partial;
-    resumed.set_callback([&appended](const auto& points, const auto& results) {
-      appended.points.insert(appended.points.end(), points.begin(), points.end());
-      appended.results.insert(appended.results.end(), results.begin(), results.end());
-    });
+    resumed.set_callback(AppendTo(&appended));
     const auto summary = resumed.Run();
     ExpectSameFront(uninterrupted, summary);
     EXPECT_EQ(summary.reused_evaluations, static_cast<int>(kept));
@@ -306,21 +315,13 @@ TEST(Nsga2, ResumeFromAPartialRecordEqualsTheUninterruptedRun) {
 // called less, and nothing else changes (front, counts, failures, and the
 // evaluations the callback sees, repeats included and in order).
 TEST(Nsga2, RepeatedDesignsAreNotComputedAgainAndChangeNothingElse) {
-  Nsga2Options options;
-  options.population = 40;
-  options.max_evaluations = 2000;
-  options.seed = 5;
-  options.reference_point = {1.1, 1.1};
-  options.threads = 2;
+  Nsga2Options options = SmallRunOptions(5);
   options.crossover_probability = 0.5;  // more copied parents: more repeats
   auto run = [&options](bool reuse, EvaluationRecord* seen, long* computed) {
     options.reuse_repeated_designs = reuse;
     Zdt1 problem(10, 0.6, 0.65, 2.0);  // with failures, so failed repeats are reused too
     Nsga2 nsga2(problem, options);
-    nsga2.set_callback([seen](const auto& points, const auto& results) {
-      seen->points.insert(seen->points.end(), points.begin(), points.end());
-      seen->results.insert(seen->results.end(), results.begin(), results.end());
-    });
+    nsga2.set_callback(AppendTo(seen));
     const auto summary = nsga2.Run();
     *computed = problem.evaluations();
     return summary;
@@ -356,10 +357,7 @@ TEST(Nsga2, ResumeRefusesARecordOfAnotherRun) {
   EvaluationRecord record;
   Zdt1 problem(5);
   Nsga2 first(problem, options);
-  first.set_callback([&record](const auto& points, const auto& results) {
-    record.points.insert(record.points.end(), points.begin(), points.end());
-    record.results.insert(record.results.end(), results.begin(), results.end());
-  });
+  first.set_callback(AppendTo(&record));
   first.Run();
   options.seed = 2;
   Nsga2 other(problem, options, record);
