@@ -298,6 +298,7 @@ ParetoSummary Nsga2::Run() {
     std::vector<size_t> computed_slots;                   // of fresh_points: computed, not repeats
     std::vector<std::pair<size_t, size_t>> repeats;       // (slot, slot it repeats)
     std::unordered_map<std::string, size_t> batch_first;  // key -> first fresh slot
+    std::vector<std::string> keys(options_.reuse_repeated_designs ? units.size() : 0);
     for (size_t j = 0; j < units.size(); ++j) {
       const size_t k = next_index + j;
       if (k < record_.points.size()) {
@@ -319,7 +320,7 @@ ParetoSummary Nsga2::Run() {
       } else {
         fresh_slots.push_back(j);
         if (options_.reuse_repeated_designs) {
-          const std::string key = key_of(xs[j]);
+          const std::string& key = keys[j] = key_of(xs[j]);
           if (const auto it = evaluated.find(key); it != evaluated.end()) {
             results[j] = it->second;
             ++summary.repeated_evaluations;
@@ -358,7 +359,11 @@ ParetoSummary Nsga2::Run() {
       }
     }
     if (options_.reuse_repeated_designs) {
-      for (size_t j = 0; j < units.size(); ++j) evaluated.try_emplace(key_of(xs[j]), results[j]);
+      for (size_t j = 0; j < units.size(); ++j) {
+        // Record-replayed slots have no key yet; the others were keyed above.
+        if (keys[j].empty()) keys[j] = key_of(xs[j]);
+        evaluated.try_emplace(std::move(keys[j]), results[j]);
+      }
     }
     next_index += units.size();
     summary.evaluations += static_cast<int>(units.size());
