@@ -1,7 +1,10 @@
 #include "model/parameter.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
+
+#include "core/units.h"
 
 namespace railopt {
 
@@ -174,6 +177,11 @@ void ParameterSchema::Add(ParameterSpec spec) {
   RAILOPT_CHECK(index_.count(spec.key) == 0, "duplicate parameter key " + spec.key);
   RAILOPT_CHECK(spec.Check(spec.default_value).empty(),
                 "default of " + spec.key + " invalid: " + spec.Check(spec.default_value));
+  if (spec.kind == ParameterSpec::Kind::kReal && !spec.unit.empty()) {
+    std::string error;
+    const auto unit = units::Parse(spec.unit, &error);
+    spec.internal_factor = unit ? unit->factor : std::numeric_limits<double>::quiet_NaN();
+  }
   index_[spec.key] = specs_.size();
   specs_.push_back(std::move(spec));
 }
@@ -214,14 +222,24 @@ void ParameterSet::Set(const std::string& key, const ParameterValue& value,
   sources_[index] = where;
 }
 
-double ParameterSet::Real(std::string_view key) const {
-  const auto& value = values_[IndexOf(key)];
+double ParameterSet::Real(std::string_view key) const { return RealAt(IndexOf(key), key); }
+
+double ParameterSet::RealAt(size_t index, std::string_view key) const {
+  const auto& value = values_[index];
   if (const auto* integer = std::get_if<std::int64_t>(&value)) {
     return static_cast<double>(*integer);
   }
   RAILOPT_CHECK(std::holds_alternative<double>(value),
                 std::string(key) + " is not a real parameter");
   return std::get<double>(value);
+}
+
+double ParameterSet::Internal(std::string_view key) const {
+  const size_t index = IndexOf(key);
+  const ParameterSpec& spec = schema_->specs()[index];
+  RAILOPT_CHECK(std::isfinite(spec.internal_factor),
+                std::string(key) + ": unit '" + spec.unit + "' has no internal conversion");
+  return RealAt(index, key) * spec.internal_factor;
 }
 
 std::int64_t ParameterSet::Integer(std::string_view key) const {

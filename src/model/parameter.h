@@ -40,6 +40,9 @@ struct ParameterSpec {
   bool lower_open = false;
   bool upper_open = false;
   std::vector<std::string> choices;  // kChoice: the allowed strings
+  // kReal: internal units (core/units.h) per `unit`, parsed once by
+  // ParameterSchema::Add; NaN when units::Parse does not know `unit`.
+  double internal_factor = 1.0;
 
   // Builders, so that a schema reads as a table.
   static ParameterSpec Real(std::string key, std::string unit, double default_value,
@@ -90,6 +93,9 @@ class ParameterSet {
   void Set(const std::string& key, const ParameterValue& value, const SourceLocation& where);
 
   double Real(std::string_view key) const;
+  // Real(key) in the internal system: times the key's internal_factor (parsed
+  // when the schema was built, so an evaluation parses no unit).
+  double Internal(std::string_view key) const;
   std::int64_t Integer(std::string_view key) const;
   bool Flag(std::string_view key) const;
   const std::string& Choice(std::string_view key) const;
@@ -102,6 +108,7 @@ class ParameterSet {
 
  private:
   size_t IndexOf(std::string_view key) const;
+  double RealAt(size_t index, std::string_view key) const;  // key: for the message only
 
   const ParameterSchema* schema_;
   std::vector<ParameterValue> values_;

@@ -12,7 +12,6 @@ namespace railopt::pneumatic {
 namespace {
 
 using Spec = ParameterSpec;
-using internal::Internal;
 
 ParameterSchema CommonSchema(double duration) {
   ParameterSchema s;
@@ -28,8 +27,8 @@ ValveActuatorOptions CommonOptions(const ParameterSet& p) {
   ValveActuatorOptions o;
   internal::ReadActuatorCommon(p, &o);
   o.fortran_pi = p.Flag("sim.fortran_pi");
-  o.duration = Internal(p, "sim.duration");
-  o.dt = Internal(p, "sim.dt");
+  o.duration = p.Internal("sim.duration");
+  o.dt = p.Internal("sim.dt");
   o.integrator = internal::ReadIntegrator(p);
   o.adaptive = internal::ReadAdaptive(p);
   return o;
@@ -74,7 +73,7 @@ class ValveStepModel final : public Model {
     ValveActuatorOptions o = CommonOptions(p);
     // VALVE.FOR: no stroke (Apa = Apb = Apo, Va = Vb = Vo).
     o.stroke_velocity = 0.0;
-    o.desired_force = Internal(p, "step.force");
+    o.desired_force = p.Internal("step.force");
     o.desired_frequency = 0.0;
     o.rise_fraction = p.Real("step.rise_fraction");
     o.record_trace = eo.record_tables;
@@ -140,9 +139,9 @@ class StrokeDisturbanceModel final : public Model {
   Evaluation Evaluate(const ParameterSet& p, const EvaluationOptions& eo) const override {
     ValveActuatorOptions o = CommonOptions(p);
     const double pi = o.fortran_pi ? 3.14 : 3.14159265358979;
-    o.stroke_frequency = Internal(p, "stroke.frequency");
-    o.stroke_velocity = Internal(p, "stroke.amplitude") * 2.0 * pi * o.stroke_frequency;
-    o.desired_force = Internal(p, "stroke.desired_force");
+    o.stroke_frequency = p.Internal("stroke.frequency");
+    o.stroke_velocity = p.Internal("stroke.amplitude") * 2.0 * pi * o.stroke_frequency;
+    o.desired_force = p.Internal("stroke.desired_force");
     o.desired_frequency = 0.0;
     o.record_trace = eo.record_tables;
     std::string error;

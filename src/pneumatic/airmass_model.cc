@@ -14,7 +14,6 @@ namespace railopt::pneumatic {
 namespace {
 
 using Spec = ParameterSpec;
-using internal::Internal;
 
 const char* const kMetricNames[] = {"rms_displacement_in",
                                     "mean_displacement_in",
@@ -111,11 +110,11 @@ class AirmassModel final : public Model {
   void Validate(const ParameterSet& p) const override {
     internal::ValidateCommon(p);
     if (p.Choice("actuator.mode") == "ideal" &&
-        std::abs(1.0 - Internal(p, "control.ca") / Internal(p, "vehicle.mc")) < 1e-9) {
+        std::abs(1.0 - p.Internal("control.ca") / p.Internal("vehicle.mc")) < 1e-9) {
       throw UserError(p.Source("control.ca"), "control.ca",
                       "equal to the mass: the ideal force loop is singular");
     }
-    if (Internal(p, "sim.peak_after") >= Internal(p, "sim.duration")) {
+    if (p.Internal("sim.peak_after") >= p.Internal("sim.duration")) {
       throw UserError(p.Source("sim.peak_after"), "sim.peak_after", "must be below sim.duration");
     }
   }
@@ -186,24 +185,24 @@ class AirmassModel final : public Model {
     o.mode = mode == "passive" ? ActuatorMode::kPassive
              : mode == "ideal" ? ActuatorMode::kIdeal
                                : ActuatorMode::kPneumatic;
-    o.mass = Internal(p, "vehicle.mc");
-    o.stiffness = Internal(p, "vehicle.ksy");
-    o.damping = Internal(p, "vehicle.csy");
+    o.mass = p.Internal("vehicle.mc");
+    o.stiffness = p.Internal("vehicle.ksy");
+    o.damping = p.Internal("vehicle.csy");
     // The passive vehicle: the thesis zeroes C_v, C_a and the actuator constants.
-    o.cv = o.mode == ActuatorMode::kPassive ? 0.0 : Internal(p, "control.cv");
-    o.ca = o.mode == ActuatorMode::kPassive ? 0.0 : Internal(p, "control.ca");
+    o.cv = o.mode == ActuatorMode::kPassive ? 0.0 : p.Internal("control.cv");
+    o.ca = o.mode == ActuatorMode::kPassive ? 0.0 : p.Internal("control.ca");
     internal::ReadActuatorCommon(p, &o);
     o.input.scale = p.Real("input.scale");
     for (int j = 0; j < 6; ++j) {
       const std::string n = std::to_string(j + 1);
-      o.input.amplitude[j] = Internal(p, "input.amplitude_" + n);
-      o.input.frequency[j] = Internal(p, "input.frequency_" + n);
+      o.input.amplitude[j] = p.Internal("input.amplitude_" + n);
+      o.input.frequency[j] = p.Internal("input.frequency_" + n);
       o.input.phase[j] = p.Real("input.phase_" + n);
     }
     o.input.fortran_pi = p.Flag("sim.fortran_pi");
-    o.duration = Internal(p, "sim.duration");
-    o.dt = Internal(p, "sim.dt");
-    o.peak_after = Internal(p, "sim.peak_after");
+    o.duration = p.Internal("sim.duration");
+    o.dt = p.Internal("sim.dt");
+    o.peak_after = p.Internal("sim.peak_after");
     o.integrator = internal::ReadIntegrator(p);
     o.adaptive = internal::ReadAdaptive(p);
     o.record_trace = false;

@@ -1,17 +1,10 @@
 #include "pneumatic/model_common.h"
 
 #include "core/error.h"
-#include "core/units.h"
 
 namespace railopt::pneumatic::internal {
 
 using Spec = ParameterSpec;
-
-double Internal(const ParameterSet& p, const std::string& key) {
-  const ParameterSpec* spec = p.schema().Find(key);
-  RAILOPT_CHECK(spec != nullptr, "unknown key " + key);
-  return units::ToInternal(p.Real(key), spec->unit);
-}
 
 void AddGasSchema(ParameterSchema* s) {
   s->Add(Spec::Real("gas.k", "", 1.4, "k", "ratio of specific heats (Table 4.5.1)")
@@ -115,16 +108,16 @@ void AddSimSchema(ParameterSchema* s, double duration, double dt) {
 GasProperties ReadGas(const ParameterSet& p) {
   GasProperties gas;
   gas.k = p.Real("gas.k");
-  gas.R = Internal(p, "gas.R");
-  gas.g = Internal(p, "gas.g");
+  gas.R = p.Internal("gas.R");
+  gas.g = p.Internal("gas.g");
   return gas;
 }
 
 SupplyConditions ReadSupply(const ParameterSet& p) {
   SupplyConditions s;
-  s.supply_pressure = Internal(p, "supply.pressure");
-  s.exhaust_pressure = Internal(p, "supply.exhaust_pressure");
-  s.temperature = Internal(p, "supply.temperature");
+  s.supply_pressure = p.Internal("supply.pressure");
+  s.exhaust_pressure = p.Internal("supply.exhaust_pressure");
+  s.temperature = p.Internal("supply.temperature");
   return s;
 }
 
@@ -132,23 +125,23 @@ ActuatorGeometry ReadGeometry(const ParameterSet& p) {
   ActuatorGeometry g;
   g.kind =
       p.Choice("actuator.kind") == "cylinder" ? ActuatorKind::kCylinder : ActuatorKind::kAirspring;
-  g.nominal_volume = Internal(p, "actuator.nominal_volume");
-  g.volume_gain = Internal(p, "actuator.avo");
-  g.nominal_area = Internal(p, "actuator.apo");
-  g.area_gain = Internal(p, "actuator.cap");
-  g.dead_volume = Internal(p, "actuator.dead_volume");
-  g.cylinder_area = Internal(p, "actuator.cylinder_area");
-  g.cylinder_half_stroke = Internal(p, "actuator.cylinder_half_stroke");
+  g.nominal_volume = p.Internal("actuator.nominal_volume");
+  g.volume_gain = p.Internal("actuator.avo");
+  g.nominal_area = p.Internal("actuator.apo");
+  g.area_gain = p.Internal("actuator.cap");
+  g.dead_volume = p.Internal("actuator.dead_volume");
+  g.cylinder_area = p.Internal("actuator.cylinder_area");
+  g.cylinder_half_stroke = p.Internal("actuator.cylinder_half_stroke");
   return g;
 }
 
 ValveOptions ReadValve(const ParameterSet& p) {
   ValveOptions v;
   v.kind = p.Choice("valve.kind") == "bang-bang" ? ValveKind::kBangBang : ValveKind::kSpool;
-  v.max_area = Internal(p, "valve.max_area");
-  v.switch_time = Internal(p, "valve.switch_time");
+  v.max_area = p.Internal("valve.max_area");
+  v.switch_time = p.Internal("valve.switch_time");
   v.clocked = p.Choice("valve.switch_mode") == "clocked";
-  v.dead_zone = Internal(p, "valve.dead_zone");
+  v.dead_zone = p.Internal("valve.dead_zone");
   v.flow_model =
       p.Choice("valve.flow_model") == "iso6358" ? FlowModel::kIso6358 : FlowModel::kThesis;
   v.iso_critical_ratio = p.Real("valve.iso_critical_ratio");
@@ -182,7 +175,7 @@ ode::AdaptiveOptions ReadAdaptive(const ParameterSet& p) {
   a.rtol = p.Real("sim.rtol");
   a.atol = p.Real("sim.atol");
   a.max_steps = static_cast<long>(p.Integer("sim.max_steps"));
-  a.initial_dt = std::min(a.initial_dt, Internal(p, "sim.dt"));
+  a.initial_dt = std::min(a.initial_dt, p.Internal("sim.dt"));
   a.min_dt = std::min(a.min_dt, a.initial_dt);
   return a;
 }
@@ -193,13 +186,13 @@ void ValidateCommon(const ParameterSet& p) {
   };
   check(p.Real("supply.pressure") > p.Real("supply.exhaust_pressure"), "supply.pressure",
         "must exceed supply.exhaust_pressure");
-  check(Internal(p, "sim.dt") <= Internal(p, "sim.duration"), "sim.dt",
+  check(p.Internal("sim.dt") <= p.Internal("sim.duration"), "sim.dt",
         "must not exceed sim.duration");
   if (p.Choice("actuator.kind") == "cylinder") {
     check(p.Real("actuator.dead_volume") > 0.0, "actuator.dead_volume",
           "a cylinder needs a dead volume > 0");
   } else {
-    check(Internal(p, "actuator.nominal_volume") + Internal(p, "actuator.dead_volume") > 0.0,
+    check(p.Internal("actuator.nominal_volume") + p.Internal("actuator.dead_volume") > 0.0,
           "actuator.nominal_volume", "chamber volume must be > 0");
   }
 }

@@ -11,9 +11,6 @@
 
 namespace railopt::pneumatic::internal {
 
-// Value of a real key converted from its schema unit to the internal system.
-double Internal(const ParameterSet& p, const std::string& key);
-
 void AddGasSchema(ParameterSchema* schema);
 void AddSupplySchema(ParameterSchema* schema);
 void AddActuatorSchema(ParameterSchema* schema);
@@ -44,13 +41,13 @@ template <class ActuatorOptions>
 void ReadActuatorCommon(const ParameterSet& p, ActuatorOptions* o) {
   o->geometry = ReadGeometry(p);
   o->polytropic_n = p.Real("actuator.polytropic_n");
-  o->initial_pressure = Internal(p, "actuator.initial_pressure");
+  o->initial_pressure = p.Internal("actuator.initial_pressure");
   o->gas = ReadGas(p);
   o->supply = ReadSupply(p);
   o->valve = ReadValve(p);
   o->feedback = ReadFeedback(p);
   o->failure = ReadFailure(p);
-  o->kf = Internal(p, "actuator.kf");
+  o->kf = p.Internal("actuator.kf");
 }
 
 }  // namespace railopt::pneumatic::internal

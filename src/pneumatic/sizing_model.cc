@@ -12,7 +12,6 @@ namespace railopt::pneumatic {
 namespace {
 
 using Spec = ParameterSpec;
-using internal::Internal;
 
 class SizingModel final : public Model {
  public:
@@ -103,21 +102,21 @@ class SizingModel final : public Model {
     m.Add("nominal_pressure_ratio", pv / ps);
     m.Add("nominal_pressure_psia", pv);
     m.Add("nominal_pressure_psig", pv - pe);
-    m.Add("piston_area_in2", PistonArea(Internal(p, "sizing.peak_force"),
-                                        p.Real("sizing.pressure_fraction"), ps - pe));
+    m.Add("piston_area_in2",
+          PistonArea(p.Internal("sizing.peak_force"), p.Real("sizing.pressure_fraction"), ps - pe));
     const double dv =
         DisplacedVolume(p.Real("sizing.strokes"), p.Real("sizing.chambers"),
-                        Internal(p, "sizing.piston_area"), Internal(p, "sizing.peak_stroke"));
+                        p.Internal("sizing.piston_area"), p.Internal("sizing.peak_stroke"));
     m.Add("displaced_volume_in3", dv);
     m.Add("accumulator_volume_ft3",
-          AccumulatorVolume(pv, Internal(p, "sizing.accumulator_drop"), dv) / 1728.0);
-    const double rc = Internal(p, "gas.R_compressor");
+          AccumulatorVolume(pv, p.Internal("sizing.accumulator_drop"), dv) / 1728.0);
+    const double rc = p.Internal("gas.R_compressor");
     const double w_iso = SpecificWorkIsothermal(rc, sup.temperature, pe, ps);
     const double w_adi = SpecificWorkAdiabatic(gas.k, rc, sup.temperature, pe, ps);
     m.Add("specific_work_isothermal_hp_s_per_lbm", SpecificWorkHpSecPerLbm(w_iso));
     m.Add("specific_work_adiabatic_hp_s_per_lbm", SpecificWorkHpSecPerLbm(w_adi));
     const double trucks = static_cast<double>(p.Integer("vehicle.trucks_per_car"));
-    const double flow_lbm = units::FromInternal(Internal(p, "sizing.flow_per_truck"), "lbm/s");
+    const double flow_lbm = units::FromInternal(p.Internal("sizing.flow_per_truck"), "lbm/s");
     m.Add("power_isothermal_hp_per_car", trucks * CompressorPowerHp(flow_lbm, w_iso));
     m.Add("power_adiabatic_hp_per_car", trucks * CompressorPowerHp(flow_lbm, w_adi));
     m.Add("flow_cfm_per_car", trucks * FreeAirFlowCfm(flow_lbm, gas.R, sup.temperature, pe));
@@ -126,15 +125,15 @@ class SizingModel final : public Model {
     m.Add("power_coefficient_adiabatic_psi", PowerCoefficientAdiabatic(gas.k, pv, pe, ps));
     m.Add("power_coefficient_hydraulic_psi", ps - pe);  // eq 5.5.5, Q (P_s - P_i)
     // Section 3.5.
-    const double area = Internal(p, "sizing.hydraulic.peak_force") /
-                        Internal(p, "sizing.hydraulic.supply_pressure");
-    const double volume = area * 2.0 * Internal(p, "sizing.peak_stroke");
+    const double area =
+        p.Internal("sizing.hydraulic.peak_force") / p.Internal("sizing.hydraulic.supply_pressure");
+    const double volume = area * 2.0 * p.Internal("sizing.peak_stroke");
     m.Add("hydraulic_piston_area_in2", area);
     m.Add("hydraulic_cylinder_volume_in3", volume);
-    m.Add("hydraulic_peak_flow_in3_s", area * Internal(p, "sizing.hydraulic.peak_velocity"));
+    m.Add("hydraulic_peak_flow_in3_s", area * p.Internal("sizing.hydraulic.peak_velocity"));
     m.Add("valve_resistance_psi_s_per_in3",
-          ValveResistance(Internal(p, "sizing.hydraulic.time_constant"), volume,
-                          Internal(p, "sizing.hydraulic.bulk_modulus")));
+          ValveResistance(p.Internal("sizing.hydraulic.time_constant"), volume,
+                          p.Internal("sizing.hydraulic.bulk_modulus")));
     return e;
   }
   std::unique_ptr<Model> Clone() const override { return std::make_unique<SizingModel>(); }

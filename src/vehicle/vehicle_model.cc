@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <iterator>
 #include <limits>
 #include <sstream>
 #include <utility>
@@ -106,18 +105,6 @@ const VehicleKey kVehicleKeys[] = {
 
 double In(double v, const char* unit) {
   return std::string(unit).empty() ? v : units::ToInternal(v, unit);
-}
-
-// Internal units per study-file unit of each kVehicleKeys entry, parsed once:
-// parsing ~60 unit strings per design was ~3 % of an evaluation's instructions.
-// Every unit here is a pure factor (units::Unit has no offset).
-const std::array<double, std::size(kVehicleKeys)>& VehicleKeyFactors() {
-  static const auto factors = [] {
-    std::array<double, std::size(kVehicleKeys)> f{};
-    for (size_t i = 0; i < f.size(); ++i) f[i] = In(1.0, kVehicleKeys[i].unit);
-    return f;
-  }();
-  return factors;
 }
 
 // Metric and table helpers.
@@ -302,17 +289,13 @@ ParameterSchema VehicleSchema() {
 
 VehicleDesign DesignFromParameters(const ParameterSet& ps) {
   VehicleDesign d;
-  const auto& factors = VehicleKeyFactors();
-  for (size_t i = 0; i < factors.size(); ++i)
-    d.vehicle.*(kVehicleKeys[i].field) = factors[i] * ps.Real(kVehicleKeys[i].key);
-  static const double in_per_s_per_mph = In(1.0, "mph");
-  static const double cv_factor = In(1.0, "lb-s/ft"), ca_factor = In(1.0, "lb-s^2/ft");
-  d.speed_in_per_s = in_per_s_per_mph * ps.Real("operation.speed_mph");
+  for (const VehicleKey& k : kVehicleKeys) d.vehicle.*(k.field) = ps.Internal(k.key);
+  d.speed_in_per_s = ps.Internal("operation.speed_mph");
   d.track_class = static_cast<int>(ps.Integer("track.class"));
   d.track_scale = ps.Real("track.scale");
   d.local_control = ps.Choice("control.law") == "local";
-  d.cv = cv_factor * ps.Real("control.cv");
-  d.ca = ca_factor * ps.Real("control.ca");
+  d.cv = ps.Internal("control.cv");
+  d.ca = ps.Internal("control.ca");
   if (ps.Choice("track.kind") == "measured")
     d.measured_track.push_back(
         track::TabulatedSpatialPsd::FromCsv(RequiredPath(ps, "track.file", "track.kind")));
