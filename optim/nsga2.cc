@@ -277,18 +277,18 @@ ParetoSummary Nsga2::Run() {
   std::vector<FitnessResult> archive_results;
   size_t next_index = 0;  // global index of the next evaluation
 
-  // Every design evaluated in this run, by its exact bits (problem
-  // coordinates), with its result: what reuse_repeated_designs answers from.
-  std::unordered_map<std::string, FitnessResult> evaluated;
+  // A design's exact bits (problem coordinates): what reuse_repeated_designs
+  // compares.
   auto key_of = [](const std::vector<double>& x) {
     return std::string(reinterpret_cast<const char*>(x.data()), x.size() * sizeof(double));
   };
 
   // Evaluates one generation's points: evaluations already in the record are
-  // taken from it (after checking that the record made the same point), repeats
-  // of a design evaluated before (or earlier in this batch) from that result,
-  // the rest are computed as one batch.
-  auto evaluate = [&](const std::vector<std::vector<double>>& units) {
+  // taken from it (after checking that the record made the same point), a
+  // child that repeats one of `parents` (or an earlier child of this batch)
+  // from that result, the rest are computed as one batch.
+  auto evaluate = [&](const std::vector<std::vector<double>>& units,
+                      const std::vector<Individual>& parents) {
     std::vector<std::vector<double>> xs;
     xs.reserve(units.size());
     for (const auto& u : units) xs.push_back(to_problem(u));
@@ -298,7 +298,15 @@ ParetoSummary Nsga2::Run() {
     std::vector<size_t> computed_slots;                   // of fresh_points: computed, not repeats
     std::vector<std::pair<size_t, size_t>> repeats;       // (slot, slot it repeats)
     std::unordered_map<std::string, size_t> batch_first;  // key -> first fresh slot
-    std::vector<std::string> keys(options_.reuse_repeated_designs ? units.size() : 0);
+    // A child repeats a design when crossover and mutation both left a parent
+    // as it was, so the parents' designs are the ones to look in.
+    std::unordered_map<std::string, const FitnessResult*> parent_result;
+    if (options_.reuse_repeated_designs) {
+      parent_result.reserve(parents.size());
+      batch_first.reserve(units.size());
+      for (const Individual& parent : parents)
+        parent_result.emplace(key_of(to_problem(parent.u)), &parent.fitness);
+    }
     for (size_t j = 0; j < units.size(); ++j) {
       const size_t k = next_index + j;
       if (k < record_.points.size()) {
@@ -320,13 +328,13 @@ ParetoSummary Nsga2::Run() {
       } else {
         fresh_slots.push_back(j);
         if (options_.reuse_repeated_designs) {
-          const std::string& key = keys[j] = key_of(xs[j]);
-          if (const auto it = evaluated.find(key); it != evaluated.end()) {
-            results[j] = it->second;
+          std::string key = key_of(xs[j]);
+          if (const auto it = parent_result.find(key); it != parent_result.end()) {
+            results[j] = *it->second;
             ++summary.repeated_evaluations;
             continue;
           }
-          if (const auto [it, inserted] = batch_first.emplace(key, j); !inserted) {
+          if (const auto [it, inserted] = batch_first.emplace(std::move(key), j); !inserted) {
             repeats.emplace_back(j, it->second);
             ++summary.repeated_evaluations;
             continue;
@@ -358,13 +366,6 @@ ParetoSummary Nsga2::Run() {
         callback_(points, given);
       }
     }
-    if (options_.reuse_repeated_designs) {
-      for (size_t j = 0; j < units.size(); ++j) {
-        // Record-replayed slots have no key yet; the others were keyed above.
-        if (keys[j].empty()) keys[j] = key_of(xs[j]);
-        evaluated.try_emplace(std::move(keys[j]), results[j]);
-      }
-    }
     next_index += units.size();
     summary.evaluations += static_cast<int>(units.size());
     for (const auto& r : results) summary.failed_evaluations += r.ok ? 0 : 1;
@@ -379,7 +380,7 @@ ParetoSummary Nsga2::Run() {
   std::vector<Individual> parents;
   {
     auto units = LatinHypercube(population, n, GenerationSeed(options_.seed, 0));
-    auto results = evaluate(units);
+    auto results = evaluate(units, {});
     std::vector<Individual> pool(population);
     for (size_t i = 0; i < population; ++i) {
       pool[i].u = std::move(units[i]);
@@ -396,7 +397,7 @@ ParetoSummary Nsga2::Run() {
     }
     Random random(GenerationSeed(options_.seed, g));
     auto units = Offspring(parents, options_, mutation, random);
-    auto results = evaluate(units);
+    auto results = evaluate(units, parents);
     std::vector<Individual> pool = std::move(parents);
     pool.reserve(2 * population);
     for (size_t i = 0; i < units.size(); ++i) {

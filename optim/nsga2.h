@@ -49,9 +49,10 @@ struct Nsga2Options {
   // Hypervolume reference point, one entry per objective; empty: not computed.
   std::vector<double> reference_point;
   int threads = 0;  // 0: all cores
-  // true: a child whose design is bit for bit one evaluated earlier in the run
-  // (no crossover and no mutation hit it: ~6 % of the children) takes that
-  // result instead of a second model evaluation. It still counts as an
+  // true: a child whose design is bit for bit one of its parents' (no
+  // crossover and no mutation hit it: ~6 % of the children), or an earlier
+  // child's of the same generation, takes that result instead of a second
+  // model evaluation. It still counts as an
   // evaluation of the budget and reaches the callback, so the run, its front and
   // its record are those of a run with false; only the model is called less.
   bool reuse_repeated_designs = true;
