@@ -293,9 +293,8 @@ ParetoSummary Nsga2::Run() {
     xs.reserve(units.size());
     for (const auto& u : units) xs.push_back(to_problem(u));
     std::vector<FitnessResult> results(units.size());
-    std::vector<std::vector<double>> fresh_points;
-    std::vector<size_t> fresh_slots;
-    std::vector<size_t> computed_slots;                   // of fresh_points: computed, not repeats
+    std::vector<size_t> fresh_slots;                      // not from the record
+    std::vector<size_t> computed_slots;                   // of those: computed, not repeats
     std::vector<std::pair<size_t, size_t>> repeats;       // (slot, slot it repeats)
     std::unordered_map<std::string, size_t> batch_first;  // key -> first fresh slot
     // A child repeats a design when crossover and mutation both left a parent
@@ -341,11 +340,13 @@ ParetoSummary Nsga2::Run() {
           }
         }
         computed_slots.push_back(j);
-        fresh_points.push_back(xs[j]);
       }
     }
     if (!fresh_slots.empty()) {
-      auto computed = evaluator.Evaluate(fresh_points);
+      std::vector<std::vector<double>> points;
+      points.reserve(computed_slots.size());
+      for (size_t slot : computed_slots) points.push_back(xs[slot]);
+      auto computed = evaluator.Evaluate(points);
       for (size_t f = 0; f < computed.size(); ++f) {
         if (computed[f].ok) {
           RAILOPT_CHECK(computed[f].objectives.size() == m,
@@ -357,13 +358,13 @@ ParetoSummary Nsga2::Run() {
       // The callback sees every evaluation not taken from the record, repeats
       // included, in evaluation order: as without reuse.
       if (callback_) {
-        std::vector<std::vector<double>> points;
+        std::vector<std::vector<double>> given_points;
         std::vector<FitnessResult> given;
         for (size_t slot : fresh_slots) {
-          points.push_back(xs[slot]);
+          given_points.push_back(xs[slot]);
           given.push_back(results[slot]);
         }
-        callback_(points, given);
+        callback_(given_points, given);
       }
     }
     next_index += units.size();

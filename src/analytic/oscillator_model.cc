@@ -3,8 +3,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/units.h"
-
 namespace railopt::analytic {
 
 OscillatorModel::OscillatorModel() {
@@ -24,7 +22,7 @@ std::vector<std::string> OscillatorModel::metric_names() const {
 }
 
 Evaluation OscillatorModel::Evaluate(const ParameterSet& p, const EvaluationOptions&) const {
-  const double m = units::ToInternal(p.Real("oscillator.mass"), "slug");
+  const double m = p.Internal("oscillator.mass");  // slug -> lbf-s^2/in
   const double k = p.Real("oscillator.stiffness");
   const double c = p.Real("oscillator.damping");
   const double g = p.Real("excitation.force_psd");

@@ -103,10 +103,6 @@ const VehicleKey kVehicleKeys[] = {
      &VehicleParameters::passenger_z, false},
 };
 
-double In(double v, const char* unit) {
-  return std::string(unit).empty() ? v : units::ToInternal(v, unit);
-}
-
 // Metric and table helpers.
 double Rms(const std::vector<double>& f, const std::vector<double>& psd) {
   return std::sqrt(std::max(0.0, MeanSquareLogTrapezoid(f, psd)));
@@ -652,8 +648,9 @@ bool VehicleModel::MetricGradients(const ParameterSet& ps, const std::vector<std
   }
   std::vector<std::array<double, 2>> g;
   if (!DesignGainGradients(d, metrics, &g)) return false;
-  // Chain rule to the keys' units: cv_internal = cv_key * (1 lb-s/ft in lbf-s/in).
-  const double dcv = In(1.0, "lb-s/ft"), dca = In(1.0, "lb-s^2/ft");
+  // Chain rule to the keys' units: cv_internal = cv_key * (the key's internal factor).
+  const double dcv = ps.schema().Find("control.cv")->internal_factor;
+  const double dca = ps.schema().Find("control.ca")->internal_factor;
   jacobian->assign(metrics.size(), std::vector<double>(keys.size(), 0.0));
   for (size_t i = 0; i < metrics.size(); ++i)
     for (size_t j = 0; j < keys.size(); ++j)
