@@ -196,9 +196,9 @@ std::string CaseValuesViewSql(const std::vector<std::vector<std::string>>& name_
 }
 
 EvaluationStatus StatusFromString(const std::string& text) {
-  for (auto status :
-       {EvaluationStatus::kOk, EvaluationStatus::kUnstable, EvaluationStatus::kIntegratorFailure,
-        EvaluationStatus::kNonFinite, EvaluationStatus::kInfeasibleDesign}) {
+  for (auto status : {EvaluationStatus::kOk, EvaluationStatus::kUnstable,
+                      EvaluationStatus::kIntegratorFailure, EvaluationStatus::kNonFinite,
+                      EvaluationStatus::kInfeasibleDesign, EvaluationStatus::kNotConverged}) {
     if (text == ToString(status)) return status;
   }
   return EvaluationStatus::kInfeasibleDesign;

@@ -1,2 +1,5 @@
 add_executable(vehicle_bench vehicle_bench.cc)
 target_link_libraries(vehicle_bench PRIVATE railopt_vehicle benchmark::benchmark railopt_options)
+add_executable(vehicle_pneumatic_bench pneumatic_car_bench.cc)
+target_link_libraries(vehicle_pneumatic_bench PRIVATE railopt_vehicle benchmark::benchmark
+  railopt_options)

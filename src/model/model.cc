@@ -16,6 +16,8 @@ const char* ToString(EvaluationStatus status) {
       return "non-finite";
     case EvaluationStatus::kInfeasibleDesign:
       return "infeasible-design";
+    case EvaluationStatus::kNotConverged:
+      return "not-converged";
   }
   return "unknown";
 }

@@ -31,6 +31,7 @@ enum class EvaluationStatus {
   kIntegratorFailure,  // time integration failed (step size underflow, too many steps)
   kNonFinite,          // a NaN or infinity appeared in the states or metrics
   kInfeasibleDesign,   // parameters valid one by one but not together
+  kNotConverged,       // an iterative solution (equivalent linearization) did not converge
 };
 const char* ToString(EvaluationStatus status);
 

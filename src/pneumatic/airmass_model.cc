@@ -1,10 +1,12 @@
 // Model "airmass": AIRMASS.FOR's single-mass vehicle (section 4.5c) behind the
 // Model interface; the contract keys and metrics of issue 2.
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "core/error.h"
 #include "core/units.h"
+#include "pneumatic/linear_single_mass.h"
 #include "pneumatic/model_common.h"
 #include "pneumatic/pneumatic_models.h"
 #include "pneumatic/single_mass.h"
@@ -55,8 +57,11 @@ const std::shared_ptr<const Metrics::NameList>& MetricNames() {
 
 ParameterSchema BuildSchema() {
   ParameterSchema s;
-  s.Add(Spec::Choice("actuator.mode", {"passive", "ideal", "pneumatic"}, "pneumatic",
-                     "actuator model (section 4.5c, Table 4.5.4)"));
+  s.Add(Spec::Choice("actuator.mode", {"passive", "ideal", "pneumatic", "pneumatic-linear"},
+                     "pneumatic",
+                     "actuator model (section 4.5c, Table 4.5.4); pneumatic-linear: the pneumatic "
+                     "actuator linearized about its operating point at small signal (spool valve, "
+                     "no saturation; src/pneumatic/linear_single_mass.h)"));
   internal::AddActuatorSchema(&s);
   internal::AddValveSchema(&s, 1.0);
   s.Add(Spec::Real("vehicle.mc", "slug", 1200.0, "M_c",
@@ -102,7 +107,8 @@ class AirmassModel final : public Model {
   AirmassModel() : schema_(BuildSchema()) {}
   std::string_view name() const override { return "airmass"; }
   std::string_view description() const override {
-    return "single-mass active vehicle with passive, ideal or pneumatic actuator (AIRMASS.FOR)";
+    return "single-mass active vehicle with passive, ideal, pneumatic or linearized pneumatic "
+           "actuator (AIRMASS.FOR)";
   }
   const ParameterSchema& schema() const override { return schema_; }
   ThreadSafety thread_safety() const override { return ThreadSafety::kConstant; }
@@ -114,6 +120,28 @@ class AirmassModel final : public Model {
       throw UserError(p.Source("control.ca"), "control.ca",
                       "equal to the mass: the ideal force loop is singular");
     }
+    if (p.Choice("actuator.mode") == "pneumatic-linear") {
+      if (p.Choice("valve.kind") != "spool") {
+        throw UserError(p.Source("valve.kind"), "valve.kind",
+                        "actuator.mode pneumatic-linear needs a spool valve");
+      }
+      const std::string& failure = p.Choice("failure");
+      if (failure != "none" && failure != "zero-command") {
+        throw UserError(p.Source("failure"), "failure",
+                        "actuator.mode pneumatic-linear has no failure state but zero-command");
+      }
+      // The realization's spool pole -2 pi f_v under a fixed-step RK4: the same
+      // stability limit as the nonlinear spool (internal::ValidateCommon).
+      const double omega_dt =
+          2.0 * std::numbers::pi * p.Internal("valve.bandwidth_hz") * p.Internal("sim.dt");
+      if (p.Choice("sim.integrator") != "adaptive" && omega_dt > 2.785) {
+        throw UserError(p.Source("valve.bandwidth_hz"), "valve.bandwidth_hz",
+                        "2 pi f_v sim.dt = " + std::to_string(omega_dt) +
+                            " exceeds 2.785, the fixed-step RK4's stability limit for the "
+                            "spool's first-order response: reduce sim.dt or use "
+                            "sim.integrator = \"adaptive\"");
+      }
+    }
     if (p.Internal("sim.peak_after") >= p.Internal("sim.duration")) {
       throw UserError(p.Source("sim.peak_after"), "sim.peak_after", "must be below sim.duration");
     }
@@ -121,9 +149,11 @@ class AirmassModel final : public Model {
   Evaluation Evaluate(const ParameterSet& p, const EvaluationOptions& eo) const override {
     SingleMassOptions o = Options(p);
     o.record_trace = eo.record_tables;
+    const bool linear = p.Choice("actuator.mode") == "pneumatic-linear";
     std::string error;
-    if (!o.IsValid(&error)) return Evaluation::Failure(EvaluationStatus::kInfeasibleDesign, error);
-    const SingleMassResult r = SimulateSingleMass(o);
+    if (!(linear ? IsValidLinearSingleMass(o, &error) : o.IsValid(&error)))
+      return Evaluation::Failure(EvaluationStatus::kInfeasibleDesign, error);
+    const SingleMassResult r = linear ? SimulateLinearSingleMass(o) : SimulateSingleMass(o);
     if (!r.ok) {
       EvaluationStatus status = EvaluationStatus::kIntegratorFailure;
       if (r.infeasible) status = EvaluationStatus::kInfeasibleDesign;
@@ -182,6 +212,8 @@ class AirmassModel final : public Model {
   SingleMassOptions Options(const ParameterSet& p) const {
     SingleMassOptions o;
     const std::string& mode = p.Choice("actuator.mode");
+    // "pneumatic-linear" reads as the pneumatic mode (the actuator keys all apply);
+    // Evaluate runs it with SimulateLinearSingleMass.
     o.mode = mode == "passive" ? ActuatorMode::kPassive
              : mode == "ideal" ? ActuatorMode::kIdeal
                                : ActuatorMode::kPneumatic;

@@ -1,10 +1,17 @@
 #include "pneumatic/model_common.h"
 
+#include <numbers>
+#include <string>
+
 #include "core/error.h"
 
 namespace railopt::pneumatic::internal {
 
 using Spec = ParameterSpec;
+
+// The real-axis stability limit of classic RK4: |1 + z + z^2/2 + z^3/6 + z^4/24| = 1
+// at z = -2.7853 (a fixed step is stable on dy/dt = -w y for w dt <= 2.7853).
+constexpr double kRk4StabilityLimit = 2.785;
 
 void AddGasSchema(ParameterSchema* s) {
   s->Add(Spec::Real("gas.k", "", 1.4, "k", "ratio of specific heats (Table 4.5.1)")
@@ -80,6 +87,10 @@ void AddValveSchema(ParameterSchema* s, double default_max_area) {
   s->Add(Spec::Real("valve.dead_zone", "lbf", 0.0, "",
                     "bang-bang: force error below which the valve closes (Figure 5.3.2)")
              .NonNegative());
+  s->Add(Spec::Real("valve.bandwidth_hz", "Hz", 0.0, "f_v",
+                    "spool valve's first-order response corner frequency; 0 = instantaneous "
+                    "(infinite bandwidth)")
+             .NonNegative());
   s->Add(Spec::Choice("valve.flow_model", {"thesis", "iso6358"}, "thesis",
                       "orifice flow: eqs 4.4.10-4.4.12, or ISO 6358 with C matched to the area"));
   s->Add(
@@ -145,6 +156,7 @@ ValveOptions ReadValve(const ParameterSet& p) {
   v.flow_model =
       p.Choice("valve.flow_model") == "iso6358" ? FlowModel::kIso6358 : FlowModel::kThesis;
   v.iso_critical_ratio = p.Real("valve.iso_critical_ratio");
+  v.bandwidth_hz = p.Internal("valve.bandwidth_hz");
   return v;
 }
 
@@ -194,6 +206,28 @@ void ValidateCommon(const ParameterSet& p) {
   } else {
     check(p.Internal("actuator.nominal_volume") + p.Internal("actuator.dead_volume") > 0.0,
           "actuator.nominal_volume", "chamber volume must be > 0");
+  }
+  // The spool's first-order response (docs/pneumatic.md, "Valve bandwidth").
+  const double bandwidth = p.Internal("valve.bandwidth_hz");
+  if (bandwidth > 0.0) {
+    check(p.Choice("valve.kind") == "spool", "valve.bandwidth_hz",
+          "applies only to valve.kind = \"spool\" (a bang-bang valve's speed is "
+          "valve.switch_time); set it to 0");
+    // A fixed-step RK4 integrates the spool's ds/dt = -2 pi f_v s + ... stably only
+    // for 2 pi f_v dt <= 2.785 (RK4's real-axis stability limit); beyond it the
+    // spool area diverges. The adaptive integrator chooses its own step.
+    const std::string& integrator = p.Choice("sim.integrator");
+    const bool lag_simulated =
+        p.schema().Find("actuator.mode") == nullptr || p.Choice("actuator.mode") == "pneumatic";
+    if (lag_simulated && (integrator == "dysys-rk4" || integrator == "rk4")) {
+      const double omega_dt = 2.0 * std::numbers::pi * bandwidth * p.Internal("sim.dt");
+      check(omega_dt <= kRk4StabilityLimit, "valve.bandwidth_hz",
+            "2 pi f_v sim.dt = " + std::to_string(omega_dt) +
+                " exceeds 2.785, the fixed-step RK4's stability limit for the spool's "
+                "first-order response: use sim.dt <= " +
+                std::to_string(kRk4StabilityLimit / (2.0 * std::numbers::pi * bandwidth)) +
+                " s or sim.integrator = \"adaptive\"");
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstddef>
 #include <iterator>
+#include <numbers>
 #include <optional>
 
 #include "core/error.h"
@@ -40,7 +41,11 @@ bool SingleMassOptions::IsValid(std::string* error) const {
 
 namespace {
 
-using State = ode::State<4>;  // y_c, v_c, P_a, P_b
+// States: y_c, v_c, P_a, P_b (N = 4), and with the spool's first-order response
+// (ValveOptions::SpoolLagged, valve.bandwidth_hz > 0) the spool area s (N = 5,
+// index kSpool). The instantaneous valve keeps the 4-state system, its code and
+// its numerics: the spool state is compiled in only for N = 5.
+constexpr std::size_t kSpool = 4;
 
 // Everything the once-per-step block of AIRMASS.FOR computes (its block 20).
 struct Held {
@@ -56,10 +61,16 @@ struct Held {
   // per unit mass is P_a area_a/M - P_b area_b/M.
   double source_a = 0, source_b = 0, bulk_a = 0, bulk_b = 0;
   double area_a_per_mass = 0, area_b_per_mass = 0;
+  double command = 0;  // N = 5: the spool's area command k_f e (in^2, before the clamp)
 };
 
+template <std::size_t N>
 class SingleMass {
  public:
+  static_assert(N == 4 || N == 5);
+  static constexpr bool kLagged = N == 5;  // spool first-order response
+  using State = ode::State<N>;
+
   explicit SingleMass(const SingleMassOptions& o)
       : o_(o),
         actuator_(o.geometry),
@@ -68,7 +79,8 @@ class SingleMass {
         a_(o.stiffness / o.mass),
         b_(o.damping / o.mass),
         inv_mass_(1.0 / o.mass),
-        head_(o.gas.R * o.supply.temperature / o.gas.g) {}
+        head_(o.gas.R * o.supply.temperature / o.gas.g),
+        spool_omega_(2.0 * std::numbers::pi * o.valve.bandwidth_hz) {}
 
   // Computes the held quantities at (t, y) with the truck input (yt, vt). The
   // bang-bang valve state advances only when `update_valve` (controller samples).
@@ -106,7 +118,15 @@ class SingleMass {
           const int state = update_valve ? bang_.Update(t, error) : bang_.state();
           command = state * o_.valve.max_area;
         }
-        h->flows = valve_.Flows(command, y[2], y[3]);
+        if constexpr (kLagged) {
+          // The valve's area is the spool state s (|s| <= max_area: the lag's input
+          // is clamped); the command drives ds/dt in Derivative. A failure state
+          // (closed, supply, atmosphere, split) overrides s inside Flows.
+          h->command = command;
+          h->flows = valve_.Flows(y[kSpool], y[2], y[3]);
+        } else {
+          h->flows = valve_.Flows(command, y[2], y[3]);
+        }
         const double gain_a = o_.polytropic_n / h->geo.volume_a;  // n/V of eq 4.4.8
         const double gain_b = o_.polytropic_n / h->geo.volume_b;
         h->source_a = gain_a * head_ * h->flows.w_a;
@@ -131,10 +151,14 @@ class SingleMass {
       // eq 4.4.8 in AIRMASS.FOR's form k/Va (H Wa - Pa Avo (Vc - Vt)), factored.
       dydt[2] = h.source_a - (h.bulk_a * y[2]) * vrel;
       dydt[3] = h.source_b + (h.bulk_b * y[3]) * vrel;
+      // Spool: ds/dt = 2 pi f_v (clamp(k_f e) - s), the held command, the stage s.
+      if constexpr (kLagged)
+        dydt[kSpool] = SpoolAreaRate(spool_omega_, h.command, o_.valve.max_area, y[kSpool]);
     } else {
       dydt[1] = a_ * (h.yt - y[0]) + b_ * (h.vt - y[1]) + h.force * inv_mass_;
       dydt[2] = 0.0;
       dydt[3] = 0.0;
+      if constexpr (kLagged) dydt[kSpool] = 0.0;
     }
   }
 
@@ -147,12 +171,15 @@ class SingleMass {
   ServoValve valve_;
   BangBangValve bang_;
   double a_, b_, inv_mass_, head_;
+  double spool_omega_;  // 2 pi f_v, rad/s (N = 5)
 };
 
 // DYSYS adapter: Sample = block 20 (held), Derivative = block 35.
+template <std::size_t N>
 class SampledAdapter {
  public:
-  SampledAdapter(SingleMass* model, TruckInputGrid* grid, double dt)
+  using State = ode::State<N>;
+  SampledAdapter(SingleMass<N>* model, TruckInputGrid* grid, double dt)
       : model_(model), grid_(grid), dt_(dt) {}
   void Sample(double t, const State& y) {
     double yt, vt;
@@ -164,20 +191,19 @@ class SampledAdapter {
   double dt() const { return dt_; }
 
  private:
-  SingleMass* model_;
+  SingleMass<N>* model_;
   TruckInputGrid* grid_;
   double dt_;
   long index_ = 0;
   Held held_;
 };
 
-}  // namespace
-
-SingleMassResult SimulateSingleMass(const SingleMassOptions& options) {
-  std::string error;
-  RAILOPT_CHECK(options.IsValid(&error), error);
+// The run with N states (4, or 5 with the spool's first-order response).
+template <std::size_t N>
+SingleMassResult Simulate(const SingleMassOptions& options) {
+  using State = ode::State<N>;
   SingleMassResult result;
-  SingleMass model(options);
+  SingleMass<N> model(options);
   const double g = options.gas.g;
   const double lbm_per_weight = units::kStandardGravity / g;  // lbf/s of weight -> lbm/s
   const long steps = std::lround(options.duration / options.dt);
@@ -244,12 +270,13 @@ SingleMassResult SimulateSingleMass(const SingleMassOptions& options) {
     return true;
   };
 
-  State y = {0.0, 0.0, options.initial_pressure, options.initial_pressure};
+  State y{};  // y_c = v_c = 0 (and the spool area s(0) = 0)
+  y[2] = y[3] = options.initial_pressure;
   switch (options.integrator) {
     case IntegratorKind::kDysysRk4: {
       TruckInputGrid grid(options.input, 0.0, options.dt);
-      SampledAdapter adapter(&model, &grid, options.dt);
-      result.integration = ode::IntegrateSampledRk4<4>(
+      SampledAdapter<N> adapter(&model, &grid, options.dt);
+      result.integration = ode::IntegrateSampledRk4<N>(
           adapter, y, 0.0, options.dt, steps,
           [&](long, double t, const State& x) { return record(t, x, adapter.held()); });
       break;
@@ -273,11 +300,11 @@ SingleMassResult SimulateSingleMass(const SingleMassOptions& options) {
         return record(t, x, h);
       };
       if (options.integrator == IntegratorKind::kRk4) {
-        result.integration = ode::IntegrateRk4<4>(rhs, y, 0.0, options.dt, steps, observe);
+        result.integration = ode::IntegrateRk4<N>(rhs, y, 0.0, options.dt, steps, observe);
       } else {
         const bool discrete =
             options.mode == ActuatorMode::kPneumatic && options.valve.kind == ValveKind::kBangBang;
-        result.integration = ode::IntegrateAdaptive<4>(rhs, y, 0.0, options.dt, steps,
+        result.integration = ode::IntegrateAdaptive<N>(rhs, y, 0.0, options.dt, steps,
                                                        options.adaptive, discrete, observe);
       }
       break;
@@ -304,6 +331,16 @@ SingleMassResult SimulateSingleMass(const SingleMassOptions& options) {
     result.reason = std::string("integrator: ") + result.integration.BriefReport();
   }
   return result;
+}
+
+}  // namespace
+
+SingleMassResult SimulateSingleMass(const SingleMassOptions& options) {
+  std::string error;
+  RAILOPT_CHECK(options.IsValid(&error), error);
+  if (options.mode == ActuatorMode::kPneumatic && options.valve.SpoolLagged())
+    return Simulate<5>(options);
+  return Simulate<4>(options);
 }
 
 }  // namespace railopt::pneumatic

@@ -4,7 +4,9 @@
 // actuator is passive (none), ideal (force = desired force) or pneumatic (valve,
 // chambers, force loop).
 //
-// States: y_c (in), v_c (in/s), P_a, P_b (psia). Internal units throughout.
+// States: y_c (in), v_c (in/s), P_a, P_b (psia), and with the spool valve's
+// first-order response (valve.bandwidth_hz > 0) the spool area s (in^2, s(0) = 0).
+// Internal units throughout.
 #pragma once
 
 #include <string>

@@ -32,6 +32,10 @@ bool ValveOptions::IsValid(std::string* error) const {
     if (error) *error = "valve switch time and dead zone must be >= 0";
     return false;
   }
+  if (!(bandwidth_hz >= 0.0) || !std::isfinite(bandwidth_hz)) {
+    if (error) *error = "valve bandwidth must be finite and >= 0 Hz (0 = instantaneous)";
+    return false;
+  }
   if (!(iso_critical_ratio >= 0.0 && iso_critical_ratio < 1.0)) {
     if (error) *error = "ISO 6358 critical ratio b must be in [0, 1)";
     return false;

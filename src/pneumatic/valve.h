@@ -62,8 +62,24 @@ struct ValveOptions {
   FlowModel flow_model = FlowModel::kThesis;
   // ISO 6358 critical pressure ratio b in [0, 1).
   double iso_critical_ratio = 0.528;
+  // Spool: corner frequency f_v of the spool's own first-order response (key
+  // valve.bandwidth_hz). The spool position, as an effective area s (in^2), follows
+  // the saturated command with ds/dt = 2 pi f_v (clamp(k_f e, -max_area, max_area) - s),
+  // s(0) = 0, and the valve's area is s. The clamp precedes the lag (the travel
+  // stops limit the command, the spool then moves toward it), so |s| <= max_area
+  // holds by itself. Ignored by a bang-bang valve (the models reject it there).
+  double bandwidth_hz = 0.0;  // spool first-order corner, Hz >= 0; 0 = instantaneous
   bool IsValid(std::string* error) const;
+  // True when the spool's first-order response is modelled: a spool valve with
+  // bandwidth_hz > 0 (0 = infinite bandwidth, the instantaneous valve).
+  bool SpoolLagged() const { return kind == ValveKind::kSpool && bandwidth_hz > 0.0; }
 };
+
+// The spool's first-order response: ds/dt for the spool area s (in^2) under the
+// area command (in^2, before saturation), corner omega = 2 pi f_v (rad/s).
+inline double SpoolAreaRate(double omega, double area_command, double max_area, double s) {
+  return omega * (std::clamp(area_command, -max_area, max_area) - s);
+}
 
 // Flows of one valve evaluation.
 struct ValveFlows {
@@ -80,7 +96,9 @@ class ServoValve {
              Failure failure);
 
   // Flows for a signed area command (in^2); saturates at +-max_area. A failure
-  // state overrides the command (closed, supply, atmosphere, split).
+  // state overrides the command (closed, supply, atmosphere, split). With the
+  // spool's first-order response (ValveOptions::SpoolLagged) the caller passes the
+  // spool area s, already within +-max_area (the saturation is then a no-op).
   ValveFlows Flows(double area_command, double pa, double pb) const;
 
   const ValveOptions& options() const { return options_; }

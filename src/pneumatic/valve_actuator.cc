@@ -1,6 +1,7 @@
 #include "pneumatic/valve_actuator.h"
 
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 
 #include "core/error.h"
@@ -34,22 +35,32 @@ bool ValveActuatorOptions::IsValid(std::string* error) const {
 
 namespace {
 
-using State = ode::State<3>;  // y_ac, P_a, P_b
+// States: y_ac, P_a, P_b (N = 3), and with the spool's first-order response
+// (ValveOptions::SpoolLagged, valve.bandwidth_hz > 0) the spool area s (N = 4,
+// index kSpool). The instantaneous valve keeps the 3-state system and its numerics.
+constexpr std::size_t kSpool = 3;
 
 struct Held {
   double vac = 0, desired = 0, force = 0;
   ActuatorState geo{};
   ValveFlows flows;
+  double command = 0;  // N = 4: the spool's area command k_f e (in^2, before the clamp)
 };
 
+template <std::size_t N>
 class ValveActuator {
  public:
+  static_assert(N == 3 || N == 4);
+  static constexpr bool kLagged = N == 4;  // spool first-order response
+  using State = ode::State<N>;
+
   explicit ValveActuator(const ValveActuatorOptions& o)
       : o_(o),
         actuator_(o.geometry),
         valve_(o.valve, o.supply, o.gas, o.failure),
         bang_(o.valve.switch_time, o.valve.dead_zone, o.valve.clocked),
-        head_(o.gas.R * o.supply.temperature / o.gas.g) {
+        head_(o.gas.R * o.supply.temperature / o.gas.g),
+        spool_omega_(2.0 * std::numbers::pi * o.valve.bandwidth_hz) {
     const double pi = o.fortran_pi ? 3.14 : std::numbers::pi;
     wd_ = 2.0 * pi * o.desired_frequency;
     ws_ = 2.0 * pi * o.stroke_frequency;
@@ -68,7 +79,15 @@ class ValveActuator {
     } else {
       command = (update_valve ? bang_.Update(t, error) : bang_.state()) * o_.valve.max_area;
     }
-    h->flows = valve_.Flows(command, y[1], y[2]);
+    if constexpr (kLagged) {
+      // The valve's area is the spool state s (|s| <= max_area: the lag's input is
+      // clamped); the command drives ds/dt in Derivative. A failure state (closed,
+      // supply, atmosphere, split) overrides s inside Flows.
+      h->command = command;
+      h->flows = valve_.Flows(y[kSpool], y[1], y[2]);
+    } else {
+      h->flows = valve_.Flows(command, y[1], y[2]);
+    }
   }
 
   void Derivative(const Held& h, const State& y, State& dydt) const {
@@ -78,6 +97,9 @@ class ValveActuator {
         ChamberPressureRate(n, head_, y[1], h.geo.volume_a, h.flows.w_a, actuator_.avo() * h.vac);
     dydt[2] =
         ChamberPressureRate(n, head_, y[2], h.geo.volume_b, h.flows.w_b, -actuator_.avo() * h.vac);
+    // Spool: ds/dt = 2 pi f_v (clamp(k_f e) - s), the held command, the stage s.
+    if constexpr (kLagged)
+      dydt[kSpool] = SpoolAreaRate(spool_omega_, h.command, o_.valve.max_area, y[kSpool]);
   }
   const Actuator& actuator() const { return actuator_; }
 
@@ -86,28 +108,29 @@ class ValveActuator {
   Actuator actuator_;
   ServoValve valve_;
   BangBangValve bang_;
-  double head_, wd_ = 0, ws_ = 0;
+  double head_, spool_omega_, wd_ = 0, ws_ = 0;  // spool_omega_ = 2 pi f_v, rad/s
 };
 
+template <std::size_t N>
 class SampledAdapter {
  public:
-  explicit SampledAdapter(ValveActuator* model) : model_(model) {}
+  using State = ode::State<N>;
+  explicit SampledAdapter(ValveActuator<N>* model) : model_(model) {}
   void Sample(double t, const State& y) { model_->Compute(t, y, true, &held_); }
   void Derivative(double, const State& y, State& dydt) const { model_->Derivative(held_, y, dydt); }
   const Held& held() const { return held_; }
 
  private:
-  ValveActuator* model_;
+  ValveActuator<N>* model_;
   Held held_;
 };
 
-}  // namespace
-
-ValveActuatorResult SimulateValveActuator(const ValveActuatorOptions& options) {
-  std::string error;
-  RAILOPT_CHECK(options.IsValid(&error), error);
+// The run with N states (3, or 4 with the spool's first-order response).
+template <std::size_t N>
+ValveActuatorResult Simulate(const ValveActuatorOptions& options) {
+  using State = ode::State<N>;
   ValveActuatorResult result;
-  ValveActuator model(options);
+  ValveActuator<N> model(options);
   const double lbm_per_weight = units::kStandardGravity / options.gas.g;
   const long steps = std::lround(options.duration / options.dt);
   const double threshold = options.rise_fraction * options.desired_force;
@@ -151,10 +174,11 @@ ValveActuatorResult SimulateValveActuator(const ValveActuatorOptions& options) {
     }
     return true;
   };
-  State y = {0.0, options.initial_pressure, options.initial_pressure};
+  State y{};  // y_ac = 0 (and the spool area s(0) = 0)
+  y[1] = y[2] = options.initial_pressure;
   if (options.integrator == IntegratorKind::kDysysRk4) {
-    SampledAdapter adapter(&model);
-    result.integration = ode::IntegrateSampledRk4<3>(
+    SampledAdapter<N> adapter(&model);
+    result.integration = ode::IntegrateSampledRk4<N>(
         adapter, y, 0.0, options.dt, steps,
         [&](long, double t, const State& x) { return record(t, x, adapter.held()); });
   } else {
@@ -169,10 +193,10 @@ ValveActuatorResult SimulateValveActuator(const ValveActuatorOptions& options) {
       return record(t, x, h);
     };
     if (options.integrator == IntegratorKind::kRk4) {
-      result.integration = ode::IntegrateRk4<3>(rhs, y, 0.0, options.dt, steps, observe);
+      result.integration = ode::IntegrateRk4<N>(rhs, y, 0.0, options.dt, steps, observe);
     } else {
       result.integration =
-          ode::IntegrateAdaptive<3>(rhs, y, 0.0, options.dt, steps, options.adaptive,
+          ode::IntegrateAdaptive<N>(rhs, y, 0.0, options.dt, steps, options.adaptive,
                                     options.valve.kind == ValveKind::kBangBang, observe);
     }
   }
@@ -181,6 +205,15 @@ ValveActuatorResult SimulateValveActuator(const ValveActuatorOptions& options) {
     result.reason = std::string("integrator: ") + result.integration.BriefReport();
   }
   return result;
+}
+
+}  // namespace
+
+ValveActuatorResult SimulateValveActuator(const ValveActuatorOptions& options) {
+  std::string error;
+  RAILOPT_CHECK(options.IsValid(&error), error);
+  if (options.valve.SpoolLagged()) return Simulate<4>(options);
+  return Simulate<3>(options);
 }
 
 }  // namespace railopt::pneumatic

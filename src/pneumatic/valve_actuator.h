@@ -4,7 +4,9 @@
 //
 // Desired force F_d(t) = F_p cos(2 pi f_d t) for t >= 0 (f_d = 0: a step of F_p);
 // stroke velocity v(t) = V_p cos(2 pi f_s t) (VALVE.FOR: V_p = 0). States: y_ac (in),
-// P_a, P_b (psia). The same valve, failure and feedback models as AIRMASS.
+// P_a, P_b (psia), and with the spool valve's first-order response
+// (valve.bandwidth_hz > 0) the spool area s (in^2, s(0) = 0). The same valve,
+// failure and feedback models as AIRMASS.
 #pragma once
 
 #include <string>

@@ -41,6 +41,13 @@ bool Actuator::IsValid(std::string* error) const {
     return fail("actuator.bandwidth_hz must be > 0");
   if (kind == Kind::kLag2 && !(damping_ratio > 0.0 && std::isfinite(damping_ratio)))
     return fail("actuator.damping_ratio must be > 0");
+  if (kind == Kind::kPneumatic) {
+    const auto n = pneumatic.a.rows();
+    if (n != pneumatic.a.cols() || pneumatic.b.size() != n || pneumatic.b_y.size() != n ||
+        pneumatic.b_v.size() != n || pneumatic.c.size() != n || pneumatic.c_cmd.size() != n ||
+        pneumatic.c_area.size() != n || !pneumatic.a.allFinite())
+      return fail("pneumatic actuator realization has inconsistent sizes");
+  }
   if (kind == Kind::kMeasured) {
     if (table_hz.size() < 2 || table_magnitude.size() != table_hz.size() ||
         table_phase_rad.size() != table_hz.size())
@@ -60,6 +67,8 @@ std::complex<double> Actuator::Response(double w) const {
   switch (kind) {
     case Kind::kIdeal:
       return C(1.0, 0.0);
+    case Kind::kPneumatic:
+      return Laplace(C(0.0, w));
     case Kind::kLag1: {
       const double wb = kTwoPi * bandwidth_hz;  // 1/tau (section 3.3)
       return 1.0 / C(1.0, w / wb);
@@ -96,6 +105,13 @@ std::complex<double> Actuator::Laplace(std::complex<double> s) const {
   if (kind == Kind::kLag2) {
     const double wn = kTwoPi * bandwidth_hz;
     return wn * wn / (s * s + 2.0 * damping_ratio * wn * s + wn * wn);
+  }
+  if (kind == Kind::kPneumatic) {
+    const auto n = pneumatic.a.rows();
+    using Cx = std::complex<double>;
+    const Eigen::MatrixXcd z = s * Eigen::MatrixXcd::Identity(n, n) - pneumatic.a.cast<Cx>();
+    const Eigen::VectorXcd x = z.partialPivLu().solve(pneumatic.b.cast<Cx>());
+    return (pneumatic.c.cast<Cx>() * x)(0) + pneumatic.d;
   }
   return 1.0;
 }
@@ -159,6 +175,8 @@ int Actuator::num_states() const {
       return 1;
     case Kind::kLag2:
       return 2;
+    case Kind::kPneumatic:
+      return static_cast<int>(pneumatic.a.rows());
     default:
       return 0;
   }
@@ -174,6 +192,11 @@ void Actuator::StateSpace(Eigen::MatrixXd* a, Eigen::VectorXd* b, Eigen::RowVect
   *d = 0.0;
   if (kind == Kind::kIdeal) {
     *d = 1.0;
+  } else if (kind == Kind::kPneumatic) {
+    *a = pneumatic.a;
+    *b = pneumatic.b;
+    *c = pneumatic.c;
+    *d = pneumatic.d;
   } else if (kind == Kind::kLag1) {
     const double wb = kTwoPi * bandwidth_hz;
     (*a)(0, 0) = -wb;

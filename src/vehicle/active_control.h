@@ -38,9 +38,36 @@ struct ControlGains {
 // gains; docs/vehicle.md.)
 ControlGains LocalController(const LateralMatrices& m, double cv, double ca);
 
+// A linear actuator that also responds to its own stroke (the linearized
+// pneumatic actuator, pneumatic/linear_actuator.h), in this file's convention:
+// command f_i and force f0 as in eq 3.4.3, y = the truck's secondary stroke
+// (carbody minus truck, in):
+//   xi' = a xi + b f_i + b_y y + b_v y',   f0 = c xi + d f_i + d_y y,
+// with two monitored outputs of the same form (c_.. xi + d_.. f_i + d_.._y y):
+// the valve's commanded area and its effective area (in^2).
+struct StrokeCoupledRealization {
+  Eigen::MatrixXd a;
+  Eigen::VectorXd b, b_y, b_v;
+  // Where the valve's equivalent gain N enters: xi' holds N b_area cmd.
+  Eigen::VectorXd b_area;
+  Eigen::RowVectorXd c, c_cmd, c_area;
+  double d = 0.0, d_y = 0.0, d_cmd = 0.0, d_cmd_y = 0.0, d_area = 0.0, d_area_y = 0.0;
+};
+
+// The monitored valve outputs of a stroke-coupled actuator.
+enum ValveOutput : int {
+  kFrontValveCommand = 0,  // commanded area before saturation, in^2
+  kRearValveCommand,
+  kFrontValveArea,  // effective (saturated, lagged) area, in^2
+  kRearValveArea,
+  kNumValveOutputs
+};
+
 // Actuator dynamics, the same for every channel (thesis 3.4a: TF is a scalar).
 struct Actuator {
-  enum class Kind { kIdeal, kLag1, kLag2, kMeasured };
+  // kPneumatic: one stroke-coupled actuator per truck (the lateral channels
+  // f1, f2), present even with zero gains (its passive impedance).
+  enum class Kind { kIdeal, kLag1, kLag2, kMeasured, kPneumatic };
   Kind kind = Kind::kIdeal;
   double bandwidth_hz = 5.0;     // lag1 break frequency 1/(2 pi tau); lag2 natural frequency. > 0
   double damping_ratio = 0.707;  // lag2 only, > 0
@@ -50,12 +77,16 @@ struct Actuator {
   std::vector<double> table_hz, table_magnitude, table_phase_rad;
   // false: the printed eq 3.4.5 form (see the file comment). Diagnostic only.
   bool lag_acceleration_feedback = true;
+  // kPneumatic only.
+  StrokeCoupledRealization pneumatic;
+  bool stroke_coupled() const { return kind == Kind::kPneumatic; }
 
   bool IsValid(std::string* error) const;
   bool rational() const { return kind != Kind::kMeasured; }
   std::complex<double> Response(double omega_rad_s) const;
   // Transfer function of a rational actuator at a complex Laplace variable s
-  // (Response(w) == Laplace(jw)); checked rational.
+  // (Response(w) == Laplace(jw)); checked rational. For kPneumatic: f0 / f_i
+  // with the stroke held.
   std::complex<double> Laplace(std::complex<double> s) const;
   // Reads a CSV with header `frequency_hz,magnitude,phase_deg`. Throws
   // UserError naming file, line and column.

@@ -27,13 +27,24 @@ struct Loop {
   int ns = 0;                                    // actuator states per channel
   int nxi = 0;                                   // all actuator states
   Eigen::PartialPivLU<Eigen::MatrixXd> meff_lu;  // of M - dm Ds Km
+  // Stroke-coupled actuator: xi' += by y + bv y', f0 += dy y, with the stroke
+  // y = sx x + su u of each used channel's truck (zero otherwise).
+  bool coupled = false;
+  Eigen::VectorXd by, bv;
+  double dy = 0.0;
+  Eigen::MatrixXd sx, su;  // nu x kDof, nu x kTrackInputs
 };
 
 Loop MakeLoop(const LateralMatrices& m, const ControlGains& g, const Actuator& act) {
   RAILOPT_CHECK(act.rational(), "state matrix needs a rational actuator");
   Loop l;
-  for (int c = 0; c < kChannels; ++c)
-    if (g.ChannelUsed(c)) l.used.push_back(c);
+  l.coupled = act.stroke_coupled();
+  for (int c = 0; c < kChannels; ++c) {
+    // A stroke-coupled actuator sits on each truck's lateral channel, gains or not.
+    RAILOPT_CHECK(!l.coupled || c < 2 || !g.ChannelUsed(c),
+                  "a stroke-coupled actuator acts on the lateral channels only");
+    if (g.ChannelUsed(c) || (l.coupled && c < 2)) l.used.push_back(c);
+  }
   const int nu = static_cast<int>(l.used.size());
   act.StateSpace(&l.aa, &l.bb, &l.cc, &l.d);
   l.ns = act.num_states();
@@ -44,13 +55,22 @@ Loop MakeLoop(const LateralMatrices& m, const ControlGains& g, const Actuator& a
   l.km.resize(nu, kDof);
   l.kc.resize(nu, kDof);
   l.kk.resize(nu, kDof);
+  l.sx = Eigen::MatrixXd::Zero(nu, kDof);
+  l.su = Eigen::MatrixXd::Zero(nu, kTrackInputs);
   for (int i = 0; i < nu; ++i) {
     const int c = l.used[static_cast<size_t>(i)];
     l.ds.col(i) = m.D.col(c);
     l.km.row(i) = g.km.row(c);
     l.kc.row(i) = g.kc.row(c);
     l.kk.row(i) = g.kk.row(c);
+    if (l.coupled) {
+      l.sx.row(i) = m.stroke_x[static_cast<size_t>(c)].transpose();
+      l.su.row(i) = m.stroke_u[static_cast<size_t>(c)].transpose();
+    }
   }
+  l.by = l.coupled ? act.pneumatic.b_y : Eigen::VectorXd::Zero(l.ns);
+  l.bv = l.coupled ? act.pneumatic.b_v : Eigen::VectorXd::Zero(l.ns);
+  l.dy = l.coupled ? act.pneumatic.d_y : 0.0;
   l.nxi = nu * l.ns;
   l.cxi = Eigen::MatrixXd::Zero(nu, l.nxi);
   for (int i = 0; i < nu; ++i) l.cxi.block(i, i * l.ns, 1, l.ns) = l.cc;
@@ -60,12 +80,13 @@ Loop MakeLoop(const LateralMatrices& m, const ControlGains& g, const Actuator& a
 
 // State matrix for damping `c` and stiffness `k`. With `homogeneous` the parts
 // that do not scale with (c, k) -- identity block, actuator dynamics, the
-// Kc and Kk feedback and the actuator output into x'' -- are left out, so that
-// the result is linear in (c, k) (used for the speed split of C).
+// Kc and Kk feedback, the stroke coupling and the actuator output into x''
+// -- are left out, so that the result is linear in (c, k) (used for the speed
+// split of C).
 Eigen::MatrixXd AssembleA(const Loop& l, const Mat15& c, const Mat15& k, bool homogeneous) {
   const double one = homogeneous ? 0.0 : 1.0;
-  // x'' = ax x + av x' + axi xi (+ Meff^-1 q)
-  const Eigen::MatrixXd ax = l.meff_lu.solve(-(k - one * l.d * l.ds * l.kk));
+  // x'' = ax x + av x' + axi xi (+ Meff^-1 q); f0 carries d_y y = d_y sx x.
+  const Eigen::MatrixXd ax = l.meff_lu.solve(-(k - one * l.ds * (l.d * l.kk + l.dy * l.sx)));
   const Eigen::MatrixXd av = l.meff_lu.solve(-(c - one * l.d * l.ds * l.kc));
   const int n = 2 * kDof + l.nxi;
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
@@ -82,8 +103,8 @@ Eigen::MatrixXd AssembleA(const Loop& l, const Mat15& c, const Mat15& k, bool ho
     for (int i = 0; i < static_cast<int>(l.used.size()); ++i) {
       const int r = 2 * kDof + i * l.ns;
       if (!homogeneous) a.block(r, 2 * kDof + i * l.ns, l.ns, l.ns) += l.aa;
-      a.block(r, 0, l.ns, kDof) += l.bb * cmd_x.row(i);
-      a.block(r, kDof, l.ns, kDof) += l.bb * cmd_v.row(i);
+      a.block(r, 0, l.ns, kDof) += l.bb * cmd_x.row(i) + one * l.by * l.sx.row(i);
+      a.block(r, kDof, l.ns, kDof) += l.bb * cmd_v.row(i) + one * l.bv * l.sx.row(i);
       a.block(r, 2 * kDof, l.ns, l.nxi) += l.bb * cmd_xi.row(i);
     }
   }
@@ -95,6 +116,41 @@ Eigen::MatrixXd AssembleA(const Loop& l, const Mat15& c, const Mat15& k, bool ho
 Eigen::MatrixXd StateMatrix(const LateralMatrices& m, const ControlGains& g, const Actuator& act) {
   return AssembleA(MakeLoop(m, g, act), m.C, m.K, /*homogeneous=*/false);
 }
+
+namespace {
+
+// The stroke-coupled actuator's direct track input (its stroke's track part
+// su u) and its monitored outputs, added to a closed loop built by BuildClosedLoop.
+void AddStrokeCoupling(const Loop& l, const Actuator& act, const Eigen::MatrixXd& minv,
+                       ClosedLoop* cl) {
+  const StrokeCoupledRealization& r = act.pneumatic;
+  // x'' gets Meff^-1 Ds dy su u, and through the acceleration command bm Km x''
+  // the actuator states too; the states see by su u + bv su u' directly.
+  const Eigen::MatrixXd acc_u = minv * l.ds * (l.dy * l.su);  // kDof x 8
+  cl->input_u[0].block(kDof, 0, kDof, kTrackInputs) = acc_u;
+  for (int i = 0; i < static_cast<int>(l.used.size()); ++i) {
+    const int row = 2 * kDof + i * l.ns;
+    cl->input_u[0].block(row, 0, l.ns, kTrackInputs) +=
+        l.bb * (l.bm * l.km.row(i) * acc_u) + l.by * l.su.row(i);
+    cl->input_u[1].block(row, 0, l.ns, kTrackInputs) += l.bv * l.su.row(i);
+    const int c = l.used[static_cast<size_t>(i)];
+    cl->force_u.row(c) = l.dy * l.su.row(i);
+    cl->gain_b.block(row, c, l.ns, 1) = r.b_area;
+    // Command and area: c_ xi + d_ fi + d__y y, fi = bm Km x'' + Kc x' + Kk x.
+    const Eigen::RowVectorXd* cs[2] = {&r.c_cmd, &r.c_area};
+    const double ds[2] = {r.d_cmd, r.d_area}, dys[2] = {r.d_cmd_y, r.d_area_y};
+    for (int o = 0; o < 2; ++o) {
+      const int e = 2 * o + c;  // kFrontValveCommand.. kRearValveArea
+      cl->extra.block(e, 0, 1, kDof) = ds[o] * l.kk.row(i) + dys[o] * l.sx.row(i);
+      cl->extra.block(e, kDof, 1, kDof) = ds[o] * l.kc.row(i);
+      cl->extra.block(e, 2 * kDof + i * l.ns, 1, l.ns) = *cs[o];
+      cl->extra_acc.row(e) = ds[o] * l.bm * l.km.row(i);
+      cl->extra_u.row(e) = dys[o] * l.su.row(i);
+    }
+  }
+}
+
+}  // namespace
 
 ClosedLoop BuildClosedLoop(const LateralMatrices& m, const ControlGains& g, const Actuator& act) {
   const Loop l = MakeLoop(m, g, act);
@@ -108,15 +164,25 @@ ClosedLoop BuildClosedLoop(const LateralMatrices& m, const ControlGains& g, cons
   cl.b.block(kDof, 0, kDof, kDof) = minv;
   for (int i = 0; i < static_cast<int>(l.used.size()); ++i)
     cl.b.block(2 * kDof + i * l.ns, 0, l.ns, kDof) += l.bb * (l.bm * l.km.row(i) * minv);
-  // f0 = cxi xi + d (Kk x + Kc x') + dm Km x''.
+  // f0 = cxi xi + d (Kk x + Kc x') + dm Km x'' (+ dy y).
   cl.force = Eigen::MatrixXd::Zero(kChannels, n);
   cl.force_acc = Eigen::MatrixXd::Zero(kChannels, kDof);
   for (int i = 0; i < static_cast<int>(l.used.size()); ++i) {
     const int c = l.used[static_cast<size_t>(i)];
-    cl.force.block(c, 0, 1, kDof) = l.d * l.kk.row(i);
+    cl.force.block(c, 0, 1, kDof) = l.d * l.kk.row(i) + l.dy * l.sx.row(i);
     cl.force.block(c, kDof, 1, kDof) = l.d * l.kc.row(i);
     if (l.nxi > 0) cl.force.block(c, 2 * kDof, 1, l.nxi) = l.cxi.row(i);
     cl.force_acc.row(c) = l.dm * l.km.row(i);
+  }
+  if (l.coupled) {
+    cl.stroke_coupled = true;
+    for (auto& iu : cl.input_u) iu = Eigen::MatrixXd::Zero(n, kTrackInputs);
+    cl.force_u = Eigen::MatrixXd::Zero(kChannels, kTrackInputs);
+    cl.extra = Eigen::MatrixXd::Zero(kNumValveOutputs, n);
+    cl.extra_acc = Eigen::MatrixXd::Zero(kNumValveOutputs, kDof);
+    cl.extra_u = Eigen::MatrixXd::Zero(kNumValveOutputs, kTrackInputs);
+    cl.gain_b = Eigen::MatrixXd::Zero(n, 2);
+    AddStrokeCoupling(l, act, minv, &cl);
   }
   return cl;
 }

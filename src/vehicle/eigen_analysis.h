@@ -3,6 +3,7 @@
 // the critical speed by bracket and bisection.
 #pragma once
 
+#include <array>
 #include <complex>
 #include <functional>
 #include <string>
@@ -26,11 +27,23 @@ Eigen::MatrixXd StateMatrix(const LateralMatrices& m, const ControlGains& gains,
 //   f0 = force z + force_acc x''   (actuator output of every channel, lbf).
 // a is StateMatrix(); b carries the track force into x'' and, through the
 // acceleration feedback, into the actuator states.
+// A stroke-coupled actuator (Actuator::Kind::kPneumatic) adds what its stroke's
+// track part su u feeds directly (the matrices below are empty otherwise):
+//   z' += input_u[0] u + input_u[1] u',   f0 += force_u u,
+// and its monitored valve outputs v = extra z + extra_acc x'' + extra_u u
+// (rows in ValveOutput order, active_control.h).
 struct ClosedLoop {
   Eigen::MatrixXd a;          // n x n
   Eigen::MatrixXd b;          // n x kDof
   Eigen::MatrixXd force;      // kChannels x n
   Eigen::MatrixXd force_acc;  // kChannels x kDof
+  bool stroke_coupled = false;
+  std::array<Eigen::MatrixXd, 2> input_u;     // n x kTrackInputs each
+  Eigen::MatrixXd force_u;                    // kChannels x kTrackInputs
+  Eigen::MatrixXd extra, extra_acc, extra_u;  // kNumValveOutputs x (n, kDof, kTrackInputs)
+  // Where the valve's equivalent gain N enters (n x 2, a column per truck):
+  // at gain N + delta, z' gains delta gain_b v, v = the valve commands.
+  Eigen::MatrixXd gain_b;
 };
 ClosedLoop BuildClosedLoop(const LateralMatrices& m, const ControlGains& gains,
                            const Actuator& actuator);

@@ -198,10 +198,66 @@ void ComputeOutputPsdsDirect(const LateralMatrices& m, const ControlGains& g, co
 
 }  // namespace
 
+void ComputeOutputPsdsOfClosedLoop(const LateralMatrices& m, const ClosedLoop& cl,
+                                   const track::TrackInput& track, const std::vector<double>& f_hz,
+                                   OutputPsds* out) {
+  out->modal = false;
+  const size_t nf = f_hz.size();
+  const Eigen::Index n = cl.a.rows();
+  out->frequency_hz = f_hz;
+  for (auto& v : out->psd) v.assign(nf, 0.0);
+  for (auto& v : out->valve_psd) v.assign(cl.stroke_coupled ? nf : 0, 0.0);
+  out->finite = true;
+  Vec15 row_accel[5] = {m.passenger[0], m.passenger[1], Vec15::Unit(kYc), Vec15::Unit(kPsiC),
+                        Vec15::Unit(kPhiC)};
+  const Eigen::MatrixXcd a = cl.a.cast<Cx>(), b = cl.b.cast<Cx>();
+  Eigen::PartialPivLU<Eigen::MatrixXcd> lu;
+  for (size_t i = 0; i < nf; ++i) {
+    const double w = kTwoPi * f_hz[i], w2 = w * w;
+    const Cx jw(0.0, w);
+    lu.compute(jw * Eigen::MatrixXcd::Identity(n, n) - a);
+    double s[2];
+    track.TemporalPsd(f_hz[i], m.speed, &s[0], &s[1]);
+    for (int kind = 0; kind < 2; ++kind) {
+      // u: the delayed inputs of this kind; q = (BK + jw BC - w^2 BM) u.
+      Eigen::Matrix<Cx, kTrackInputs, 1> u = Eigen::Matrix<Cx, kTrackInputs, 1>::Zero();
+      for (int j = 0; j < 4; ++j) u(4 * kind + j) = std::polar(1.0, -w * m.delay_s[j]);
+      const Eigen::Matrix<Cx, kDof, 1> q =
+          (m.BK.cast<Cx>() + jw * m.BC.cast<Cx>() - w2 * m.BM.cast<Cx>()) * u;
+      Eigen::VectorXcd rhs = b * q;
+      if (cl.stroke_coupled)
+        rhs += cl.input_u[0].cast<Cx>() * u + jw * (cl.input_u[1].cast<Cx>() * u);
+      const Eigen::VectorXcd z = lu.solve(rhs);
+      const Eigen::Matrix<Cx, kDof, 1> x = z.head(kDof);
+      Cx y[kNumOutputs];
+      for (int o = 0; o < 5; ++o) y[o] = -w2 * (row_accel[o].transpose().cast<Cx>() * x)(0);
+      for (int k = 0; k < 2; ++k) {
+        const Cx st = (m.stroke_x[k].transpose().cast<Cx>() * x)(0) +
+                      (m.stroke_u[k].transpose().cast<Cx>() * u)(0);
+        y[kFrontStroke + k] = st;
+        y[kFrontStrokeRate + k] = jw * st;
+        y[kFrontForce + k] =
+            (cl.force.row(k).cast<Cx>() * z)(0) - w2 * (cl.force_acc.row(k).cast<Cx>() * x)(0);
+        if (cl.stroke_coupled) y[kFrontForce + k] += (cl.force_u.row(k).cast<Cx>() * u)(0);
+      }
+      for (int o = 0; o < kNumOutputs; ++o)
+        out->psd[static_cast<size_t>(o)][i] += std::norm(y[o]) * s[kind];
+      for (int e = 0; cl.stroke_coupled && e < kNumValveOutputs; ++e) {
+        const Cx v = (cl.extra.row(e).cast<Cx>() * z)(0) -
+                     w2 * (cl.extra_acc.row(e).cast<Cx>() * x)(0) +
+                     (cl.extra_u.row(e).cast<Cx>() * u)(0);
+        out->valve_psd[static_cast<size_t>(e)][i] += std::norm(v) * s[kind];
+      }
+    }
+    if (!std::isfinite(out->psd[kFrontAccel][i]) || !std::isfinite(out->psd[kFrontStroke][i]))
+      out->finite = false;
+  }
+}
+
 void ComputeOutputPsds(const LateralMatrices& m, const ControlGains& g, const Actuator& act,
                        const track::TrackInput& track, const std::vector<double>& f_hz,
                        OutputPsds* out, ResponseMethod method) {
-  const bool passive = g.IsZero();
+  const bool passive = g.IsZero() && !act.stroke_coupled();
   if (method == ResponseMethod::kAuto && (act.rational() || passive)) {
     const ModalResponse modal(m, BuildClosedLoop(m, g, passive ? Actuator{} : act));
     if (modal.ok()) {
@@ -210,6 +266,9 @@ void ComputeOutputPsds(const LateralMatrices& m, const ControlGains& g, const Ac
       return;
     }
   }
+  // eq 3.4.5's direct form has no stroke input: the state-space solve instead.
+  if (act.stroke_coupled())
+    return ComputeOutputPsdsOfClosedLoop(m, BuildClosedLoop(m, g, act), track, f_hz, out);
   ComputeOutputPsdsDirect(m, g, act, track, f_hz, out);
 }
 

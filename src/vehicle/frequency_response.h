@@ -54,6 +54,9 @@ struct OutputPsds {
   bool finite = true;
   // Which method produced them (modal superposition or the direct solve).
   bool modal = false;
+  // A stroke-coupled actuator's valve outputs (in^4/Hz), in ValveOutput order;
+  // empty vectors otherwise.
+  std::array<std::vector<double>, kNumValveOutputs> valve_psd;
 };
 
 // How the transfer functions are computed. Both give the same numbers to
@@ -71,6 +74,14 @@ void ComputeOutputPsds(const LateralMatrices& m, const ControlGains& gains,
                        const Actuator& actuator, const track::TrackInput& track,
                        const std::vector<double>& f_hz, OutputPsds* out,
                        ResponseMethod method = ResponseMethod::kAuto);
+
+// The reference for any rational closed loop (eigen_analysis.h): the complex
+// n x n solve (jw I - a) z = b q + input_u u at every frequency, the outputs
+// (and a stroke-coupled actuator's valve outputs) formed as in ModalResponse.
+struct ClosedLoop;
+void ComputeOutputPsdsOfClosedLoop(const LateralMatrices& m, const ClosedLoop& cl,
+                                   const track::TrackInput& track, const std::vector<double>& f_hz,
+                                   OutputPsds* out);
 
 // Output PSDs and their exact derivatives with respect to parameters p_j on
 // which the gains depend affinely, G(p) = G0 + sum_j p_j dgains[j] (the local

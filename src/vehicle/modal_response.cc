@@ -11,6 +11,14 @@ namespace railopt::vehicle {
 namespace {
 constexpr double kTwoPi = 6.283185307179586;
 using Cx = std::complex<double>;
+
+// sum_j e^{-jw tau_j} row(4 kind + j): a row on the track inputs of one kind.
+template <class Row>
+Cx TrackFeed(const Row& row, const Cx* phase, int kind) {
+  Cx sum = 0.0;
+  for (int j = 0; j < 4; ++j) sum += phase[j] * row(4 * kind + j);
+  return sum;
+}
 }  // namespace
 
 ModalResponse::ModalResponse(const LateralMatrices& m, const ClosedLoop& cl, double min_rcond) {
@@ -52,15 +60,26 @@ ModalResponse::ModalResponse(const LateralMatrices& m, const ClosedLoop& cl, dou
   }
 
   // Modal input columns; all-zero columns (e.g. BM of the alignment) dropped.
+  // A stroke-coupled actuator adds its direct track input (orders 0 and 1).
   const Eigen::MatrixXd w = lu.solve(scale.cwiseInverse().asDiagonal() * cl.b);  // (SP)^-1 b
+  coupled_ = cl.stroke_coupled;
+  Eigen::MatrixXd wu[2];
+  if (coupled_) {
+    for (int order = 0; order < 2; ++order)
+      wu[order] = lu.solve(scale.cwiseInverse().asDiagonal() * cl.input_u[order]);
+    injection_ = lu.solve(scale.cwiseInverse().asDiagonal() * cl.gain_b);
+  }
   for (int kind = 0; kind < 2; ++kind) {
     std::vector<Eigen::VectorXd> cols;
     for (int order = 0; order < 3; ++order) {
       const auto& bmat = order == 0 ? m.BK : (order == 1 ? m.BC : m.BM);
       for (int j = 0; j < 4; ++j) {
         const int col = 4 * kind + j;
-        if (bmat.col(col).isZero(0.0)) continue;
-        cols.push_back(w * bmat.col(col));
+        const bool direct = coupled_ && order < 2 && !cl.input_u[order].col(col).isZero(0.0);
+        if (bmat.col(col).isZero(0.0) && !direct) continue;
+        Eigen::VectorXd v = w * bmat.col(col);
+        if (direct) v += wu[order].col(col);
+        cols.push_back(std::move(v));
         columns_[kind].push_back({j, order});
       }
     }
@@ -70,7 +89,8 @@ ModalResponse::ModalResponse(const LateralMatrices& m, const ClosedLoop& cl, dou
   }
 
   // Output rows in z = [x; x'; xi] space.
-  Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(kOutRows, n_);
+  num_rows_ = kOutRows + (coupled_ ? kValveRows : 0);
+  Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(num_rows_, n_);
   rows.block(kFrontAccel, 0, 1, kDof) = m.passenger[0].transpose();
   rows.block(kRearAccel, 0, 1, kDof) = m.passenger[1].transpose();
   rows(kCgAccel, kYc) = 1.0;
@@ -82,28 +102,35 @@ ModalResponse::ModalResponse(const LateralMatrices& m, const ClosedLoop& cl, dou
     rows.row(7 + k) = cl.force.row(k);
     rows.block(9 + k, 0, 1, kDof) = cl.force_acc.row(k);
   }
-  has_force_ = !rows.bottomRows(4).isZero(0.0);
+  has_force_ = !rows.block(7, 0, 4, n_).isZero(0.0);
+  if (coupled_) {
+    rows.middleRows(kOutRows, kNumValveOutputs) = cl.extra;
+    rows.block(kOutRows + kNumValveOutputs, 0, kNumValveOutputs, kDof) = cl.extra_acc;
+    force_u_ = cl.force_u;
+    valve_u_ = cl.extra_u;
+  }
   // Many rows are combinations of a few (the passenger points and, for the
   // local controller, the acceleration feedback are combinations of y_c,
-  // psi_c, phi_c): keep an independent subset (at most kBasisRows) and the
-  // coefficients expressing every row in it, checked to rounding.
+  // psi_c, phi_c): keep an independent subset and the coefficients expressing
+  // every row in it, checked to rounding.
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(rows.transpose());
   const Eigen::Index rank = qr.rank();
   Eigen::MatrixXd basis = rows;
-  combine_ = Eigen::MatrixXd::Identity(kOutRows, kOutRows);
-  if (rank <= kBasisRows) {
+  combine_ = Eigen::MatrixXd::Identity(num_rows_, num_rows_);
+  // (Without valve rows, only a subset of at most 8 rows is taken.)
+  if (coupled_ ? rank < num_rows_ : rank <= 8) {
     Eigen::MatrixXd sub(rank, n_);
     for (Eigen::Index r = 0; r < rank; ++r)
       sub.row(r) = rows.row(qr.colsPermutation().indices()(r));
     const Eigen::MatrixXd coef =
-        sub.transpose().colPivHouseholderQr().solve(rows.transpose()).transpose();  // 11 x rank
+        sub.transpose().colPivHouseholderQr().solve(rows.transpose()).transpose();
     if ((coef * sub - rows).norm() <= 1e-12 * std::max(1.0, rows.norm())) {
       basis = sub;
       combine_ = coef;
     }
   }
   num_basis_ = static_cast<int>(basis.rows());
-  out_.setZero(num_basis_ <= kBasisRows ? kBasisRows : kOutRowsPadded, n_);
+  out_.setZero((num_basis_ + 3) / 4 * 4, n_);                 // padded to a multiple of 4
   out_.topRows(num_basis_) = basis * scale.asDiagonal() * p;  // rows S P
   ok_ = out_.allFinite() && input_[0].allFinite() && input_[1].allFinite();
 }
@@ -123,28 +150,108 @@ void ModalResponse::FixedAxpy(const Eigen::VectorXd& eta_re, const Eigen::Vector
   y_im->head(kRows) = b;
 }
 
-void ModalResponse::Compute(const track::TrackInput& track, const std::vector<double>& f_hz,
-                            OutputPsds* out) const {
-  RAILOPT_CHECK(ok_, "modal response used without a valid decomposition");
-  const size_t nf = f_hz.size();
-  out->frequency_hz = f_hz;
-  for (auto& v : out->psd) v.assign(nf, 0.0);
-  out->finite = true;
+void ModalResponse::Axpy(const Eigen::VectorXd& eta_re, const Eigen::VectorXd& eta_im,
+                         Eigen::VectorXd* y_re, Eigen::VectorXd* y_im) const {
+  switch (out_.rows()) {
+    case 4:
+      return FixedAxpy<4>(eta_re, eta_im, y_re, y_im);
+    case 8:
+      return FixedAxpy<8>(eta_re, eta_im, y_re, y_im);
+    case 10:
+      return FixedAxpy<10>(eta_re, eta_im, y_re, y_im);
+    case 12:
+      return FixedAxpy<12>(eta_re, eta_im, y_re, y_im);
+    case 16:
+      return FixedAxpy<16>(eta_re, eta_im, y_re, y_im);
+    case 20:
+      return FixedAxpy<20>(eta_re, eta_im, y_re, y_im);
+    default:
+      y_re->noalias() = out_ * eta_re;
+      y_im->noalias() = out_ * eta_im;
+  }
+}
 
+// Modal coordinates: (jw I - D)^-1 q, block by block (divisions written out:
+// std::complex division guards inf/nan at a high price).
+void ModalResponse::ModesOf(double w, const Eigen::VectorXd& q_re, const Eigen::VectorXd& q_im,
+                            Eigen::VectorXd* eta_re, Eigen::VectorXd* eta_im) const {
+  const int nblocks = static_cast<int>(block_start_.size());
+  for (int b = 0; b < nblocks; ++b) {
+    const int k = block_start_[static_cast<size_t>(b)];
+    const double sr = -block_re_[static_cast<size_t>(b)];  // jw - re = sr + j w
+    if (block_size_[static_cast<size_t>(b)] == 1) {
+      const double inv = 1.0 / (sr * sr + w * w);
+      const double qr = q_re(k), qi = q_im(k);
+      (*eta_re)(k) = (qr * sr + qi * w) * inv;
+      (*eta_im)(k) = (qi * sr - qr * w) * inv;
+    } else {
+      // (sI - [re im; -im re])^-1 = [sa im; -im sa] / (sa^2 + im^2).
+      const double im = block_im_[static_cast<size_t>(b)];
+      const double det_r = sr * sr - w * w + im * im, det_i = 2.0 * sr * w;
+      const double inv_abs2 = 1.0 / (det_r * det_r + det_i * det_i);
+      const double ir = det_r * inv_abs2, ii = -det_i * inv_abs2;  // 1/det
+      const double q0r = q_re(k), q0i = q_im(k), q1r = q_re(k + 1), q1i = q_im(k + 1);
+      // n0 = sa q0 + im q1, n1 = sa q1 - im q0 (sa = sr + j w)
+      const double n0r = sr * q0r - w * q0i + im * q1r, n0i = sr * q0i + w * q0r + im * q1i;
+      const double n1r = sr * q1r - w * q1i - im * q0r, n1i = sr * q1i + w * q1r - im * q0i;
+      (*eta_re)(k) = ir * n0r - ii * n0i;
+      (*eta_im)(k) = ir * n0i + ii * n0r;
+      (*eta_re)(k + 1) = ir * n1r - ii * n1i;
+      (*eta_im)(k + 1) = ir * n1i + ii * n1r;
+    }
+  }
+}
+
+// The outputs (kNumOutputs, then the valve outputs) of the row values z at w;
+// `ph` (the wheelset delays' phases) adds the track input's direct feed of
+// input kind `kind`, none when null (an injected command).
+void ModalResponse::Outputs(double w, const Cx* ph, int kind, const Eigen::VectorXd& z_re,
+                            const Eigen::VectorXd& z_im, Cx* y) const {
+  const Cx jw(0.0, w);
+  const double w2 = w * w;
+  for (int o = 0; o < 5; ++o) y[o] = -w2 * Cx(z_re(o), z_im(o));
+  for (int k = 0; k < 2; ++k) {
+    Cx feed = 0.0;
+    if (ph)
+      for (int j = 0; j < 4; ++j) feed += ph[j] * stroke_u_[static_cast<size_t>(k)](4 * kind + j);
+    const Cx st = Cx(z_re(5 + k), z_im(5 + k)) + feed;
+    y[kFrontStroke + k] = st;
+    y[kFrontStrokeRate + k] = jw * st;
+    y[kFrontForce + k] =
+        has_force_ ? Cx(z_re(7 + k), z_im(7 + k)) - w2 * Cx(z_re(9 + k), z_im(9 + k)) : 0.0;
+    if (coupled_ && ph) y[kFrontForce + k] += TrackFeed(force_u_.row(k), ph, kind);
+  }
+  for (int e = 0; coupled_ && e < kNumValveOutputs; ++e) {
+    const int r = kOutRows + e, ra = r + kNumValveOutputs;
+    y[kNumOutputs + e] = Cx(z_re(r), z_im(r)) - w2 * Cx(z_re(ra), z_im(ra));
+    if (ph) y[kNumOutputs + e] += TrackFeed(valve_u_.row(e), ph, kind);
+  }
+}
+
+template <class Visit>
+void ModalResponse::Sweep(const track::TrackInput* track, const std::vector<double>& f_hz,
+                          Visit&& visit) const {
+  RAILOPT_CHECK(ok_, "modal response used without a valid decomposition");
   // Work space, sized once.
   Eigen::VectorXd q_re(n_), q_im(n_), eta_re(n_), eta_im(n_);
   Eigen::VectorXd y_re(out_.rows()), y_im(out_.rows());
-  Eigen::Matrix<double, kOutRows, 1> z_re, z_im;
-  const int nblocks = static_cast<int>(block_start_.size());
-
-  for (size_t i = 0; i < nf; ++i) {
+  Eigen::VectorXd z_re(num_rows_), z_im(num_rows_);
+  auto rows = [&](double w) {
+    ModesOf(w, q_re, q_im, &eta_re, &eta_im);
+    // Outputs: axpy over the modes on fixed-size columns.
+    Axpy(eta_re, eta_im, &y_re, &y_im);
+    z_re.noalias() = combine_ * y_re.head(num_basis_);
+    z_im.noalias() = combine_ * y_im.head(num_basis_);
+  };
+  ResponseSweep::Row y[2], injected[2];
+  for (size_t i = 0; i < f_hz.size(); ++i) {
     const double w = kTwoPi * f_hz[i];
     const Cx jw(0.0, w);
     Cx ph[4];
     for (int j = 0; j < 4; ++j) ph[j] = std::polar(1.0, -w * delay_s_[static_cast<size_t>(j)]);
-    double s[2];
-    track.TemporalPsd(f_hz[i], speed_, &s[0], &s[1]);
-    for (int kind = 0; kind < 2; ++kind) {
+    double s[2] = {0.0, 0.0};
+    if (track) track->TemporalPsd(f_hz[i], speed_, &s[0], &s[1]);
+    for (int kind = 0; track && kind < 2; ++kind) {
       // q = sum over the modal input columns of (u, jw u or -w^2 u) with the
       // wheelset's delay: axpy on contiguous columns.
       const std::vector<InputColumn>& cols = columns_[kind];
@@ -157,57 +264,123 @@ void ModalResponse::Compute(const track::TrackInput& track, const std::vector<do
         q_re += cf.real() * col;
         q_im += cf.imag() * col;
       }
-      // Modal coordinates: (jw I - D)^-1 q, block by block (divisions written
-      // out: std::complex division guards inf/nan at a high price).
-      for (int b = 0; b < nblocks; ++b) {
-        const int k = block_start_[static_cast<size_t>(b)];
-        const double sr = -block_re_[static_cast<size_t>(b)];  // jw - re = sr + j w
-        if (block_size_[static_cast<size_t>(b)] == 1) {
-          const double inv = 1.0 / (sr * sr + w * w);
-          const double qr = q_re(k), qi = q_im(k);
-          eta_re(k) = (qr * sr + qi * w) * inv;
-          eta_im(k) = (qi * sr - qr * w) * inv;
+      rows(w);
+      Outputs(w, ph, kind, z_re, z_im, y[kind].data());
+    }
+    for (int k = 0; coupled_ && !track && k < 2; ++k) {  // unit command injected at truck k
+      q_re = injection_.col(k);
+      q_im.setZero();
+      rows(w);
+      Outputs(w, nullptr, 0, z_re, z_im, injected[k].data());
+    }
+    visit(i, s, y, injected);
+  }
+}
+
+void ModalResponse::Compute(const track::TrackInput& track, const std::vector<double>& f_hz,
+                            OutputPsds* out) const {
+  const size_t nf = f_hz.size();
+  out->frequency_hz = f_hz;
+  for (auto& v : out->psd) v.assign(nf, 0.0);
+  for (auto& v : out->valve_psd) v.assign(coupled_ ? nf : 0, 0.0);
+  out->finite = true;
+  Sweep(&track, f_hz,
+        [&](size_t i, const double* s, const ResponseSweep::Row* y, const ResponseSweep::Row*) {
+          for (int kind = 0; kind < 2; ++kind) {
+            for (int o = 0; o < kNumOutputs; ++o)
+              out->psd[static_cast<size_t>(o)][i] += std::norm(y[kind][o]) * s[kind];
+            for (int e = 0; coupled_ && e < kNumValveOutputs; ++e)
+              out->valve_psd[static_cast<size_t>(e)][i] +=
+                  std::norm(y[kind][kNumOutputs + e]) * s[kind];
+          }
+          if (!std::isfinite(out->psd[kFrontAccel][i]) || !std::isfinite(out->psd[kFrontStroke][i]))
+            out->finite = false;
+        });
+}
+
+void ModalResponse::Record(const track::TrackInput& track, const std::vector<double>& f_hz,
+                           ResponseSweep* sweep) const {
+  RAILOPT_CHECK(coupled_, "a response sweep needs a stroke-coupled actuator");
+  sweep->frequency_hz = f_hz;
+  sweep->input_psd.resize(f_hz.size());
+  sweep->track.resize(f_hz.size());
+  sweep->injected.clear();
+  Sweep(&track, f_hz,
+        [&](size_t i, const double* s, const ResponseSweep::Row* y, const ResponseSweep::Row*) {
+          sweep->input_psd[i] = {s[0], s[1]};
+          sweep->track[i] = {y[0], y[1]};
+        });
+}
+
+void ModalResponse::RecordInjections(ResponseSweep* sweep) const {
+  RAILOPT_CHECK(coupled_, "a response sweep needs a stroke-coupled actuator");
+  sweep->injected.resize(sweep->frequency_hz.size());
+  Sweep(
+      nullptr, sweep->frequency_hz,
+      [&](size_t i, const double*, const ResponseSweep::Row*, const ResponseSweep::Row* injected) {
+        sweep->injected[i] = {injected[0], injected[1]};
+      });
+}
+
+namespace {
+// The valve commands at gain N_ref + delta: c = (I - delta T)^-1 c_ref, with
+// T(r, k) the command r per unit command injected at truck k.
+void CommandsAt(const ResponseSweep& sw, size_t i, int kind, double delta, Cx* c) {
+  const ResponseSweep::Row& y = sw.track[i][static_cast<size_t>(kind)];
+  const int r0 = int{kNumOutputs} + int{kFrontValveCommand};
+  if (delta == 0.0) {  // the swept loop itself (no injections needed)
+    c[0] = y[r0];
+    c[1] = y[r0 + 1];
+    return;
+  }
+  RAILOPT_CHECK(!sw.injected.empty(), "another valve gain needs RecordInjections()");
+  const auto& inj = sw.injected[i];
+  const Cx t00 = inj[0][r0], t01 = inj[1][r0], t10 = inj[0][r0 + 1], t11 = inj[1][r0 + 1];
+  const Cx a = 1.0 - delta * t00, b = -delta * t01, cc = -delta * t10, d = 1.0 - delta * t11;
+  const Cx det = a * d - b * cc;
+  c[0] = (d * y[r0] - b * y[r0 + 1]) / det;
+  c[1] = (a * y[r0 + 1] - cc * y[r0]) / det;
+}
+}  // namespace
+
+std::array<double, 2> ValveCommandMeanSquares(const ResponseSweep& sw, double delta) {
+  const size_t nf = sw.frequency_hz.size();
+  std::vector<double> psd[2] = {std::vector<double>(nf, 0.0), std::vector<double>(nf, 0.0)};
+  for (size_t i = 0; i < nf; ++i)
+    for (int kind = 0; kind < 2; ++kind) {
+      Cx c[2];
+      CommandsAt(sw, i, kind, delta, c);
+      for (int k = 0; k < 2; ++k) psd[k][i] += std::norm(c[k]) * sw.input_psd[i][kind];
+    }
+  return {MeanSquareLogTrapezoid(sw.frequency_hz, psd[0]),
+          MeanSquareLogTrapezoid(sw.frequency_hz, psd[1])};
+}
+
+void FormPsds(const ResponseSweep& sw, double delta, OutputPsds* out) {
+  const size_t nf = sw.frequency_hz.size();
+  out->frequency_hz = sw.frequency_hz;
+  out->modal = true;
+  out->finite = true;
+  for (auto& v : out->psd) v.assign(nf, 0.0);
+  for (auto& v : out->valve_psd) v.assign(nf, 0.0);
+  for (size_t i = 0; i < nf; ++i) {
+    for (int kind = 0; kind < 2; ++kind) {
+      // The outputs gain what the extra command delta c injects.
+      Cx c[2];
+      CommandsAt(sw, i, kind, delta, c);
+      const ResponseSweep::Row& y = sw.track[i][static_cast<size_t>(kind)];
+      for (int o = 0; o < ResponseSweep::kRows; ++o) {
+        const Cx v =
+            delta == 0.0
+                ? y[o]
+                : y[o] + delta * (sw.injected[i][0][o] * c[0] + sw.injected[i][1][o] * c[1]);
+        const double p = std::norm(v) * sw.input_psd[i][kind];
+        if (o < kNumOutputs) {
+          out->psd[static_cast<size_t>(o)][i] += p;
         } else {
-          // (sI - [re im; -im re])^-1 = [sa im; -im sa] / (sa^2 + im^2).
-          const double im = block_im_[static_cast<size_t>(b)];
-          const double det_r = sr * sr - w * w + im * im, det_i = 2.0 * sr * w;
-          const double inv_abs2 = 1.0 / (det_r * det_r + det_i * det_i);
-          const double ir = det_r * inv_abs2, ii = -det_i * inv_abs2;  // 1/det
-          const double q0r = q_re(k), q0i = q_im(k), q1r = q_re(k + 1), q1i = q_im(k + 1);
-          // n0 = sa q0 + im q1, n1 = sa q1 - im q0 (sa = sr + j w)
-          const double n0r = sr * q0r - w * q0i + im * q1r, n0i = sr * q0i + w * q0r + im * q1i;
-          const double n1r = sr * q1r - w * q1i - im * q0r, n1i = sr * q1i + w * q1r - im * q0i;
-          eta_re(k) = ir * n0r - ii * n0i;
-          eta_im(k) = ir * n0i + ii * n0r;
-          eta_re(k + 1) = ir * n1r - ii * n1i;
-          eta_im(k + 1) = ir * n1i + ii * n1r;
+          out->valve_psd[static_cast<size_t>(o - kNumOutputs)][i] += p;
         }
       }
-      // Outputs: axpy over the modes on fixed-size columns.
-      y_re.setZero();
-      y_im.setZero();
-      if (out_.rows() == kBasisRows) {
-        FixedAxpy<kBasisRows>(eta_re, eta_im, &y_re, &y_im);
-      } else {
-        FixedAxpy<kOutRowsPadded>(eta_re, eta_im, &y_re, &y_im);
-      }
-      z_re.noalias() = combine_ * y_re.head(num_basis_);
-      z_im.noalias() = combine_ * y_im.head(num_basis_);
-
-      Cx y[kNumOutputs];
-      const double w2 = w * w;
-      for (int o = 0; o < 5; ++o) y[o] = -w2 * Cx(z_re(o), z_im(o));
-      for (int k = 0; k < 2; ++k) {
-        Cx feed = 0.0;
-        for (int j = 0; j < 4; ++j) feed += ph[j] * stroke_u_[static_cast<size_t>(k)](4 * kind + j);
-        const Cx st = Cx(z_re(5 + k), z_im(5 + k)) + feed;
-        y[kFrontStroke + k] = st;
-        y[kFrontStrokeRate + k] = jw * st;
-        y[kFrontForce + k] =
-            has_force_ ? Cx(z_re(7 + k), z_im(7 + k)) - w2 * Cx(z_re(9 + k), z_im(9 + k)) : 0.0;
-      }
-      for (int o = 0; o < kNumOutputs; ++o)
-        out->psd[static_cast<size_t>(o)][i] += std::norm(y[o]) * s[kind];
     }
     if (!std::isfinite(out->psd[kFrontAccel][i]) || !std::isfinite(out->psd[kFrontStroke][i]))
       out->finite = false;

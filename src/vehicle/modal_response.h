@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <complex>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -20,6 +21,27 @@
 #include "vehicle/lateral_model.h"
 
 namespace railopt::vehicle {
+
+// The complex responses of a closed loop with a stroke-coupled actuator at
+// every frequency, to each track input kind and to a unit valve command
+// injected at each truck (ClosedLoop::gain_b): with them the outputs at
+// another valve gain follow without a new decomposition (the gain enters the
+// loop only as the command's feedback through gain_b, so per frequency it is
+// a 2x2 solve).
+struct ResponseSweep {
+  static constexpr int kRows =
+      int{kNumOutputs} + int{kNumValveOutputs};  // Output, then ValveOutput
+  using Row = std::array<std::complex<double>, kRows>;
+  std::vector<double> frequency_hz;
+  std::vector<std::array<double, 2>> input_psd;  // alignment, crosslevel temporal PSDs
+  std::vector<std::array<Row, 2>> track;         // per input kind
+  std::vector<std::array<Row, 2>> injected;      // per truck; empty until recorded
+};
+
+// PSDs at the sweep's valve gain plus `delta` (delta = 0: the loop swept).
+void FormPsds(const ResponseSweep& sweep, double delta, OutputPsds* out);
+// Mean squares (in^4) of the front and rear valve commands at gain + delta.
+std::array<double, 2> ValveCommandMeanSquares(const ResponseSweep& sweep, double delta);
 
 class ModalResponse {
  public:
@@ -40,6 +62,11 @@ class ModalResponse {
   // Requires ok(). No allocation inside the frequency loop.
   void Compute(const track::TrackInput& track, const std::vector<double>& f_hz,
                OutputPsds* out) const;
+  // The complex responses behind Compute, kept (stroke-coupled actuator
+  // only); the injected responses, needed for another gain, are added apart.
+  void Record(const track::TrackInput& track, const std::vector<double>& f_hz,
+              ResponseSweep* sweep) const;
+  void RecordInjections(ResponseSweep* sweep) const;
 
  private:
   struct InputColumn {
@@ -58,20 +85,35 @@ class ModalResponse {
   // what each column multiplies.
   Eigen::MatrixXd input_[2];
   std::vector<InputColumn> columns_[2];
-  // Output rows times P (rows x n, padded to 12 rows for vectorization):
-  // accel 0-4, stroke 5-6, force state part 7-8, force acceleration part 9-10.
-  // Only an independent subset of the rows is multiplied per frequency
-  // (num_basis_ of them, padded to kBasisRows when it fits); combine_ (11 x
-  // num_basis_) maps it back to the 11 rows.
-  static constexpr int kOutRows = 11, kOutRowsPadded = 12, kBasisRows = 8;
+  // Output rows times P (rows x n, padded to a multiple of 4 for
+  // vectorization): accel 0-4, stroke 5-6, force state part 7-8, force
+  // acceleration part 9-10; with a stroke-coupled actuator the valve outputs'
+  // state parts 11-14 and acceleration parts 15-18. Only an independent subset
+  // of the rows is multiplied per frequency (num_basis_ of them); combine_
+  // (num_rows_ x num_basis_) maps it back to every row.
+  static constexpr int kOutRows = 11, kValveRows = 2 * kNumValveOutputs;
+  // One frequency loop: visit(i, psd[2], track rows[2], injected rows[2]);
+  // the track rows with a track, else the injected rows.
+  template <class Visit>
+  void Sweep(const track::TrackInput* track, const std::vector<double>& f_hz, Visit&& visit) const;
+  void ModesOf(double w, const Eigen::VectorXd& q_re, const Eigen::VectorXd& q_im,
+               Eigen::VectorXd* eta_re, Eigen::VectorXd* eta_im) const;
+  void Outputs(double w, const std::complex<double>* phase, int kind, const Eigen::VectorXd& z_re,
+               const Eigen::VectorXd& z_im, std::complex<double>* y) const;
   template <int kRows>
   void FixedAxpy(const Eigen::VectorXd& eta_re, const Eigen::VectorXd& eta_im,
                  Eigen::VectorXd* y_re, Eigen::VectorXd* y_im) const;
+  void Axpy(const Eigen::VectorXd& eta_re, const Eigen::VectorXd& eta_im, Eigen::VectorXd* y_re,
+            Eigen::VectorXd* y_im) const;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic> out_;
   Eigen::MatrixXd combine_;
+  int num_rows_ = kOutRows;
   int num_basis_ = 0;
   bool has_force_ = false;
+  bool coupled_ = false;
   std::array<Vec8, 2> stroke_u_;
+  Eigen::MatrixXd force_u_, valve_u_;  // direct track parts (stroke-coupled actuator)
+  Eigen::MatrixXd injection_;          // modal columns of ClosedLoop::gain_b
   std::array<double, 4> delay_s_{};
   double speed_ = 0.0;
 };

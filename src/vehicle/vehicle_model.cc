@@ -9,6 +9,8 @@
 
 #include "core/error.h"
 #include "core/units.h"
+#include "pneumatic/linear_actuator_keys.h"
+#include "pneumatic/sizing.h"
 #include "ride/ride.h"
 #include "vehicle/modal_response.h"
 
@@ -142,6 +144,22 @@ const char* const kVehicleMetrics[] = {
     "en12299_nmv_lateral_rear",
     "sperling_wz_lateral_front",
     "sperling_wz_lateral_rear",
+    // Actuator figures (pneumatic: the linearized actuator; ideal and lag
+    // actuators report no flow).
+    "actuator_bandwidth_hz",
+    "actuator_stroke_damping_lb_s_ft",
+    "actuator_loop_damping_ratio",
+    "rms_valve_area_in2",
+    "rms_front_valve_area_in2",
+    "rms_rear_valve_area_in2",
+    "valve_saturation_fraction",
+    "valve_equivalent_gain",
+    "equivalent_linearization_iterations",
+    "avg_flow_lbm_s",
+    "free_air_cfm",
+    "compressor_power_hp",
+    "power_isothermal_hp_per_car",
+    "power_adiabatic_hp_per_car",
 };
 
 // The declared metric list, shared by every evaluation's Metrics (they report
@@ -197,9 +215,12 @@ void AddCommonSchema(ParameterSchema* s) {
                              "local controller velocity gain, per truck (Table 3.4.2)"));
   s->Add(ParameterSpec::Real("control.ca", "lb-s^2/ft", 400.0, "C_a",
                              "local controller acceleration gain, per truck (Table 3.4.2)"));
-  s->Add(ParameterSpec::Choice("actuator.dynamics", {"ideal", "lag1", "lag2", "measured"}, "ideal",
+  s->Add(ParameterSpec::Choice("actuator.dynamics",
+                               {"ideal", "lag1", "lag2", "measured", "pneumatic"}, "ideal",
                                "actuator dynamics of section 3.3 (a causal lag acts on the "
-                               "whole command); measured: the response table of actuator.file"));
+                               "whole command); measured: the response table of actuator.file; "
+                               "pneumatic: one linearized pneumatic actuator per truck "
+                               "(sections 4.3-4.5, keys actuator.kind .. gas.*)"));
   s->Add(ParameterSpec::Path("actuator.file",
                              "measured actuator frequency response CSV (actuator.dynamics = "
                              "measured): header frequency_hz, magnitude, phase_deg"));
@@ -230,6 +251,17 @@ void AddCommonSchema(ParameterSchema* s) {
   s->Add(ParameterSpec::Real("solver.critical_tolerance_mph", "mph", 0.05, "",
                              "bisection tolerance of the critical speed")
              .Positive());
+  s->Add(ParameterSpec::Flag("solver.equivalent_linearization", true,
+                             "pneumatic: the valve saturation as its equivalent (statistical) "
+                             "gain at the predicted rms command; false: small signal"));
+  s->Add(ParameterSpec::Real("solver.equivalent_linearization_tolerance", "", 1e-4, "",
+                             "pneumatic: convergence tolerance on the valve's equivalent gain")
+             .Range(1e-12, 0.1));
+  s->Add(ParameterSpec::Integer("solver.equivalent_linearization_max_iterations", 40, "",
+                                "pneumatic: frequency responses allowed to converge the gain")
+             .Range(1, 1000));
+  // The thesis actuator by default: Table 4.5.1 with the 0.14 in^2 valve of 5.2.
+  pneumatic::AddLinearActuatorSchema(s, 0.14);
   s->Add(ParameterSpec::Flag("model.roll_rate_creep_on_states", true,
                              "roll-rate creep r0 a11/a on the wheelset states as on the input "
                              "(false: printed Appendix A; diagnostic)"));
@@ -255,6 +287,12 @@ void ValidateCommon(const ParameterSet& ps) {
     (void)track::TabulatedSpatialPsd::FromCsv(RequiredPath(ps, "track.file", "track.kind"));
   if (ps.Choice("actuator.dynamics") == "measured")
     (void)Actuator::FromCsv(RequiredPath(ps, "actuator.file", "actuator.dynamics"));
+  if (ps.Choice("actuator.dynamics") == "pneumatic") {
+    pneumatic::ValidateLinearActuator(ps);
+    std::string why;
+    if (!pneumatic::ReadLinearActuator(ps).IsValid(&why))
+      throw UserError(ps.Source("actuator.dynamics"), "actuator.dynamics", why);
+  }
   if (!(ps.Real("solver.f_max_hz") > ps.Real("solver.f_min_hz"))) {
     throw UserError(ps.Source("solver.f_max_hz"), "solver.f_max_hz",
                     "must be greater than solver.f_min_hz (" +
@@ -264,6 +302,23 @@ void ValidateCommon(const ParameterSet& ps) {
     throw UserError(ps.Source("solver.critical_v_max_mph"), "solver.critical_v_max_mph",
                     "must exceed the 10 mph start of the search");
   }
+}
+
+// The actuator figures of an ideal, lag or measured actuator: its -3 dB
+// bandwidth (0 for the ideal one: unlimited) and no valve, flow or power.
+void AddActuatorMetrics(const Actuator& actuator, Metrics* mt) {
+  const bool lag = actuator.kind == Actuator::Kind::kLag1 || actuator.kind == Actuator::Kind::kLag2;
+  mt->Add("actuator_bandwidth_hz", lag ? pneumatic::MinusThreeDecibelHz([&](double f) {
+            return std::abs(actuator.Response(2.0 * kPi * f));
+          })
+                                       : 0.0);
+  for (const char* name :
+       {"actuator_stroke_damping_lb_s_ft", "actuator_loop_damping_ratio", "rms_valve_area_in2",
+        "rms_front_valve_area_in2", "rms_rear_valve_area_in2", "valve_saturation_fraction",
+        "valve_equivalent_gain", "equivalent_linearization_iterations", "avg_flow_lbm_s",
+        "free_air_cfm", "compressor_power_hp", "power_isothermal_hp_per_car",
+        "power_adiabatic_hp_per_car"})
+    mt->Add(name, 0.0);
 }
 
 }  // namespace
@@ -302,6 +357,17 @@ VehicleDesign DesignFromParameters(const ParameterSet& ps) {
                     : dyn == "lag2"     ? Actuator::Kind::kLag2
                     : dyn == "measured" ? Actuator::Kind::kMeasured
                                         : Actuator::Kind::kIdeal;
+  if (dyn == "pneumatic") {
+    d.pneumatic = pneumatic::ReadLinearActuator(ps);
+    std::string why;
+    if (!d.pneumatic->IsValid(&why))
+      throw UserError(ps.Source("actuator.dynamics"), "actuator.dynamics", why);
+    d.actuator = VehicleActuatorOf(pneumatic::LinearActuator(*d.pneumatic), 1.0);
+    d.pneumatic_linearization.equivalent = ps.Flag("solver.equivalent_linearization");
+    d.pneumatic_linearization.tolerance = ps.Real("solver.equivalent_linearization_tolerance");
+    d.pneumatic_linearization.max_iterations =
+        static_cast<int>(ps.Integer("solver.equivalent_linearization_max_iterations"));
+  }
   d.actuator.bandwidth_hz = ps.Real("actuator.bandwidth_hz");
   d.actuator.damping_ratio = ps.Real("actuator.damping_ratio");
   d.actuator.lag_acceleration_feedback = ps.Flag("actuator.lag_acceleration_feedback");
@@ -324,14 +390,15 @@ double DesignSpectralAbscissa(const VehicleDesign& d) {
 }
 
 CriticalSpeedResult DesignCriticalSpeed(const VehicleDesign& d) {
-  const bool closed = d.local_control && d.actuator.rational();
-  return CriticalSpeed(d.vehicle, d.model, closed ? d.cv : 0.0, closed ? d.ca : 0.0,
+  // A pneumatic actuator is there (its passive impedance) whatever the law.
+  const bool closed = (d.local_control && d.actuator.rational()) || d.actuator.stroke_coupled();
+  const bool gains = closed && d.local_control;
+  return CriticalSpeed(d.vehicle, d.model, gains ? d.cv : 0.0, gains ? d.ca : 0.0,
                        closed ? d.actuator : Actuator{}, d.critical);
 }
 
 VehicleSpectra ComputeVehicleSpectra(const VehicleDesign& d, const std::vector<double>& f_hz,
                                      double* spectral_abscissa) {
-  VehicleSpectra out;
   const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
   const ControlGains gains = d.Gains(m);
   const track::TrackInput track = d.MakeTrack();
@@ -358,16 +425,24 @@ VehicleSpectra ComputeVehicleSpectra(const VehicleDesign& d, const std::vector<d
     abscissa = DesignSpectralAbscissa(d);
   }
   if (spectral_abscissa) *spectral_abscissa = abscissa;
-  if (!(abscissa < 0.0)) {
-    out.status = EvaluationStatus::kUnstable;
-    std::ostringstream why;
-    why << "the " << (d.local_control ? "closed-loop" : "passive") << " vehicle is unstable at "
-        << d.speed_in_per_s / units::kInPerSecPerMph << " mph (largest eigenvalue real part "
-        << abscissa << " 1/s)";
-    out.reason = why.str();
-    return out;
-  }
+  if (!(abscissa < 0.0)) return UnstableSpectra(d, abscissa);
   if (!done) ComputeOutputPsds(m, gains, d.actuator, track, f_hz, &psd, ResponseMethod::kDirect);
+  return SpectraFromOutputPsds(std::move(psd), f_hz);
+}
+
+VehicleSpectra UnstableSpectra(const VehicleDesign& d, double abscissa) {
+  VehicleSpectra out;
+  out.status = EvaluationStatus::kUnstable;
+  std::ostringstream why;
+  why << "the " << (d.local_control ? "closed-loop" : "passive") << " vehicle is unstable at "
+      << d.speed_in_per_s / units::kInPerSecPerMph << " mph (largest eigenvalue real part "
+      << abscissa << " 1/s)";
+  out.reason = why.str();
+  return out;
+}
+
+VehicleSpectra SpectraFromOutputPsds(OutputPsds&& psd, const std::vector<double>& f_hz) {
+  VehicleSpectra out;
   if (!psd.finite) {
     out.status = EvaluationStatus::kNonFinite;
     out.reason = "non-finite transfer function on the frequency grid";
@@ -392,6 +467,7 @@ VehicleSpectra ComputeVehicleSpectra(const VehicleDesign& d, const std::vector<d
   out.rear_actuator_force_lb = scaled(kRearForce, 0.25);
   out.front_actuator_velocity_ft_s = scaled(kFrontStrokeRate, 1.0 / 144.0);
   out.rear_actuator_velocity_ft_s = scaled(kRearStrokeRate, 1.0 / 144.0);
+  for (size_t e = 0; e < out.valve_in2.size(); ++e) out.valve_in2[e] = std::move(psd.valve_psd[e]);
   return out;
 }
 
@@ -421,7 +497,18 @@ Evaluation VehicleModel::EvaluateDesign(const VehicleDesign& d, const Evaluation
     return Evaluation::Failure(EvaluationStatus::kInfeasibleDesign, why);
   const std::vector<double> f = d.grid.Build();
   double abscissa = 0.0;
-  const VehicleSpectra s = ComputeVehicleSpectra(d, f, &abscissa);
+  VehicleSpectra s;
+  std::optional<pneumatic::LinearActuator> pneumatic_actuator;
+  PneumaticCarSolution pn;
+  if (d.pneumatic) {
+    if (!d.pneumatic->IsValid(&why) || !d.pneumatic_linearization.IsValid(&why))
+      return Evaluation::Failure(EvaluationStatus::kInfeasibleDesign, why);
+    pneumatic_actuator.emplace(*d.pneumatic);
+    pn = SolvePneumaticCar(d, *pneumatic_actuator, d.pneumatic_linearization, f, &s, &abscissa);
+    if (pn.status != EvaluationStatus::kOk) return Evaluation::Failure(pn.status, pn.reason);
+  } else {
+    s = ComputeVehicleSpectra(d, f, &abscissa);
+  }
   if (s.status != EvaluationStatus::kOk) return Evaluation::Failure(s.status, s.reason);
 
   Evaluation ev;
@@ -449,7 +536,10 @@ Evaluation VehicleModel::EvaluateDesign(const VehicleDesign& d, const Evaluation
   mt.Add("spectral_abscissa_1_s", abscissa);
   double vcrit = d.critical.v_max_mph;
   if (d.compute_critical_speed) {
-    const CriticalSpeedResult cr = DesignCriticalSpeed(d);
+    // A pneumatic car at its converged valve gain.
+    VehicleDesign at_gain = d;
+    if (d.pneumatic) at_gain.actuator = pn.actuator;
+    const CriticalSpeedResult cr = DesignCriticalSpeed(at_gain);
     if (cr.found) vcrit = cr.speed_mph;
   } else {
     vcrit = 0.0;  // not computed
@@ -469,6 +559,11 @@ Evaluation VehicleModel::EvaluateDesign(const VehicleDesign& d, const Evaluation
   mt.Add("en12299_nmv_lateral_rear", ride::En12299Nmv(nullptr, &rear, nullptr));
   mt.Add("sperling_wz_lateral_front", ride::SperlingWz(front, ride::SperlingDirection::kLateral));
   mt.Add("sperling_wz_lateral_rear", ride::SperlingWz(rear, ride::SperlingDirection::kLateral));
+  if (pneumatic_actuator) {
+    AddPneumaticMetrics(*pneumatic_actuator, pn, &mt);
+  } else {
+    AddActuatorMetrics(d.actuator, &mt);
+  }
   std::string bad;
   if (!mt.AllFinite(&bad))
     return Evaluation::Failure(EvaluationStatus::kNonFinite, "metric " + bad + " is not finite");
@@ -574,7 +669,8 @@ bool VehicleModel::DesignGainGradients(const VehicleDesign& d,
   RAILOPT_CHECK(gradient != nullptr, "gradient is required");
   for (const std::string& name : metrics)
     if (name != kPowerMetric && FindGradientMetric(name) == nullptr) return false;
-  if (!d.local_control || !d.actuator.rational()) return false;
+  // Pneumatic: the equivalent gain depends on the gains too; no exact form here.
+  if (!d.local_control || !d.actuator.rational() || d.pneumatic) return false;
   std::string why;
   if (!d.vehicle.IsValid(&why) || !d.actuator.IsValid(&why) || !d.grid.IsValid(&why)) return false;
   const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "vehicle/eigen_analysis.h"
 #include "vehicle/frequency_response.h"
 #include "vehicle/lateral_model.h"
+#include "vehicle/pneumatic_car.h"
 
 namespace railopt::vehicle {
 
@@ -34,6 +36,11 @@ struct VehicleDesign {
   double cv = 9000.0 / 12.0;  // lbf-s/in (thesis 9000 lb-s/ft)
   double ca = 400.0 / 12.0;   // lbf-s^2/in (thesis 400 lb-s^2/ft)
   Actuator actuator;
+  // actuator.dynamics = "pneumatic": the linearized pneumatic actuator of each
+  // truck (`actuator` then holds its small-signal realization) and how its
+  // valve saturation is linearized.
+  std::optional<pneumatic::LinearActuatorOptions> pneumatic;
+  PneumaticLinearization pneumatic_linearization;
   FrequencyGrid grid;
   bool compute_critical_speed = true;
   CriticalSpeedOptions critical;
@@ -55,9 +62,15 @@ struct VehicleSpectra {
   std::vector<double> front_stroke_in, rear_stroke_in;
   std::vector<double> front_actuator_force_lb, rear_actuator_force_lb;  // per actuator
   std::vector<double> front_actuator_velocity_ft_s, rear_actuator_velocity_ft_s;
+  // Pneumatic actuators: valve command and area (in^4/Hz), ValveOutput order.
+  std::array<std::vector<double>, kNumValveOutputs> valve_in2;
 };
 VehicleSpectra ComputeVehicleSpectra(const VehicleDesign& design, const std::vector<double>& f_hz,
                                      double* spectral_abscissa = nullptr);
+// The pieces of it: the failure of an unstable design (abscissa >= 0, 1/s),
+// and the spectra of computed output PSDs (kNonFinite when they are not finite).
+VehicleSpectra UnstableSpectra(const VehicleDesign& design, double abscissa);
+VehicleSpectra SpectraFromOutputPsds(OutputPsds&& psd, const std::vector<double>& f_hz);
 
 // Stability of a design at its speed: spectral abscissa (1/s) of the closed
 // loop (the passive car when the actuator is tabulated, which has no

@@ -4,5 +4,7 @@ railopt_test(pneumatic_valve_test SOURCES valve_test.cc DEPS railopt_pneumatic L
 railopt_test(pneumatic_sizing_test SOURCES sizing_test.cc DEPS railopt_pneumatic LABELS unit)
 railopt_test(pneumatic_single_mass_test SOURCES single_mass_test.cc DEPS railopt_pneumatic LABELS unit)
 railopt_test(pneumatic_airmass_model_test SOURCES airmass_model_test.cc DEPS railopt_pneumatic LABELS unit)
+railopt_test(pneumatic_valve_bandwidth_test SOURCES valve_bandwidth_test.cc DEPS railopt_pneumatic LABELS unit)
+railopt_test(pneumatic_linearization_test SOURCES linearization_test.cc DEPS railopt_pneumatic LABELS unit)
 railopt_test(pneumatic_reproduction_test SOURCES reproduction_test.cc DEPS railopt_pneumatic
   LABELS reproduction)

@@ -8,3 +8,4 @@ railopt_test(vehicle_modal_response_test SOURCES modal_response_test.cc DEPS rai
 railopt_test(vehicle_real_eigenvalues_test SOURCES real_eigenvalues_test.cc DEPS railopt_vehicle LABELS unit)
 railopt_test(vehicle_eigen_analysis_test SOURCES eigen_analysis_test.cc DEPS railopt_vehicle LABELS unit)
 railopt_test(vehicle_gradient_test SOURCES vehicle_gradient_test.cc DEPS railopt_vehicle LABELS unit)
+railopt_test(vehicle_pneumatic_car_test SOURCES pneumatic_car_test.cc DEPS railopt_vehicle LABELS unit)
