@@ -15,6 +15,7 @@ packages=(
   libsqlite3-dev sqlite3   # case recorder (sqlite3: the CLI, for inspecting cases.sqlite)
   libfftw3-dev             # Welch PSDs
   chromium                 # headless browser check of the HTML reports (tests/report_browser_test.sh)
+  python3                  # the main job's results script (scripts/full-car-pneumatic.py)
 )
 missing=()
 for p in "${packages[@]}"; do
