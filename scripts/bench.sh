@@ -34,6 +34,8 @@ probe_start=$(probe)
 echo "== host probe: ${probe_start:-?} us" >&2
 run pneumatic "$build/bench/pneumatic/railopt_pneumatic_bench" "$pin"
 run vehicle "$build/bench/vehicle/vehicle_bench" "$pin" --benchmark_repetitions=5
+run vehicle_pneumatic "$build/bench/vehicle/vehicle_pneumatic_bench" "$pin" \
+  --benchmark_filter=PneumaticOverIdeal
 run engine "$build/bench/runner/railopt_engine_bench" "" --benchmark_filter='-(Pareto|Batch)' \
   --benchmark_repetitions=5
 # Parallel efficiency of the batches of 1000: rounds of (1 thread, 2 threads)

@@ -145,7 +145,7 @@ def ideal_at(c):
     return ideal("control.cv=%r" % i["control.cv"], "control.ca=%r" % i["control.ca"])["metrics"]
 
 
-def pareto(lines, kind):
+def pareto(lines, kind, walls):
     out = os.path.join(ROOT, "results", "full-car-pneumatic", kind)
     args = [EXE, "run", os.path.join(ROOT, "studies/pareto-full-car-pneumatic.toml"), "--out", out,
             "--overwrite", "--quiet", "--set", "actuator.kind=%s" % kind]
@@ -155,6 +155,7 @@ def pareto(lines, kind):
     subprocess.run([EXE, "report", out], capture_output=True, text=True, check=True)
     doc = json.load(open(os.path.join(out, "pareto-full-car-pneumatic.json")))
     s = doc["summary"]
+    walls.append(s["wall_time_s"])
     front = sorted((c for c in doc["cases"] if c["name"].startswith("front")),
                    key=lambda c: c["metrics"]["compressor_power_hp"])
     for c in front:
@@ -245,6 +246,31 @@ def answer(lines, fronts):
     lines.append("")
 
 
+def speed(lines, walls):
+    """Pneumatic over ideal evaluation time, as ratios inside one benchmark run."""
+    bench = os.path.join(ROOT, "build", "bench", "vehicle", "vehicle_pneumatic_bench")
+    lines += ["## Speed", "",
+              "One evaluation with `actuator.dynamics = \"pneumatic\"` against the same evaluation "
+              "with the ideal actuator (same gains, grid and machine minutes: the two alternate "
+              "inside one benchmark, `bench/vehicle/pneumatic_car_bench.cc`; target 1.5x). The "
+              "20 000-evaluation studies above ran in %s s on 2 threads (target 60 s)." % (
+                  " and ".join("%.1f" % w for w in walls)), ""]
+    if not os.access(bench, os.X_OK):
+        lines += ["(benchmark not built: configure with benchmarks on)", ""]
+        return
+    out = subprocess.run([bench, "--benchmark_filter=PneumaticOverIdeal",
+                          "--benchmark_format=json"], capture_output=True, text=True, check=True)
+    lines += ["| designs | ideal, us | pneumatic, us | ratio |", "|---|---|---|---|"]
+    label = {"ThesisDesign": "thesis design (0.14 in^2 valve saturates 2.5 %: N = 0.974)",
+             "Unsaturated": "thesis design with a 1 in^2 valve (N = 1)",
+             "StudyBox": "65 designs of the study's box (most saturate)"}
+    for b in json.loads(out.stdout)["benchmarks"]:
+        name = b["name"].replace("BM_PneumaticOverIdeal", "")
+        lines.append("| %s | %.0f | %.0f | %.2f |" % (label.get(name, name), b["ideal_us"],
+                                                       b["pneumatic_us"], b["ratio"]))
+    lines.append("")
+
+
 def main():
     argparse.ArgumentParser(description=__doc__).parse_args()
     lines = ["# The full car with pneumatic actuators", "",
@@ -253,7 +279,8 @@ def main():
     base = thesis_design(lines)
     valve_speed(lines, base)
     grid(lines)
-    fronts = {kind: pareto(lines, kind) for kind in ("airspring", "cylinder")}
+    walls = []
+    fronts = {kind: pareto(lines, kind, walls) for kind in ("airspring", "cylinder")}
     answer(lines, fronts)
     sweeps = {kind: knee_sweep(lines, kind, fronts[kind]) for kind in fronts}
     lines += ["### In numbers", ""]
@@ -268,6 +295,7 @@ def main():
                          min(o[1] for o in ok), max(o[1] for o in ok),
                          min(o[2] for o in ok), max(o[2] for o in ok)))
     lines.append("")
+    speed(lines, walls)
     path = os.path.join(ROOT, "results", "full-car-pneumatic.md")
     with open(path + ".tmp", "w") as f:
         f.write("\n".join(lines) + "\n")

@@ -33,15 +33,7 @@ void ValidateLinearActuator(const ParameterSet& p) {
         "form; use the airmass model)");
   check(p.Choice("failure") == "none", "failure",
         "failure states are not linear; use the airmass model");
-  check(p.Real("supply.pressure") > p.Real("supply.exhaust_pressure"), "supply.pressure",
-        "must exceed supply.exhaust_pressure");
-  if (p.Choice("actuator.kind") == "cylinder") {
-    check(p.Real("actuator.dead_volume") > 0.0, "actuator.dead_volume",
-          "a cylinder needs a dead volume > 0");
-  } else {
-    check(p.Internal("actuator.nominal_volume") + p.Internal("actuator.dead_volume") > 0.0,
-          "actuator.nominal_volume", "chamber volume must be > 0");
-  }
+  internal::ValidateSupplyAndChambers(p);
 }
 
 }  // namespace railopt::pneumatic

@@ -191,26 +191,7 @@ SingleMassResult Run(const SingleMassOptions& options, const LinearActuator& act
     result.integration = ode::IntegrateRk4<kN>(rhs, x, 0.0, options.dt, steps, observe);
   }
 
-  RunningStats* const columns[] = {&result.carbody_displacement,
-                                   &result.truck_displacement,
-                                   &result.stroke,
-                                   &result.stroke_velocity,
-                                   &result.force,
-                                   &result.desired_force,
-                                   &result.area,
-                                   &result.supply_flow,
-                                   &result.accel,
-                                   &result.pressure_a,
-                                   &result.pressure_b};
-  for (std::size_t j = 0; j < std::size(columns); ++j) *columns[j] = stats.Column(j);
-  PeakTracker* const peaks[] = {&result.settled_stroke, &result.settled_force, &result.settled_area,
-                                &result.settled_flow, &result.settled_accel};
-  for (std::size_t j = 0; j < std::size(peaks); ++j)
-    *peaks[j] = PeakTracker::FromPeak(settled.PeakAbs(j));
-  if (result.ok && !result.integration.ok()) {
-    result.ok = false;
-    result.reason = std::string("integrator: ") + result.integration.BriefReport();
-  }
+  FinishSingleMassResult(stats, settled, &result);
   return result;
 }
 

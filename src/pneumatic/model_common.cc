@@ -192,14 +192,12 @@ ode::AdaptiveOptions ReadAdaptive(const ParameterSet& p) {
   return a;
 }
 
-void ValidateCommon(const ParameterSet& p) {
+void ValidateSupplyAndChambers(const ParameterSet& p) {
   auto check = [&p](bool ok, const std::string& key, const std::string& message) {
     if (!ok) throw UserError(p.Source(key), key, message);
   };
   check(p.Real("supply.pressure") > p.Real("supply.exhaust_pressure"), "supply.pressure",
         "must exceed supply.exhaust_pressure");
-  check(p.Internal("sim.dt") <= p.Internal("sim.duration"), "sim.dt",
-        "must not exceed sim.duration");
   if (p.Choice("actuator.kind") == "cylinder") {
     check(p.Real("actuator.dead_volume") > 0.0, "actuator.dead_volume",
           "a cylinder needs a dead volume > 0");
@@ -207,6 +205,15 @@ void ValidateCommon(const ParameterSet& p) {
     check(p.Internal("actuator.nominal_volume") + p.Internal("actuator.dead_volume") > 0.0,
           "actuator.nominal_volume", "chamber volume must be > 0");
   }
+}
+
+void ValidateCommon(const ParameterSet& p) {
+  auto check = [&p](bool ok, const std::string& key, const std::string& message) {
+    if (!ok) throw UserError(p.Source(key), key, message);
+  };
+  ValidateSupplyAndChambers(p);
+  check(p.Internal("sim.dt") <= p.Internal("sim.duration"), "sim.dt",
+        "must not exceed sim.duration");
   // The spool's first-order response (docs/pneumatic.md, "Valve bandwidth").
   const double bandwidth = p.Internal("valve.bandwidth_hz");
   if (bandwidth > 0.0) {

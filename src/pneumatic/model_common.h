@@ -28,6 +28,8 @@ ode::AdaptiveOptions ReadAdaptive(const ParameterSet& p);
 
 // Cross-key checks common to the models; throws UserError naming a key.
 void ValidateCommon(const ParameterSet& p);
+// The part of them without sim.* keys: supply above exhaust, chamber volumes.
+void ValidateSupplyAndChambers(const ParameterSet& p);
 
 // Table of a trace.
 Table MakeTable(const std::string& name, const Trace& trace);

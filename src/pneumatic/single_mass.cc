@@ -310,30 +310,36 @@ SingleMassResult Simulate(const SingleMassOptions& options) {
       break;
     }
   }
-  RunningStats* const columns[] = {&result.carbody_displacement,
-                                   &result.truck_displacement,
-                                   &result.stroke,
-                                   &result.stroke_velocity,
-                                   &result.force,
-                                   &result.desired_force,
-                                   &result.area,
-                                   &result.supply_flow,
-                                   &result.accel,
-                                   &result.pressure_a,
-                                   &result.pressure_b};
-  for (std::size_t j = 0; j < std::size(columns); ++j) *columns[j] = stats.Column(j);
-  PeakTracker* const peaks[] = {&result.settled_stroke, &result.settled_force, &result.settled_area,
-                                &result.settled_flow, &result.settled_accel};
-  for (std::size_t j = 0; j < std::size(peaks); ++j)
-    *peaks[j] = PeakTracker::FromPeak(settled.PeakAbs(j));
-  if (result.ok && !result.integration.ok()) {
-    result.ok = false;
-    result.reason = std::string("integrator: ") + result.integration.BriefReport();
-  }
+  FinishSingleMassResult(stats, settled, &result);
   return result;
 }
 
 }  // namespace
+
+void FinishSingleMassResult(const RunningStatsBlock<11>& stats, const PeakBlock<5>& settled,
+                            SingleMassResult* result) {
+  RunningStats* const columns[] = {&result->carbody_displacement,
+                                   &result->truck_displacement,
+                                   &result->stroke,
+                                   &result->stroke_velocity,
+                                   &result->force,
+                                   &result->desired_force,
+                                   &result->area,
+                                   &result->supply_flow,
+                                   &result->accel,
+                                   &result->pressure_a,
+                                   &result->pressure_b};
+  for (std::size_t j = 0; j < std::size(columns); ++j) *columns[j] = stats.Column(j);
+  PeakTracker* const peaks[] = {&result->settled_stroke, &result->settled_force,
+                                &result->settled_area, &result->settled_flow,
+                                &result->settled_accel};
+  for (std::size_t j = 0; j < std::size(peaks); ++j)
+    *peaks[j] = PeakTracker::FromPeak(settled.PeakAbs(j));
+  if (result->ok && !result->integration.ok()) {
+    result->ok = false;
+    result->reason = std::string("integrator: ") + result->integration.BriefReport();
+  }
+}
 
 SingleMassResult SimulateSingleMass(const SingleMassOptions& options) {
   std::string error;

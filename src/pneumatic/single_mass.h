@@ -82,4 +82,12 @@ struct SingleMassResult {
 
 SingleMassResult SimulateSingleMass(const SingleMassOptions& options);
 
+// The end of a single-mass run (this one and the linearized one): the sample
+// statistics, fed in the order of SingleMassResult's RunningStats members
+// (carbody displacement .. pressure b) and of its settled peaks (stroke,
+// force, area, flow, accel), unpacked into `result`, and an integrator
+// failure turned into a failed result.
+void FinishSingleMassResult(const RunningStatsBlock<11>& stats, const PeakBlock<5>& settled,
+                            SingleMassResult* result);
+
 }  // namespace railopt::pneumatic

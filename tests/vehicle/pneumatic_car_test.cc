@@ -83,6 +83,44 @@ TEST(PneumaticCarTest, ModalResponseEqualsTheStateSpaceSolve) {
   }
 }
 
+TEST(PneumaticCarTest, AnotherValveGainFromTheRecordedSweepEqualsAFreshDecomposition) {
+  // The N = 1 decomposition with the injected responses gives the loop at any
+  // N by a 2x2 solve per frequency (ResponseSweep); a new decomposition at N
+  // must agree (the instantaneous valve's area rows excepted: N cmd).
+  VehicleModel model;
+  for (double bandwidth : {0.0, 20.0}) {
+    ParameterSet ps = ThesisPneumaticCar(model);
+    ps.Set("valve.bandwidth_hz", bandwidth, kHere);
+    const VehicleDesign d = DesignFromParameters(ps);
+    const pneumatic::LinearActuator actuator(*d.pneumatic);
+    const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
+    const std::vector<double> f = d.grid.Build();
+    const ModalResponse at_one(m, BuildClosedLoop(m, d.Gains(m), VehicleActuatorOf(actuator, 1.0)));
+    ResponseSweep sweep;
+    at_one.Record(d.MakeTrack(), f, &sweep);
+    at_one.RecordInjections(&sweep);
+    for (double n : {0.6, 0.1}) {
+      const ModalResponse at_n(m, BuildClosedLoop(m, d.Gains(m), VehicleActuatorOf(actuator, n)));
+      ASSERT_TRUE(at_n.ok());
+      OutputPsds fresh, formed;
+      at_n.Compute(d.MakeTrack(), f, &fresh);
+      FormPsds(sweep, n - 1.0, &formed);
+      for (int o = 0; o < kNumOutputs; ++o)
+        EXPECT_NEAR(MeanSquareLogTrapezoid(f, formed.psd[o]) /
+                        MeanSquareLogTrapezoid(f, fresh.psd[o]),
+                    1.0, 1e-7)
+            << OutputName(static_cast<Output>(o)) << " N " << n;
+      for (int e : {int{kFrontValveCommand}, int{kRearValveCommand}})
+        EXPECT_NEAR(MeanSquareLogTrapezoid(f, formed.valve_psd[e]) /
+                        MeanSquareLogTrapezoid(f, fresh.valve_psd[e]),
+                    1.0, 1e-7);
+      const std::array<double, 2> ms = ValveCommandMeanSquares(sweep, n - 1.0);
+      EXPECT_NEAR(ms[0] / MeanSquareLogTrapezoid(f, fresh.valve_psd[kFrontValveCommand]), 1.0,
+                  1e-7);
+    }
+  }
+}
+
 TEST(PneumaticCarTest, PassiveImpedanceActsWithoutControl) {
   // The airspring with its force loop is there on a passive car: with a slow
   // loop (k_f = 8e-5, section 4.5b's ~1000 lb-s/ft) its damping changes the ride.
