@@ -122,22 +122,7 @@ SingleMassResult Run(const SingleMassOptions& options, const LinearActuator& act
   const double stroke_limit = Actuator(options.geometry).StrokeLimit();
 
   Trace& trace = result.trace;
-  if (options.record_trace) {
-    trace.columns = {"time_s",
-                     "truck_displacement_in",
-                     "carbody_displacement_in",
-                     "carbody_velocity_in_s",
-                     "stroke_in",
-                     "pressure_a_psia",
-                     "pressure_b_psia",
-                     "force_lb",
-                     "desired_force_lb",
-                     "aeff_in2",
-                     "supply_flow_lbm_s",
-                     "accel_g"};
-    trace.data.assign(trace.columns.size(), {});
-    for (auto& column : trace.data) column.reserve(static_cast<size_t>(steps + 1));
-  }
+  if (options.record_trace) StartSingleMassTrace(steps, &trace);
 
   // The statistics of SimulateSingleMass, in its order.
   RunningStatsBlock<11> stats;

@@ -210,22 +210,7 @@ SingleMassResult Simulate(const SingleMassOptions& options) {
   const double stroke_limit = model.actuator().StrokeLimit();
 
   Trace& trace = result.trace;
-  if (options.record_trace) {
-    trace.columns = {"time_s",
-                     "truck_displacement_in",
-                     "carbody_displacement_in",
-                     "carbody_velocity_in_s",
-                     "stroke_in",
-                     "pressure_a_psia",
-                     "pressure_b_psia",
-                     "force_lb",
-                     "desired_force_lb",
-                     "aeff_in2",
-                     "supply_flow_lbm_s",
-                     "accel_g"};
-    trace.data.assign(trace.columns.size(), {});
-    for (auto& column : trace.data) column.reserve(static_cast<size_t>(steps + 1));
-  }
+  if (options.record_trace) StartSingleMassTrace(steps, &trace);
 
   // Statistics of one sample from the held (block-20) quantities, as AIRMASS.FOR.
   // Fed as blocks (one count, vectorized update), unpacked into `result` at the end.
@@ -315,6 +300,23 @@ SingleMassResult Simulate(const SingleMassOptions& options) {
 }
 
 }  // namespace
+
+void StartSingleMassTrace(long steps, Trace* trace) {
+  trace->columns = {"time_s",
+                    "truck_displacement_in",
+                    "carbody_displacement_in",
+                    "carbody_velocity_in_s",
+                    "stroke_in",
+                    "pressure_a_psia",
+                    "pressure_b_psia",
+                    "force_lb",
+                    "desired_force_lb",
+                    "aeff_in2",
+                    "supply_flow_lbm_s",
+                    "accel_g"};
+  trace->data.assign(trace->columns.size(), {});
+  for (auto& column : trace->data) column.reserve(static_cast<size_t>(steps + 1));
+}
 
 void FinishSingleMassResult(const RunningStatsBlock<11>& stats, const PeakBlock<5>& settled,
                             SingleMassResult* result) {

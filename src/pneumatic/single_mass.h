@@ -82,6 +82,10 @@ struct SingleMassResult {
 
 SingleMassResult SimulateSingleMass(const SingleMassOptions& options);
 
+// The trace columns of a single-mass run (this one and the linearized one),
+// with room for steps + 1 rows.
+void StartSingleMassTrace(long steps, Trace* trace);
+
 // The end of a single-mass run (this one and the linearized one): the sample
 // statistics, fed in the order of SingleMassResult's RunningStats members
 // (carbody displacement .. pressure b) and of its settled peaks (stroke,
