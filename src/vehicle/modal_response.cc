@@ -133,6 +133,28 @@ ModalResponse::ModalResponse(const LateralMatrices& m, const ClosedLoop& cl, dou
   out_.setZero((num_basis_ + 3) / 4 * 4, n_);                 // padded to a multiple of 4
   out_.topRows(num_basis_) = basis * scale.asDiagonal() * p;  // rows S P
   ok_ = out_.allFinite() && input_[0].allFinite() && input_[1].allFinite();
+  if (coupled_) BoundInjectionGain(cl, scale, p);
+}
+
+void ModalResponse::BoundInjectionGain(const ClosedLoop& cl, const Eigen::VectorXd& scale,
+                                       const Eigen::MatrixXd& p) {
+  // T(s) = C (sI - A)^-1 gain_b, C the valve commands' rows on z (their x''
+  // part through the x'' rows of A: the injection does not enter them). In
+  // modal coordinates T(s) = sum over blocks C_k (sI - D_k)^-1 G_k with D_k
+  // normal, so ||(jw I - D_k)^-1|| <= 1 / |Re lambda_k| for every w.
+  const Eigen::MatrixXd c =
+      (cl.extra.topRows(2) + cl.extra_acc.topRows(2) * cl.a.middleRows(kDof, kDof)) *
+      scale.asDiagonal() * p;
+  double bound = 0.0;
+  for (size_t b = 0; b < block_start_.size(); ++b) {
+    const int k = block_start_[b], size = block_size_[b];
+    if (!(block_re_[b] < 0.0)) {
+      bound = std::numeric_limits<double>::infinity();
+      break;
+    }
+    bound += c.middleCols(k, size).norm() * injection_.middleRows(k, size).norm() / -block_re_[b];
+  }
+  injection_gain_bound_ = bound;
 }
 
 template <int kRows>

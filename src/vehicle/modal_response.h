@@ -67,6 +67,11 @@ class ModalResponse {
   void Record(const track::TrackInput& track, const std::vector<double>& f_hz,
               ResponseSweep* sweep) const;
   void RecordInjections(ResponseSweep* sweep) const;
+  // An upper bound of sup_w ||T(jw)||_2, T the valve commands' response to the
+  // injected commands (2x2; stroke-coupled actuator only): by the small-gain
+  // theorem the loop at valve gain N + delta is stable when |delta| times it
+  // is below 1.
+  double InjectionGainBound() const { return injection_gain_bound_; }
 
  private:
   struct InputColumn {
@@ -96,6 +101,8 @@ class ModalResponse {
   // the track rows with a track, else the injected rows.
   template <class Visit>
   void Sweep(const track::TrackInput* track, const std::vector<double>& f_hz, Visit&& visit) const;
+  void BoundInjectionGain(const ClosedLoop& cl, const Eigen::VectorXd& scale,
+                          const Eigen::MatrixXd& p);
   void ModesOf(double w, const Eigen::VectorXd& q_re, const Eigen::VectorXd& q_im,
                Eigen::VectorXd* eta_re, Eigen::VectorXd* eta_im) const;
   void Outputs(double w, const std::complex<double>* phase, int kind, const Eigen::VectorXd& z_re,
@@ -114,6 +121,7 @@ class ModalResponse {
   std::array<Vec8, 2> stroke_u_;
   Eigen::MatrixXd force_u_, valve_u_;  // direct track parts (stroke-coupled actuator)
   Eigen::MatrixXd injection_;          // modal columns of ClosedLoop::gain_b
+  double injection_gain_bound_ = 0.0;
   std::array<double, 4> delay_s_{};
   double speed_ = 0.0;
 };

@@ -142,9 +142,13 @@ PneumaticCarSolution SolvePneumaticCar(const VehicleDesign& design,
   }
   const double n = sol.valve_gain;
   sol.actuator = VehicleActuatorOf(actuator, n);
-  if (n != 1.0) {  // stability at the converged gain
-    *abscissa = SpectralAbscissa(StateMatrix(m, gains, sol.actuator));
-    if (!(*abscissa < 0.0)) return fail(UnstableSpectra(d, *abscissa));
+  // Stability at the converged gain: the small-gain theorem on the N = 1
+  // loop when it decides, else the loop's own eigenvalues. The reported
+  // abscissa stays the small-signal loop's (docs/full-car-pneumatic.md).
+  const bool certified = recorded && std::abs(n - 1.0) * modal.InjectionGainBound() < 1.0;
+  if (n != 1.0 && !certified) {
+    const double at_n = SpectralAbscissa(StateMatrix(m, gains, sol.actuator));
+    if (!(at_n < 0.0)) return fail(UnstableSpectra(d, at_n));
   }
   if (recorded) {
     FormPsds(sweep, n - 1.0, &psd);

@@ -106,15 +106,27 @@ TEST(PneumaticCarTest, AnotherValveGainFromTheRecordedSweepEqualsAFreshDecomposi
       at_n.Compute(d.MakeTrack(), f, &fresh);
       FormPsds(sweep, n - 1.0, &formed);
       for (int o = 0; o < kNumOutputs; ++o)
-        EXPECT_NEAR(MeanSquareLogTrapezoid(f, formed.psd[o]) /
-                        MeanSquareLogTrapezoid(f, fresh.psd[o]),
-                    1.0, 1e-7)
+        EXPECT_NEAR(
+            MeanSquareLogTrapezoid(f, formed.psd[o]) / MeanSquareLogTrapezoid(f, fresh.psd[o]), 1.0,
+            1e-7)
             << OutputName(static_cast<Output>(o)) << " N " << n;
       for (int e : {int{kFrontValveCommand}, int{kRearValveCommand}})
         EXPECT_NEAR(MeanSquareLogTrapezoid(f, formed.valve_psd[e]) /
                         MeanSquareLogTrapezoid(f, fresh.valve_psd[e]),
                     1.0, 1e-7);
       const std::array<double, 2> ms = ValveCommandMeanSquares(sweep, n - 1.0);
+      // The small-gain bound holds: ||T(jw)||_2 <= InjectionGainBound() on the grid.
+      if (n == 0.6) {
+        const int r = int{kNumOutputs} + int{kFrontValveCommand};
+        double peak = 0.0;
+        for (const auto& inj : sweep.injected) {
+          Eigen::Matrix2cd t;
+          t << inj[0][r], inj[1][r], inj[0][r + 1], inj[1][r + 1];
+          peak = std::max(peak, Eigen::JacobiSVD<Eigen::Matrix2cd>(t).singularValues()(0));
+        }
+        EXPECT_GT(peak, 0.0);
+        EXPECT_LE(peak, at_one.InjectionGainBound());
+      }
       EXPECT_NEAR(ms[0] / MeanSquareLogTrapezoid(f, fresh.valve_psd[kFrontValveCommand]), 1.0,
                   1e-7);
     }
