@@ -65,6 +65,20 @@ def thesis_design(lines):
                      "thesis: rms accel of the single mass |" %
                      (label, thesis_gap[kf], gap, m["rms_front_accel_g"], base["rms_front_accel_g"]))
     m = rows[2][3]
+    tenth = car("actuator.kf=0.003", "valve.max_area=0.14", "track.scale=0.1")["metrics"]
+    lines += [
+        "| rms stroke, in | .47 (Table 5.7.1) | %.3f front, %.3f rear | |"
+        % (m["rms_front_stroke_in"], m["rms_rear_stroke_in"]),
+        "| rms actuator force per truck, lbf | 900 (Table 5.7.1) | %.0f front, %.0f rear | "
+        "twice the per-actuator metric (eq 3.4.17's two per truck) |"
+        % (2 * m["rms_front_actuator_force_lb"], 2 * m["rms_rear_actuator_force_lb"]),
+        "| 1/10 class 6 PSD: flow per truck, lbm/s | .039 (Table 5.7.1) | %.4f | track.scale = 0.1 |"
+        % tenth["avg_flow_lbm_s"],
+        "| 1/10 class 6 PSD: compressor power per car, hp | 9-13 (Table 5.7.1) | %.1f-%.1f | |"
+        % (tenth["power_isothermal_hp_per_car"], tenth["power_adiabatic_hp_per_car"]),
+        "| 1/10 class 6 PSD: valve saturated | | %.2f %% | |"
+        % (100 * tenth["valve_saturation_fraction"]),
+    ]
     lines += [
         "| mean supply flow per truck, lbm/s | 0.115 | %.4f | per truck, mean of the two |"
         % m["avg_flow_lbm_s"],

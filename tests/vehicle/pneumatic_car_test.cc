@@ -133,6 +133,36 @@ TEST(PneumaticCarTest, AnotherValveGainFromTheRecordedSweepEqualsAFreshDecomposi
   }
 }
 
+TEST(PneumaticCarTest, TheSmallGainCertificateNeverPassesAnUnstableLoop) {
+  // Wherever |N - 1| InjectionGainBound() < 1 the loop at N must be stable by
+  // its own eigenvalues; designs from the joint study's box, the lightly damped
+  // slow-spool loops included, at the largest gain change the bound allows.
+  VehicleModel model;
+  const double designs[][5] = {// cv, ca, kf, bandwidth, dead volume
+                               {9000, 400, 3e-3, 0, 0},     {9000, 400, 3e-4, 20, 0},
+                               {2777, 196, 5.4e-4, 90, 1},  {6493, 775, 7.4e-5, 2.2, 1},
+                               {30000, 3000, 3e-2, 2, 150}, {500, 2000, 1e-2, 5, 50}};
+  for (const auto& x : designs) {
+    ParameterSet ps = ThesisPneumaticCar(model);
+    ps.Set("control.cv", x[0], kHere);
+    ps.Set("control.ca", x[1], kHere);
+    ps.Set("actuator.kf", x[2], kHere);
+    ps.Set("valve.bandwidth_hz", x[3], kHere);
+    ps.Set("actuator.dead_volume", x[4], kHere);
+    const VehicleDesign d = DesignFromParameters(ps);
+    const pneumatic::LinearActuator actuator(*d.pneumatic);
+    const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
+    const ModalResponse at_one(m, BuildClosedLoop(m, d.Gains(m), VehicleActuatorOf(actuator, 1.0)));
+    ASSERT_LT(at_one.spectral_abscissa(), 0.0);
+    const double bound = at_one.InjectionGainBound();
+    ASSERT_GT(bound, 0.0);
+    // The largest certified change (every N in (0, 1] when the bound is below 1).
+    const double n = std::max(1e-3, 1.0 - 0.999 / bound);
+    EXPECT_LT(SpectralAbscissa(StateMatrix(m, d.Gains(m), VehicleActuatorOf(actuator, n))), 0.0)
+        << "design cv " << x[0] << " kf " << x[2] << " bandwidth " << x[3] << " N " << n;
+  }
+}
+
 TEST(PneumaticCarTest, PassiveImpedanceActsWithoutControl) {
   // The airspring with its force loop is there on a passive car: with a slow
   // loop (k_f = 8e-5, section 4.5b's ~1000 lb-s/ft) its damping changes the ride.
