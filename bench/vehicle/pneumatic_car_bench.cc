@@ -104,7 +104,7 @@ BENCHMARK(BM_PieceEvaluateThesisDesign)->Unit(benchmark::kMicrosecond);
 void BM_PieceActuatorBandwidth(benchmark::State& state) {
   const VehicleModel model;
   const VehicleDesign d = DesignFromParameters(Designs(model, Set::kThesis)[0]);
-  const pneumatic::LinearActuator actuator(*d.pneumatic);
+  const pneumatic::LinearActuator& actuator = *d.pneumatic;
   for (auto _ : state) benchmark::DoNotOptimize(actuator.BandwidthHz(0.97));
 }
 BENCHMARK(BM_PieceActuatorBandwidth)->Unit(benchmark::kMicrosecond);
@@ -112,7 +112,7 @@ void BM_PieceSpectralAbscissaAtGain(benchmark::State& state) {
   const VehicleModel model;
   const VehicleDesign d = DesignFromParameters(Designs(model, Set::kThesis)[0]);
   const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
-  const Actuator a = VehicleActuatorOf(pneumatic::LinearActuator(*d.pneumatic), 0.97);
+  const Actuator a = VehicleActuatorOf(*d.pneumatic, 0.97);
   for (auto _ : state) benchmark::DoNotOptimize(SpectralAbscissa(StateMatrix(m, d.Gains(m), a)));
 }
 BENCHMARK(BM_PieceSpectralAbscissaAtGain)->Unit(benchmark::kMicrosecond);

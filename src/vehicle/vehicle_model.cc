@@ -312,13 +312,10 @@ void AddActuatorMetrics(const Actuator& actuator, Metrics* mt) {
             return std::abs(actuator.Response(2.0 * kPi * f));
           })
                                        : 0.0);
-  for (const char* name :
-       {"actuator_stroke_damping_lb_s_ft", "actuator_loop_damping_ratio", "rms_valve_area_in2",
-        "rms_front_valve_area_in2", "rms_rear_valve_area_in2", "valve_saturation_fraction",
-        "valve_equivalent_gain", "equivalent_linearization_iterations", "avg_flow_lbm_s",
-        "free_air_cfm", "compressor_power_hp", "power_isothermal_hp_per_car",
-        "power_adiabatic_hp_per_car"})
-    mt->Add(name, 0.0);
+  // The rest of the actuator figures, in their declared order, are 0.
+  const auto first = std::find(std::begin(kVehicleMetrics), std::end(kVehicleMetrics),
+                               std::string_view("actuator_bandwidth_hz"));
+  for (auto name = first + 1; name != std::end(kVehicleMetrics); ++name) mt->Add(*name, 0.0);
 }
 
 }  // namespace
@@ -358,11 +355,12 @@ VehicleDesign DesignFromParameters(const ParameterSet& ps) {
                     : dyn == "measured" ? Actuator::Kind::kMeasured
                                         : Actuator::Kind::kIdeal;
   if (dyn == "pneumatic") {
-    d.pneumatic = pneumatic::ReadLinearActuator(ps);
+    const pneumatic::LinearActuatorOptions options = pneumatic::ReadLinearActuator(ps);
     std::string why;
-    if (!d.pneumatic->IsValid(&why))
+    if (!options.IsValid(&why))
       throw UserError(ps.Source("actuator.dynamics"), "actuator.dynamics", why);
-    d.actuator = VehicleActuatorOf(pneumatic::LinearActuator(*d.pneumatic), 1.0);
+    d.pneumatic.emplace(options);
+    d.actuator = VehicleActuatorOf(*d.pneumatic, 1.0);
     d.pneumatic_linearization.equivalent = ps.Flag("solver.equivalent_linearization");
     d.pneumatic_linearization.tolerance = ps.Real("solver.equivalent_linearization_tolerance");
     d.pneumatic_linearization.max_iterations =
@@ -498,13 +496,11 @@ Evaluation VehicleModel::EvaluateDesign(const VehicleDesign& d, const Evaluation
   const std::vector<double> f = d.grid.Build();
   double abscissa = 0.0;
   VehicleSpectra s;
-  std::optional<pneumatic::LinearActuator> pneumatic_actuator;
   PneumaticCarSolution pn;
   if (d.pneumatic) {
-    if (!d.pneumatic->IsValid(&why) || !d.pneumatic_linearization.IsValid(&why))
+    if (!d.pneumatic_linearization.IsValid(&why))
       return Evaluation::Failure(EvaluationStatus::kInfeasibleDesign, why);
-    pneumatic_actuator.emplace(*d.pneumatic);
-    pn = SolvePneumaticCar(d, *pneumatic_actuator, d.pneumatic_linearization, f, &s, &abscissa);
+    pn = SolvePneumaticCar(d, *d.pneumatic, d.pneumatic_linearization, f, &s, &abscissa);
     if (pn.status != EvaluationStatus::kOk) return Evaluation::Failure(pn.status, pn.reason);
   } else {
     s = ComputeVehicleSpectra(d, f, &abscissa);
@@ -559,8 +555,8 @@ Evaluation VehicleModel::EvaluateDesign(const VehicleDesign& d, const Evaluation
   mt.Add("en12299_nmv_lateral_rear", ride::En12299Nmv(nullptr, &rear, nullptr));
   mt.Add("sperling_wz_lateral_front", ride::SperlingWz(front, ride::SperlingDirection::kLateral));
   mt.Add("sperling_wz_lateral_rear", ride::SperlingWz(rear, ride::SperlingDirection::kLateral));
-  if (pneumatic_actuator) {
-    AddPneumaticMetrics(*pneumatic_actuator, pn, &mt);
+  if (d.pneumatic) {
+    AddPneumaticMetrics(*d.pneumatic, pn, &mt);
   } else {
     AddActuatorMetrics(d.actuator, &mt);
   }

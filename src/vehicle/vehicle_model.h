@@ -37,9 +37,9 @@ struct VehicleDesign {
   double ca = 400.0 / 12.0;   // lbf-s^2/in (thesis 400 lb-s^2/ft)
   Actuator actuator;
   // actuator.dynamics = "pneumatic": the linearized pneumatic actuator of each
-  // truck (`actuator` then holds its small-signal realization) and how its
-  // valve saturation is linearized.
-  std::optional<pneumatic::LinearActuatorOptions> pneumatic;
+  // truck, built once with its operating point (`actuator` then holds its
+  // small-signal realization), and how its valve saturation is linearized.
+  std::optional<pneumatic::LinearActuator> pneumatic;
   PneumaticLinearization pneumatic_linearization;
   FrequencyGrid grid;
   bool compute_critical_speed = true;

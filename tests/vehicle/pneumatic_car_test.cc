@@ -92,7 +92,7 @@ TEST(PneumaticCarTest, AnotherValveGainFromTheRecordedSweepEqualsAFreshDecomposi
     ParameterSet ps = ThesisPneumaticCar(model);
     ps.Set("valve.bandwidth_hz", bandwidth, kHere);
     const VehicleDesign d = DesignFromParameters(ps);
-    const pneumatic::LinearActuator actuator(*d.pneumatic);
+    const pneumatic::LinearActuator& actuator = *d.pneumatic;
     const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
     const std::vector<double> f = d.grid.Build();
     const ModalResponse at_one(m, BuildClosedLoop(m, d.Gains(m), VehicleActuatorOf(actuator, 1.0)));
@@ -150,7 +150,7 @@ TEST(PneumaticCarTest, TheSmallGainCertificateNeverPassesAnUnstableLoop) {
     ps.Set("valve.bandwidth_hz", x[3], kHere);
     ps.Set("actuator.dead_volume", x[4], kHere);
     const VehicleDesign d = DesignFromParameters(ps);
-    const pneumatic::LinearActuator actuator(*d.pneumatic);
+    const pneumatic::LinearActuator& actuator = *d.pneumatic;
     const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
     const ModalResponse at_one(m, BuildClosedLoop(m, d.Gains(m), VehicleActuatorOf(actuator, 1.0)));
     ASSERT_LT(at_one.spectral_abscissa(), 0.0);
@@ -182,7 +182,7 @@ TEST(PneumaticCarTest, EquivalentGainAgreesWithTheRmsCommandItProduces) {
   ParameterSet ps = ThesisPneumaticCar(model);
   ps.Set("valve.max_area", 0.02, kHere);  // a valve that saturates often
   const VehicleDesign d = DesignFromParameters(ps);
-  const pneumatic::LinearActuator actuator(*d.pneumatic);
+  const pneumatic::LinearActuator& actuator = *d.pneumatic;
   VehicleSpectra s;
   double abscissa = 0.0;
   const std::vector<double> f = d.grid.Build();
