@@ -9,6 +9,7 @@
 
 #include "optim/batch_evaluator.h"
 #include "optim/optimizer.h"
+#include "runner/output.h"
 #include "runner/toml_util.h"
 #include "runner/version.h"
 
@@ -47,18 +48,12 @@ ResolvedModel ResolveDesign(const DesignStudy& design) {
   return Resolve(design.model_study, design.set);
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
 }  // namespace
 
-StudyRecording OpenRecording(const std::string& path, const std::string& kind,
-                             const RunOptions& options, std::uint64_t seed, long expected_total,
-                             double study_wall_time_s) {
+StudyRecording OpenRecording(const StudySpec& spec, const RunOptions& options, std::uint64_t seed,
+                             long expected_total) {
+  const std::string& path = spec.source.path;
+  const double study_wall_time_s = spec.design() ? spec.design()->max_wall_time_s : 0.0;
   StudyRecording recording;
   recording.monitor = std::make_unique<StudyMonitor>();
   StudyMonitor& monitor = *recording.monitor;
@@ -67,7 +62,7 @@ StudyRecording OpenRecording(const std::string& path, const std::string& kind,
       options.max_wall_time_s > 0.0 ? options.max_wall_time_s : study_wall_time_s;
   monitor.show_progress = options.show_progress;
   if (options.out_dir.empty()) return recording;
-  const std::string text = ReadText(path);
+  const std::string& text = spec.source.text;
   if (options.resume) {
     recording.recorder = CaseRecorder::OpenForResume(options.out_dir);
     const auto& meta = recording.recorder->metadata();
@@ -88,7 +83,7 @@ StudyRecording OpenRecording(const std::string& path, const std::string& kind,
     meta.study_text = text;
     meta.study_hash = ContentHash(text);
     meta.code_version = kRailoptVersion;
-    meta.kind = kind;
+    meta.kind = std::string(spec.kind->name());
     for (const auto& o : options.override_texts) meta.overrides += o + "\n";
     meta.seed = seed;
     meta.threads = options.threads;
@@ -99,6 +94,12 @@ StudyRecording OpenRecording(const std::string& path, const std::string& kind,
   return recording;
 }
 
+std::string StopReason(const StudyMonitor& monitor, const std::string& driver_termination) {
+  if (StopRequested()) return "interrupted";
+  if (monitor.budget_spent) return "wall-time-budget";
+  return driver_termination;
+}
+
 void StudyRecording::Finish(StudyResult* result) {
   if (!recorder) return;
   try {
@@ -107,31 +108,25 @@ void StudyRecording::Finish(StudyResult* result) {
     recorder->SetState("status", StopRequested()
                                      ? "interrupted"
                                      : (monitor->budget_spent ? "budget-spent" : "complete"));
-    const CaseRecorder::Statistics stats = recorder->statistics();
-    result->summary["recorder"] = {{"cases", stats.cases},
-                                   {"duplicates", stats.duplicates},
-                                   {"transactions", stats.transactions},
-                                   {"checkpoints", stats.checkpoints},
-                                   {"writer_cpu_s", stats.writer_cpu_s},
-                                   {"render_s", stats.render_s}};
+    result->record = recorder->statistics();
     nlohmann::json summary = result->summary;
+    summary["recorder"] = RecordJson(*result->record);
     summary["stopped"] = stopped;
     recorder->SetState("summary", summary.dump());
   } catch (const UserError& error) {
     // The study's result is complete; only the record of it is not. Report
     // both rather than lose the result.
     std::fprintf(stderr, "[railopt] error: %s\n", error.what());
-    result->summary["recorder_error"] = error.what();
+    result->recorder_error = error.what();
   }
 }
 
-DesignStudy LoadDesignStudy(const std::string& path, const std::vector<Assignment>& overrides,
-                            const std::set<std::string>& extra_study_keys) {
-  const toml::table root = ParseTomlFile(path);
+DesignStudy LoadDesignStudy(const StudySource& source, const toml::table& root,
+                            const std::vector<Assignment>& overrides) {
+  const std::string& path = source.path;
   const toml::table& study = StudyTable(path, root);
-  std::set<std::string> allowed = {"kind", "model", "set", "name", "description"};
-  allowed.insert(extra_study_keys.begin(), extra_study_keys.end());
-  CheckKeys(path, study, "study.", allowed);
+  CheckKeys(path, study, "study.",
+            {"kind", "model", "set", "name", "description", "max_wall_time_s"});
   DesignStudy design;
   design.path = path;
   design.model_study =
@@ -139,13 +134,14 @@ DesignStudy LoadDesignStudy(const std::string& path, const std::vector<Assignmen
   if (const toml::node* set = study.get("set"))
     design.set = InlineAssignments(path, *set, "study.set");
   design.set.insert(design.set.end(), overrides.begin(), overrides.end());
+  design.max_wall_time_s = GetNumber(path, study, "max_wall_time_s", "study.", false, 0.0);
   const auto* variables = root["variables"].as_array();
   if (variables == nullptr || variables->empty()) {
     throw UserError(SourceLocation{path, 0}, "variables", "the study needs [[variables]]");
   }
   std::vector<optim::Variable> list;
   for (size_t i = 0; i < variables->size(); ++i) {
-    list.push_back(ParseVariable(path, (*variables)[i], i, nullptr));
+    list.push_back(ParseVariable(path, (*variables)[i], i, &design.levels));
   }
   design.space = optim::DesignSpace(std::move(list));
   // Check keys and bounds against the model before anything runs.
@@ -215,153 +211,6 @@ std::vector<optim::MetricConstraint> ParseConstraints(const std::string& path,
     constraints.push_back(constraint);
   }
   return constraints;
-}
-
-StudyResult RunOptimize(const std::string& path, const RunOptions& options) {
-  const DesignStudy design = LoadDesignStudy(path, options.overrides, {"max_wall_time_s"});
-  const toml::table root = ParseTomlFile(path);
-  CheckKeys(path, root, "", {"study", "variables", "objective", "constraints", "optimizer"});
-
-  const auto* objective = root["objective"].as_table();
-  if (objective == nullptr)
-    throw UserError(SourceLocation{path, 0}, "objective", "missing [objective]");
-  const std::vector<optim::ObjectiveTerm> terms = ParseObjectiveTerms(path, *objective);
-  const std::vector<optim::MetricConstraint> constraints = ParseConstraints(path, root);
-  optim::OptimizerOptions optimizer;
-  if (const auto* o = root["optimizer"].as_table()) {
-    CheckKeys(path, *o, "optimizer.",
-              {"algorithm", "starts", "seed", "max_evaluations", "xtol_rel", "ftol_rel",
-               "constraint_tolerance", "finite_difference_step", "penalty"});
-    optimizer.algorithm =
-        GetString(path, *o, "algorithm", "optimizer.", false, optimizer.algorithm);
-    optimizer.starts = static_cast<int>(GetInteger(path, *o, "starts", "optimizer.", false, 1));
-    optimizer.seed =
-        static_cast<std::uint64_t>(GetInteger(path, *o, "seed", "optimizer.", false, 1));
-    optimizer.max_evaluations =
-        static_cast<int>(GetInteger(path, *o, "max_evaluations", "optimizer.", false, 2000));
-    optimizer.xtol_rel = GetNumber(path, *o, "xtol_rel", "optimizer.", false, optimizer.xtol_rel);
-    optimizer.ftol_rel = GetNumber(path, *o, "ftol_rel", "optimizer.", false, optimizer.ftol_rel);
-    optimizer.constraint_tolerance = GetNumber(path, *o, "constraint_tolerance", "optimizer.",
-                                               false, optimizer.constraint_tolerance);
-    optimizer.finite_difference_step = GetNumber(path, *o, "finite_difference_step", "optimizer.",
-                                                 false, optimizer.finite_difference_step);
-    optimizer.penalty = GetNumber(path, *o, "penalty", "optimizer.", false, optimizer.penalty);
-  }
-  optimizer.threads = options.threads;
-  std::string error;
-  if (!optimizer.IsValid(&error)) {
-    throw UserError(
-        SourceLocation{path, static_cast<int>(root["optimizer"].node()
-                                                  ? root["optimizer"].node()->source().begin.line
-                                                  : 0)},
-        "optimizer", error);
-  }
-
-  ResolvedModel resolved = Resolve(design.model_study, design.set);
-  const std::string model_name(resolved.model->name());
-  const ParameterSet base = resolved.parameters;
-  optim::ModelProblem problem(std::move(resolved.model), base, design.space, terms, constraints);
-  StudyRecording recording = OpenRecording(
-      path, "optimize", options, optimizer.seed, optimizer.max_evaluations,
-      GetNumber(path, *root["study"].as_table(), "max_wall_time_s", "study.", false, 0.0));
-  RecordingProblem recorded(problem.Clone(), &design.space, recording.monitor.get());
-  const auto summary = optim::Minimize(recorded, optimizer);
-
-  StudyResult result;
-  result.path = path;
-  result.kind = "optimize";
-  result.name = design.model_study.name + "-optimize";
-  if (const auto* study = root["study"].as_table()) {
-    result.name = GetString(path, *study, "name", "study.", false,
-                            std::filesystem::path(path).stem().string());
-  }
-  const auto best_values = design.space.FromUnit(summary.best_x);
-  result.cases.push_back(DesignCase("best", design.space, best_values, summary.best, model_name));
-  for (const auto& run : summary.starts) {
-    result.cases.push_back(DesignCase("start-" + std::to_string(run.index), design.space,
-                                      design.space.FromUnit(run.best_x), run.best, model_name));
-  }
-  result.goal_met = summary.found_feasible;
-  result.summary = {{"evaluations", summary.evaluations},
-                    {"failed_evaluations", summary.failed_evaluations},
-                    {"termination", optim::ToString(summary.termination)},
-                    {"message", summary.message},
-                    {"algorithm", summary.algorithm},
-                    {"objective", summary.best.ok ? nlohmann::json(summary.best.objective)
-                                                  : nlohmann::json(nullptr)},
-                    {"constraint_violation", std::isfinite(summary.best.Violation())
-                                                 ? nlohmann::json(summary.best.Violation())
-                                                 : nlohmann::json(nullptr)},
-                    {"optimizer_wall_time_s", summary.wall_time_s}};
-  result.summary["replayed_evaluations"] = recording.monitor->replayed.load();
-  if (recording.monitor->budget_spent) result.summary["termination"] = "wall-time-budget";
-  if (StopRequested()) result.summary["termination"] = "interrupted";
-  recording.Finish(&result);
-  if (options.show_progress) std::fprintf(stderr, "%s\n", summary.FullReport().c_str());
-  return result;
-}
-
-StudyResult RunSweep(const std::string& path, const RunOptions& options) {
-  const toml::table root = ParseTomlFile(path);
-  CheckKeys(path, root, "", {"study", "variables", "sweep"});
-  const DesignStudy design = LoadDesignStudy(path, options.overrides, {"max_wall_time_s"});
-  std::vector<size_t> levels;
-  const auto* variables = root["variables"].as_array();
-  for (size_t i = 0; i < variables->size(); ++i) ParseVariable(path, (*variables)[i], i, &levels);
-  std::string method = "grid";
-  std::int64_t samples = 100;
-  std::int64_t seed = 1;
-  if (const auto* s = root["sweep"].as_table()) {
-    CheckKeys(path, *s, "sweep.", {"method", "samples", "seed"});
-    method = GetString(path, *s, "method", "sweep.", false, method);
-    samples = GetInteger(path, *s, "samples", "sweep.", false, samples);
-    seed = GetInteger(path, *s, "seed", "sweep.", false, seed);
-    if (samples < 1) throw UserError(Where(path, *s), "sweep.samples", "samples must be >= 1");
-  }
-  std::vector<std::vector<double>> points;
-  if (method == "grid") {
-    points = optim::Grid(levels);
-  } else if (method == "lhs") {
-    points = optim::LatinHypercube(static_cast<size_t>(samples), design.space.size(),
-                                   static_cast<std::uint64_t>(seed));
-  } else {
-    throw UserError(SourceLocation{path, 0}, "sweep.method",
-                    "expected \"grid\" or \"lhs\", got \"" + method + "\"");
-  }
-  ResolvedModel resolved = Resolve(design.model_study, design.set);
-  const std::string model_name(resolved.model->name());
-  const ParameterSet base = resolved.parameters;
-  // The sweep's "objective" is irrelevant: every metric is reported.
-  const std::string any_metric = resolved.model->metric_names().front();
-  optim::ModelProblem problem(std::move(resolved.model), base, design.space,
-                              {{any_metric, 1.0, 1.0, {}}}, {});
-  const auto start = std::chrono::steady_clock::now();
-  StudyRecording recording = OpenRecording(
-      path, "sweep", options, static_cast<std::uint64_t>(seed), static_cast<long>(points.size()),
-      GetNumber(path, *root["study"].as_table(), "max_wall_time_s", "study.", false, 0.0));
-  RecordingProblem recorded(problem.Clone(), &design.space, recording.monitor.get());
-  const auto fitness = optim::BatchEvaluator(recorded, options.threads).Evaluate(points);
-  StudyResult result;
-  result.path = path;
-  result.kind = "sweep";
-  result.name = std::filesystem::path(path).stem().string();
-  int failed = 0;
-  for (size_t i = 0; i < points.size(); ++i) {
-    char name[32];
-    std::snprintf(name, sizeof name, "case-%05zu", i);
-    result.cases.push_back(
-        DesignCase(name, design.space, design.space.FromUnit(points[i]), fitness[i], model_name));
-    failed += fitness[i].ok ? 0 : 1;
-  }
-  result.summary = {
-      {"evaluations", points.size()},
-      {"failed_evaluations", failed},
-      {"method", method},
-      {"sweep_wall_time_s",
-       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()},
-      {"replayed_evaluations", recording.monitor->replayed.load()}};
-  recording.Finish(&result);
-  return result;
 }
 
 }  // namespace railopt::runner

@@ -1,6 +1,6 @@
-// Study kinds over a design space: "optimize" (weighted objective under metric
-// constraints, NLopt or Ipopt) and "sweep" (grid or Latin hypercube). The
-// study-file shape is documented in docs/optimization.md.
+// What the design-study kinds (optimize, sweep, pareto; runner/kinds/) share:
+// the model study they vary, its variables, goals and constraints, and the
+// recording of every case. The study-file shape is in docs/optimization.md.
 #pragma once
 
 #include <toml++/toml.h>
@@ -15,21 +15,34 @@
 #include "runner/recording_problem.h"
 #include "runner/run.h"
 #include "runner/study_file.h"
+#include "runner/study_kind.h"
 
 namespace railopt::runner {
 
-// What optimize, sweep (and pareto) studies share: the model study they vary,
-// its overrides, and the variables.
+// The design a design study varies, as its study file gives it.
 struct DesignStudy {
   std::string path;
   ModelStudy model_study;
   std::vector<Assignment> set;  // [study] set = {...}, then --set
   optim::DesignSpace space;
+  std::vector<size_t> levels;                        // [[variables]] levels (grid sweeps)
+  double max_wall_time_s = 0.0;                      // [study] max_wall_time_s (0: none)
+  std::vector<std::string> objectives;               // pareto: [objectives] metrics
+  std::vector<optim::ObjectiveTerm> terms;           // [objective] terms (weighted sum)
+  std::vector<optim::MetricConstraint> constraints;  // [[constraints]]
+  double constraint_tolerance = 1.0e-6;              // [optimizer] constraint_tolerance
 };
 
-// Parses [study] model/set and [[variables]] (keys checked against the model).
-DesignStudy LoadDesignStudy(const std::string& path, const std::vector<Assignment>& overrides,
-                            const std::set<std::string>& extra_study_keys);
+// Parses [study] model/set/max_wall_time_s and [[variables]] (keys checked
+// against the model). The kind parses its goals and constraints.
+DesignStudy LoadDesignStudy(const StudySource& source, const toml::table& root,
+                            const std::vector<Assignment>& overrides);
+
+// The spec of a design-study kind.
+struct DesignStudySpec : StudySpec {
+  DesignStudy study;
+  const DesignStudy* design() const override { return &study; }
+};
 
 // The recorder and monitor of one design study: created in options.out_dir, or
 // reopened there for resume (then every recorded case is loaded for replay).
@@ -41,18 +54,19 @@ struct StudyRecording {
   // on stderr and in result->summary["recorder_error"], not thrown.
   void Finish(StudyResult* result);
 };
-StudyRecording OpenRecording(const std::string& path, const std::string& kind,
-                             const RunOptions& options, std::uint64_t seed, long expected_total,
-                             double study_wall_time_s);
+StudyRecording OpenRecording(const StudySpec& spec, const RunOptions& options, std::uint64_t seed,
+                             long expected_total);
+
+// The termination a design study reports: the runner's stop reason
+// ("wall-time-budget", "interrupted") where it stopped the driver, else the
+// driver's own.
+std::string StopReason(const StudyMonitor& monitor, const std::string& driver_termination);
 
 // [objective] terms = [...] and [[constraints]] of optimize and pareto studies.
 std::vector<optim::ObjectiveTerm> ParseObjectiveTerms(const std::string& path,
                                                       const toml::table& objective);
 std::vector<optim::MetricConstraint> ParseConstraints(const std::string& path,
                                                       const toml::table& root);
-
-StudyResult RunOptimize(const std::string& path, const RunOptions& options);
-StudyResult RunSweep(const std::string& path, const RunOptions& options);
 
 // A case for design point x (values in the keys' units): inputs hold the
 // variables, metrics every metric of the model.

@@ -312,7 +312,6 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
 
   StudyResult result;
   result.path = path;
-  result.kind = "identify";
   result.name =
       GetString(path, *study, "name", "study.", false, std::filesystem::path(path).stem().string());
   result.title = GetString(path, *study, "description", "study.", false);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "runner/recorder.h"
+#include "runner/study_kind.h"
 
 namespace railopt::runner {
 namespace {
@@ -69,6 +70,23 @@ std::string TableCsv(const Table& table) {
 
 }  // namespace
 
+nlohmann::json RecordJson(const CaseRecorder::Statistics& statistics) {
+  return {{"cases", statistics.cases},
+          {"duplicates", statistics.duplicates},
+          {"transactions", statistics.transactions},
+          {"checkpoints", statistics.checkpoints},
+          {"writer_cpu_s", statistics.writer_cpu_s},
+          {"render_s", statistics.render_s}};
+}
+
+// The kind's summary with the recorder's outcome.
+static nlohmann::json KindSummary(const StudyResult& result) {
+  nlohmann::json summary = result.summary;
+  if (result.record) summary["recorder"] = RecordJson(*result.record);
+  if (!result.recorder_error.empty()) summary["recorder_error"] = result.recorder_error;
+  return summary;
+}
+
 nlohmann::json ToJson(const StudyResult& result) {
   nlohmann::json cases = nlohmann::json::array();
   for (const auto& c : result.cases) {
@@ -103,11 +121,12 @@ nlohmann::json ToJson(const StudyResult& result) {
     document["expectations"] = rows;
   }
   nlohmann::json summary = {{"study", result.name},
-                            {"kind", result.kind},
+                            {"kind", result.kind_name()},
                             {"cases", result.cases.size()},
                             {"wall_time_s", result.wall_time_s},
                             {"success", result.success()}};
-  for (const auto& [key, value] : result.summary.items()) summary[key] = value;
+  const nlohmann::json kind_summary = KindSummary(result);
+  for (const auto& [key, value] : kind_summary.items()) summary[key] = value;
   document["summary"] = summary;
   return document;
 }
@@ -115,14 +134,16 @@ nlohmann::json ToJson(const StudyResult& result) {
 std::string HumanReport(const StudyResult& result) {
   std::ostringstream out;
   if (!result.title.empty()) out << result.title << "\n";
-  if (result.kind != "reproduce") {
-    for (const auto& [key, value] : result.summary.items()) {
+  if (!result.kind->compares_with_thesis()) {
+    const nlohmann::json kind_summary = KindSummary(result);
+    for (const auto& [key, value] : kind_summary.items()) {
       out << key << ": " << value.dump() << "\n";
     }
     // A design study prints its first case (the best design of an optimization);
     // every case is in --json, --out and `railopt cases`.
-    const size_t shown =
-        result.kind == "evaluate" ? result.cases.size() : std::min<size_t>(1, result.cases.size());
+    const size_t shown = result.kind->is_single_evaluation()
+                             ? result.cases.size()
+                             : std::min<size_t>(1, result.cases.size());
     if (shown < result.cases.size()) {
       out << result.cases.size() << " cases; the first is shown (all: --json, --out DIR, "
           << "railopt cases DIR)\n";
@@ -295,7 +316,7 @@ void WriteOutputs(const StudyResult& result, const std::string& directory,
       WriteAtomically(root / SafeFileName(c.name + "-" + table.name + ".csv"), TableCsv(table));
     }
   }
-  if (result.kind == "reproduce") {
+  if (result.kind->compares_with_thesis()) {
     WriteAtomically(root / result.report_file, ReproductionMarkdown(result, command));
   }
 }

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "runner/recorder.h"
 #include "runner/run.h"
 #include "runner/study_file.h"
 
@@ -12,6 +13,10 @@ namespace railopt::runner {
 
 // {"cases": [{"name": ..., "inputs": {...}, "metrics": {...}, "status": ..., ...}], ...}
 nlohmann::json ToJson(const StudyResult& result);
+
+// The "recorder" entry of a design study's summary (JSON output and the
+// summary stored in its case database).
+nlohmann::json RecordJson(const CaseRecorder::Statistics& statistics);
 
 // Metrics of each case and, for a reproduce study, the comparison table.
 std::string HumanReport(const StudyResult& result);

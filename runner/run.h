@@ -1,17 +1,21 @@
-// Running a study file: kind "evaluate" (one model evaluation) and kind
-// "reproduce" (a list of named cases, each a model study plus overrides, whose
-// metrics are compared with thesis figures at stated tolerances).
+// Running a study file: the options every study kind takes, the result every
+// kind returns, and the exit codes. The kinds themselves are registered types
+// (runner/study_kind.h, runner/kinds/).
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "model/model.h"
+#include "runner/recorder.h"
 #include "runner/study_file.h"
 
 namespace railopt::runner {
+
+class StudyKind;
 
 struct RunOptions {
   std::vector<Assignment> overrides;  // --set, applied after the study's own values
@@ -51,7 +55,7 @@ struct Expectation {
 
 struct StudyResult {
   std::string path;
-  std::string kind;
+  const StudyKind* kind = nullptr;
   std::string name;
   std::string title;
   std::vector<CaseResult> cases;
@@ -59,16 +63,21 @@ struct StudyResult {
   std::string report_file;  // reproduce: file name of the markdown report in --out
   double wall_time_s = 0.0;
   // Kind-specific entries of the JSON "summary" (optimize: evaluations,
-  // termination, constraint violation, ...).
+  // termination, constraint violation, ...), as the kind's typed summary
+  // serialized them (runner/kinds/).
   nlohmann::json summary = nlohmann::json::object();
+  // Design studies with --out: the case database's statistics, and why the
+  // recorder stopped if it did (a full disk, a folder removed under it).
+  std::optional<CaseRecorder::Statistics> record;
+  std::string recorder_error;
   // False when the study's own goal failed (optimize: no feasible point).
   bool goal_met = true;
   // All cases evaluated without failure and every asserted expectation within tolerance.
   bool success() const;
-  // False when the case recorder stopped during the study (a full disk, a folder
-  // removed under it): summary["recorder_error"] says why, and the database
-  // holds only the cases committed before it stopped.
+  // False when the case recorder stopped during the study: recorder_error says
+  // why, and the database holds only the cases committed before it stopped.
   bool record_complete() const;
+  std::string kind_name() const;
 };
 
 // Exit codes of `railopt` (docs/cli.md). A script that runs studies overnight

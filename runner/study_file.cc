@@ -8,6 +8,7 @@
 
 #include "core/units.h"
 #include "runner/model_registry.h"
+#include "runner/study_kind.h"
 #include "runner/toml_util.h"
 
 namespace railopt::runner {
@@ -57,18 +58,6 @@ std::string RelativeTo(const std::string& file, const std::string& relative) {
   return (fs::path(file).parent_path() / target).lexically_normal().string();
 }
 
-std::string StudyKind(const std::string& path) {
-  const toml::table root = ParseTomlFile(path);
-  const auto* study = root["study"].as_table();
-  if (study == nullptr) throw UserError(SourceLocation{path, 1}, "study", "missing [study] table");
-  if (const toml::node* kind = study->get("kind")) {
-    const auto* text = kind->as_string();
-    if (text == nullptr) throw UserError(Where(path, *kind), "study.kind", "expected a string");
-    return text->get();
-  }
-  return "evaluate";
-}
-
 ModelStudy LoadModelStudy(const std::string& path) {
   const toml::table root = ParseTomlFile(path);
   const auto* study = root["study"].as_table();
@@ -81,10 +70,7 @@ ModelStudy LoadModelStudy(const std::string& path) {
   result.description = GetString(path, *study, "description", "study.", false);
   if (const toml::node* kind = study->get("kind")) {
     const auto* text = kind->as_string();
-    if (text == nullptr || text->get() != "evaluate") {
-      throw UserError(Where(path, *kind), "study.kind",
-                      "a model study has kind \"evaluate\" (or none)");
-    }
+    CheckModelStudyKind(Where(path, *kind), text != nullptr ? text->get() : std::string());
   }
   LoadParameters(path, 0, &result.assignments);
   return result;

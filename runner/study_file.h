@@ -59,9 +59,6 @@ ResolvedModel Resolve(const ModelStudy& study, const std::vector<Assignment>& ov
 // Applies one assignment (with unit conversion) to a parameter set.
 void Apply(const Assignment& assignment, ParameterSet* parameters);
 
-// The kind named in a study file's [study] table ("evaluate" when absent).
-std::string StudyKind(const std::string& path);
-
 // Path of `relative` resolved against the directory of `file` (absolute paths pass).
 std::string RelativeTo(const std::string& file, const std::string& relative);
 

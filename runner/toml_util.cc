@@ -20,6 +20,15 @@ toml::table ParseTomlFile(const std::string& path) {
   }
 }
 
+toml::table ParseTomlText(const std::string& text, const std::string& path) {
+  try {
+    return toml::parse(text, path);
+  } catch (const toml::parse_error& error) {
+    throw UserError(SourceLocation{path, static_cast<int>(error.source().begin.line)}, "",
+                    "TOML syntax error: " + std::string(error.description()));
+  }
+}
+
 void CheckKeys(const std::string& file, const toml::table& table, const std::string& context,
                const std::set<std::string>& allowed) {
   for (auto&& [name, node] : table) {

@@ -16,6 +16,8 @@ namespace railopt::runner {
 
 SourceLocation Where(const std::string& file, const toml::node& node);
 toml::table ParseTomlFile(const std::string& path);
+// The text of a file read earlier (errors name `path` and the line).
+toml::table ParseTomlText(const std::string& text, const std::string& path);
 // Rejects any key of `table` not in `allowed`; `context` prefixes the key ("study.").
 void CheckKeys(const std::string& file, const toml::table& table, const std::string& context,
                const std::set<std::string>& allowed);

@@ -14,6 +14,7 @@
 #include "runner/report.h"
 #include "runner/run.h"
 #include "runner/study_file.h"
+#include "runner/study_kind.h"
 
 namespace {
 
@@ -50,12 +51,8 @@ int Report(const railopt::runner::StudyResult& result, const std::string& out_di
   return railopt::runner::StudyExitCode(result, railopt::runner::StopRequested());
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"railopt: design engine for active lateral suspensions of rail vehicles"};
-  app.require_subcommand(1);
-
+// Everything the command line can set.
+struct Arguments {
   std::string study_path;
   std::string directory;
   std::vector<std::string> sets;
@@ -68,94 +65,125 @@ int main(int argc, char** argv) {
   bool traces = false;
   int threads = 0;
   double max_time = 0.0;
+};
 
+struct Commands {
+  CLI::App* run;
+  CLI::App* resume;
+  CLI::App* cases;
+  CLI::App* report;
+  CLI::App* keys;
+  CLI::App* models;
+};
+
+CLI::App* AddRun(CLI::App& app, Arguments& a) {
   CLI::App* run = app.add_subcommand("run", "Run a study file");
-  run->add_option("study", study_path, "Study file (TOML)")->required();
-  run->add_option("--set", sets, "Override a parameter: KEY=VALUE (dotted TOML path)");
-  run->add_option("--out", out_dir, "Output folder: results, reports and the case database");
-  run->add_flag("--json", json, "Print one JSON document on stdout, logs on stderr");
-  run->add_option("--threads", threads, "Worker threads (default: all cores)")
+  run->add_option("study", a.study_path, "Study file (TOML)")->required();
+  run->add_option("--set", a.sets, "Override a parameter: KEY=VALUE (dotted TOML path)");
+  run->add_option("--out", a.out_dir, "Output folder: results, reports and the case database");
+  run->add_flag("--json", a.json, "Print one JSON document on stdout, logs on stderr");
+  run->add_option("--threads", a.threads, "Worker threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
-  run->add_flag("--overwrite", overwrite, "Replace a study already recorded in --out");
-  run->add_option("--max-time", max_time, "Wall-time budget in seconds (design studies)")
+  run->add_flag("--overwrite", a.overwrite, "Replace a study already recorded in --out");
+  run->add_option("--max-time", a.max_time, "Wall-time budget in seconds (design studies)")
       ->check(CLI::NonNegativeNumber);
-  run->add_flag("--quiet", quiet, "No progress lines on stderr");
-  run->add_flag("--traces", traces,
+  run->add_flag("--quiet", a.quiet, "No progress lines on stderr");
+  run->add_flag("--traces", a.traces,
                 "Write time traces and spectra CSVs into --out for every case (default: only "
                 "for a single-evaluation study)");
+  return run;
+}
 
-  CLI::App* resume = app.add_subcommand("resume", "Continue an interrupted study from its folder");
-  resume->add_option("dir", directory, "The study's output folder")->required();
-  resume->add_flag("--json", json, "Print one JSON document on stdout, logs on stderr");
-  resume->add_option("--threads", threads, "Worker threads (default: as recorded)")
+Commands AddCommands(CLI::App& app, Arguments& a) {
+  Commands c;
+  c.run = AddRun(app, a);
+  c.resume = app.add_subcommand("resume", "Continue an interrupted study from its folder");
+  c.resume->add_option("dir", a.directory, "The study's output folder")->required();
+  c.resume->add_flag("--json", a.json, "Print one JSON document on stdout, logs on stderr");
+  c.resume->add_option("--threads", a.threads, "Worker threads (default: as recorded)")
       ->check(CLI::NonNegativeNumber);
-  resume->add_flag("--quiet", quiet, "No progress lines on stderr");
+  c.resume->add_flag("--quiet", a.quiet, "No progress lines on stderr");
+  c.cases = app.add_subcommand("cases", "Query the recorded cases of a study folder");
+  c.cases->add_option("dir", a.directory, "The study's output folder")->required();
+  c.cases->add_option("--where", a.where,
+                      "SQL condition over id, status, reason and every input and metric by name");
+  c.cases->add_flag("--csv", a.csv, "CSV on stdout");
+  c.report = app.add_subcommand("report", "Write DIR/report.html for a study folder");
+  c.report->add_option("dir", a.directory, "The study's output folder")->required();
+  c.keys = app.add_subcommand("keys", "List every settable key of a model study");
+  c.keys->add_option("study", a.study_path, "Model study file (TOML)")->required();
+  c.keys->add_option("--set", a.sets, "Override a parameter: KEY=VALUE");
+  c.models = app.add_subcommand("models", "List the models railopt knows");
+  return c;
+}
 
-  CLI::App* cases = app.add_subcommand("cases", "Query the recorded cases of a study folder");
-  cases->add_option("dir", directory, "The study's output folder")->required();
-  cases->add_option("--where", where,
-                    "SQL condition over id, status, reason and every input and metric by name");
-  cases->add_flag("--csv", csv, "CSV on stdout");
+// The commands that read and print, and run nothing.
+int Inspect(const Commands& c, const Arguments& a) {
+  namespace runner = railopt::runner;
+  if (c.models->parsed()) {
+    for (const auto& name : runner::ModelNames()) {
+      const auto model = runner::MakeModel(name);
+      std::printf("%-22s %s\n", name.c_str(), std::string(model->description()).c_str());
+    }
+  } else if (c.keys->parsed()) {
+    const auto study = runner::LoadModelStudy(a.study_path);
+    std::cout << runner::KeysListing(runner::Resolve(study, Overrides(a.sets)));
+  } else if (c.report->parsed()) {
+    runner::WriteReport(a.directory, runner::ReportOptions{});
+    std::cerr << "railopt: wrote " << a.directory << "/report.html\n";
+  } else {
+    const auto reader = runner::CaseReader::Open(a.directory);
+    std::cout << runner::CasesTable(reader->Cases(a.where), a.csv);
+  }
+  return runner::kExitSuccess;
+}
 
-  CLI::App* report = app.add_subcommand("report", "Write DIR/report.html for a study folder");
-  report->add_option("dir", directory, "The study's output folder")->required();
+int Resume(const Arguments& a) {
+  namespace runner = railopt::runner;
+  runner::RunOptions options;
+  options.show_progress = !a.quiet;
+  const auto metadata = runner::CaseReader::Open(a.directory)->metadata();
+  options.override_texts = Lines(metadata.overrides);
+  options.overrides = Overrides(options.override_texts);
+  options.threads = a.threads > 0 ? a.threads : metadata.threads;
+  options.out_dir = a.directory;
+  options.resume = true;
+  const auto result = runner::RunStudy(metadata.study_path, options);
+  return Report(result, a.directory, "railopt resume " + a.directory, a.json);
+}
 
-  CLI::App* keys = app.add_subcommand("keys", "List every settable key of a model study");
-  keys->add_option("study", study_path, "Model study file (TOML)")->required();
-  keys->add_option("--set", sets, "Override a parameter: KEY=VALUE");
+int Run(const Arguments& a) {
+  namespace runner = railopt::runner;
+  runner::RunOptions options;
+  options.show_progress = !a.quiet;
+  options.overrides = Overrides(a.sets);
+  options.override_texts = a.sets;
+  options.record_tables =
+      !a.out_dir.empty() && (a.traces || runner::StudyKindOf(a.study_path).is_single_evaluation());
+  options.threads = a.threads;
+  options.out_dir = a.out_dir;
+  options.overwrite = a.overwrite;
+  options.max_wall_time_s = a.max_time;
+  const auto result = runner::RunStudy(a.study_path, options);
+  return Report(result, a.out_dir,
+                "railopt run " + a.study_path + (a.out_dir.empty() ? "" : " --out " + a.out_dir),
+                a.json);
+}
 
-  CLI::App* models = app.add_subcommand("models", "List the models railopt knows");
+}  // namespace
 
+int main(int argc, char** argv) {
+  CLI::App app{"railopt: design engine for active lateral suspensions of rail vehicles"};
+  app.require_subcommand(1);
+  Arguments arguments;
+  const Commands commands = AddCommands(app, arguments);
   CLI11_PARSE(app, argc, argv);
-
   try {
-    if (models->parsed()) {
-      for (const auto& name : railopt::runner::ModelNames()) {
-        const auto model = railopt::runner::MakeModel(name);
-        std::printf("%-22s %s\n", name.c_str(), std::string(model->description()).c_str());
-      }
-      return railopt::runner::kExitSuccess;
+    if (commands.run->parsed() || commands.resume->parsed()) {
+      railopt::runner::InstallStopHandlers();
+      return commands.run->parsed() ? Run(arguments) : Resume(arguments);
     }
-    if (keys->parsed()) {
-      const auto study = railopt::runner::LoadModelStudy(study_path);
-      const auto resolved = railopt::runner::Resolve(study, Overrides(sets));
-      std::cout << railopt::runner::KeysListing(resolved);
-      return railopt::runner::kExitSuccess;
-    }
-    if (report->parsed()) {
-      railopt::runner::WriteReport(directory, railopt::runner::ReportOptions{});
-      std::cerr << "railopt: wrote " << directory << "/report.html\n";
-      return railopt::runner::kExitSuccess;
-    }
-    if (cases->parsed()) {
-      const auto reader = railopt::runner::CaseReader::Open(directory);
-      std::cout << railopt::runner::CasesTable(reader->Cases(where), csv);
-      return railopt::runner::kExitSuccess;
-    }
-    railopt::runner::InstallStopHandlers();
-    railopt::runner::RunOptions options;
-    options.show_progress = !quiet;
-    if (resume->parsed()) {
-      const auto metadata = railopt::runner::CaseReader::Open(directory)->metadata();
-      options.override_texts = Lines(metadata.overrides);
-      options.overrides = Overrides(options.override_texts);
-      options.threads = threads > 0 ? threads : metadata.threads;
-      options.out_dir = directory;
-      options.resume = true;
-      const auto result = railopt::runner::RunStudy(metadata.study_path, options);
-      return Report(result, directory, "railopt resume " + directory, json);
-    }
-    options.overrides = Overrides(sets);
-    options.override_texts = sets;
-    options.record_tables =
-        !out_dir.empty() && (traces || railopt::runner::StudyKind(study_path) == "evaluate");
-    options.threads = threads;
-    options.out_dir = out_dir;
-    options.overwrite = overwrite;
-    options.max_wall_time_s = max_time;
-    const auto result = railopt::runner::RunStudy(study_path, options);
-    return Report(result, out_dir,
-                  "railopt run " + study_path + (out_dir.empty() ? "" : " --out " + out_dir), json);
+    return Inspect(commands, arguments);
   } catch (const railopt::UserError& error) {
     std::cerr << "railopt: error: " << error.what() << "\n";
     return railopt::runner::kExitBadInput;

@@ -85,27 +85,16 @@ bool VehicleParameters::IsValid(std::string* error) const {
 
 bool ModelOptions::IsValid(std::string*) const { return true; }
 
-LateralMatrices AssembleLateral(const VehicleParameters& p, double v, const ModelOptions& o) {
-  std::string why;
-  RAILOPT_CHECK(p.IsValid(&why), why);
-  RAILOPT_CHECK(v > 0.0 && std::isfinite(v), "speed must be > 0");
-  LateralMatrices m;
-  m.speed = v;
-  m.M.setZero();
-  m.C.setZero();
-  m.K.setZero();
-  m.BK.setZero();
-  m.BC.setZero();
-  m.BM.setZero();
-  m.D.setZero();
-  m.c_inv_v.setZero();
-  m.c_v.setZero();
+namespace {
 
+// Appendix A, rows 1-4 and 7-10: wheelset inertia and the wheel-rail forces.
+void AddWheelsets(const VehicleParameters& p, double v, const ModelOptions& o,
+                  LateralMatrices* matrices) {
+  LateralMatrices& m = *matrices;
   const double a = p.a;
   const double rho = p.r0 * p.a11 / a;  // roll-rate creep factor r0 a11 / a
   const double gyro = v * p.iwy * p.a11 / (a * p.r0);
 
-  // --- Wheelsets: inertia and wheel-rail forces (Appendix A, rows 1-4, 7-10).
   for (int j = 0; j < 4; ++j) {
     const int y = WheelsetY(j), psi = y + 1, ua = j, uc = 4 + j;
     m.M(y, y) = p.mw;
@@ -145,8 +134,10 @@ LateralMatrices AssembleLateral(const VehicleParameters& p, double v, const Mode
     m.c_inv_v(psi, psi) += 2.0 * p.f22 + 2.0 * a * a * p.f33;
     m.K(psi, psi) += 2.0 * p.f12 - a * p.n_load * p.delta0;
   }
+}
 
-  // --- Trucks and carbody inertia.
+void AddBodyInertia(const VehicleParameters& p, LateralMatrices* matrices) {
+  LateralMatrices& m = *matrices;
   for (int k = 0; k < 2; ++k) {
     m.M(TruckY(k), TruckY(k)) = p.mt;
     m.M(TruckY(k) + 1, TruckY(k) + 1) = p.itz;
@@ -154,7 +145,11 @@ LateralMatrices AssembleLateral(const VehicleParameters& p, double v, const Mode
   m.M(kYc, kYc) = p.mc;
   m.M(kPsiC, kPsiC) = p.icz;
   m.M(kPhiC, kPhiC) = p.icx;
+}
 
+void AddPrimarySuspension(const VehicleParameters& p, LateralMatrices* matrices) {
+  LateralMatrices& m = *matrices;
+  const double a = p.a;
   // --- Primary suspension: per wheelset two lateral springs (k_py each) and
   // two longitudinal springs at +-d_p (yaw stiffness 2 k_px d_p^2).
   for (int j = 0; j < 4; ++j) {
@@ -177,65 +172,98 @@ LateralMatrices AssembleLateral(const VehicleParameters& p, double v, const Mode
     yaw.h = yaw.g;
     AddElement(yaw, 2.0 * p.kpx * p.dp * p.dp, 2.0 * p.cpx * p.dp * p.dp, &m);
   }
+}
 
-  // --- Secondary suspension per truck: two lateral springs, two vertical
-  // springs at +-d_s (roll), one yaw spring.
+// One truck's secondary suspension: two lateral springs, two vertical springs
+// at +-d_s (roll), one yaw spring.
+void AddSecondarySprings(const VehicleParameters& p, const ModelOptions& o, int k, int yt,
+                         double lk, LateralMatrices* matrices) {
+  LateralMatrices& m = *matrices;
+  // Lateral: delta = (y_c + l_k psi_c + h_cs phi_c) - (y_t - h_ts phi_t).
+  Element lat;
+  lat.g(kYc) = 1.0;
+  lat.g(kPsiC) = lk;
+  lat.g(kPhiC) = p.hcs;
+  lat.g(yt) = -1.0;
+  lat.h = lat.g;
+  AddTruckRoll(p, k, p.hts, &lat);
+  m.stroke_x[static_cast<size_t>(k)] = lat.g;
+  m.stroke_u[static_cast<size_t>(k)] = lat.gu;
+  if (!o.printed_truck_hts_sign) {
+    AddElement(lat, 2.0 * p.ksy, 2.0 * p.csy, &m);
+  } else {
+    // Printed variant: the truck row sees y_t + h_ts phi_t instead.
+    Element body = lat, truck = lat;
+    body.h(yt) = 0.0;
+    truck.h.setZero();
+    truck.h(yt) = -1.0;
+    AddTruckRoll(p, k, -2.0 * p.hts, &truck);
+    AddElement(body, 2.0 * p.ksy, 2.0 * p.csy, &m);
+    AddElement(truck, 2.0 * p.ksy, 2.0 * p.csy, &m);
+  }
+  // Vertical pair: roll moment 2 k_z d_s^2 (phi_c - phi_t) on the carbody.
+  Element roll;
+  roll.g(kPhiC) = 1.0;
+  roll.h(kPhiC) = 1.0;
+  AddTruckRoll(p, k, -1.0, &roll);
+  AddElement(roll, 2.0 * p.kz * p.ds * p.ds, 2.0 * p.csz * p.ds * p.ds, &m);
+  Element yaw;
+  yaw.g(kPsiC) = 1.0;
+  yaw.g(yt + 1) = -1.0;
+  yaw.h = yaw.g;
+  AddElement(yaw, p.kspsi, p.cspsi, &m);
+}
+
+// One truck's active force and torque inputs, its accelerometer and passenger point.
+void AddSecondaryOutputs(const VehicleParameters& p, int k, int yt, double lk,
+                         LateralMatrices* matrices) {
+  LateralMatrices& m = *matrices;
+  // Active forces (Appendix B, D): f_k on truck k lateral, reacted by the
+  // carbody at the secondary level; tau_k between truck k and carbody yaw.
+  m.D(yt, k) = 1.0;
+  m.D(kYc, k) = -1.0;
+  m.D(kPsiC, k) = -lk;
+  m.D(kPhiC, k) = -p.hcs;
+  m.D(yt + 1, 2 + k) = 1.0;
+  m.D(kPsiC, 2 + k) = -1.0;
+
+  Vec15 acc = Vec15::Zero();
+  acc(kYc) = 1.0;
+  acc(kPsiC) = lk;
+  acc(kPhiC) = p.hcs;
+  m.accelerometer[static_cast<size_t>(k)] = acc;
+  Vec15 pass = Vec15::Zero();
+  pass(kYc) = 1.0;
+  pass(kPsiC) = (k == 0) ? p.passenger_x : -p.passenger_x;
+  pass(kPhiC) = p.passenger_z;
+  m.passenger[static_cast<size_t>(k)] = pass;
+}
+
+}  // namespace
+
+LateralMatrices AssembleLateral(const VehicleParameters& p, double v, const ModelOptions& o) {
+  std::string why;
+  RAILOPT_CHECK(p.IsValid(&why), why);
+  RAILOPT_CHECK(v > 0.0 && std::isfinite(v), "speed must be > 0");
+  LateralMatrices m;
+  m.speed = v;
+  m.M.setZero();
+  m.C.setZero();
+  m.K.setZero();
+  m.BK.setZero();
+  m.BC.setZero();
+  m.BM.setZero();
+  m.D.setZero();
+  m.c_inv_v.setZero();
+  m.c_v.setZero();
+  AddWheelsets(p, v, o, &m);
+  AddBodyInertia(p, &m);
+  AddPrimarySuspension(p, &m);
   for (int k = 0; k < 2; ++k) {
     const int yt = TruckY(k);
     const double lk = (k == 0) ? p.ls : -p.ls;
-    // Lateral: delta = (y_c + l_k psi_c + h_cs phi_c) - (y_t - h_ts phi_t).
-    Element lat;
-    lat.g(kYc) = 1.0;
-    lat.g(kPsiC) = lk;
-    lat.g(kPhiC) = p.hcs;
-    lat.g(yt) = -1.0;
-    lat.h = lat.g;
-    AddTruckRoll(p, k, p.hts, &lat);
-    m.stroke_x[static_cast<size_t>(k)] = lat.g;
-    m.stroke_u[static_cast<size_t>(k)] = lat.gu;
-    if (!o.printed_truck_hts_sign) {
-      AddElement(lat, 2.0 * p.ksy, 2.0 * p.csy, &m);
-    } else {
-      // Printed variant: the truck row sees y_t + h_ts phi_t instead.
-      Element body = lat, truck = lat;
-      body.h(yt) = 0.0;
-      truck.h.setZero();
-      truck.h(yt) = -1.0;
-      AddTruckRoll(p, k, -2.0 * p.hts, &truck);
-      AddElement(body, 2.0 * p.ksy, 2.0 * p.csy, &m);
-      AddElement(truck, 2.0 * p.ksy, 2.0 * p.csy, &m);
-    }
-    // Vertical pair: roll moment 2 k_z d_s^2 (phi_c - phi_t) on the carbody.
-    Element roll;
-    roll.g(kPhiC) = 1.0;
-    roll.h(kPhiC) = 1.0;
-    AddTruckRoll(p, k, -1.0, &roll);
-    AddElement(roll, 2.0 * p.kz * p.ds * p.ds, 2.0 * p.csz * p.ds * p.ds, &m);
-    Element yaw;
-    yaw.g(kPsiC) = 1.0;
-    yaw.g(yt + 1) = -1.0;
-    yaw.h = yaw.g;
-    AddElement(yaw, p.kspsi, p.cspsi, &m);
-
-    // Active forces (Appendix B, D): f_k on truck k lateral, reacted by the
-    // carbody at the secondary level; tau_k between truck k and carbody yaw.
-    m.D(yt, k) = 1.0;
-    m.D(kYc, k) = -1.0;
-    m.D(kPsiC, k) = -lk;
-    m.D(kPhiC, k) = -p.hcs;
-    m.D(yt + 1, 2 + k) = 1.0;
-    m.D(kPsiC, 2 + k) = -1.0;
-
-    Vec15 acc = Vec15::Zero();
-    acc(kYc) = 1.0;
-    acc(kPsiC) = lk;
-    acc(kPhiC) = p.hcs;
-    m.accelerometer[static_cast<size_t>(k)] = acc;
-    Vec15 pass = Vec15::Zero();
-    pass(kYc) = 1.0;
-    pass(kPsiC) = (k == 0) ? p.passenger_x : -p.passenger_x;
-    pass(kPhiC) = p.passenger_z;
-    m.passenger[static_cast<size_t>(k)] = pass;
+    AddSecondarySprings(p, o, k, yt, lk, &m);
+    AddSecondaryOutputs(p, k, yt, lk, &m);
   }
   // Carbody roll: gravity acting about the secondary level h_cs below the cg.
   m.K(kPhiC, kPhiC) -= p.w * p.hcs;

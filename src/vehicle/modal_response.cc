@@ -45,6 +45,16 @@ ModalResponse::ModalResponse(const LateralMatrices& m, const ClosedLoop& cl, dou
   rcond_ = lu.rcond();
   if (!(rcond_ >= min_rcond) || !p.allFinite()) return;
 
+  IndexBlocks(d);
+
+  coupled_ = cl.stroke_coupled;
+  BuildInputs(m, cl, lu, scale);
+  BuildOutputs(OutputRows(m, cl), scale, p);
+  if (coupled_) BoundInjectionGain(cl, scale, p);
+}
+
+// The real (1x1) and complex-pair (2x2) blocks of the real Jordan form d.
+void ModalResponse::IndexBlocks(const Eigen::MatrixXd& d) {
   for (int i = 0; i < n_;) {
     block_start_.push_back(i);
     block_re_.push_back(d(i, i));
@@ -58,11 +68,14 @@ ModalResponse::ModalResponse(const LateralMatrices& m, const ClosedLoop& cl, dou
       i += 1;
     }
   }
+}
 
+void ModalResponse::BuildInputs(const LateralMatrices& m, const ClosedLoop& cl,
+                                const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
+                                const Eigen::VectorXd& scale) {
   // Modal input columns; all-zero columns (e.g. BM of the alignment) dropped.
   // A stroke-coupled actuator adds its direct track input (orders 0 and 1).
   const Eigen::MatrixXd w = lu.solve(scale.cwiseInverse().asDiagonal() * cl.b);  // (SP)^-1 b
-  coupled_ = cl.stroke_coupled;
   Eigen::MatrixXd wu[2];
   if (coupled_) {
     for (int order = 0; order < 2; ++order)
@@ -87,7 +100,9 @@ ModalResponse::ModalResponse(const LateralMatrices& m, const ClosedLoop& cl, dou
     for (size_t c = 0; c < cols.size(); ++c)
       input_[kind].col(static_cast<Eigen::Index>(c)) = cols[c];
   }
+}
 
+Eigen::MatrixXd ModalResponse::OutputRows(const LateralMatrices& m, const ClosedLoop& cl) {
   // Output rows in z = [x; x'; xi] space.
   num_rows_ = kOutRows + (coupled_ ? kValveRows : 0);
   Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(num_rows_, n_);
@@ -109,6 +124,11 @@ ModalResponse::ModalResponse(const LateralMatrices& m, const ClosedLoop& cl, dou
     force_u_ = cl.force_u;
     valve_u_ = cl.extra_u;
   }
+  return rows;
+}
+
+void ModalResponse::BuildOutputs(const Eigen::MatrixXd& rows, const Eigen::VectorXd& scale,
+                                 const Eigen::MatrixXd& p) {
   // Many rows are combinations of a few (the passenger points and, for the
   // local controller, the acceleration feedback are combinations of y_c,
   // psi_c, phi_c): keep an independent subset and the coefficients expressing
@@ -133,7 +153,6 @@ ModalResponse::ModalResponse(const LateralMatrices& m, const ClosedLoop& cl, dou
   out_.setZero((num_basis_ + 3) / 4 * 4, n_);                 // padded to a multiple of 4
   out_.topRows(num_basis_) = basis * scale.asDiagonal() * p;  // rows S P
   ok_ = out_.allFinite() && input_[0].allFinite() && input_[1].allFinite();
-  if (coupled_) BoundInjectionGain(cl, scale, p);
 }
 
 void ModalResponse::BoundInjectionGain(const ClosedLoop& cl, const Eigen::VectorXd& scale,

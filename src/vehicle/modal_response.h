@@ -101,6 +101,15 @@ class ModalResponse {
   // the track rows with a track, else the injected rows.
   template <class Visit>
   void Sweep(const track::TrackInput* track, const std::vector<double>& f_hz, Visit&& visit) const;
+  // The construction's steps: the modal blocks, the modal input columns, the
+  // output rows in z = [x; x'; xi] space and their independent basis in modal
+  // coordinates.
+  void IndexBlocks(const Eigen::MatrixXd& d);
+  void BuildInputs(const LateralMatrices& m, const ClosedLoop& cl,
+                   const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::VectorXd& scale);
+  Eigen::MatrixXd OutputRows(const LateralMatrices& m, const ClosedLoop& cl);
+  void BuildOutputs(const Eigen::MatrixXd& rows, const Eigen::VectorXd& scale,
+                    const Eigen::MatrixXd& p);
   void BoundInjectionGain(const ClosedLoop& cl, const Eigen::VectorXd& scale,
                           const Eigen::MatrixXd& p);
   void ModesOf(double w, const Eigen::VectorXd& q_re, const Eigen::VectorXd& q_im,

@@ -131,6 +131,84 @@ void RotateRealPair(Eigen::Index nn, double z, Eigen::MatrixXd* t, Eigen::Matrix
   a(nn, nn - 1) = 0.0;
 }
 
+// One Francis double-shift sweep over the active block [l, nn] of the
+// Hessenberg *h_ptr, with shifts given by x, y and w (EISPACK hqr, after the
+// shift computation); the transformations are accumulated into *z_ptr when it
+// is given (Schur form: full width, as in FrancisQr).
+void DoubleShiftSweep(Eigen::MatrixXd* h_ptr, Eigen::MatrixXd* z_ptr, Eigen::Index l,
+                      Eigen::Index nn, double x, double y, double w) {
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  Eigen::MatrixXd& a = *h_ptr;
+  const bool schur = z_ptr != nullptr;
+  const Eigen::Index n = a.rows();
+  // Look for two consecutive small subdiagonal elements.
+  Eigen::Index m = nn - 2;
+  double p = 0.0, q = 0.0, r = 0.0, z = 0.0;
+  for (; m >= l; --m) {
+    z = a(m, m);
+    r = x - z;
+    double s = y - z;
+    p = (r * s - w) / a(m + 1, m) + a(m, m + 1);
+    q = a(m + 1, m + 1) - z - r - s;
+    r = a(m + 2, m + 1);
+    s = std::abs(p) + std::abs(q) + std::abs(r);
+    p /= s;
+    q /= s;
+    r /= s;
+    if (m == l) break;
+    const double u = std::abs(a(m, m - 1)) * (std::abs(q) + std::abs(r));
+    const double v =
+        std::abs(p) * (std::abs(a(m - 1, m - 1)) + std::abs(z) + std::abs(a(m + 1, m + 1)));
+    if (u <= kEps * v) break;
+  }
+  for (Eigen::Index i = m + 2; i <= nn; ++i) {
+    a(i, i - 2) = 0.0;
+    if (i != m + 2) a(i, i - 3) = 0.0;
+  }
+  const Eigen::Index last_column = schur ? n - 1 : nn;
+  const Eigen::Index first_row = schur ? 0 : l;
+  for (Eigen::Index k = m; k <= nn - 1; ++k) {
+    if (k != m) {
+      p = a(k, k - 1);
+      q = a(k + 1, k - 1);
+      r = (k + 1 != nn) ? a(k + 2, k - 1) : 0.0;
+      x = std::abs(p) + std::abs(q) + std::abs(r);
+      if (x != 0.0) {
+        p /= x;
+        q /= x;
+        r /= x;
+      }
+    }
+    const double s = Sign(std::sqrt(p * p + q * q + r * r), p);
+    if (s == 0.0) continue;
+    if (k == m) {
+      if (l != m) a(k, k - 1) = -a(k, k - 1);
+    } else {
+      a(k, k - 1) = -s * x;
+    }
+    p += s;
+    x = p / s;
+    y = q / s;
+    z = r / s;
+    q /= p;
+    r /= p;
+    const bool three = k + 1 != nn;
+    for (Eigen::Index j = k; j <= last_column; ++j) {  // rows k..k+2
+      double u = a(k, j) + q * a(k + 1, j);
+      if (three) {
+        u += r * a(k + 2, j);
+        a(k + 2, j) -= u * z;
+      }
+      a(k + 1, j) -= u * y;
+      a(k, j) -= u * x;
+    }
+    // Columns k..k+2 of A (rows first_row..min(nn, k+3)) and of Z.
+    const Eigen::Index mmin = nn < k + 3 ? nn : k + 3;
+    ApplyReflectorToColumns(&a, k, three, first_row, mmin, x, y, z, q, r);
+    if (schur) ApplyReflectorToColumns(z_ptr, k, three, 0, n - 1, x, y, z, q, r);
+  }
+}
+
 // Francis double-shift QR on the upper Hessenberg *h_ptr (EISPACK hqr/hqr2).
 // Without `z_ptr` (eigenvalues only, into *out): every transformation is
 // applied to the active block [l, nn] alone. With it (Schur form): the row
@@ -202,72 +280,7 @@ bool FrancisQr(Eigen::MatrixXd* h_ptr, Eigen::MatrixXd* z_ptr, Eigen::VectorXcd*
             w = -0.4375 * s * s;
           }
           ++its;
-          // Look for two consecutive small subdiagonal elements.
-          Eigen::Index m = nn - 2;
-          double p = 0.0, q = 0.0, r = 0.0, z = 0.0;
-          for (; m >= l; --m) {
-            z = a(m, m);
-            r = x - z;
-            double s = y - z;
-            p = (r * s - w) / a(m + 1, m) + a(m, m + 1);
-            q = a(m + 1, m + 1) - z - r - s;
-            r = a(m + 2, m + 1);
-            s = std::abs(p) + std::abs(q) + std::abs(r);
-            p /= s;
-            q /= s;
-            r /= s;
-            if (m == l) break;
-            const double u = std::abs(a(m, m - 1)) * (std::abs(q) + std::abs(r));
-            const double v =
-                std::abs(p) * (std::abs(a(m - 1, m - 1)) + std::abs(z) + std::abs(a(m + 1, m + 1)));
-            if (u <= kEps * v) break;
-          }
-          for (Eigen::Index i = m + 2; i <= nn; ++i) {
-            a(i, i - 2) = 0.0;
-            if (i != m + 2) a(i, i - 3) = 0.0;
-          }
-          const Eigen::Index last_column = schur ? n - 1 : nn;
-          const Eigen::Index first_row = schur ? 0 : l;
-          for (Eigen::Index k = m; k <= nn - 1; ++k) {
-            if (k != m) {
-              p = a(k, k - 1);
-              q = a(k + 1, k - 1);
-              r = (k + 1 != nn) ? a(k + 2, k - 1) : 0.0;
-              x = std::abs(p) + std::abs(q) + std::abs(r);
-              if (x != 0.0) {
-                p /= x;
-                q /= x;
-                r /= x;
-              }
-            }
-            const double s = Sign(std::sqrt(p * p + q * q + r * r), p);
-            if (s == 0.0) continue;
-            if (k == m) {
-              if (l != m) a(k, k - 1) = -a(k, k - 1);
-            } else {
-              a(k, k - 1) = -s * x;
-            }
-            p += s;
-            x = p / s;
-            y = q / s;
-            z = r / s;
-            q /= p;
-            r /= p;
-            const bool three = k + 1 != nn;
-            for (Eigen::Index j = k; j <= last_column; ++j) {  // rows k..k+2
-              double u = a(k, j) + q * a(k + 1, j);
-              if (three) {
-                u += r * a(k + 2, j);
-                a(k + 2, j) -= u * z;
-              }
-              a(k + 1, j) -= u * y;
-              a(k, j) -= u * x;
-            }
-            // Columns k..k+2 of A (rows first_row..min(nn, k+3)) and of Z.
-            const Eigen::Index mmin = nn < k + 3 ? nn : k + 3;
-            ApplyReflectorToColumns(&a, k, three, first_row, mmin, x, y, z, q, r);
-            if (schur) ApplyReflectorToColumns(z_ptr, k, three, 0, n - 1, x, y, z, q, r);
-          }
+          DoubleShiftSweep(&a, z_ptr, l, nn, x, y, w);
         }
       }
     } while (l < nn - 1);

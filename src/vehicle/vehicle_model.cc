@@ -488,6 +488,124 @@ Evaluation VehicleModel::Evaluate(const ParameterSet& ps, const EvaluationOption
   return EvaluateDesign(DesignFromParameters(ps), opt);
 }
 
+namespace {
+
+// rms accelerations, strokes, actuator forces and velocities, and the power
+// of eq 3.4.17.
+void AddMotionMetrics(const std::vector<double>& f, const VehicleSpectra& s, Metrics* metrics) {
+  Metrics& mt = *metrics;
+  const double rf = Rms(f, s.front_actuator_force_lb), rr = Rms(f, s.rear_actuator_force_lb);
+  const double vf = Rms(f, s.front_actuator_velocity_ft_s),
+               vr = Rms(f, s.rear_actuator_velocity_ft_s);
+  const double sf = Rms(f, s.front_stroke_in), sr = Rms(f, s.rear_stroke_in);
+  mt.Add("rms_front_accel_g", Rms(f, s.front_accel_g));
+  mt.Add("rms_rear_accel_g", Rms(f, s.rear_accel_g));
+  mt.Add("rms_cg_accel_g", Rms(f, s.cg_accel_g));
+  mt.Add("rms_yaw_accel_rad_s2", Rms(f, s.yaw_accel_rad_s2));
+  mt.Add("rms_roll_accel_rad_s2", Rms(f, s.roll_accel_rad_s2));
+  mt.Add("rms_front_stroke_in", sf);
+  mt.Add("rms_rear_stroke_in", sr);
+  mt.Add("stroke_bumpstop_ratio", std::max(sf, sr) / kBumpstopRmsLimitIn);
+  mt.Add("rms_front_actuator_force_lb", rf);
+  mt.Add("rms_rear_actuator_force_lb", rr);
+  mt.Add("rms_front_actuator_velocity_ft_s", vf);
+  mt.Add("rms_rear_actuator_velocity_ft_s", vr);
+  // eq 3.4.17 for each of the four actuators: (3 sigma_f) sqrt(2/pi) sigma_v.
+  const double power_ft_lb_s = 2.0 * 3.0 * std::sqrt(2.0 / kPi) * (rf * vf + rr * vr);
+  mt.Add("avg_power_kw", power_ft_lb_s * 12.0 / units::kInLbfPerSecPerKw);
+}
+
+// The critical speed (0: not computed), of a pneumatic car at its converged
+// valve gain.
+double CriticalSpeedMph(const VehicleDesign& d, const PneumaticCarSolution& pn) {
+  if (!d.compute_critical_speed) return 0.0;
+  VehicleDesign at_gain = d;
+  if (d.pneumatic) at_gain.actuator = pn.actuator;
+  const CriticalSpeedResult cr = DesignCriticalSpeed(at_gain);
+  return cr.found ? cr.speed_mph : d.critical.v_max_mph;
+}
+
+// Ride indices on accelerations in in/s^2 (the ride library's unit); the two
+// carbody-end spectra are returned for the tables.
+void AddRideMetrics(const std::vector<double>& f, const VehicleSpectra& s, ride::Spectrum* front,
+                    ride::Spectrum* rear, Metrics* metrics) {
+  Metrics& mt = *metrics;
+  const double g2 = units::kStandardGravity * units::kStandardGravity;
+  *front = ToSpectrum(f, s.front_accel_g, g2);
+  *rear = ToSpectrum(f, s.rear_accel_g, g2);
+  mt.Add("iso1974_front_band_ratio_1h_reduced_comfort", IsoBandRatio(*front, 1.0));
+  mt.Add("iso1974_rear_band_ratio_1h_reduced_comfort", IsoBandRatio(*rear, 1.0));
+  mt.Add("iso1974_front_band_ratio_2_5h_reduced_comfort", IsoBandRatio(*front, 2.5));
+  const double in_to_m = 0.0254;
+  mt.Add("iso2631_wd_rms_front_m_s2", ride::WeightedRms(*front, ride::Weighting::kWd) * in_to_m);
+  mt.Add("iso2631_wd_rms_rear_m_s2", ride::WeightedRms(*rear, ride::Weighting::kWd) * in_to_m);
+  mt.Add("en12299_nmv_lateral_front", ride::En12299Nmv(nullptr, front, nullptr));
+  mt.Add("en12299_nmv_lateral_rear", ride::En12299Nmv(nullptr, rear, nullptr));
+  mt.Add("sperling_wz_lateral_front", ride::SperlingWz(*front, ride::SperlingDirection::kLateral));
+  mt.Add("sperling_wz_lateral_rear", ride::SperlingWz(*rear, ride::SperlingDirection::kLateral));
+}
+
+// The output PSDs, and the 1/3-octave band rms (Figures 3.4.4, 3.4.8) with the
+// ISO 1974 boundaries.
+void AddSpectraTables(const std::vector<double>& f, const VehicleSpectra& s,
+                      const ride::Spectrum& front, const ride::Spectrum& rear,
+                      std::vector<Table>* tables) {
+  Table t;
+  t.name = "psd";
+  t.columns = {"frequency_hz",
+               "front_accel_g2_hz",
+               "rear_accel_g2_hz",
+               "cg_accel_g2_hz",
+               "yaw_accel_rad2_s4_hz",
+               "roll_accel_rad2_s4_hz",
+               "front_stroke_in2_hz",
+               "rear_stroke_in2_hz",
+               "front_actuator_force_lb2_hz",
+               "rear_actuator_force_lb2_hz",
+               "front_actuator_velocity_ft2_s2_hz",
+               "rear_actuator_velocity_ft2_s2_hz"};
+  t.data = {f,
+            s.front_accel_g,
+            s.rear_accel_g,
+            s.cg_accel_g,
+            s.yaw_accel_rad_s2,
+            s.roll_accel_rad_s2,
+            s.front_stroke_in,
+            s.rear_stroke_in,
+            s.front_actuator_force_lb,
+            s.rear_actuator_force_lb,
+            s.front_actuator_velocity_ft_s,
+            s.rear_actuator_velocity_ft_s};
+  tables->push_back(std::move(t));
+  // 1/3-octave band rms (Figures 3.4.4, 3.4.8) with the ISO 1974 boundaries.
+  Table b;
+  b.name = "third_octave";
+  b.columns = {"center_hz",       "nominal_center_hz", "front_rms_g",    "rear_rms_g",
+               "iso1974_rc_1h_g", "iso1974_rc_2_5h_g", "iso1974_rc_8h_g"};
+  b.data.assign(b.columns.size(), {});
+  const auto fb = ride::ThirdOctaveRms(front, 0.1, 40.0);
+  const auto rb = ride::ThirdOctaveRms(rear, 0.1, 40.0);
+  const double g = units::kStandardGravity;
+  for (size_t i = 0; i < fb.size(); ++i) {
+    const double c = fb[i].center_hz;
+    b.data[0].push_back(c);
+    b.data[1].push_back(ride::NominalThirdOctaveCenterHz(c));
+    b.data[2].push_back(fb[i].rms / g);
+    b.data[3].push_back(rb[i].rms / g);
+    const auto lim = [&](double h) {
+      const double l =
+          ride::Iso2631_1974HorizontalLimit(c, h, ride::Iso1974Boundary::kReducedComfort);
+      return std::isfinite(l) ? l / g : 0.0;  // 0 = outside the standard's 1-80 Hz
+    };
+    b.data[4].push_back(lim(1.0));
+    b.data[5].push_back(lim(2.5));
+    b.data[6].push_back(lim(8.0));
+  }
+  tables->push_back(std::move(b));
+}
+
+}  // namespace
+
 Evaluation VehicleModel::EvaluateDesign(const VehicleDesign& d, const EvaluationOptions& opt) {
   std::string why;
   if (!d.vehicle.IsValid(&why) || !d.actuator.IsValid(&why) || !d.grid.IsValid(&why) ||
@@ -510,51 +628,11 @@ Evaluation VehicleModel::EvaluateDesign(const VehicleDesign& d, const Evaluation
   Evaluation ev;
   ev.metrics = Metrics(VehicleMetricNames());  // reported in the declared order
   Metrics& mt = ev.metrics;
-  const double rf = Rms(f, s.front_actuator_force_lb), rr = Rms(f, s.rear_actuator_force_lb);
-  const double vf = Rms(f, s.front_actuator_velocity_ft_s),
-               vr = Rms(f, s.rear_actuator_velocity_ft_s);
-  const double sf = Rms(f, s.front_stroke_in), sr = Rms(f, s.rear_stroke_in);
-  mt.Add("rms_front_accel_g", Rms(f, s.front_accel_g));
-  mt.Add("rms_rear_accel_g", Rms(f, s.rear_accel_g));
-  mt.Add("rms_cg_accel_g", Rms(f, s.cg_accel_g));
-  mt.Add("rms_yaw_accel_rad_s2", Rms(f, s.yaw_accel_rad_s2));
-  mt.Add("rms_roll_accel_rad_s2", Rms(f, s.roll_accel_rad_s2));
-  mt.Add("rms_front_stroke_in", sf);
-  mt.Add("rms_rear_stroke_in", sr);
-  mt.Add("stroke_bumpstop_ratio", std::max(sf, sr) / kBumpstopRmsLimitIn);
-  mt.Add("rms_front_actuator_force_lb", rf);
-  mt.Add("rms_rear_actuator_force_lb", rr);
-  mt.Add("rms_front_actuator_velocity_ft_s", vf);
-  mt.Add("rms_rear_actuator_velocity_ft_s", vr);
-  // eq 3.4.17 for each of the four actuators: (3 sigma_f) sqrt(2/pi) sigma_v.
-  const double power_ft_lb_s = 2.0 * 3.0 * std::sqrt(2.0 / kPi) * (rf * vf + rr * vr);
-  mt.Add("avg_power_kw", power_ft_lb_s * 12.0 / units::kInLbfPerSecPerKw);
+  AddMotionMetrics(f, s, &mt);
   mt.Add("spectral_abscissa_1_s", abscissa);
-  double vcrit = d.critical.v_max_mph;
-  if (d.compute_critical_speed) {
-    // A pneumatic car at its converged valve gain.
-    VehicleDesign at_gain = d;
-    if (d.pneumatic) at_gain.actuator = pn.actuator;
-    const CriticalSpeedResult cr = DesignCriticalSpeed(at_gain);
-    if (cr.found) vcrit = cr.speed_mph;
-  } else {
-    vcrit = 0.0;  // not computed
-  }
-  mt.Add("critical_speed_mph", vcrit);
-  // Ride indices on accelerations in in/s^2 (the ride library's unit).
-  const double g2 = units::kStandardGravity * units::kStandardGravity;
-  const ride::Spectrum front = ToSpectrum(f, s.front_accel_g, g2);
-  const ride::Spectrum rear = ToSpectrum(f, s.rear_accel_g, g2);
-  mt.Add("iso1974_front_band_ratio_1h_reduced_comfort", IsoBandRatio(front, 1.0));
-  mt.Add("iso1974_rear_band_ratio_1h_reduced_comfort", IsoBandRatio(rear, 1.0));
-  mt.Add("iso1974_front_band_ratio_2_5h_reduced_comfort", IsoBandRatio(front, 2.5));
-  const double in_to_m = 0.0254;
-  mt.Add("iso2631_wd_rms_front_m_s2", ride::WeightedRms(front, ride::Weighting::kWd) * in_to_m);
-  mt.Add("iso2631_wd_rms_rear_m_s2", ride::WeightedRms(rear, ride::Weighting::kWd) * in_to_m);
-  mt.Add("en12299_nmv_lateral_front", ride::En12299Nmv(nullptr, &front, nullptr));
-  mt.Add("en12299_nmv_lateral_rear", ride::En12299Nmv(nullptr, &rear, nullptr));
-  mt.Add("sperling_wz_lateral_front", ride::SperlingWz(front, ride::SperlingDirection::kLateral));
-  mt.Add("sperling_wz_lateral_rear", ride::SperlingWz(rear, ride::SperlingDirection::kLateral));
+  mt.Add("critical_speed_mph", CriticalSpeedMph(d, pn));
+  ride::Spectrum front, rear;
+  AddRideMetrics(f, s, &front, &rear, &mt);
   if (d.pneumatic) {
     AddPneumaticMetrics(*d.pneumatic, pn, &mt);
   } else {
@@ -564,60 +642,7 @@ Evaluation VehicleModel::EvaluateDesign(const VehicleDesign& d, const Evaluation
   if (!mt.AllFinite(&bad))
     return Evaluation::Failure(EvaluationStatus::kNonFinite, "metric " + bad + " is not finite");
 
-  if (opt.record_tables) {
-    Table t;
-    t.name = "psd";
-    t.columns = {"frequency_hz",
-                 "front_accel_g2_hz",
-                 "rear_accel_g2_hz",
-                 "cg_accel_g2_hz",
-                 "yaw_accel_rad2_s4_hz",
-                 "roll_accel_rad2_s4_hz",
-                 "front_stroke_in2_hz",
-                 "rear_stroke_in2_hz",
-                 "front_actuator_force_lb2_hz",
-                 "rear_actuator_force_lb2_hz",
-                 "front_actuator_velocity_ft2_s2_hz",
-                 "rear_actuator_velocity_ft2_s2_hz"};
-    t.data = {f,
-              s.front_accel_g,
-              s.rear_accel_g,
-              s.cg_accel_g,
-              s.yaw_accel_rad_s2,
-              s.roll_accel_rad_s2,
-              s.front_stroke_in,
-              s.rear_stroke_in,
-              s.front_actuator_force_lb,
-              s.rear_actuator_force_lb,
-              s.front_actuator_velocity_ft_s,
-              s.rear_actuator_velocity_ft_s};
-    ev.tables.push_back(std::move(t));
-    // 1/3-octave band rms (Figures 3.4.4, 3.4.8) with the ISO 1974 boundaries.
-    Table b;
-    b.name = "third_octave";
-    b.columns = {"center_hz",       "nominal_center_hz", "front_rms_g",    "rear_rms_g",
-                 "iso1974_rc_1h_g", "iso1974_rc_2_5h_g", "iso1974_rc_8h_g"};
-    b.data.assign(b.columns.size(), {});
-    const auto fb = ride::ThirdOctaveRms(front, 0.1, 40.0);
-    const auto rb = ride::ThirdOctaveRms(rear, 0.1, 40.0);
-    const double g = units::kStandardGravity;
-    for (size_t i = 0; i < fb.size(); ++i) {
-      const double c = fb[i].center_hz;
-      b.data[0].push_back(c);
-      b.data[1].push_back(ride::NominalThirdOctaveCenterHz(c));
-      b.data[2].push_back(fb[i].rms / g);
-      b.data[3].push_back(rb[i].rms / g);
-      const auto lim = [&](double h) {
-        const double l =
-            ride::Iso2631_1974HorizontalLimit(c, h, ride::Iso1974Boundary::kReducedComfort);
-        return std::isfinite(l) ? l / g : 0.0;  // 0 = outside the standard's 1-80 Hz
-      };
-      b.data[4].push_back(lim(1.0));
-      b.data[5].push_back(lim(2.5));
-      b.data[6].push_back(lim(8.0));
-    }
-    ev.tables.push_back(std::move(b));
-  }
+  if (opt.record_tables) AddSpectraTables(f, s, front, rear, &ev.tables);
   return ev;
 }
 

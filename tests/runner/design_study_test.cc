@@ -12,6 +12,7 @@ namespace {
 
 using railopt::testing::kOscillatorStudy;
 using railopt::testing::TempDir;
+using railopt::testing::WriteOscillatorStudy;
 
 const char* kOptimizeStudy = R"([study]
 kind = "optimize"
@@ -36,8 +37,7 @@ max_evaluations = 800
 
 TEST(OptimizeStudy, BestFeasibleDesignIsTheFirstCaseWithASummary) {
   TempDir dir;
-  dir.Write("osc.toml", kOscillatorStudy);
-  const auto path = dir.Write("opt.toml", kOptimizeStudy);
+  const auto path = WriteOscillatorStudy(dir, "opt.toml", kOptimizeStudy);
   RunOptions options;
   options.threads = 2;
   const auto result = RunStudy(path, options);
@@ -84,8 +84,7 @@ TEST(OptimizeStudy, UnknownAlgorithmAndUnknownMetricAreUserErrors) {
 
 TEST(SweepStudy, GridAndLatinHypercubeReportEveryCase) {
   TempDir dir;
-  dir.Write("osc.toml", kOscillatorStudy);
-  const auto grid = dir.Write("grid.toml", R"([study]
+  const auto grid = WriteOscillatorStudy(dir, "grid.toml", R"([study]
 kind = "sweep"
 model = "osc.toml"
 [[variables]]

@@ -130,7 +130,7 @@ TEST(IdentifyStudy, SectionTwoFourStudyFitsConicityAndPrimaryStiffnessAtBothSpee
   options.show_progress = false;
   options.threads = 1;
   const StudyResult result = RunStudy(kStudy, options);
-  ASSERT_EQ(result.kind, "identify");
+  ASSERT_EQ(result.kind_name(), "identify");
   ASSERT_EQ(result.cases.size(), 1u);
   const CaseResult& fit = result.cases.front();
   ASSERT_TRUE(fit.evaluation.ok());

@@ -21,6 +21,7 @@ namespace {
 
 using railopt::testing::kOscillatorStudy;
 using railopt::testing::TempDir;
+using railopt::testing::WriteOscillatorStudy;
 
 RecorderMetadata Meta() {
   RecorderMetadata m;
@@ -232,13 +233,18 @@ levels = 40
 method = "grid"
 )";
 
+// A study run recording into `out_dir`, without progress lines.
+RunOptions QuietInto(const std::string& out_dir) {
+  RunOptions options;
+  options.out_dir = out_dir;
+  options.show_progress = false;
+  return options;
+}
+
 TEST(Resume, ReplaysRecordedEvaluationsAndGivesTheSameResult) {
   TempDir dir;
-  dir.Write("osc.toml", kOscillatorStudy);
-  const auto path = dir.Write("sweep.toml", kSweepStudy);
-  RunOptions options;
-  options.out_dir = dir.path() + "/run";
-  options.show_progress = false;
+  const auto path = WriteOscillatorStudy(dir, "sweep.toml", kSweepStudy);
+  RunOptions options = QuietInto(dir.path() + "/run");
   const auto first = RunStudy(path, options);
   EXPECT_EQ(CaseReader::Open(options.out_dir)->Count(), 1600);
   // A second run into the folder refuses; resume replays everything.
@@ -259,11 +265,8 @@ TEST(Resume, ReplaysRecordedEvaluationsAndGivesTheSameResult) {
 
 TEST(Resume, RefusesAChangedStudyFile) {
   TempDir dir;
-  dir.Write("osc.toml", kOscillatorStudy);
-  const auto path = dir.Write("sweep.toml", kSweepStudy);
-  RunOptions options;
-  options.out_dir = dir.path() + "/run";
-  options.show_progress = false;
+  const auto path = WriteOscillatorStudy(dir, "sweep.toml", kSweepStudy);
+  RunOptions options = QuietInto(dir.path() + "/run");
   RunStudy(path, options);
   dir.Write("sweep.toml", std::string(kSweepStudy) + "\n# edited\n");
   options.resume = true;

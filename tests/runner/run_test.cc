@@ -3,12 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include "runner/study_kind.h"
+
 namespace railopt::runner {
 namespace {
 
 StudyResult Sweep() {
   StudyResult result;
-  result.kind = "sweep";
+  result.kind = FindStudyKind("sweep");
   return result;
 }
 
@@ -26,7 +28,7 @@ TEST(StudyExitCode, AFailedGoalExitsWithOne) {
 // reads the database must be told, so this outranks a failed goal.
 TEST(StudyExitCode, AStoppedRecorderExitsWithFourEvenWhenTheGoalFailed) {
   StudyResult result = Sweep();
-  result.summary["recorder_error"] = "the case recorder stopped: disk I/O error";
+  result.recorder_error = "the case recorder stopped: disk I/O error";
   EXPECT_FALSE(result.record_complete());
   EXPECT_EQ(StudyExitCode(result, false), kExitRecordIncomplete);
   result.goal_met = false;
@@ -35,7 +37,7 @@ TEST(StudyExitCode, AStoppedRecorderExitsWithFourEvenWhenTheGoalFailed) {
 
 TEST(StudyExitCode, AnInterruptionOutranksEverything) {
   StudyResult result = Sweep();
-  result.summary["recorder_error"] = "stopped";
+  result.recorder_error = "stopped";
   result.goal_met = false;
   EXPECT_EQ(StudyExitCode(result, true), kExitInterrupted);
   EXPECT_EQ(static_cast<int>(kExitInterrupted), 130);

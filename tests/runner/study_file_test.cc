@@ -13,6 +13,7 @@ namespace {
 
 using railopt::testing::kOscillatorStudy;
 using railopt::testing::TempDir;
+using railopt::testing::WriteOscillatorStudy;
 
 // Runs `body` and returns the UserError message it throws ("" if none).
 template <typename F>
@@ -151,8 +152,7 @@ TEST(Run, EvaluateMatchesTheClosedForm) {
 
 TEST(Run, ReproduceStudyComparesWithStatedTolerance) {
   TempDir dir;
-  dir.Write("osc.toml", kOscillatorStudy);
-  const auto path = dir.Write("repro.toml", R"([study]
+  const auto path = WriteOscillatorStudy(dir, "repro.toml", R"([study]
 kind = "reproduce"
 title = "test"
 [[cases]]
@@ -179,8 +179,7 @@ expect = [
 
 TEST(Run, ReproduceRejectsAnUnknownMetricBeforeEvaluating) {
   TempDir dir;
-  dir.Write("osc.toml", kOscillatorStudy);
-  const auto path = dir.Write("repro.toml", R"([study]
+  const auto path = WriteOscillatorStudy(dir, "repro.toml", R"([study]
 kind = "reproduce"
 [[cases]]
 name = "base"

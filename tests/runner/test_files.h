@@ -51,4 +51,12 @@ damping = 200.0
 force_psd = 1.0e4
 )";
 
+// Writes the oscillator model study as osc.toml and `text` as `name` beside
+// it (a study that varies or reproduces osc.toml); returns the study's path.
+inline std::string WriteOscillatorStudy(const TempDir& dir, const std::string& name,
+                                        const std::string& text) {
+  dir.Write("osc.toml", kOscillatorStudy);
+  return dir.Write(name, text);
+}
+
 }  // namespace railopt::testing

@@ -1,0 +1,34 @@
+// Kind "identify": model parameters fitted to measured output PSDs
+// (runner/identify_study.h, docs/identification.md).
+#include "runner/identify_study.h"
+#include "runner/study_kind.h"
+
+namespace railopt::runner {
+namespace {
+
+class IdentifyKind final : public StudyKind {
+ public:
+  std::string_view name() const override { return "identify"; }
+  std::string_view description() const override {
+    return "model parameters fitted to measured PSDs (Ceres)";
+  }
+
+  // The identification reads its study file as it sets up the fit: all of it is
+  // checked before the first model evaluation.
+  std::unique_ptr<StudySpec> Parse(const StudySource& source,
+                                   const RunOptions& /*options*/) const override {
+    auto spec = std::make_unique<StudySpec>();
+    spec->source = source;
+    return spec;
+  }
+
+  StudyResult Run(const StudySpec& spec, const RunOptions& options) const override {
+    return RunIdentify(spec.source.path, options);
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<StudyKind> MakeIdentifyKind() { return std::make_unique<IdentifyKind>(); }
+
+}  // namespace railopt::runner

@@ -1,0 +1,159 @@
+// Kind "reproduce": a list of named cases, each a model study plus overrides,
+// whose metrics are compared with thesis figures at stated tolerances.
+#include <omp.h>
+#include <toml++/toml.h>
+#include <filesystem>
+#include <limits>
+#include <set>
+
+#include "runner/study_kind.h"
+#include "runner/toml_util.h"
+
+namespace railopt::runner {
+namespace {
+
+struct PlannedCase {
+  std::string name;
+  ResolvedModel resolved;
+};
+
+struct ReproduceSpec final : StudySpec {
+  std::string report_file;
+  std::vector<PlannedCase> cases;
+  std::vector<Expectation> expectations;
+};
+
+bool HasMetric(const Model& model, const std::string& metric) {
+  for (const auto& m : model.metric_names()) {
+    if (m == metric) return true;
+  }
+  return false;
+}
+
+Expectation ParseExpectation(const std::string& path, const toml::node& node,
+                             const std::string& context, const PlannedCase& plan) {
+  const auto* row = node.as_table();
+  if (row == nullptr) throw UserError(Where(path, node), context, "expected a table");
+  CheckKeys(path, *row, context,
+            {"metric", "thesis", "tolerance_pct", "source", "reason", "reproduced"});
+  Expectation e;
+  e.case_name = plan.name;
+  e.metric = GetString(path, *row, "metric", context, true);
+  if (!HasMetric(*plan.resolved.model, e.metric)) {
+    throw UserError(Where(path, *row), context + "metric",
+                    "model '" + std::string(plan.resolved.model->name()) + "' has no metric '" +
+                        e.metric + "'");
+  }
+  e.thesis = GetNumber(path, *row, "thesis", context, true);
+  e.tolerance_pct = GetNumber(path, *row, "tolerance_pct", context, true);
+  e.source = GetString(path, *row, "source", context, true);
+  e.reason = GetString(path, *row, "reason", context, true);
+  if (const toml::node* reproduced = row->get("reproduced")) {
+    const auto flag = reproduced->value<bool>();
+    if (!flag)
+      throw UserError(Where(path, *reproduced), context + "reproduced", "expected true or false");
+    e.asserted = *flag;
+  }
+  return e;
+}
+
+// One [[cases]] entry, resolved, with its expectations appended to `spec`.
+void ParseCase(const std::string& path, const toml::node& node, size_t index,
+               const RunOptions& options, std::set<std::string>* names, ReproduceSpec* spec) {
+  const auto* entry = node.as_table();
+  const std::string context = "cases[" + std::to_string(index) + "].";
+  if (entry == nullptr) throw UserError(Where(path, node), context, "expected a table");
+  CheckKeys(path, *entry, context, {"name", "model", "set", "expect"});
+  const std::string name = GetString(path, *entry, "name", context, true);
+  if (!names->insert(name).second) {
+    throw UserError(Where(path, *entry), context + "name", "duplicate case name '" + name + "'");
+  }
+  const ModelStudy model_study =
+      LoadModelStudy(RelativeTo(path, GetString(path, *entry, "model", context, true)));
+  std::vector<Assignment> assignments;
+  if (const toml::node* set = entry->get("set")) {
+    assignments = InlineAssignments(path, *set, context + "set");
+  }
+  for (const auto& o : options.overrides) assignments.push_back(o);
+  PlannedCase plan{name, Resolve(model_study, assignments)};
+  if (const toml::node* expect = entry->get("expect")) {
+    const auto* list = expect->as_array();
+    if (list == nullptr)
+      throw UserError(Where(path, *expect), context + "expect", "expected an array");
+    for (size_t j = 0; j < list->size(); ++j) {
+      spec->expectations.push_back(
+          ParseExpectation(path, (*list)[j], context + "expect[" + std::to_string(j) + "].", plan));
+    }
+  }
+  spec->cases.push_back(std::move(plan));
+}
+
+class ReproduceKind final : public StudyKind {
+ public:
+  std::string_view name() const override { return "reproduce"; }
+  std::string_view description() const override {
+    return "model cases compared with thesis figures at stated tolerances";
+  }
+  bool compares_with_thesis() const override { return true; }
+
+  std::unique_ptr<StudySpec> Parse(const StudySource& source,
+                                   const RunOptions& options) const override {
+    const std::string& path = source.path;
+    const toml::table root = ParseTomlText(source.text, path);
+    CheckKeys(path, root, "", {"study", "cases"});
+    const toml::table& study = *root["study"].as_table();
+    CheckKeys(path, study, "study.", {"kind", "title", "output", "name", "description"});
+    auto spec = std::make_unique<ReproduceSpec>();
+    spec->title = GetString(path, study, "title", "study.", false);
+    spec->name = GetString(path, study, "name", "study.", false);
+    if (spec->name.empty()) spec->name = std::filesystem::path(path).stem().string();
+    spec->report_file = GetString(path, study, "output", "study.", false);
+    if (spec->report_file.empty()) spec->report_file = spec->name + ".md";
+    const auto* cases = root["cases"].as_array();
+    if (cases == nullptr || cases->empty()) {
+      throw UserError(SourceLocation{path, 0}, "cases", "a reproduce study needs [[cases]]");
+    }
+    // Every case is resolved first: all bad input is reported before any evaluation.
+    std::set<std::string> names;
+    for (size_t i = 0; i < cases->size(); ++i) {
+      ParseCase(path, (*cases)[i], i, options, &names, spec.get());
+    }
+    return spec;
+  }
+
+  StudyResult Run(const StudySpec& base, const RunOptions& options) const override {
+    const auto& spec = static_cast<const ReproduceSpec&>(base);
+    StudyResult result;
+    result.report_file = spec.report_file;
+    result.expectations = spec.expectations;
+    result.cases.resize(spec.cases.size());
+    const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+    // Each case owns its model instance, so cases run in parallel whatever the
+    // model's thread safety, except models that refuse all concurrency.
+    bool all_threadable = true;
+    for (const auto& plan : spec.cases) {
+      all_threadable =
+          all_threadable && plan.resolved.model->thread_safety() != ThreadSafety::kNone;
+    }
+    const int n = static_cast<int>(spec.cases.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(all_threadable ? threads : 1)
+    for (int i = 0; i < n; ++i) {
+      const auto& plan = spec.cases[static_cast<size_t>(i)];
+      result.cases[static_cast<size_t>(i)] = EvaluateCase(plan.name, plan.resolved, options);
+    }
+    for (auto& e : result.expectations) {
+      e.computed = std::numeric_limits<double>::quiet_NaN();
+      for (const auto& c : result.cases) {
+        if (c.name != e.case_name || !c.evaluation.ok()) continue;
+        if (const double* value = c.evaluation.metrics.Find(e.metric)) e.computed = *value;
+      }
+    }
+    return result;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<StudyKind> MakeReproduceKind() { return std::make_unique<ReproduceKind>(); }
+
+}  // namespace railopt::runner

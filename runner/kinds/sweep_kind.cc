@@ -1,0 +1,118 @@
+// Kind "sweep": every point of a grid or a Latin hypercube over the design
+// space, evaluated and recorded (docs/optimization.md).
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "optim/batch_evaluator.h"
+#include "runner/design_study.h"
+#include "runner/toml_util.h"
+
+namespace railopt::runner {
+namespace {
+
+struct SweepSpec final : DesignStudySpec {
+  std::string method = "grid";
+  std::uint64_t seed = 1;
+  std::vector<std::vector<double>> points;  // unit coordinates, in evaluation order
+};
+
+// The typed summary of a sweep, serialized here only.
+struct SweepSummary {
+  size_t evaluations = 0;
+  int failed_evaluations = 0;
+  std::string method;
+  double sweep_wall_time_s = 0.0;
+  long replayed_evaluations = 0;
+
+  nlohmann::json ToJson() const {
+    return {{"evaluations", evaluations},
+            {"failed_evaluations", failed_evaluations},
+            {"method", method},
+            {"sweep_wall_time_s", sweep_wall_time_s},
+            {"replayed_evaluations", replayed_evaluations}};
+  }
+};
+
+void ParseSampling(const std::string& path, const toml::table& root, SweepSpec* spec) {
+  std::int64_t samples = 100;
+  std::int64_t seed = 1;
+  if (const auto* s = root["sweep"].as_table()) {
+    CheckKeys(path, *s, "sweep.", {"method", "samples", "seed"});
+    spec->method = GetString(path, *s, "method", "sweep.", false, spec->method);
+    samples = GetInteger(path, *s, "samples", "sweep.", false, samples);
+    seed = GetInteger(path, *s, "seed", "sweep.", false, seed);
+    if (samples < 1) throw UserError(Where(path, *s), "sweep.samples", "samples must be >= 1");
+  }
+  spec->seed = static_cast<std::uint64_t>(seed);
+  if (spec->method == "grid") {
+    spec->points = optim::Grid(spec->study.levels);
+  } else if (spec->method == "lhs") {
+    spec->points =
+        optim::LatinHypercube(static_cast<size_t>(samples), spec->study.space.size(), spec->seed);
+  } else {
+    throw UserError(SourceLocation{path, 0}, "sweep.method",
+                    "expected \"grid\" or \"lhs\", got \"" + spec->method + "\"");
+  }
+}
+
+class SweepKind final : public StudyKind {
+ public:
+  std::string_view name() const override { return "sweep"; }
+  std::string_view description() const override {
+    return "a grid or Latin hypercube over the design space";
+  }
+  bool is_design_study() const override { return true; }
+
+  std::unique_ptr<StudySpec> Parse(const StudySource& source,
+                                   const RunOptions& options) const override {
+    const toml::table root = ParseTomlText(source.text, source.path);
+    CheckKeys(source.path, root, "", {"study", "variables", "sweep"});
+    auto spec = std::make_unique<SweepSpec>();
+    spec->study = LoadDesignStudy(source, root, options.overrides);
+    ParseSampling(source.path, root, spec.get());
+    // A sweep is named by its file.
+    spec->name = std::filesystem::path(source.path).stem().string();
+    return spec;
+  }
+
+  StudyResult Run(const StudySpec& base, const RunOptions& options) const override {
+    const auto& spec = static_cast<const SweepSpec&>(base);
+    const DesignStudy& design = spec.study;
+    ResolvedModel resolved = Resolve(design.model_study, design.set);
+    const std::string model_name(resolved.model->name());
+    const ParameterSet parameters = resolved.parameters;
+    // The sweep's "objective" is irrelevant: every metric is reported.
+    const std::string any_metric = resolved.model->metric_names().front();
+    optim::ModelProblem problem(std::move(resolved.model), parameters, design.space,
+                                {{any_metric, 1.0, 1.0, {}}}, {});
+    const auto start = std::chrono::steady_clock::now();
+    StudyRecording recording =
+        OpenRecording(spec, options, spec.seed, static_cast<long>(spec.points.size()));
+    RecordingProblem recorded(problem.Clone(), &design.space, recording.monitor.get());
+    const auto fitness = optim::BatchEvaluator(recorded, options.threads).Evaluate(spec.points);
+    StudyResult result;
+    SweepSummary summary;
+    for (size_t i = 0; i < spec.points.size(); ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "case-%05zu", i);
+      result.cases.push_back(DesignCase(name, design.space, design.space.FromUnit(spec.points[i]),
+                                        fitness[i], model_name));
+      summary.failed_evaluations += fitness[i].ok ? 0 : 1;
+    }
+    summary.evaluations = spec.points.size();
+    summary.method = spec.method;
+    summary.sweep_wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    summary.replayed_evaluations = recording.monitor->replayed.load();
+    result.summary = summary.ToJson();
+    recording.Finish(&result);
+    return result;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<StudyKind> MakeSweepKind() { return std::make_unique<SweepKind>(); }
+
+}  // namespace railopt::runner

@@ -1,0 +1,121 @@
+#include "runner/study_kind.h"
+
+#include <toml++/toml.h>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "runner/toml_util.h"
+
+namespace railopt::runner {
+
+// The study kinds of this build, one line each; each is defined in its own
+// file in runner/kinds/.
+std::unique_ptr<StudyKind> MakeEvaluateKind();
+std::unique_ptr<StudyKind> MakeReproduceKind();
+std::unique_ptr<StudyKind> MakeOptimizeKind();
+std::unique_ptr<StudyKind> MakeSweepKind();
+std::unique_ptr<StudyKind> MakeParetoKind();
+#ifdef HAVE_RAILOPT_IDENTIFY
+std::unique_ptr<StudyKind> MakeIdentifyKind();
+#endif
+
+namespace {
+
+// The kind of a study file without [study] kind, and of every model study.
+constexpr const char* kSingleEvaluationKind = "evaluate";
+
+const std::map<std::string, std::unique_ptr<StudyKind>, std::less<>>& Registry() {
+  static const auto* registry = [] {
+    auto* kinds = new std::map<std::string, std::unique_ptr<StudyKind>, std::less<>>();
+    auto add = [kinds](std::unique_ptr<StudyKind> kind) {
+      const std::string name(kind->name());
+      (*kinds)[name] = std::move(kind);
+    };
+    add(MakeEvaluateKind());
+    add(MakeReproduceKind());
+    add(MakeOptimizeKind());
+    add(MakeSweepKind());
+    add(MakeParetoKind());
+#ifdef HAVE_RAILOPT_IDENTIFY
+    add(MakeIdentifyKind());
+#endif
+    return kinds;
+  }();
+  return *registry;
+}
+
+std::string KnownKinds() {
+  std::string list;
+  for (const auto& name : StudyKindNames()) list += (list.empty() ? "" : ", ") + name;
+  return list;
+}
+
+}  // namespace
+
+StudySource ReadStudySource(const std::string& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw UserError(SourceLocation{path, 0}, "", "file not found");
+  }
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream text;
+  text << file.rdbuf();
+  if (!file) throw UserError(SourceLocation{path, 0}, "", "cannot read the file");
+  return StudySource{path, text.str()};
+}
+
+std::string StudyKindName(const StudySource& source) {
+  const toml::table root = ParseTomlText(source.text, source.path);
+  const auto* study = root["study"].as_table();
+  if (study == nullptr) {
+    throw UserError(SourceLocation{source.path, 1}, "study", "missing [study] table");
+  }
+  if (const toml::node* kind = study->get("kind")) {
+    const auto* text = kind->as_string();
+    if (text == nullptr) {
+      throw UserError(Where(source.path, *kind), "study.kind", "expected a string");
+    }
+    return text->get();
+  }
+  return kSingleEvaluationKind;
+}
+
+const StudyKind* FindStudyKind(std::string_view name) {
+  const auto it = Registry().find(name);
+  return it == Registry().end() ? nullptr : it->second.get();
+}
+
+const StudyKind& StudyKindOf(const StudySource& source) {
+  const std::string name = StudyKindName(source);
+  if (const StudyKind* kind = FindStudyKind(name)) return *kind;
+  throw UserError(SourceLocation{source.path, 0}, "study.kind",
+                  "unknown study kind '" + name + "' (known: " + KnownKinds() + ")");
+}
+
+const StudyKind& StudyKindOf(const std::string& path) { return StudyKindOf(ReadStudySource(path)); }
+
+std::vector<std::string> StudyKindNames() {
+  std::vector<std::string> names;
+  for (const auto& [name, kind] : Registry()) names.push_back(name);
+  return names;
+}
+
+void CheckModelStudyKind(const SourceLocation& where, const std::string& kind) {
+  if (kind != kSingleEvaluationKind) {
+    throw UserError(
+        where, "study.kind",
+        std::string("a model study has kind \"") + kSingleEvaluationKind + "\" (or none)");
+  }
+}
+
+std::unique_ptr<StudySpec> ParseStudy(const StudySource& source, const RunOptions& options) {
+  const StudyKind& kind = StudyKindOf(source);
+  std::unique_ptr<StudySpec> spec = kind.Parse(source, options);
+  spec->kind = &kind;
+  spec->source = source;
+  return spec;
+}
+
+}  // namespace railopt::runner
