@@ -3,7 +3,14 @@
 railopt_upper_library(railopt_runner
   SOURCES toml_util.cc study_file.cc model_registry.cc run.cc output.cc design_study.cc
           recorder.cc recording_problem.cc pareto_study.cc
-          report.cc svg_plot.cc  # study reports (issue 5)
+          # study reports: runner/report/report.h
+          report/report.cc report/study_folder.cc report/study_outline.cc report/selection.cc
+          report/reevaluation.cc report/text.cc report/page.cc report/style.cc report/figures.cc
+          report/design_table.cc report/chosen_section.cc report/kind_report.cc
+          report/evaluate_section.cc report/reproduce_section.cc report/optimize_section.cc
+          report/sweep_section.cc report/pareto_section.cc
+          report/svg_plot.cc report/svg_ticks.cc report/svg_layout.cc report/svg_axes.cc
+          report/svg_series.cc report/svg_legend.cc
   DEPS railopt_model railopt_analytic railopt_optim tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
        OpenMP::OpenMP_CXX SQLite::SQLite3 Threads::Threads)
 foreach(model_library railopt_pneumatic railopt_vehicle)

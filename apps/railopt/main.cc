@@ -11,7 +11,7 @@
 #include "runner/output.h"
 #include "runner/recorder.h"
 #include "runner/recording_problem.h"
-#include "runner/report.h"
+#include "runner/report/report.h"
 #include "runner/run.h"
 #include "runner/study_file.h"
 

@@ -1,22 +1,26 @@
-// Tests of runner/svg_plot.* (tick and scale logic, escaping, the SVG it draws)
-// and runner/report.* (the HTML report of optimize, sweep, pareto and evaluate
-// study folders on the analytic oscillator model).
-#include "runner/report.h"
+// Tests of runner/report/svg_* (tick and scale logic, escaping, the SVG it
+// draws) and runner/report/ (the HTML report of optimize, sweep, pareto and
+// evaluate study folders on the analytic oscillator model).
+#include "runner/report/report.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "core/error.h"
 #include "runner/output.h"
 #include "runner/recorder.h"
+#include "runner/report/selection.h"
+#include "runner/report/svg_plot.h"
 #include "runner/run.h"
-#include "runner/svg_plot.h"
 #include "test_files.h"
 
 namespace railopt::runner {
@@ -238,6 +242,79 @@ TEST(SvgPlot, EmptyPlotSaysNoData) {
   EXPECT_NE(plot.Svg().find("no data"), std::string::npos);
 }
 
+TEST(SvgPlot, IdsComeFromThePageNotFromTheProcess) {
+  svg::PlotOptions o;
+  svg::Plot plot(o);
+  EXPECT_EQ(plot.Svg(), plot.Svg()) << "no counter outlives a call";
+  EXPECT_NE(plot.Svg().find("id=\"clip-plot\""), std::string::npos);
+  svg::IdCounter page("fig");
+  EXPECT_EQ(page.Next(), "fig1");
+  EXPECT_EQ(page.Next(), "fig2");
+  EXPECT_EQ(svg::IdCounter("fig").Next(), "fig1") << "each page counts from 1";
+  o.id = "fig7";
+  EXPECT_NE(svg::Plot(o).Svg().find("clip-path=\"url(#clip-fig7)\""), std::string::npos);
+}
+
+// ---- selection ---------------------------------------------------------------
+
+// The front of recorded evaluations (a folder without a result document) by
+// its definition: the feasible designs with finite goals that no other one
+// dominates, designs of equal goals alike, ordered by the first goal as the
+// report's own O(N^2) search ordered them.
+std::vector<std::int64_t> FrontByDefinition(const report::StudyFolder& f) {
+  std::vector<size_t> candidates, front;
+  for (size_t i = 0; i < f.all.size(); ++i) {
+    bool finite = f.all[i].ok && f.all[i].feasible;
+    for (const auto& g : f.goals) finite = finite && std::isfinite(g.Of(f.all[i]));
+    if (finite) candidates.push_back(i);
+  }
+  auto dominates = [&](const report::Design& a, const report::Design& b) {
+    bool strictly = false;
+    for (const auto& g : f.goals) {
+      if (g.Of(a) > g.Of(b)) return false;
+      strictly = strictly || g.Of(a) < g.Of(b);
+    }
+    return strictly;
+  };
+  for (size_t i : candidates) {
+    bool dominated = false;
+    for (size_t j : candidates) dominated = dominated || dominates(f.all[j], f.all[i]);
+    if (!dominated) front.push_back(i);
+  }
+  const report::Goal& first = f.goals.front();
+  std::sort(front.begin(), front.end(),
+            [&](size_t a, size_t b) { return first.Of(f.all[a]) < first.Of(f.all[b]); });
+  std::vector<std::int64_t> ids;
+  for (size_t i : front) ids.push_back(f.all[i].id);
+  return ids;
+}
+
+TEST(ReportSelection, FrontOfRecordedEvaluationsKeepsEveryNonDominatedDesignInOrder) {
+  std::mt19937 random(7);
+  // Few levels per objective: many ties in the first goal and repeated designs.
+  std::uniform_int_distribution<int> level(0, 12);
+  for (int m : {2, 3, 4}) {
+    report::StudyFolder f;
+    for (int k = 0; k < m; ++k) f.goals.push_back({"f" + std::to_string(k), "f", k});
+    for (int i = 0; i < 600; ++i) {
+      report::Design d;
+      d.id = i + 1;
+      d.name = "#";  // appended: `"#" + ...` trips GCC 12's -Wrestrict false positive
+      d.name += std::to_string(d.id);
+      for (int k = 0; k < m; ++k) d.objectives.push_back(level(random));
+      d.ok = i % 17 != 0;
+      d.feasible = d.ok && i % 11 != 0;
+      if (i % 23 == 0) d.objectives[1] = std::nan("");
+      f.all.push_back(d);
+    }
+    std::vector<std::int64_t> ids;
+    for (const auto& d : report::FrontDesigns(f)) ids.push_back(d.id);
+    const auto expected = FrontByDefinition(f);
+    ASSERT_GE(expected.size(), 3u) << m << " objectives";
+    EXPECT_EQ(ids, expected) << m << " objectives";
+  }
+}
+
 // ---- report ------------------------------------------------------------------
 
 // A study file with characters that must be escaped in the report's <pre>.
@@ -417,6 +494,35 @@ TEST(Report, ParetoStudyDrawsTheFrontWithExtremesAndKneeMarked) {
   ASSERT_GE(front, 3u);
   EXPECT_NE(html.find("<p>" + std::to_string(front) + " non-dominated feasible designs"),
             std::string::npos);
+}
+
+// The ids of a page's figures, in page order.
+std::vector<std::string> ClipIds(const std::string& html) {
+  static const std::regex pattern("<clipPath id=\"([^\"]+)\"");
+  std::vector<std::string> ids;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), pattern);
+       it != std::sregex_iterator(); ++it) {
+    ids.push_back((*it)[1].str());
+  }
+  return ids;
+}
+
+TEST(Report, TwoReportsInOneProcessHaveTheSameSvgIds) {
+  TempDir dir;
+  const auto front = RunInFolder(dir, "front", kParetoStudy);
+  const auto sweep = RunInFolder(dir, "sweep", kSweepStudy);
+  const std::string first = ReportHtml(front.out_dir, ReportOptions{});
+  const std::string other = ReportHtml(sweep.out_dir, ReportOptions{});
+  const std::string again = ReportHtml(front.out_dir, ReportOptions{});
+  const auto ids = ClipIds(first);
+  ASSERT_GE(ids.size(), 3u);
+  EXPECT_EQ(ids.front(), "clip-fig1");
+  EXPECT_EQ(ClipIds(again), ids);
+  EXPECT_EQ(again, first) << "no state carried from one report to the next";
+  ASSERT_FALSE(ClipIds(other).empty());
+  EXPECT_EQ(ClipIds(other).front(), "clip-fig1") << "every page counts its figures from 1";
+  const std::set<std::string> unique(ids.begin(), ids.end());
+  EXPECT_EQ(unique.size(), ids.size()) << "ids are unique within a page";
 }
 
 TEST(Report, EvaluateFolderWithoutDatabaseListsTheMetrics) {

@@ -1,4 +1,4 @@
-// A small SVG plotting module for study reports (runner/report.h): axes with
+// A small SVG plotting module for study reports (runner/report/report.h): axes with
 // "nice" ticks on linear and log scales, line, scatter and step series, a legend
 // that never covers the data, axis labels with units, point annotations and
 // reference lines. The output is a standalone <svg> element (inline in HTML, no
@@ -17,10 +17,16 @@
 //   s.y = psd;
 //   plot.Add(s);
 //   std::string figure = plot.Svg();
+//
+// The code: svg_ticks.cc (ticks, ranges, number text), svg_layout.cc (data
+// extents, axis ranges, the plot frame), svg_axes.cc (grid, frame, ticks, axis
+// labels), svg_series.cc (the data, reference lines, annotations),
+// svg_legend.cc and svg_plot.cc (Plot::Svg putting the parts together).
 #pragma once
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace railopt::runner::svg {
@@ -103,6 +109,19 @@ struct ReferenceLine {
   std::string dash = "5 4";
 };
 
+// Ids of the SVG elements that must be unique within one HTML page (each plot's
+// clip path). The page owns its counter: no state outlives a page, so the same
+// folder reported twice in one process gives the same text.
+class IdCounter {
+ public:
+  explicit IdCounter(std::string prefix) : prefix_(std::move(prefix)) {}
+  std::string Next() { return prefix_ + std::to_string(++count_); }
+
+ private:
+  std::string prefix_;
+  int count_ = 0;
+};
+
 struct PlotOptions {
   std::string title;
   std::string x_label;  // with the unit: "frequency (Hz)"
@@ -113,7 +132,8 @@ struct PlotOptions {
   double height = 380.0;
   // Fixed axis ranges (else from the data, see AxisRange).
   std::optional<double> x_min, x_max, y_min, y_max;
-  // Unique id inside the page (for the clip path); empty: a counter.
+  // Unique id inside the page (for the clip path), drawn from the page's
+  // IdCounter; empty: "plot", for a figure alone in its document.
   std::string id;
   // Footnote drawn under the x axis label (e.g. "3 failed designs not shown").
   std::string note;

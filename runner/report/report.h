@@ -22,6 +22,13 @@
 // output: the chosen cases and the summary). A folder with only the JSON (kinds
 // evaluate, reproduce) gets its spectra and traces from the table CSVs beside it.
 // docs/reports.md describes how to read the page.
+//
+// The code, in runner/report/: study_folder (reading the folder) and
+// study_outline.cc (reading the recorded study text), selection (the front,
+// knee and chosen designs), reevaluation (spectra and traces of the chosen
+// designs), page and style.cc (the HTML document), kind_report.h (what each
+// study kind contributes) with one <kind>_section.cc per kind, figures,
+// design_table and chosen_section (shared sections), svg_* (the plots).
 #pragma once
 
 #include <string>

@@ -1,0 +1,24 @@
+// Tables of designs: the design variables with units, the objective where the
+// kind has one, the key metrics with units.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "runner/report/page.h"
+#include "runner/report/study_folder.h"
+
+namespace railopt::runner::report {
+
+// A number cell.
+std::string Cell(double v);
+
+// One row per design; `roles` (when not empty) in a column after the name.
+void DesignTable(Page* page, const StudyFolder& f, const std::vector<Design>& rows,
+                 const std::vector<std::string>& roles);
+
+// The "best designs" section: heading, an optional note, the table.
+void BestTable(Page* page, const StudyFolder& f, const std::string& heading,
+               const std::string& note, const std::vector<Design>& rows);
+
+}  // namespace railopt::runner::report

@@ -1,0 +1,62 @@
+// The report of a reproduce study: the cases and their metrics, then the
+// thesis-against-computed table of the result document's expectations.
+#include "runner/report/cases_section.h"
+#include "runner/report/design_table.h"
+#include "runner/report/kind_report.h"
+
+namespace railopt::runner::report {
+namespace {
+
+void ExpectationsSection(Page* page, const StudyFolder& f) {
+  if (f.doc.is_null() || !f.doc.contains("expectations") || !f.doc["expectations"].is_array())
+    return;
+  std::ostream& out = page->body();
+  const auto& rows = f.doc["expectations"];
+  size_t asserted = 0, within = 0;
+  for (const auto& e : rows) {
+    if (e.value("asserted", true)) {
+      ++asserted;
+      within += e.value("within", false) ? 1 : 0;
+    }
+  }
+  out << "<h2 id=\"thesis\">Thesis against computed</h2>\n<p><b>" << within << " of " << asserted
+      << "</b> asserted figures within tolerance; " << rows.size() - asserted
+      << " reported as not reproduced. Difference = (computed − thesis) / thesis.</p>\n"
+      << "<div "
+         "class=\"scroll\"><table><tr><th>case</th><th>metric</th><th>thesis</th><th>computed</th>"
+         "<th>difference</th><th>tolerance</th><th>status</th><th>source</th><th>reason</th></"
+         "tr>\n";
+  for (const auto& e : rows) {
+    const bool is_asserted = e.value("asserted", true), ok = e.value("within", false);
+    const std::string status = !is_asserted ? "not reproduced" : (ok ? "ok" : "OUTSIDE");
+    auto number = [&](const char* key) {
+      return e.contains(key) && e[key].is_number() ? e[key].get<double>() : kNaN;
+    };
+    out << "<tr><td>" << Esc(e.value("case", std::string())) << "</td><td><code>"
+        << Esc(e.value("metric", std::string())) << "</code></td>" << Cell(number("thesis"))
+        << Cell(number("computed")) << "<td class=\"num\">" << Esc(Fmt(number("difference_pct"), 3))
+        << " %</td><td class=\"num\">" << Esc(Fmt(number("tolerance_pct"), 3))
+        << " %</td><td class=\"" << (!is_asserted ? "dim" : (ok ? "good" : "bad")) << "\">"
+        << status << "</td><td>" << Esc(e.value("source", std::string()))
+        << "</td><td class=\"reason\">" << Esc(e.value("reason", std::string())) << "</td></tr>\n";
+  }
+  out << "</table></div>\n";
+}
+
+class ReproduceReport : public KindReport {
+ public:
+  // Each case names its own model study.
+  bool reads_model_study() const override { return false; }
+  void WriteSections(Page* page, const StudyFolder& f, const Selection&,
+                     const ReportOptions&) const override {
+    CasesSection(page, f);
+    ExpectationsSection(page, f);
+  }
+  void NavLinks(std::ostream& html) const override { CasesNavLink(html); }
+};
+
+}  // namespace
+
+std::unique_ptr<KindReport> MakeReproduceReport() { return std::make_unique<ReproduceReport>(); }
+
+}  // namespace railopt::runner::report

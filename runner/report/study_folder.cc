@@ -1,0 +1,248 @@
+#include "runner/report/study_folder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+#include "runner/report/report.h"
+
+namespace railopt::runner::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+Design FromRecord(const RecordedCase& c, double tolerance) {
+  Design d;
+  d.name = "#" + std::to_string(c.id);
+  d.id = c.id;
+  d.inputs = c.inputs;
+  d.ok = c.status == EvaluationStatus::kOk;
+  d.status = ToString(c.status);
+  d.reason = c.reason;
+  d.metrics = c.metrics;
+  d.objective = d.ok ? c.objective : kNaN;
+  d.objectives = c.objectives;
+  d.wall_time_s = c.wall_time_s;
+  d.feasible = d.ok;
+  for (double g : c.constraints) d.feasible = d.feasible && g <= tolerance;
+  for (double h : c.equalities) d.feasible = d.feasible && std::fabs(h) <= tolerance;
+  return d;
+}
+
+Design FromJsonCase(const nlohmann::json& c) {
+  Design d;
+  d.name = c.value("name", std::string("case"));
+  d.status = c.value("status", std::string("ok"));
+  d.ok = d.status == "ok";
+  d.feasible = d.ok;
+  d.reason = c.value("reason", std::string());
+  d.wall_time_s = c.value("wall_time_s", 0.0);
+  if (c.contains("inputs") && c["inputs"].is_object()) {
+    for (const auto& [key, value] : c["inputs"].items()) {
+      if (value.is_number()) {
+        d.inputs.emplace_back(key, value.get<double>());
+      } else if (value.is_string()) {
+        d.others.emplace_back(key, value.get<std::string>());
+      } else {
+        d.others.emplace_back(key, value.dump());
+      }
+    }
+  }
+  if (c.contains("metrics") && c["metrics"].is_object()) {
+    for (const auto& [key, value] : c["metrics"].items()) {
+      d.metrics.Add(key, value.is_number() ? value.get<double>() : kNaN);
+    }
+  }
+  return d;
+}
+
+// The result document: a JSON object with "cases" and "summary" (--out writes
+// DIR/<study name>.json).
+void FindResultDocument(StudyFolder* folder) {
+  std::vector<fs::path> candidates;
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(folder->directory, error)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".json") {
+      candidates.push_back(entry.path());
+    }
+  }
+  std::sort(candidates.begin(), candidates.end());
+  for (const auto& path : candidates) {
+    nlohmann::json doc = nlohmann::json::parse(ReadText(path), nullptr, false);
+    if (doc.is_discarded() || !doc.is_object() || !doc.contains("cases") ||
+        !doc["cases"].is_array() || !doc.contains("summary") || !doc["summary"].is_object()) {
+      continue;
+    }
+    const std::string kind = doc["summary"].value("kind", std::string());
+    if (folder->doc.is_null() || (!folder->meta.kind.empty() && kind == folder->meta.kind)) {
+      folder->doc = std::move(doc);
+      folder->doc_file = path.filename().string();
+    }
+  }
+}
+
+// Recorded --set arguments, applied after the study's own `set`.
+void AddRecordedOverrides(StudyFolder* f) {
+  std::istringstream lines(f->meta.overrides);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.empty()) continue;
+    try {
+      f->base_assignments.push_back(ParseOverride(line));
+    } catch (const UserError& error) {
+      f->warnings.push_back("recorded override '" + line + "': " + error.what());
+    }
+  }
+}
+
+// Key metrics: the goals' and constraints' metrics, then the headline metrics
+// the model reports.
+void DefineKeyMetrics(StudyFolder* f) {
+  std::vector<std::string> keys;
+  auto add = [&keys](const std::string& m) {
+    if (!m.empty() && m != "objective" && std::find(keys.begin(), keys.end(), m) == keys.end()) {
+      keys.push_back(m);
+    }
+  };
+  for (const auto& m : f->kind_report->GoalMetrics(*f)) add(m);
+  for (const auto& c : f->constraints) add(c.metric);
+  static const std::vector<std::string> kHeadline = {
+      "rms_front_accel_g", "rms_rear_accel_g",    "rms_front_stroke_in", "rms_rear_stroke_in",
+      "avg_power_kw",      "rms_accel_g",         "rms_stroke_in",       "avg_flow_lbm_s",
+      "rms_force_lb",      "rms_displacement_in", "rms_velocity_in_s",   "natural_frequency_hz"};
+  std::set<std::string> present;
+  for (const auto& d : f->all) {
+    for (const auto& [name, value] : d.metrics.items()) present.insert(name);
+  }
+  for (const auto& m : kHeadline) {
+    if (present.count(m) && keys.size() < 6) add(m);
+  }
+  if (keys.empty()) {
+    for (const auto& d : f->all) {
+      for (const auto& [name, value] : d.metrics.items()) {
+        if (keys.size() < 4) add(name);
+      }
+      if (!keys.empty()) break;
+    }
+  }
+  f->key_metrics = keys;
+}
+
+// The database's metadata, status and summary, then the result document.
+std::unique_ptr<CaseReader> OpenSources(StudyFolder* f) {
+  std::error_code error;
+  if (!fs::is_directory(f->directory, error)) {
+    throw UserError(SourceLocation{f->directory, 0}, "", "no such study folder");
+  }
+  f->has_db = fs::exists(DatabasePath(f->directory), error);
+  std::unique_ptr<CaseReader> reader;
+  if (f->has_db) {
+    reader = CaseReader::Open(f->directory);  // UserError for a corrupt or foreign file
+    f->meta = reader->metadata();
+    f->status = reader->State("status").value_or("unknown");
+    if (const auto summary = reader->State("summary")) {
+      nlohmann::json s = nlohmann::json::parse(*summary, nullptr, false);
+      if (s.is_object()) f->summary = s;
+    }
+  }
+  FindResultDocument(f);
+  if (!f->has_db && f->doc.is_null()) {
+    throw UserError(SourceLocation{f->directory, 0}, "",
+                    "no study in this folder: neither cases.sqlite nor a result document "
+                    "(run `railopt run STUDY.toml --out DIR` first)");
+  }
+  if (!f->doc.is_null()) {
+    for (const auto& [key, value] : f->doc["summary"].items()) {
+      if (!f->summary.contains(key)) f->summary[key] = value;
+    }
+    for (const auto& c : f->doc["cases"]) f->result_cases.push_back(FromJsonCase(c));
+  }
+  return reader;
+}
+
+// The study text as recorded, else the file the options or the summary name.
+void FindStudyText(StudyFolder* f, const ReportOptions& options) {
+  f->name = f->summary.value("study", std::string());
+  f->study_path = f->meta.study_path;
+  f->study_text = f->meta.study_text;
+  if (f->study_text.empty()) {
+    std::string path = options.study_path;
+    if (path.empty()) path = f->summary.value("path", std::string());
+    std::error_code error;
+    if (!path.empty() && fs::is_regular_file(path, error)) {
+      f->study_path = path;
+      f->study_text = ReadText(path);
+    }
+  }
+  if (f->name.empty()) {
+    f->name = f->study_path.empty() ? fs::path(f->directory).filename().string()
+                                    : fs::path(f->study_path).stem().string();
+  }
+}
+
+// Every evaluation; the result cases take their feasibility (which the result
+// document does not carry) from their recorded twin.
+void ReadEvaluations(StudyFolder* f, CaseReader* reader) {
+  if (reader) {
+    for (const auto& c : reader->Cases()) f->all.push_back(FromRecord(c, f->constraint_tolerance));
+  } else {
+    f->all = f->result_cases;
+  }
+  for (auto& rc : f->result_cases) {
+    for (const auto& d : f->all) {
+      if (d.id != 0 && SameInputs(rc, d)) {
+        rc.id = d.id;
+        rc.feasible = d.feasible;
+        rc.objective = d.objective;
+        rc.objectives = d.objectives;
+        break;
+      }
+    }
+  }
+  if (f->variables.empty() && !f->all.empty() && f->has_db) {
+    for (const auto& [key, value] : f->all.front().inputs) f->variables.push_back({key, "", false});
+  }
+}
+
+void StatusWarnings(StudyFolder* f) {
+  if (f->status == "running") {
+    f->warnings.push_back("the study is still running (or was killed): this report shows the " +
+                          std::to_string(f->all.size()) + " evaluations recorded so far");
+  } else if (f->status == "interrupted" || f->status == "budget-spent") {
+    f->warnings.push_back("the study stopped early (" + f->status + "); `railopt resume " +
+                          f->directory + "` continues it");
+  }
+}
+
+}  // namespace
+
+bool SameInputs(const Design& a, const Design& b) {
+  if (a.inputs.empty() || a.inputs.size() != b.inputs.size()) return false;
+  for (const auto& [key, value] : a.inputs) {
+    const double other = b.Input(key);
+    if (!(std::fabs(other - value) <= 1e-12 * std::max(1.0, std::fabs(value)))) return false;
+  }
+  return true;
+}
+
+StudyFolder LoadFolder(const std::string& directory, const ReportOptions& options) {
+  StudyFolder f;
+  f.directory = directory;
+  const std::unique_ptr<CaseReader> reader = OpenSources(&f);
+  f.kind = !f.meta.kind.empty() ? f.meta.kind : f.summary.value("kind", std::string("evaluate"));
+  f.kind_report = KindReportFor(f.kind);
+  FindStudyText(&f, options);
+  ReadStudyFile(&f);
+  AddRecordedOverrides(&f);
+  ReadEvaluations(&f, reader.get());
+  f.kind_report->DefineGoals(&f);
+  DefineKeyMetrics(&f);
+  if (!options.metrics.empty()) f.key_metrics = options.metrics;
+  StatusWarnings(&f);
+  return f;
+}
+
+}  // namespace railopt::runner::report
