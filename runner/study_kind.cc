@@ -66,20 +66,23 @@ StudySource ReadStudySource(const std::string& path) {
   return StudySource{path, text.str()};
 }
 
-std::string StudyKindName(const StudySource& source) {
+namespace {
+
+// A string of the [study] table, or `fallback` when it is absent.
+std::string StudyString(const StudySource& source, const std::string& key,
+                        const std::string& fallback) {
   const toml::table root = ParseTomlText(source.text, source.path);
   const auto* study = root["study"].as_table();
   if (study == nullptr) {
     throw UserError(SourceLocation{source.path, 1}, "study", "missing [study] table");
   }
-  if (const toml::node* kind = study->get("kind")) {
-    const auto* text = kind->as_string();
-    if (text == nullptr) {
-      throw UserError(Where(source.path, *kind), "study.kind", "expected a string");
-    }
-    return text->get();
-  }
-  return kSingleEvaluationKind;
+  return GetString(source.path, *study, key, "study.", false, fallback);
+}
+
+}  // namespace
+
+std::string StudyKindName(const StudySource& source) {
+  return StudyString(source, "kind", kSingleEvaluationKind);
 }
 
 const StudyKind* FindStudyKind(std::string_view name) {
@@ -95,6 +98,8 @@ const StudyKind& StudyKindOf(const StudySource& source) {
 }
 
 const StudyKind& StudyKindOf(const std::string& path) { return StudyKindOf(ReadStudySource(path)); }
+
+const StudyKind& DefaultStudyKind() { return *FindStudyKind(kSingleEvaluationKind); }
 
 std::vector<std::string> StudyKindNames() {
   std::vector<std::string> names;
@@ -115,6 +120,7 @@ std::unique_ptr<StudySpec> ParseStudy(const StudySource& source, const RunOption
   std::unique_ptr<StudySpec> spec = kind.Parse(source, options);
   spec->kind = &kind;
   spec->source = source;
+  spec->description = StudyString(source, "description", "");
   return spec;
 }
 

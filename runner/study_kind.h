@@ -23,6 +23,9 @@ namespace railopt::runner {
 
 struct DesignStudy;
 class StudyKind;
+namespace report {
+class KindReport;
+}
 
 // A study file as read: where it was and the text it held. A spec keeps the
 // text it was parsed from, so that a recorded study is hashed and stored as
@@ -41,8 +44,9 @@ struct StudySpec {
   virtual ~StudySpec() = default;
   const StudyKind* kind = nullptr;
   StudySource source;
-  std::string name;   // [study] name, else the file's stem
-  std::string title;  // [study] description (reproduce: title)
+  std::string name;         // [study] name, else the file's stem
+  std::string title;        // what the result prints: [study] description (reproduce: title)
+  std::string description;  // [study] description
   // The design a design study varies (model, variables, goals, constraints);
   // nullptr for the other kinds.
   virtual const DesignStudy* design() const { return nullptr; }
@@ -71,6 +75,8 @@ class StudyKind {
   // Runs a spec this kind parsed. Throws UserError only for input that cannot be
   // known before the run (a study folder that cannot be written).
   virtual StudyResult Run(const StudySpec& spec, const RunOptions& options) const = 0;
+  // This kind's part of the report page (runner/report/kind_report.h).
+  virtual std::unique_ptr<report::KindReport> MakeReport() const = 0;
 };
 
 // The kind named `name`, or nullptr.
@@ -79,6 +85,8 @@ const StudyKind* FindStudyKind(std::string_view name);
 // UserError naming the file and key for a kind this build does not have.
 const StudyKind& StudyKindOf(const StudySource& source);
 const StudyKind& StudyKindOf(const std::string& path);
+// The kind of a study file without [study] kind (one evaluation).
+const StudyKind& DefaultStudyKind();
 // The registered kinds, by name.
 std::vector<std::string> StudyKindNames();
 

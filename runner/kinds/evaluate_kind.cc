@@ -1,6 +1,7 @@
 // Kind "evaluate": one evaluation of a model study (runner/study_file.h).
 #include <filesystem>
 
+#include "runner/report/kind_report.h"
 #include "runner/study_kind.h"
 
 namespace railopt::runner {
@@ -31,6 +32,10 @@ class EvaluateKind final : public StudyKind {
     StudyResult result;
     result.cases.push_back(EvaluateCase(spec.name, spec.resolved, options));
     return result;
+  }
+
+  std::unique_ptr<report::KindReport> MakeReport() const override {
+    return report::MakeEvaluateReport();
   }
 };
 

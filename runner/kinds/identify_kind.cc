@@ -1,6 +1,7 @@
 // Kind "identify": model parameters fitted to measured output PSDs
 // (runner/identify_study.h, docs/identification.md).
 #include "runner/identify_study.h"
+#include "runner/report/kind_report.h"
 #include "runner/study_kind.h"
 
 namespace railopt::runner {
@@ -24,6 +25,11 @@ class IdentifyKind final : public StudyKind {
 
   StudyResult Run(const StudySpec& spec, const RunOptions& options) const override {
     return RunIdentify(spec.source.path, options);
+  }
+
+  // An identification reports its fit as cases and tables.
+  std::unique_ptr<report::KindReport> MakeReport() const override {
+    return report::MakeEvaluateReport();
   }
 };
 

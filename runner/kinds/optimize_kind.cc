@@ -7,6 +7,7 @@
 
 #include "optim/optimizer.h"
 #include "runner/design_study.h"
+#include "runner/report/kind_report.h"
 #include "runner/toml_util.h"
 
 namespace railopt::runner {
@@ -124,6 +125,10 @@ class OptimizeKind final : public StudyKind {
     recording.Finish(&result);
     if (options.show_progress) std::fprintf(stderr, "%s\n", run.FullReport().c_str());
     return result;
+  }
+
+  std::unique_ptr<report::KindReport> MakeReport() const override {
+    return report::MakeOptimizeReport();
   }
 };
 

@@ -10,6 +10,7 @@
 #include "optim/nsga2.h"
 #include "optim/optimizer.h"
 #include "runner/design_study.h"
+#include "runner/report/kind_report.h"
 #include "runner/toml_util.h"
 
 namespace railopt::runner {
@@ -257,6 +258,10 @@ class ParetoKind final : public StudyKind {
     recording.Finish(&result);
     if (options.show_progress) std::fprintf(stderr, "%s\n", summary.run.BriefReport().c_str());
     return result;
+  }
+
+  std::unique_ptr<report::KindReport> MakeReport() const override {
+    return report::MakeParetoReport();
   }
 };
 

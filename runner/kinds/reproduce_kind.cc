@@ -6,6 +6,7 @@
 #include <limits>
 #include <set>
 
+#include "runner/report/kind_report.h"
 #include "runner/study_kind.h"
 #include "runner/toml_util.h"
 
@@ -149,6 +150,10 @@ class ReproduceKind final : public StudyKind {
       }
     }
     return result;
+  }
+
+  std::unique_ptr<report::KindReport> MakeReport() const override {
+    return report::MakeReproduceReport();
   }
 };
 

@@ -6,6 +6,7 @@
 
 #include "optim/batch_evaluator.h"
 #include "runner/design_study.h"
+#include "runner/report/kind_report.h"
 #include "runner/toml_util.h"
 
 namespace railopt::runner {
@@ -108,6 +109,10 @@ class SweepKind final : public StudyKind {
     result.summary = summary.ToJson();
     recording.Finish(&result);
     return result;
+  }
+
+  std::unique_ptr<report::KindReport> MakeReport() const override {
+    return report::MakeSweepReport();
   }
 };
 

@@ -23,15 +23,4 @@ void KindReport::WriteSections(Page*, const StudyFolder&, const Selection&,
 
 void KindReport::NavLinks(std::ostream&) const {}
 
-// Temporary: the study kinds' registry (runner/study_kind.h) replaces this
-// function by a virtual of its StudyKind, so that a new kind brings its report
-// without a change here.
-std::unique_ptr<KindReport> KindReportFor(const std::string& kind) {
-  if (kind == "pareto") return MakeParetoReport();
-  if (kind == "optimize") return MakeOptimizeReport();
-  if (kind == "sweep") return MakeSweepReport();
-  if (kind == "reproduce") return MakeReproduceReport();
-  return MakeEvaluateReport();  // evaluate, identify and any kind without a section
-}
-
 }  // namespace railopt::runner::report

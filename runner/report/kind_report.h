@@ -27,10 +27,6 @@ class KindReport {
   // chosen designs are re-evaluated and shown as "Chosen designs" with their
   // table.
   virtual bool design_study() const { return false; }
-  // Whether [study] model names the one model study the designs vary (the
-  // report re-evaluates with it and takes the variables' units from it). A
-  // reproduce study's cases name their own.
-  virtual bool reads_model_study() const { return true; }
   // Legend of the feasible points in a cloud of evaluations.
   virtual std::string feasible_label() const { return "feasible"; }
   // Whether the tables of designs have a column of the weighted objective.
@@ -51,6 +47,7 @@ class KindReport {
   virtual void NavLinks(std::ostream& html) const;
 };
 
+// The reports of the kinds (each StudyKind's MakeReport returns one of these).
 // evaluate: the cases and their metrics; also the report of a kind without a
 // section of its own (identify).
 std::unique_ptr<KindReport> MakeEvaluateReport();
@@ -62,10 +59,5 @@ std::unique_ptr<KindReport> MakeOptimizeReport();
 std::unique_ptr<KindReport> MakeSweepReport();
 // pareto: the front, variables, designs on the front; extremes and knee chosen.
 std::unique_ptr<KindReport> MakeParetoReport();
-
-// The KindReport of a study kind's name; the evaluate report for any other.
-// Temporary: the one place that maps kind names to reports, until the study
-// kinds' registry (runner/study_kind.h) gives each kind its report.
-std::unique_ptr<KindReport> KindReportFor(const std::string& kind);
 
 }  // namespace railopt::runner::report

@@ -46,7 +46,6 @@ void ExpectationsSection(Page* page, const StudyFolder& f) {
 class ReproduceReport : public KindReport {
  public:
   // Each case names its own model study.
-  bool reads_model_study() const override { return false; }
   void WriteSections(Page* page, const StudyFolder& f, const Selection&,
                      const ReportOptions&) const override {
     CasesSection(page, f);

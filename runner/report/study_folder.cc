@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "runner/report/report.h"
+#include "runner/study_kind.h"
 
 namespace railopt::runner::report {
 namespace {
@@ -84,18 +85,20 @@ void FindResultDocument(StudyFolder* folder) {
   }
 }
 
-// Recorded --set arguments, applied after the study's own `set`.
-void AddRecordedOverrides(StudyFolder* f) {
+// The recorded --set arguments, applied after the study's own `set`.
+std::vector<Assignment> RecordedOverrides(StudyFolder* f) {
+  std::vector<Assignment> overrides;
   std::istringstream lines(f->meta.overrides);
   std::string line;
   while (std::getline(lines, line)) {
     if (line.empty()) continue;
     try {
-      f->base_assignments.push_back(ParseOverride(line));
+      overrides.push_back(ParseOverride(line));
     } catch (const UserError& error) {
       f->warnings.push_back("recorded override '" + line + "': " + error.what());
     }
   }
+  return overrides;
 }
 
 // Key metrics: the goals' and constraints' metrics, then the headline metrics
@@ -232,11 +235,13 @@ StudyFolder LoadFolder(const std::string& directory, const ReportOptions& option
   StudyFolder f;
   f.directory = directory;
   const std::unique_ptr<CaseReader> reader = OpenSources(&f);
-  f.kind = !f.meta.kind.empty() ? f.meta.kind : f.summary.value("kind", std::string("evaluate"));
-  f.kind_report = KindReportFor(f.kind);
+  f.kind = !f.meta.kind.empty() ? f.meta.kind : f.summary.value("kind", std::string());
+  // A folder without a kind holds a single evaluation; a kind this build does
+  // not have gets the single evaluation's page.
+  f.study_kind = f.kind.empty() ? &DefaultStudyKind() : FindStudyKind(f.kind);
+  f.kind_report = f.study_kind != nullptr ? f.study_kind->MakeReport() : MakeEvaluateReport();
   FindStudyText(&f, options);
-  ReadStudyFile(&f);
-  AddRecordedOverrides(&f);
+  ReadStudyFile(&f, RecordedOverrides(&f));
   ReadEvaluations(&f, reader.get());
   f.kind_report->DefineGoals(&f);
   DefineKeyMetrics(&f);

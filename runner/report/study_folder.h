@@ -15,6 +15,7 @@
 #include "runner/report/kind_report.h"
 #include "runner/report/text.h"
 #include "runner/study_file.h"
+#include "runner/study_kind.h"
 
 namespace railopt::runner {
 struct ReportOptions;
@@ -89,7 +90,9 @@ struct StudyFolder {
   nlohmann::json doc;  // the result document (null when absent)
   std::string doc_file;
   std::string kind;
-  // What the kind contributes to the page (KindReportFor(kind)).
+  // The registered kind of that name (nullptr: a kind this build does not
+  // have), and what it contributes to the page.
+  const StudyKind* study_kind = nullptr;
   std::unique_ptr<KindReport> kind_report;
   std::string name;
   std::string study_text;
@@ -117,10 +120,12 @@ struct StudyFolder {
 StudyFolder LoadFolder(const std::string& directory, const ReportOptions& options);
 
 // What the recorded study text says about variables, goals, constraints, the
-// title and the model study it varies; a study text that does not parse is a
-// warning. Reads only f->study_text, study_path, kind_report; fills title,
-// variables, constraints, constraint_tolerance, objective_metrics,
-// objective_terms, model_path and base_assignments.
-void ReadStudyFile(StudyFolder* f);
+// title and the model study it varies, read by the study kind's own parser with
+// the recorded overrides; a study text that no longer parses (a model study
+// moved or changed since the run) is a warning. Reads f->study_text,
+// study_path, study_kind; fills title, variables, constraints,
+// constraint_tolerance, objective_metrics, objective_terms, model_path and
+// base_assignments.
+void ReadStudyFile(StudyFolder* f, const std::vector<Assignment>& overrides);
 
 }  // namespace railopt::runner::report
