@@ -53,3 +53,35 @@ function(railopt_test name)
       PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
+
+# railopt_domain_tests(DOMAIN SOURCE ... [LABELS ...])
+# One test executable per source of a core domain's tests, linked to
+# railopt_<DOMAIN>: x_test.cc builds <DOMAIN>_x_test (a source already named
+# <DOMAIN>_..., under its own name). Label "unit" unless LABELS is given.
+function(railopt_domain_tests domain)
+  cmake_parse_arguments(ARG "" "" "LABELS" ${ARGN})
+  foreach(source ${ARG_UNPARSED_ARGUMENTS})
+    get_filename_component(name ${source} NAME_WE)
+    if(NOT name MATCHES "^${domain}_")
+      set(name ${domain}_${name})
+    endif()
+    railopt_test(${name} SOURCES ${source} DEPS railopt_${domain} LABELS ${ARG_LABELS})
+  endforeach()
+endfunction()
+
+# railopt_add_domains(DOMAIN ... [ALWAYS FOLDER ...])
+# add_subdirectory() of each folder that has a CMakeLists.txt, in the order
+# given; a DOMAIN that RAILOPT_ONLY_DOMAINS (when set) does not list is
+# skipped, the ALWAYS folders are not.
+function(railopt_add_domains)
+  cmake_parse_arguments(ARG "" "" "ALWAYS" ${ARGN})
+  foreach(domain ${ARG_UNPARSED_ARGUMENTS} ${ARG_ALWAYS})
+    if(RAILOPT_ONLY_DOMAINS AND NOT domain IN_LIST RAILOPT_ONLY_DOMAINS
+       AND NOT domain IN_LIST ARG_ALWAYS)
+      continue()
+    endif()
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${domain}/CMakeLists.txt)
+      add_subdirectory(${domain})
+    endif()
+  endforeach()
+endfunction()

@@ -3,11 +3,4 @@
 # domains, for work on one domain while another is in progress.
 set(RAILOPT_ONLY_DOMAINS "" CACHE STRING "Build only these core domains (empty: all)")
 set(RAILOPT_DOMAINS core model analytic ode pneumatic track ride vehicle signal)
-foreach(domain ${RAILOPT_DOMAINS})
-  if(RAILOPT_ONLY_DOMAINS AND NOT domain IN_LIST RAILOPT_ONLY_DOMAINS)
-    continue()
-  endif()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${domain}/CMakeLists.txt)
-    add_subdirectory(${domain})
-  endif()
-endforeach()
+railopt_add_domains(${RAILOPT_DOMAINS})

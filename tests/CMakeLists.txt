@@ -1,15 +1,8 @@
 # Tests live beside their subject by name: tests/pneumatic/orifice_flow_test.cc
 # tests src/pneumatic/orifice_flow.*. Labels: "unit" (fast, default CI suite),
 # "reproduction" (thesis tables), "slow".
-foreach(domain core model analytic ode pneumatic track ride vehicle signal optim runner apps)
-  if(RAILOPT_ONLY_DOMAINS AND NOT domain IN_LIST RAILOPT_ONLY_DOMAINS
-     AND NOT domain MATCHES "^(optim|runner|apps)$")
-    continue()
-  endif()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${domain}/CMakeLists.txt)
-    add_subdirectory(${domain})
-  endif()
-endforeach()
+railopt_add_domains(core model analytic ode pneumatic track ride vehicle signal
+                    ALWAYS optim runner apps)
 add_test(NAME layering COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering PROPERTIES LABELS "unit")
 if(TARGET railopt_pneumatic)

@@ -1,2 +1,1 @@
-railopt_test(ode_rk4_test SOURCES rk4_test.cc DEPS railopt_ode LABELS unit)
-railopt_test(ode_adaptive_test SOURCES adaptive_test.cc DEPS railopt_ode LABELS unit)
+railopt_domain_tests(ode rk4_test.cc adaptive_test.cc)

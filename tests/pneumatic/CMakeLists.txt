@@ -1,10 +1,4 @@
-railopt_test(pneumatic_orifice_flow_test SOURCES orifice_flow_test.cc DEPS railopt_pneumatic LABELS unit)
-railopt_test(pneumatic_chamber_test SOURCES chamber_test.cc DEPS railopt_pneumatic LABELS unit)
-railopt_test(pneumatic_valve_test SOURCES valve_test.cc DEPS railopt_pneumatic LABELS unit)
-railopt_test(pneumatic_sizing_test SOURCES sizing_test.cc DEPS railopt_pneumatic LABELS unit)
-railopt_test(pneumatic_single_mass_test SOURCES single_mass_test.cc DEPS railopt_pneumatic LABELS unit)
-railopt_test(pneumatic_airmass_model_test SOURCES airmass_model_test.cc DEPS railopt_pneumatic LABELS unit)
-railopt_test(pneumatic_valve_bandwidth_test SOURCES valve_bandwidth_test.cc DEPS railopt_pneumatic LABELS unit)
-railopt_test(pneumatic_linearization_test SOURCES linearization_test.cc DEPS railopt_pneumatic LABELS unit)
-railopt_test(pneumatic_reproduction_test SOURCES reproduction_test.cc DEPS railopt_pneumatic
-  LABELS reproduction)
+railopt_domain_tests(pneumatic
+  orifice_flow_test.cc chamber_test.cc valve_test.cc sizing_test.cc single_mass_test.cc
+  airmass_model_test.cc valve_bandwidth_test.cc linearization_test.cc)
+railopt_domain_tests(pneumatic reproduction_test.cc LABELS reproduction)

@@ -1,4 +1,1 @@
-railopt_test(ride_spectrum_test SOURCES spectrum_test.cc DEPS railopt_ride LABELS unit)
-railopt_test(ride_iso2631_test SOURCES iso2631_test.cc DEPS railopt_ride LABELS unit)
-railopt_test(ride_sperling_test SOURCES sperling_test.cc DEPS railopt_ride LABELS unit)
-railopt_test(ride_en12299_test SOURCES en12299_test.cc DEPS railopt_ride LABELS unit)
+railopt_domain_tests(ride spectrum_test.cc iso2631_test.cc sperling_test.cc en12299_test.cc)

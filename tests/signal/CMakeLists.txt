@@ -1,7 +1,3 @@
-railopt_test(signal_csv_test SOURCES csv_test.cc DEPS railopt_signal LABELS unit)
-railopt_test(signal_time_history_test SOURCES time_history_test.cc DEPS railopt_signal LABELS unit)
-railopt_test(signal_measured_psd_test SOURCES measured_psd_test.cc DEPS railopt_signal LABELS unit)
-railopt_test(signal_fft_test SOURCES fft_test.cc DEPS railopt_signal LABELS unit)
-railopt_test(signal_welch_test SOURCES welch_test.cc DEPS railopt_signal LABELS unit)
-railopt_test(signal_profile_test SOURCES profile_test.cc DEPS railopt_signal LABELS unit)
-railopt_test(signal_synthesis_test SOURCES synthesis_test.cc DEPS railopt_signal LABELS unit)
+railopt_domain_tests(signal
+  csv_test.cc time_history_test.cc measured_psd_test.cc fft_test.cc welch_test.cc profile_test.cc
+  synthesis_test.cc)

@@ -1,1 +1,1 @@
-railopt_test(track_psd_test SOURCES track_psd_test.cc DEPS railopt_track LABELS unit)
+railopt_domain_tests(track track_psd_test.cc)

@@ -1,11 +1,5 @@
-railopt_test(vehicle_lateral_model_test SOURCES lateral_model_test.cc DEPS railopt_vehicle LABELS unit)
-railopt_test(vehicle_active_control_test SOURCES active_control_test.cc DEPS railopt_vehicle LABELS unit)
-railopt_test(vehicle_frequency_response_test SOURCES frequency_response_test.cc DEPS railopt_vehicle LABELS unit)
-railopt_test(vehicle_model_test SOURCES vehicle_model_test.cc DEPS railopt_vehicle LABELS unit)
-railopt_test(vehicle_reproduction_test SOURCES vehicle_reproduction_test.cc DEPS railopt_vehicle
-  LABELS reproduction)
-railopt_test(vehicle_modal_response_test SOURCES modal_response_test.cc DEPS railopt_vehicle LABELS unit)
-railopt_test(vehicle_real_eigenvalues_test SOURCES real_eigenvalues_test.cc DEPS railopt_vehicle LABELS unit)
-railopt_test(vehicle_eigen_analysis_test SOURCES eigen_analysis_test.cc DEPS railopt_vehicle LABELS unit)
-railopt_test(vehicle_gradient_test SOURCES vehicle_gradient_test.cc DEPS railopt_vehicle LABELS unit)
-railopt_test(vehicle_pneumatic_car_test SOURCES pneumatic_car_test.cc DEPS railopt_vehicle LABELS unit)
+railopt_domain_tests(vehicle
+  lateral_model_test.cc active_control_test.cc frequency_response_test.cc vehicle_model_test.cc
+  modal_response_test.cc real_eigenvalues_test.cc eigen_analysis_test.cc vehicle_gradient_test.cc
+  pneumatic_car_test.cc)
+railopt_domain_tests(vehicle vehicle_reproduction_test.cc LABELS reproduction)
