@@ -3,13 +3,13 @@
 #include <cmath>
 #include <cstddef>
 #include <iterator>
-#include <numbers>
 #include <optional>
 
 #include "core/error.h"
 #include "core/units.h"
 #include "ode/adaptive.h"
 #include "ode/rk4.h"
+#include "pneumatic/force_loop.h"
 
 namespace railopt::pneumatic {
 
@@ -45,7 +45,7 @@ namespace {
 // (ValveOptions::SpoolLagged, valve.bandwidth_hz > 0) the spool area s (N = 5,
 // index kSpool). The instantaneous valve keeps the 4-state system, its code and
 // its numerics: the spool state is compiled in only for N = 5.
-constexpr std::size_t kSpool = 4;
+constexpr std::size_t kSpool = internal::ForceLoop<2, true>::kSpool;
 
 // Everything the once-per-step block of AIRMASS.FOR computes (its block 20).
 struct Held {
@@ -73,14 +73,10 @@ class SingleMass {
 
   explicit SingleMass(const SingleMassOptions& o)
       : o_(o),
-        actuator_(o.geometry),
-        valve_(o.valve, o.supply, o.gas, o.failure),
-        bang_(o.valve.switch_time, o.valve.dead_zone, o.valve.clocked),
+        loop_(o),
         a_(o.stiffness / o.mass),
         b_(o.damping / o.mass),
-        inv_mass_(1.0 / o.mass),
-        head_(o.gas.R * o.supply.temperature / o.gas.g),
-        spool_omega_(2.0 * std::numbers::pi * o.valve.bandwidth_hz) {}
+        inv_mass_(1.0 / o.mass) {}
 
   // Computes the held quantities at (t, y) with the truck input (yt, vt). The
   // bang-bang valve state advances only when `update_valve` (controller samples).
@@ -105,34 +101,17 @@ class SingleMass {
         break;
       }
       case ActuatorMode::kPneumatic: {
-        h->geo = actuator_.At(stroke);
+        h->geo = loop_.actuator().At(stroke);
         h->force = Actuator::Force(h->geo, y[2], y[3]);  // eq 4.4.1
         const double accel = a0 + h->force / o_.mass;
         h->desired = o_.failure == Failure::kZeroCommand ? 0.0 : o_.cv * y[1] + o_.ca * accel;
-        const double measured = MeasuredForce(o_.feedback, h->force, y[2], y[3], actuator_.apo());
-        const double error = h->desired - measured;
-        double command;
-        if (o_.valve.kind == ValveKind::kSpool) {
-          command = o_.kf * error;
-        } else {
-          const int state = update_valve ? bang_.Update(t, error) : bang_.state();
-          command = state * o_.valve.max_area;
-        }
-        if constexpr (kLagged) {
-          // The valve's area is the spool state s (|s| <= max_area: the lag's input
-          // is clamped); the command drives ds/dt in Derivative. A failure state
-          // (closed, supply, atmosphere, split) overrides s inside Flows.
-          h->command = command;
-          h->flows = valve_.Flows(y[kSpool], y[2], y[3]);
-        } else {
-          h->flows = valve_.Flows(command, y[2], y[3]);
-        }
+        h->flows = loop_.Flows(t, y, h->desired, h->force, update_valve, &h->command);
         const double gain_a = o_.polytropic_n / h->geo.volume_a;  // n/V of eq 4.4.8
         const double gain_b = o_.polytropic_n / h->geo.volume_b;
-        h->source_a = gain_a * head_ * h->flows.w_a;
-        h->source_b = gain_b * head_ * h->flows.w_b;
-        h->bulk_a = gain_a * actuator_.avo();
-        h->bulk_b = gain_b * actuator_.avo();
+        h->source_a = gain_a * loop_.head() * h->flows.w_a;
+        h->source_b = gain_b * loop_.head() * h->flows.w_b;
+        h->bulk_a = gain_a * loop_.actuator().avo();
+        h->bulk_b = gain_b * loop_.actuator().avo();
         h->area_a_per_mass = h->geo.area_a * inv_mass_;
         h->area_b_per_mass = h->geo.area_b * inv_mass_;
         break;
@@ -151,9 +130,8 @@ class SingleMass {
       // eq 4.4.8 in AIRMASS.FOR's form k/Va (H Wa - Pa Avo (Vc - Vt)), factored.
       dydt[2] = h.source_a - (h.bulk_a * y[2]) * vrel;
       dydt[3] = h.source_b + (h.bulk_b * y[3]) * vrel;
-      // Spool: ds/dt = 2 pi f_v (clamp(k_f e) - s), the held command, the stage s.
-      if constexpr (kLagged)
-        dydt[kSpool] = SpoolAreaRate(spool_omega_, h.command, o_.valve.max_area, y[kSpool]);
+      // The spool's response to the held command, at the stage's s.
+      if constexpr (kLagged) dydt[kSpool] = loop_.SpoolRate(h.command, y);
     } else {
       dydt[1] = a_ * (h.yt - y[0]) + b_ * (h.vt - y[1]) + h.force * inv_mass_;
       dydt[2] = 0.0;
@@ -163,15 +141,12 @@ class SingleMass {
   }
 
   const SingleMassOptions& options() const { return o_; }
-  const Actuator& actuator() const { return actuator_; }
+  const Actuator& actuator() const { return loop_.actuator(); }
 
  private:
   const SingleMassOptions& o_;
-  Actuator actuator_;
-  ServoValve valve_;
-  BangBangValve bang_;
-  double a_, b_, inv_mass_, head_;
-  double spool_omega_;  // 2 pi f_v, rad/s (N = 5)
+  internal::ForceLoop<2, kLagged> loop_;  // P_a, P_b at y[2], y[3]
+  double a_, b_, inv_mass_;
 };
 
 // DYSYS adapter: Sample = block 20 (held), Derivative = block 35.

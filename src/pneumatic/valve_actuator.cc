@@ -8,6 +8,7 @@
 #include "core/units.h"
 #include "ode/adaptive.h"
 #include "ode/rk4.h"
+#include "pneumatic/force_loop.h"
 
 namespace railopt::pneumatic {
 
@@ -38,7 +39,7 @@ namespace {
 // States: y_ac, P_a, P_b (N = 3), and with the spool's first-order response
 // (ValveOptions::SpoolLagged, valve.bandwidth_hz > 0) the spool area s (N = 4,
 // index kSpool). The instantaneous valve keeps the 3-state system and its numerics.
-constexpr std::size_t kSpool = 3;
+constexpr std::size_t kSpool = internal::ForceLoop<1, true>::kSpool;
 
 struct Held {
   double vac = 0, desired = 0, force = 0;
@@ -54,13 +55,7 @@ class ValveActuator {
   static constexpr bool kLagged = N == 4;  // spool first-order response
   using State = ode::State<N>;
 
-  explicit ValveActuator(const ValveActuatorOptions& o)
-      : o_(o),
-        actuator_(o.geometry),
-        valve_(o.valve, o.supply, o.gas, o.failure),
-        bang_(o.valve.switch_time, o.valve.dead_zone, o.valve.clocked),
-        head_(o.gas.R * o.supply.temperature / o.gas.g),
-        spool_omega_(2.0 * std::numbers::pi * o.valve.bandwidth_hz) {
+  explicit ValveActuator(const ValveActuatorOptions& o) : o_(o), loop_(o) {
     const double pi = o.fortran_pi ? 3.14 : std::numbers::pi;
     wd_ = 2.0 * pi * o.desired_frequency;
     ws_ = 2.0 * pi * o.stroke_frequency;
@@ -69,46 +64,27 @@ class ValveActuator {
   void Compute(double t, const State& y, bool update_valve, Held* h) {
     h->vac = o_.stroke_velocity * std::cos(ws_ * t);
     h->desired = o_.failure == Failure::kZeroCommand ? 0.0 : o_.desired_force * std::cos(wd_ * t);
-    h->geo = actuator_.At(y[0]);
+    h->geo = loop_.actuator().At(y[0]);
     h->force = Actuator::Force(h->geo, y[1], y[2]);
-    const double error =
-        h->desired - MeasuredForce(o_.feedback, h->force, y[1], y[2], actuator_.apo());
-    double command;
-    if (o_.valve.kind == ValveKind::kSpool) {
-      command = o_.kf * error;
-    } else {
-      command = (update_valve ? bang_.Update(t, error) : bang_.state()) * o_.valve.max_area;
-    }
-    if constexpr (kLagged) {
-      // The valve's area is the spool state s (|s| <= max_area: the lag's input is
-      // clamped); the command drives ds/dt in Derivative. A failure state (closed,
-      // supply, atmosphere, split) overrides s inside Flows.
-      h->command = command;
-      h->flows = valve_.Flows(y[kSpool], y[1], y[2]);
-    } else {
-      h->flows = valve_.Flows(command, y[1], y[2]);
-    }
+    h->flows = loop_.Flows(t, y, h->desired, h->force, update_valve, &h->command);
   }
 
   void Derivative(const Held& h, const State& y, State& dydt) const {
     const double n = o_.polytropic_n;
+    const double head = loop_.head();
+    const double avo = loop_.actuator().avo();
     dydt[0] = h.vac;
-    dydt[1] =
-        ChamberPressureRate(n, head_, y[1], h.geo.volume_a, h.flows.w_a, actuator_.avo() * h.vac);
-    dydt[2] =
-        ChamberPressureRate(n, head_, y[2], h.geo.volume_b, h.flows.w_b, -actuator_.avo() * h.vac);
-    // Spool: ds/dt = 2 pi f_v (clamp(k_f e) - s), the held command, the stage s.
-    if constexpr (kLagged)
-      dydt[kSpool] = SpoolAreaRate(spool_omega_, h.command, o_.valve.max_area, y[kSpool]);
+    dydt[1] = ChamberPressureRate(n, head, y[1], h.geo.volume_a, h.flows.w_a, avo * h.vac);
+    dydt[2] = ChamberPressureRate(n, head, y[2], h.geo.volume_b, h.flows.w_b, -avo * h.vac);
+    // The spool's response to the held command, at the stage's s.
+    if constexpr (kLagged) dydt[kSpool] = loop_.SpoolRate(h.command, y);
   }
-  const Actuator& actuator() const { return actuator_; }
+  const Actuator& actuator() const { return loop_.actuator(); }
 
  private:
   const ValveActuatorOptions& o_;
-  Actuator actuator_;
-  ServoValve valve_;
-  BangBangValve bang_;
-  double head_, spool_omega_, wd_ = 0, ws_ = 0;  // spool_omega_ = 2 pi f_v, rad/s
+  internal::ForceLoop<1, kLagged> loop_;  // P_a, P_b at y[1], y[2]
+  double wd_ = 0, ws_ = 0;
 };
 
 template <std::size_t N>
