@@ -34,17 +34,45 @@ ValveActuatorOptions CommonOptions(const ParameterSet& p) {
   return o;
 }
 
-Evaluation FailureOf(const ValveActuatorResult& r) {
-  EvaluationStatus status = EvaluationStatus::kIntegratorFailure;
-  if (r.infeasible) status = EvaluationStatus::kInfeasibleDesign;
-  if (r.integration.termination == ode::Termination::kNonFinite)
-    status = EvaluationStatus::kNonFinite;
-  return Evaluation::Failure(status, r.reason);
-}
-
-class ValveStepModel final : public Model {
+// What the two models share: the keys (each adds its own), the options read
+// from them, the run and its failures, the integrator metrics and the trace. A
+// model sets its inputs (Configure) and adds its figures (AddMetrics).
+class ValveActuatorModel : public Model {
  public:
-  ValveStepModel() : schema_(CommonSchema(0.5)) {
+  const ParameterSchema& schema() const override { return schema_; }
+  ThreadSafety thread_safety() const override { return ThreadSafety::kConstant; }
+  void Validate(const ParameterSet& p) const override { internal::ValidateCommon(p); }
+  Evaluation Evaluate(const ParameterSet& p, const EvaluationOptions& eo) const final {
+    ValveActuatorOptions o = CommonOptions(p);
+    Configure(p, &o);
+    o.record_trace = eo.record_tables;
+    std::string error;
+    if (!o.IsValid(&error)) return Evaluation::Failure(EvaluationStatus::kInfeasibleDesign, error);
+    const ValveActuatorResult r = SimulateValveActuator(o);
+    if (!r.ok) return internal::FailureOf(r);
+    Evaluation e;
+    if (!AddMetrics(o, r, &e.metrics, &error))
+      return Evaluation::Failure(EvaluationStatus::kInfeasibleDesign, error);
+    internal::AddIntegratorMetrics(r.integration, &e.metrics);
+    if (eo.record_tables) e.tables.push_back(internal::MakeTable("trace", r.trace));
+    return e;
+  }
+
+ protected:
+  // sim.duration defaults to `duration` (s).
+  explicit ValveActuatorModel(double duration) : schema_(CommonSchema(duration)) {}
+  // The model's own inputs, from its keys.
+  virtual void Configure(const ParameterSet& p, ValveActuatorOptions* o) const = 0;
+  // False, with the reason, for a run that ended without the model's figures.
+  virtual bool AddMetrics(const ValveActuatorOptions& o, const ValveActuatorResult& r, Metrics* m,
+                          std::string* why) const = 0;
+
+  ParameterSchema schema_;
+};
+
+class ValveStepModel final : public ValveActuatorModel {
+ public:
+  ValveStepModel() : ValveActuatorModel(0.5) {
     schema_.Add(Spec::Real("step.force", "lbf", 1414.0, "F_p",
                            "desired-force step at t = 0 (Figures 4.5.2a-b: 1414 and 3000 lb)"));
     schema_.Add(Spec::Real("step.rise_fraction", "", 0.95, "",
@@ -55,8 +83,6 @@ class ValveStepModel final : public Model {
   std::string_view description() const override {
     return "valve-actuator force step response, no stroke (VALVE.FOR)";
   }
-  const ParameterSchema& schema() const override { return schema_; }
-  ThreadSafety thread_safety() const override { return ThreadSafety::kConstant; }
   std::vector<std::string> metric_names() const override {
     return {"rise_time_s",
             "equivalent_bandwidth_hz",
@@ -68,45 +94,37 @@ class ValveStepModel final : public Model {
             "integrator_rejected_steps_count",
             "rhs_evaluations_count"};
   }
-  void Validate(const ParameterSet& p) const override { internal::ValidateCommon(p); }
-  Evaluation Evaluate(const ParameterSet& p, const EvaluationOptions& eo) const override {
-    ValveActuatorOptions o = CommonOptions(p);
-    // VALVE.FOR: no stroke (Apa = Apb = Apo, Va = Vb = Vo).
-    o.stroke_velocity = 0.0;
-    o.desired_force = p.Internal("step.force");
-    o.desired_frequency = 0.0;
-    o.rise_fraction = p.Real("step.rise_fraction");
-    o.record_trace = eo.record_tables;
-    std::string error;
-    if (!o.IsValid(&error)) return Evaluation::Failure(EvaluationStatus::kInfeasibleDesign, error);
-    const ValveActuatorResult r = SimulateValveActuator(o);
-    if (!r.ok) return FailureOf(r);
-    if (r.rise_time < 0.0) {
-      return Evaluation::Failure(EvaluationStatus::kInfeasibleDesign,
-                                 "force never reached the rise fraction within sim.duration");
-    }
-    Evaluation e;
-    e.metrics.Add("rise_time_s", r.rise_time);
-    // First-order equivalent: t_95 = 3 tau, bandwidth 1/tau (section 4.5b).
-    const double tau = r.rise_time / -std::log(1.0 - o.rise_fraction);
-    e.metrics.Add("equivalent_bandwidth_hz", 1.0 / (2.0 * 3.14159265358979 * tau));
-    e.metrics.Add("final_force_lb", r.final_force);
-    e.metrics.Add("peak_force_lb", r.force.PeakAbs());
-    e.metrics.Add("peak_aeff_in2", r.area.PeakAbs());
-    e.metrics.Add("peak_flow_lbm_s", r.supply_flow.PeakAbs());
-    internal::AddIntegratorMetrics(r.integration, &e.metrics);
-    if (eo.record_tables) e.tables.push_back(internal::MakeTable("trace", r.trace));
-    return e;
-  }
   std::unique_ptr<Model> Clone() const override { return std::make_unique<ValveStepModel>(); }
 
  private:
-  ParameterSchema schema_;
+  void Configure(const ParameterSet& p, ValveActuatorOptions* o) const override {
+    // VALVE.FOR: no stroke (Apa = Apb = Apo, Va = Vb = Vo).
+    o->stroke_velocity = 0.0;
+    o->desired_force = p.Internal("step.force");
+    o->desired_frequency = 0.0;
+    o->rise_fraction = p.Real("step.rise_fraction");
+  }
+  bool AddMetrics(const ValveActuatorOptions& o, const ValveActuatorResult& r, Metrics* m,
+                  std::string* why) const override {
+    if (r.rise_time < 0.0) {
+      *why = "force never reached the rise fraction within sim.duration";
+      return false;
+    }
+    m->Add("rise_time_s", r.rise_time);
+    // First-order equivalent: t_95 = 3 tau, bandwidth 1/tau (section 4.5b).
+    const double tau = r.rise_time / -std::log(1.0 - o.rise_fraction);
+    m->Add("equivalent_bandwidth_hz", 1.0 / (2.0 * 3.14159265358979 * tau));
+    m->Add("final_force_lb", r.final_force);
+    m->Add("peak_force_lb", r.force.PeakAbs());
+    m->Add("peak_aeff_in2", r.area.PeakAbs());
+    m->Add("peak_flow_lbm_s", r.supply_flow.PeakAbs());
+    return true;
+  }
 };
 
-class StrokeDisturbanceModel final : public Model {
+class StrokeDisturbanceModel final : public ValveActuatorModel {
  public:
-  StrokeDisturbanceModel() : schema_(CommonSchema(3.0)) {
+  StrokeDisturbanceModel() : ValveActuatorModel(3.0) {
     schema_.Add(Spec::Real("stroke.amplitude", "in", 0.7071, "",
                            "peak stroke; V_p = amplitude x 2 pi f (Table 4.5.2)")
                     .NonNegative());
@@ -119,8 +137,6 @@ class StrokeDisturbanceModel final : public Model {
   std::string_view description() const override {
     return "valve-actuator response to a sinusoidal stroke (STROKE.FOR)";
   }
-  const ParameterSchema& schema() const override { return schema_; }
-  ThreadSafety thread_safety() const override { return ThreadSafety::kConstant; }
   std::vector<std::string> metric_names() const override {
     return {"rms_stroke_in",
             "rms_stroke_velocity_in_s",
@@ -135,43 +151,34 @@ class StrokeDisturbanceModel final : public Model {
             "integrator_rejected_steps_count",
             "rhs_evaluations_count"};
   }
-  void Validate(const ParameterSet& p) const override { internal::ValidateCommon(p); }
-  Evaluation Evaluate(const ParameterSet& p, const EvaluationOptions& eo) const override {
-    ValveActuatorOptions o = CommonOptions(p);
-    const double pi = o.fortran_pi ? 3.14 : 3.14159265358979;
-    o.stroke_frequency = p.Internal("stroke.frequency");
-    o.stroke_velocity = p.Internal("stroke.amplitude") * 2.0 * pi * o.stroke_frequency;
-    o.desired_force = p.Internal("stroke.desired_force");
-    o.desired_frequency = 0.0;
-    o.record_trace = eo.record_tables;
-    std::string error;
-    if (!o.IsValid(&error)) return Evaluation::Failure(EvaluationStatus::kInfeasibleDesign, error);
-    const ValveActuatorResult r = SimulateValveActuator(o);
-    if (!r.ok) return FailureOf(r);
-    Evaluation e;
-    Metrics& m = e.metrics;
-    m.Add("rms_stroke_in", r.stroke.Rms());
-    m.Add("rms_stroke_velocity_in_s", r.stroke_velocity.Rms());
-    m.Add("peak_force_lb", r.force.PeakAbs());
-    m.Add("rms_force_lb", r.force.Rms());
-    m.Add("rms_aeff_in2", r.area.Rms());
-    m.Add("peak_aeff_in2", r.area.PeakAbs());
-    m.Add("peak_flow_lbm_s", r.supply_flow.PeakAbs());
-    m.Add("avg_flow_lbm_s", r.supply_flow.Mean());
-    // Force nearly proportional to, and 180 deg out of phase with, the velocity
-    // (section 4.5b): the ratio of peaks is an equivalent damping, lb-s/ft.
-    m.Add("equivalent_damping_lb_s_ft",
-          o.stroke_velocity > 0.0 ? r.force.PeakAbs() / o.stroke_velocity * 12.0 : 0.0);
-    internal::AddIntegratorMetrics(r.integration, &m);
-    if (eo.record_tables) e.tables.push_back(internal::MakeTable("trace", r.trace));
-    return e;
-  }
   std::unique_ptr<Model> Clone() const override {
     return std::make_unique<StrokeDisturbanceModel>();
   }
 
  private:
-  ParameterSchema schema_;
+  void Configure(const ParameterSet& p, ValveActuatorOptions* o) const override {
+    const double pi = o->fortran_pi ? 3.14 : 3.14159265358979;
+    o->stroke_frequency = p.Internal("stroke.frequency");
+    o->stroke_velocity = p.Internal("stroke.amplitude") * 2.0 * pi * o->stroke_frequency;
+    o->desired_force = p.Internal("stroke.desired_force");
+    o->desired_frequency = 0.0;
+  }
+  bool AddMetrics(const ValveActuatorOptions& o, const ValveActuatorResult& r, Metrics* m,
+                  std::string*) const override {
+    m->Add("rms_stroke_in", r.stroke.Rms());
+    m->Add("rms_stroke_velocity_in_s", r.stroke_velocity.Rms());
+    m->Add("peak_force_lb", r.force.PeakAbs());
+    m->Add("rms_force_lb", r.force.Rms());
+    m->Add("rms_aeff_in2", r.area.Rms());
+    m->Add("peak_aeff_in2", r.area.PeakAbs());
+    m->Add("peak_flow_lbm_s", r.supply_flow.PeakAbs());
+    m->Add("avg_flow_lbm_s", r.supply_flow.Mean());
+    // Force nearly proportional to, and 180 deg out of phase with, the velocity
+    // (section 4.5b): the ratio of peaks is an equivalent damping, lb-s/ft.
+    m->Add("equivalent_damping_lb_s_ft",
+           o.stroke_velocity > 0.0 ? r.force.PeakAbs() / o.stroke_velocity * 12.0 : 0.0);
+    return true;
+  }
 };
 
 }  // namespace

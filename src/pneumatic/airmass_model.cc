@@ -154,13 +154,7 @@ class AirmassModel final : public Model {
     if (!(linear ? IsValidLinearSingleMass(o, &error) : o.IsValid(&error)))
       return Evaluation::Failure(EvaluationStatus::kInfeasibleDesign, error);
     const SingleMassResult r = linear ? SimulateLinearSingleMass(o) : SimulateSingleMass(o);
-    if (!r.ok) {
-      EvaluationStatus status = EvaluationStatus::kIntegratorFailure;
-      if (r.infeasible) status = EvaluationStatus::kInfeasibleDesign;
-      if (r.integration.termination == ode::Termination::kNonFinite)
-        status = EvaluationStatus::kNonFinite;
-      return Evaluation::Failure(status, r.reason);
-    }
+    if (!r.ok) return internal::FailureOf(r);
     Evaluation e;
     e.metrics = Metrics(MetricNames());  // reported in the declared order
     Metrics& m = e.metrics;

@@ -37,6 +37,18 @@ Table MakeTable(const std::string& name, const Trace& trace);
 // The integrator's statistics as metrics.
 void AddIntegratorMetrics(const ode::IntegrationSummary& summary, Metrics* metrics);
 
+// The failed evaluation of a simulation that stopped (result.ok false): an
+// infeasible design, a non-finite state, else the integrator's failure. Result:
+// SingleMassResult or ValveActuatorResult.
+template <class Result>
+Evaluation FailureOf(const Result& r) {
+  EvaluationStatus status = EvaluationStatus::kIntegratorFailure;
+  if (r.infeasible) status = EvaluationStatus::kInfeasibleDesign;
+  if (r.integration.termination == ode::Termination::kNonFinite)
+    status = EvaluationStatus::kNonFinite;
+  return Evaluation::Failure(status, r.reason);
+}
+
 // The actuator, valve and gas keys shared by every pneumatic model, into any
 // options struct with those fields (SingleMassOptions, ValveActuatorOptions).
 template <class ActuatorOptions>
