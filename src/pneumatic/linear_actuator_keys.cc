@@ -1,6 +1,7 @@
 #include "pneumatic/linear_actuator_keys.h"
 
 #include "core/error.h"
+#include "pneumatic/linear_single_mass.h"
 #include "pneumatic/model_common.h"
 
 namespace railopt::pneumatic {
@@ -13,15 +14,11 @@ void AddLinearActuatorSchema(ParameterSchema* s, double default_max_area) {
 }
 
 LinearActuatorOptions ReadLinearActuator(const ParameterSet& p) {
-  LinearActuatorOptions o;
-  o.geometry = internal::ReadGeometry(p);
-  o.polytropic_n = p.Real("actuator.polytropic_n");
-  o.gas = internal::ReadGas(p);
-  o.supply = internal::ReadSupply(p);
-  o.valve = internal::ReadValve(p);
-  o.feedback = internal::ReadFeedback(p);
-  o.kf = p.Internal("actuator.kf");
-  return o;
+  // The nonlinear models' reading of the keys, cut to the linear actuator's
+  // fields: one mapping from keys to fields serves both.
+  SingleMassOptions o;
+  internal::ReadActuatorCommon(p, &o);
+  return LinearActuatorOptionsOf(o);
 }
 
 void ValidateLinearActuator(const ParameterSet& p) {
