@@ -280,30 +280,6 @@ const std::string& RequiredPath(const ParameterSet& ps, const std::string& path_
   return path;
 }
 
-void ValidateCommon(const ParameterSet& ps) {
-  // Measured inputs: the file must be named and must parse (UserError naming
-  // the file, line and column otherwise).
-  if (ps.Choice("track.kind") == "measured")
-    (void)track::TabulatedSpatialPsd::FromCsv(RequiredPath(ps, "track.file", "track.kind"));
-  if (ps.Choice("actuator.dynamics") == "measured")
-    (void)Actuator::FromCsv(RequiredPath(ps, "actuator.file", "actuator.dynamics"));
-  if (ps.Choice("actuator.dynamics") == "pneumatic") {
-    pneumatic::ValidateLinearActuator(ps);
-    std::string why;
-    if (!pneumatic::ReadLinearActuator(ps).IsValid(&why))
-      throw UserError(ps.Source("actuator.dynamics"), "actuator.dynamics", why);
-  }
-  if (!(ps.Real("solver.f_max_hz") > ps.Real("solver.f_min_hz"))) {
-    throw UserError(ps.Source("solver.f_max_hz"), "solver.f_max_hz",
-                    "must be greater than solver.f_min_hz (" +
-                        std::to_string(ps.Real("solver.f_min_hz")) + " Hz)");
-  }
-  if (!(ps.Real("solver.critical_v_max_mph") > 10.0)) {
-    throw UserError(ps.Source("solver.critical_v_max_mph"), "solver.critical_v_max_mph",
-                    "must exceed the 10 mph start of the search");
-  }
-}
-
 // The actuator figures of an ideal, lag or measured actuator: its -3 dB
 // bandwidth (0 for the ideal one: unlimited) and no valve, flow or power.
 void AddActuatorMetrics(const Actuator& actuator, Metrics* mt) {
@@ -379,6 +355,30 @@ VehicleDesign DesignFromParameters(const ParameterSet& ps) {
   d.model.roll_rate_creep_on_states = ps.Flag("model.roll_rate_creep_on_states");
   d.model.printed_truck_hts_sign = ps.Flag("model.printed_truck_hts_sign");
   return d;
+}
+
+void ValidateVehicleParameters(const ParameterSet& ps) {
+  // Measured inputs: the file must be named and must parse (UserError naming
+  // the file, line and column otherwise).
+  if (ps.Choice("track.kind") == "measured")
+    (void)track::TabulatedSpatialPsd::FromCsv(RequiredPath(ps, "track.file", "track.kind"));
+  if (ps.Choice("actuator.dynamics") == "measured")
+    (void)Actuator::FromCsv(RequiredPath(ps, "actuator.file", "actuator.dynamics"));
+  if (ps.Choice("actuator.dynamics") == "pneumatic") {
+    pneumatic::ValidateLinearActuator(ps);
+    std::string why;
+    if (!pneumatic::ReadLinearActuator(ps).IsValid(&why))
+      throw UserError(ps.Source("actuator.dynamics"), "actuator.dynamics", why);
+  }
+  if (!(ps.Real("solver.f_max_hz") > ps.Real("solver.f_min_hz"))) {
+    throw UserError(ps.Source("solver.f_max_hz"), "solver.f_max_hz",
+                    "must be greater than solver.f_min_hz (" +
+                        std::to_string(ps.Real("solver.f_min_hz")) + " Hz)");
+  }
+  if (!(ps.Real("solver.critical_v_max_mph") > 10.0)) {
+    throw UserError(ps.Source("solver.critical_v_max_mph"), "solver.critical_v_max_mph",
+                    "must exceed the 10 mph start of the search");
+  }
 }
 
 double DesignSpectralAbscissa(const VehicleDesign& d) {
@@ -471,18 +471,12 @@ VehicleSpectra SpectraFromOutputPsds(OutputPsds&& psd, const std::vector<double>
 
 // ----------------------------------------------------------------- vehicle
 
-VehicleModel::VehicleModel() : schema_(VehicleSchema()) {}
-
 std::string_view VehicleModel::description() const {
   return "15-DOF lateral rail vehicle on random track in the frequency domain (thesis ch. 3, "
          "App. A/B): ride, stroke, actuator force and power, critical speed, ride indices";
 }
 
 std::vector<std::string> VehicleModel::metric_names() const { return *VehicleMetricNames(); }
-
-void VehicleModel::Validate(const ParameterSet& ps) const { ValidateCommon(ps); }
-
-std::unique_ptr<Model> VehicleModel::Clone() const { return std::make_unique<VehicleModel>(); }
 
 Evaluation VehicleModel::Evaluate(const ParameterSet& ps, const EvaluationOptions& opt) const {
   return EvaluateDesign(DesignFromParameters(ps), opt);
@@ -752,11 +746,14 @@ bool VehicleModel::MetricGradients(const ParameterSet& ps, const std::vector<std
 
 // ----------------------------------------------------------------- modes
 
-ModesModel::ModesModel() : schema_(VehicleSchema()) {
-  schema_.Add(ParameterSpec::Real("modes.f_max_hz", "Hz", 10.0, "",
+ModesModel::ModesModel()
+    : VehicleSchemaModel([] {
+        ParameterSchema s = VehicleSchema();
+        s.Add(ParameterSpec::Real("modes.f_max_hz", "Hz", 10.0, "",
                                   "list modes with natural frequency below this (Figure 2.4.2)")
                   .Positive());
-}
+        return s;
+      }()) {}
 
 std::string_view ModesModel::description() const {
   // Table and metrics hold numbers only: the dominant-DOF index is named here.
@@ -780,10 +777,6 @@ std::vector<std::string> ModesModel::metric_names() const {
   }
   return names;
 }
-
-void ModesModel::Validate(const ParameterSet& ps) const { ValidateCommon(ps); }
-
-std::unique_ptr<Model> ModesModel::Clone() const { return std::make_unique<ModesModel>(); }
 
 Evaluation ModesModel::Evaluate(const ParameterSet& ps, const EvaluationOptions&) const {
   VehicleDesign d = DesignFromParameters(ps);

@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "model/model.h"
@@ -83,19 +84,38 @@ CriticalSpeedResult DesignCriticalSpeed(const VehicleDesign& design);
 ParameterSchema VehicleSchema();
 // Reads a ParameterSet of VehicleSchema() (converting to internal units).
 VehicleDesign DesignFromParameters(const ParameterSet& parameters);
+// The cross-key checks of a ParameterSet of VehicleSchema() (measured files
+// named and readable, the pneumatic actuator, the solver's ranges); throws
+// UserError naming the key.
+void ValidateVehicleParameters(const ParameterSet& parameters);
 
-class VehicleModel final : public Model {
+// What both models of the car share: a schema of VehicleSchema()'s keys (and
+// the model's own), constant thread safety, its checks and Clone.
+template <class Derived>
+class VehicleSchemaModel : public Model {
  public:
-  VehicleModel();
-  std::string_view name() const override { return "vehicle"; }
-  std::string_view description() const override;
   const ParameterSchema& schema() const override { return schema_; }
   ThreadSafety thread_safety() const override { return ThreadSafety::kConstant; }
+  void Validate(const ParameterSet& parameters) const override {
+    ValidateVehicleParameters(parameters);
+  }
+  std::unique_ptr<Model> Clone() const override { return std::make_unique<Derived>(); }
+
+ protected:
+  explicit VehicleSchemaModel(ParameterSchema schema = VehicleSchema())
+      : schema_(std::move(schema)) {}
+
+ private:
+  ParameterSchema schema_;
+};
+
+class VehicleModel final : public VehicleSchemaModel<VehicleModel> {
+ public:
+  std::string_view name() const override { return "vehicle"; }
+  std::string_view description() const override;
   std::vector<std::string> metric_names() const override;
-  void Validate(const ParameterSet& parameters) const override;
   Evaluation Evaluate(const ParameterSet& parameters,
                       const EvaluationOptions& options) const override;
-  std::unique_ptr<Model> Clone() const override;
 
   // Exact derivatives (issue 4) for keys control.cv (lb-s/ft) and control.ca
   // (lb-s^2/ft) of the metrics kGradientMetrics below; true for any
@@ -119,27 +139,18 @@ class VehicleModel final : public Model {
                                   const std::vector<std::string>& metrics,
                                   std::vector<std::array<double, 2>>* gradient,
                                   std::vector<double>* values = nullptr);
-
- private:
-  ParameterSchema schema_;
 };
 
-class ModesModel final : public Model {
+class ModesModel final : public VehicleSchemaModel<ModesModel> {
  public:
   static constexpr int kMaxModes = 16;  // metrics mode_1 .. mode_16 (0 when absent)
+  // The schema: VehicleSchema() and modes.f_max_hz.
   ModesModel();
   std::string_view name() const override { return "modes"; }
   std::string_view description() const override;
-  const ParameterSchema& schema() const override { return schema_; }
-  ThreadSafety thread_safety() const override { return ThreadSafety::kConstant; }
   std::vector<std::string> metric_names() const override;
-  void Validate(const ParameterSet& parameters) const override;
   Evaluation Evaluate(const ParameterSet& parameters,
                       const EvaluationOptions& options) const override;
-  std::unique_ptr<Model> Clone() const override;
-
- private:
-  ParameterSchema schema_;
 };
 
 }  // namespace railopt::vehicle
