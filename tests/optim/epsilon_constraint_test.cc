@@ -22,6 +22,13 @@ void ExpectNonDominated(const ParetoFront& front) {
   }
 }
 
+// The same front design by design, bitwise: how a run's result may not depend
+// on its threads or on the problem's thread safety.
+void ExpectSameDesigns(const ParetoSummary& a, const ParetoSummary& b) {
+  ASSERT_EQ(a.front.size(), b.front.size());
+  for (size_t i = 0; i < a.front.size(); ++i) EXPECT_EQ(a.front.points[i], b.front.points[i]);
+}
+
 EpsilonConstraintOptions SpheresOptions(const std::string& algorithm, int levels) {
   EpsilonConstraintOptions options;
   options.subproblem.algorithm = algorithm;
@@ -158,10 +165,7 @@ TEST(EpsilonConstraint, SameResultForOneAndTwoThreads) {
   const auto one = MinimizeEpsilonConstraint(problem, options);
   options.threads = 2;
   const auto two = MinimizeEpsilonConstraint(problem, options);
-  ASSERT_EQ(one.front.size(), two.front.size());
-  for (size_t i = 0; i < one.front.size(); ++i) {
-    EXPECT_EQ(one.front.points[i], two.front.points[i]);
-  }
+  ExpectSameDesigns(one, two);
   EXPECT_EQ(one.hypervolume, two.hypervolume);
   EXPECT_EQ(one.evaluations, two.evaluations);
 }
@@ -176,8 +180,7 @@ TEST(EpsilonConstraint, BasicThreadSafetyProblemsNeverShareAnInstance) {
   const auto a = MinimizeEpsilonConstraint(basic, options);
   const auto b = MinimizeEpsilonConstraint(constant, options);
   EXPECT_EQ(basic.overlaps(), 0);
-  ASSERT_EQ(a.front.size(), b.front.size());
-  for (size_t i = 0; i < a.front.size(); ++i) EXPECT_EQ(a.front.points[i], b.front.points[i]);
+  ExpectSameDesigns(a, b);
 }
 
 TEST(EpsilonConstraint, FailedEvaluationsAreInfeasiblePoints) {

@@ -30,6 +30,13 @@ ParameterSet ThesisPneumaticCar(const Model& model) {
   return ps;
 }
 
+// The design of the thesis car with the valve's bandwidth (Hz; 0: instantaneous).
+VehicleDesign ThesisDesign(const Model& model, double bandwidth_hz) {
+  ParameterSet ps = ThesisPneumaticCar(model);
+  ps.Set("valve.bandwidth_hz", bandwidth_hz, kHere);
+  return DesignFromParameters(ps);
+}
+
 Metrics Evaluate(const Model& model, const ParameterSet& ps) {
   model.Validate(ps);
   const Evaluation ev = model.Evaluate(ps, EvaluationOptions{});
@@ -58,9 +65,7 @@ TEST(PneumaticCarTest, TendsToTheIdealActuatorAsTheLoopBecomesFastAndUnsaturated
 TEST(PneumaticCarTest, ModalResponseEqualsTheStateSpaceSolve) {
   VehicleModel model;
   for (double bandwidth : {0.0, 20.0}) {
-    ParameterSet ps = ThesisPneumaticCar(model);
-    ps.Set("valve.bandwidth_hz", bandwidth, kHere);
-    const VehicleDesign d = DesignFromParameters(ps);
+    const VehicleDesign d = ThesisDesign(model, bandwidth);
     const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
     const ClosedLoop cl = BuildClosedLoop(m, d.Gains(m), d.actuator);
     const std::vector<double> f = d.grid.Build();
@@ -89,9 +94,7 @@ TEST(PneumaticCarTest, AnotherValveGainFromTheRecordedSweepEqualsAFreshDecomposi
   // must agree (the instantaneous valve's area rows excepted: N cmd).
   VehicleModel model;
   for (double bandwidth : {0.0, 20.0}) {
-    ParameterSet ps = ThesisPneumaticCar(model);
-    ps.Set("valve.bandwidth_hz", bandwidth, kHere);
-    const VehicleDesign d = DesignFromParameters(ps);
+    const VehicleDesign d = ThesisDesign(model, bandwidth);
     const pneumatic::LinearActuator& actuator = *d.pneumatic;
     const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
     const std::vector<double> f = d.grid.Build();

@@ -29,9 +29,12 @@ const std::vector<std::string> kMetrics = {"rms_front_accel_g",
                                            "rms_front_actuator_velocity_ft_s",
                                            "rms_rear_actuator_velocity_ft_s"};
 
-ParameterSet Design(const VehicleModel& model, const std::string& dynamics, double bandwidth_hz,
-                    double cv_lb_s_ft, double ca_lb_s2_ft) {
-  ParameterSet ps(&model.schema());
+// A locally controlled design; the parameter sets of every test share one
+// schema, which outlives them all.
+ParameterSet Design(const std::string& dynamics, double bandwidth_hz, double cv_lb_s_ft,
+                    double ca_lb_s2_ft) {
+  static const VehicleModel schema_model;
+  ParameterSet ps(&schema_model.schema());
   ps.Set("control.law", std::string("local"), kHere);
   ps.Set("actuator.dynamics", dynamics, kHere);
   ps.Set("actuator.bandwidth_hz", bandwidth_hz, kHere);
@@ -81,36 +84,33 @@ double CheckAgainstFiniteDifferences(const ParameterSet& ps) {
   return worst;
 }
 
+// The check of one design, its worst disagreement printed under `label`.
+void ReportCheck(const char* label, const ParameterSet& ps) {
+  std::printf("%s: worst relative disagreement %.2e\n", label, CheckAgainstFiniteDifferences(ps));
+}
+
 TEST(VehicleGradientTest, IdealActuatorMatchesFiniteDifferences) {
-  VehicleModel model;
-  const double worst = CheckAgainstFiniteDifferences(Design(model, "ideal", 5.0, 9000.0, 400.0));
-  std::printf("ideal (cv 9000, ca 400): worst relative disagreement %.2e\n", worst);
+  ReportCheck("ideal (cv 9000, ca 400)", Design("ideal", 5.0, 9000.0, 400.0));
 }
 
 TEST(VehicleGradientTest, Lag1ActuatorMatchesFiniteDifferences) {
-  VehicleModel model;
-  const double worst = CheckAgainstFiniteDifferences(Design(model, "lag1", 3.0, 9000.0, 400.0));
-  std::printf("lag1 3 Hz (cv 9000, ca 400): worst relative disagreement %.2e\n", worst);
+  ReportCheck("lag1 3 Hz (cv 9000, ca 400)", Design("lag1", 3.0, 9000.0, 400.0));
 }
 
 TEST(VehicleGradientTest, Lag2ActuatorMatchesFiniteDifferences) {
-  VehicleModel model;
-  const double worst = CheckAgainstFiniteDifferences(Design(model, "lag2", 5.0, 5000.0, 200.0));
-  std::printf("lag2 5 Hz (cv 5000, ca 200): worst relative disagreement %.2e\n", worst);
+  ReportCheck("lag2 5 Hz (cv 5000, ca 200)", Design("lag2", 5.0, 5000.0, 200.0));
 }
 
 TEST(VehicleGradientTest, PrintedEquationFormMatchesFiniteDifferences) {
   // Acceleration feedback without lag (the printed eq 3.4.5): TFm = 1.
-  VehicleModel model;
-  ParameterSet ps = Design(model, "lag1", 5.0, 9000.0, 400.0);
+  ParameterSet ps = Design("lag1", 5.0, 9000.0, 400.0);
   ps.Set("actuator.lag_acceleration_feedback", false, kHere);
-  const double worst = CheckAgainstFiniteDifferences(ps);
-  std::printf("lag1 5 Hz printed form: worst relative disagreement %.2e\n", worst);
+  ReportCheck("lag1 5 Hz printed form", ps);
 }
 
 TEST(VehicleGradientTest, SubsetOfKeysInCallerOrder) {
   VehicleModel model;
-  const ParameterSet ps = Design(model, "lag1", 3.0, 9000.0, 400.0);
+  const ParameterSet ps = Design("lag1", 3.0, 9000.0, 400.0);
   std::vector<std::vector<double>> both, ca_only;
   ASSERT_TRUE(
       model.MetricGradients(ps, {"control.cv", "control.ca"}, {"rms_front_accel_g"}, &both));
@@ -130,7 +130,7 @@ TEST(VehicleGradientTest, UnsupportedCasesReturnFalse) {
   EXPECT_FALSE(model.HasMetricGradients({"actuator.bandwidth_hz"}));
 
   std::vector<std::vector<double>> jac;
-  const ParameterSet local = Design(model, "ideal", 5.0, 9000.0, 400.0);
+  const ParameterSet local = Design("ideal", 5.0, 9000.0, 400.0);
   // Unsupported key, unsupported metrics (max, eigenvalue, ride index).
   EXPECT_FALSE(model.MetricGradients(local, {"vehicle.ksy"}, {"rms_front_accel_g"}, &jac));
   for (const char* metric : {"stroke_bumpstop_ratio", "spectral_abscissa_1_s", "critical_speed_mph",
@@ -151,7 +151,7 @@ TEST(VehicleGradientTest, UnsupportedCasesReturnFalse) {
 
 TEST(VehicleGradientTest, ReportsGradientCost) {
   VehicleModel model;
-  const ParameterSet ps = Design(model, "lag1", 3.0, 9000.0, 400.0);
+  const ParameterSet ps = Design("lag1", 3.0, 9000.0, 400.0);
   std::vector<std::vector<double>> jac;
   constexpr int kReps = 10;
   using Clock = std::chrono::steady_clock;

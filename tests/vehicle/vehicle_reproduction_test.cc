@@ -4,6 +4,7 @@
 // documented (docs/vehicle.md, results/vehicle-reproduction.md), so that a
 // change in the physics that moves them is noticed; they are not "passes".
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -83,37 +84,44 @@ TEST(VehicleReproductionTest, PassiveAt100And110Mph) {
   ExpectPct(p110.metrics.Get("rms_rear_stroke_in"), 0.58, 1.5, "passive rear stroke 110 mph");
 }
 
+// An ideal-actuator row of Tables 3.4.3-3.4.4 at 100 mph: the thesis values
+// of the row and how far above them the model's stroke and force may lie.
+struct IdealRow {
+  const char* name;  // for the messages
+  double cv_lb_s_ft, ca_lb_s2_ft;
+  double accel_g, power_kw;    // reproduced within 2 %
+  double stroke_in, force_lb;  // NOT reproduced: the model lies above them
+  double excess;               // by less than this fraction
+};
+
+void ExpectIdealRow(const IdealRow& row) {
+  const Evaluation e =
+      RunCase(100, true, Actuator::Kind::kIdeal, 0, row.cv_lb_s_ft, row.ca_lb_s2_ft);
+  ASSERT_TRUE(e.ok());
+  const std::string name = row.name;
+  ExpectPct(e.metrics.Get("rms_front_accel_g"), row.accel_g, 2.0, (name + " accel").c_str());
+  ExpectPct(e.metrics.Get("avg_power_kw"), row.power_kw, 2.0, (name + " power").c_str());
+  const double stroke = e.metrics.Get("rms_rear_stroke_in") / row.stroke_in - 1.0;
+  const double force = e.metrics.Get("rms_front_actuator_force_lb") / row.force_lb - 1.0;
+  EXPECT_GT(stroke, 0.0) << name;
+  EXPECT_LT(stroke, row.excess) << name;
+  EXPECT_GT(force, 0.0) << name;
+  EXPECT_LT(force, row.excess) << name;
+}
+
 TEST(VehicleReproductionTest, IdealActuatorLocalControllerAt100Mph) {
   // Table 3.4.4 ideal row (gains 9000 lb-s/ft, 400 lb-s^2/ft): acceleration
-  // and power reproduced within 2 % (reconstruction: 1.2 %).
-  const Evaluation e = RunCase(100, true, Actuator::Kind::kIdeal, 0);
-  ASSERT_TRUE(e.ok());
-  ExpectPct(e.metrics.Get("rms_front_accel_g"), 0.0346, 2.0, "ideal front accel");
-  ExpectPct(e.metrics.Get("avg_power_kw"), 3.28, 2.0, "ideal power");
-  // NOT reproduced: stroke +6 %, force +8 % above the thesis (as the
-  // independent reconstruction found, 6-17 % high). The band [0, +15 %]
-  // brackets the documented discrepancy.
-  const double stroke = e.metrics.Get("rms_rear_stroke_in") / 0.479 - 1.0;
-  const double force = e.metrics.Get("rms_front_actuator_force_lb") / 500.0 - 1.0;
-  EXPECT_GT(stroke, 0.0);
-  EXPECT_LT(stroke, 0.15);
-  EXPECT_GT(force, 0.0);
-  EXPECT_LT(force, 0.15);
+  // and power reproduced within 2 % (reconstruction: 1.2 %). NOT reproduced:
+  // stroke +6 %, force +8 % above the thesis (as the independent
+  // reconstruction found, 6-17 % high). The band [0, +15 %] brackets the
+  // documented discrepancy.
+  ExpectIdealRow({"ideal front", 9000, 400, 0.0346, 3.28, 0.479, 500.0, 0.15});
 }
 
 TEST(VehicleReproductionTest, Table343IdealRow) {
   // Gains 12000 lb-s/ft, 1000 lb-s^2/ft, ideal actuator: acceleration and power
   // within 2 %; stroke (+9 %) and force (+16 %) NOT reproduced (band 0..+20 %).
-  const Evaluation e = RunCase(100, true, Actuator::Kind::kIdeal, 0, 12000, 1000);
-  ASSERT_TRUE(e.ok());
-  ExpectPct(e.metrics.Get("rms_front_accel_g"), 0.0244, 2.0, "T3.4.3 ideal accel");
-  ExpectPct(e.metrics.Get("avg_power_kw"), 3.97, 2.0, "T3.4.3 ideal power");
-  const double stroke = e.metrics.Get("rms_rear_stroke_in") / 0.505 - 1.0;
-  const double force = e.metrics.Get("rms_front_actuator_force_lb") / 566.0 - 1.0;
-  EXPECT_GT(stroke, 0.0);
-  EXPECT_LT(stroke, 0.2);
-  EXPECT_GT(force, 0.0);
-  EXPECT_LT(force, 0.2);
+  ExpectIdealRow({"T3.4.3 ideal", 12000, 1000, 0.0244, 3.97, 0.505, 566.0, 0.2});
 }
 
 TEST(VehicleReproductionTest, BandLimitedRowsGoTheCausalWayNotTheTablesWay) {
