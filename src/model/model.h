@@ -2,7 +2,8 @@
 // pneumatic simulations in the time domain, ...). Parameters in; named metrics
 // (unit in the name) and optional tables (time traces, spectra) out, or a failure
 // status with a reason. The optimizer, sweeps, Pareto search and identification
-// speak to models only through this interface.
+// speak to models only through this interface (identification through its
+// optional output spectra, spectral(): model/spectral.h).
 //
 // A Model is structure: immutable once built, and declares its thread safety. The
 // evaluation state lives inside Evaluate() (or in a per-thread workspace the model
@@ -18,6 +19,8 @@
 #include "model/parameter.h"
 
 namespace railopt {
+
+class SpectralModel;  // model/spectral.h
 
 // pagmo2's classification. kConstant: Evaluate() may be called concurrently on
 // one instance. kBasic: one instance per thread (the batch evaluator copies it
@@ -157,6 +160,13 @@ class Model {
                                std::vector<std::vector<double>>* jacobian) const;
   // Whether MetricGradients() can answer for these keys (known before evaluating).
   virtual bool HasMetricGradients(const std::vector<std::string>& keys) const;
+
+  // Output PSDs on a caller's frequency grid (model/spectral.h), where the model
+  // offers them: what an identification from measured PSDs fits. nullptr (the
+  // default) for a model without them. The object belongs to the model and
+  // lives as long as it; its methods may be called concurrently whatever
+  // thread_safety() says.
+  virtual const SpectralModel* spectral() const { return nullptr; }
 
   virtual std::unique_ptr<Model> Clone() const = 0;
 };

@@ -3,8 +3,8 @@
 //
 // `vehicle`: ride, stroke, actuator force/velocity/power, critical speed and
 // ride indices of a passive or locally controlled car on random track (thesis
-// chapter 3, issue 3 contract). `modes`: the modal table below 10 Hz and the
-// critical speed (thesis 2.4, Figure 2.4.2).
+// chapter 3), and output spectra for identification (spectral()). `modes`: the
+// modal table below 10 Hz and the critical speed (thesis 2.4, Figure 2.4.2).
 #pragma once
 
 #include <array>
@@ -20,6 +20,7 @@
 #include "vehicle/frequency_response.h"
 #include "vehicle/lateral_model.h"
 #include "vehicle/pneumatic_car.h"
+#include "vehicle/vehicle_spectra_adapter.h"
 
 namespace railopt::vehicle {
 
@@ -97,15 +98,18 @@ class VehicleModel final : public Model {
                       const EvaluationOptions& options) const override;
   std::unique_ptr<Model> Clone() const override;
 
-  // Exact derivatives (issue 4) for keys control.cv (lb-s/ft) and control.ca
-  // (lb-s^2/ft) of the metrics kGradientMetrics below; true for any
-  // non-empty subset of those two keys. MetricGradients() returns false for
-  // another key or metric, for a passive car or a measured actuator, and when
-  // the evaluation would fail (invalid, unstable, non-finite).
+  // Exact derivatives for keys control.cv (lb-s/ft) and control.ca (lb-s^2/ft)
+  // of the metrics kGradientMetrics below; true for any non-empty subset of
+  // those two keys. MetricGradients() returns false for another key or metric,
+  // for a passive car or a measured actuator, and when the evaluation would
+  // fail (invalid, unstable, non-finite).
   bool MetricGradients(const ParameterSet& parameters, const std::vector<std::string>& keys,
                        const std::vector<std::string>& metrics,
                        std::vector<std::vector<double>>* jacobian) const override;
   bool HasMetricGradients(const std::vector<std::string>& keys) const override;
+
+  // The output PSDs of ComputeVehicleSpectra (vehicle/vehicle_spectra_adapter.h).
+  const SpectralModel* spectral() const override { return &spectra_; }
 
   // The same evaluation on a design struct.
   static Evaluation EvaluateDesign(const VehicleDesign& design, const EvaluationOptions& options);
@@ -122,6 +126,7 @@ class VehicleModel final : public Model {
 
  private:
   ParameterSchema schema_;
+  VehicleSpectraAdapter spectra_;
 };
 
 class ModesModel final : public Model {

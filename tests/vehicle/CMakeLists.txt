@@ -9,3 +9,7 @@ railopt_test(vehicle_real_eigenvalues_test SOURCES real_eigenvalues_test.cc DEPS
 railopt_test(vehicle_eigen_analysis_test SOURCES eigen_analysis_test.cc DEPS railopt_vehicle LABELS unit)
 railopt_test(vehicle_gradient_test SOURCES vehicle_gradient_test.cc DEPS railopt_vehicle LABELS unit)
 railopt_test(vehicle_pneumatic_car_test SOURCES pneumatic_car_test.cc DEPS railopt_vehicle LABELS unit)
+if(TARGET railopt_analytic)
+  railopt_test(vehicle_spectra_adapter_test SOURCES vehicle_spectra_adapter_test.cc
+               DEPS railopt_vehicle railopt_analytic LABELS unit)
+endif()
