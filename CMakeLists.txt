@@ -3,7 +3,8 @@ project(railopt VERSION 0.1.0 LANGUAGES CXX)
 
 # railopt: design engine for active lateral rail-vehicle suspensions.
 # Layers (dependencies point down only; tests/layering_test.sh checks it):
-#   apps/ (CLI)  ->  runner/ (studies, reports)  ->  optim/  ->  src/ (core physics)
+#   apps/ (CLI)  ->  runner/ (studies, reports)  ->  optim/    ->  src/ (core physics)
+#                                                ->  identify/ ->  src/
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -31,6 +32,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(optim)
+add_subdirectory(identify)
 add_subdirectory(runner)
 add_subdirectory(apps)
 

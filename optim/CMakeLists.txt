@@ -8,12 +8,3 @@ railopt_upper_library(railopt_optim
           optimizer.cc ipopt_run.cc pareto.cc nsga2.cc epsilon_constraint.cc
   DEPS railopt_model OpenMP::OpenMP_CXX NLopt::nlopt PkgConfig::IPOPT)
 
-# Parameter identification from measured PSDs (issue 6): Ceres over the vehicle
-# model's output spectra. A separate library so that railopt_optim does not
-# depend on Ceres or on a particular model.
-if(TARGET railopt_vehicle AND TARGET railopt_signal)
-  find_package(Ceres REQUIRED)
-  railopt_upper_library(railopt_identify
-    SOURCES identify.cc
-    DEPS railopt_optim railopt_vehicle railopt_signal Ceres::ceres Boost::headers)
-endif()

@@ -4,11 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <memory>
 #include <set>
 
-#include "optim/identify.h"
+#include "identify/identify.h"
+#include "model/spectral.h"
+#include "runner/model_registry.h"
 #include "runner/toml_util.h"
 #include "signal/csv.h"
 #include "signal/measured_psd.h"
@@ -16,28 +17,34 @@
 namespace railopt::runner {
 namespace {
 
-// The unit of a vehicle output PSD's square root, from its name.
-std::string OutputUnit(const std::string& output) {
-  static const std::map<std::string, std::string> kSpecial = {
-      {"yaw_accel_rad_s2", "rad/s^2"},
-      {"roll_accel_rad_s2", "rad/s^2"},
-      {"front_actuator_velocity_ft_s", "ft/s"},
-      {"rear_actuator_velocity_ft_s", "ft/s"}};
-  const auto special = kSpecial.find(output);
-  if (special != kSpecial.end()) return special->second;
-  const size_t underscore = output.rfind('_');
-  return underscore == std::string::npos ? "" : output.substr(underscore + 1);
+// The model the study's model study names, which must offer output spectra.
+std::unique_ptr<Model> SpectralModelOf(const std::string& path, const toml::table& study,
+                                       const ModelStudy& model_study) {
+  const SourceLocation where = Where(path, *study.get("model"));
+  std::unique_ptr<Model> model = MakeModel(model_study.model_name);
+  if (model == nullptr) {
+    std::string names;
+    for (const auto& name : ModelNames()) names += (names.empty() ? "" : ", ") + name;
+    throw UserError(where, "study.model",
+                    "unknown model '" + model_study.model_name + "' (known: " + names + ")");
+  }
+  if (model->spectral() == nullptr) {
+    throw UserError(where, "study.model",
+                    "an identify study fits a model's output PSDs; the model study names '" +
+                        model_study.model_name + "', which has none");
+  }
+  return model;
 }
 
-optim::SpectralCost ParseCost(const std::string& path, const toml::table& fit) {
-  return GetChoice<optim::SpectralCost>(path, fit, "cost", "fit.", "log-spectral",
-                                        {{"log-spectral", optim::SpectralCost::kLogSpectral},
-                                         {"whittle", optim::SpectralCost::kWhittle}});
+identify::SpectralCost ParseCost(const std::string& path, const toml::table& fit) {
+  return GetChoice<identify::SpectralCost>(path, fit, "cost", "fit.", "log-spectral",
+                                           {{"log-spectral", identify::SpectralCost::kLogSpectral},
+                                            {"whittle", identify::SpectralCost::kWhittle}});
 }
 
 struct PlannedRun {
   ResolvedModel resolved;  // owns the schema the run's ParameterSet points to
-  optim::FitRun run;
+  identify::FitRun run;
 };
 
 }  // namespace
@@ -50,12 +57,7 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
   CheckKeys(path, *study, "study.", {"kind", "model", "name", "description", "set"});
   const ModelStudy model_study =
       LoadModelStudy(RelativeTo(path, GetString(path, *study, "model", "study.", true)));
-  if (model_study.model_name != "vehicle") {
-    throw UserError(
-        Where(path, *study->get("model")), "study.model",
-        "an identify study fits the vehicle model's output PSDs; the model study names '" +
-            model_study.model_name + "'");
-  }
+  const std::unique_ptr<Model> model = SpectralModelOf(path, *study, model_study);
   std::vector<Assignment> common;
   if (const toml::node* set = study->get("set"))
     common = InlineAssignments(path, *set, "study.set");
@@ -84,19 +86,20 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
                       "expected [low, high] in Hz with 0 <= low < high");
     }
   }
-  optim::IdentifyOptions fit_options;
+  identify::IdentifyOptions fit_options;
   fit_options.cost = ParseCost(path, *fit);
   {
-    fit_options.loss = GetChoice<optim::RobustLoss>(path, *fit, "loss", "fit.", "none",
-                                                    {{"none", optim::RobustLoss::kNone},
-                                                     {"huber", optim::RobustLoss::kHuber},
-                                                     {"cauchy", optim::RobustLoss::kCauchy}});
-    fit_options.derivatives = GetChoice<optim::Derivatives>(
-        path, *fit, "derivatives", "fit.", "central",
-        {{"central", optim::Derivatives::kCentral}, {"ridders", optim::Derivatives::kRidders}});
-    fit_options.bin_correlation = GetChoice<optim::BinCorrelation>(
+    fit_options.loss = GetChoice<identify::RobustLoss>(path, *fit, "loss", "fit.", "none",
+                                                       {{"none", identify::RobustLoss::kNone},
+                                                        {"huber", identify::RobustLoss::kHuber},
+                                                        {"cauchy", identify::RobustLoss::kCauchy}});
+    fit_options.derivatives =
+        GetChoice<identify::Derivatives>(path, *fit, "derivatives", "fit.", "central",
+                                         {{"central", identify::Derivatives::kCentral},
+                                          {"ridders", identify::Derivatives::kRidders}});
+    fit_options.bin_correlation = GetChoice<identify::BinCorrelation>(
         path, *fit, "bin_correlation", "fit.", "hann",
-        {{"hann", optim::BinCorrelation::kHann}, {"none", optim::BinCorrelation::kNone}});
+        {{"hann", identify::BinCorrelation::kHann}, {"none", identify::BinCorrelation::kNone}});
   }
   fit_options.loss_scale =
       GetNumber(path, *fit, "loss_scale", "fit.", false, fit_options.loss_scale);
@@ -127,7 +130,7 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
   if (data == nullptr || data->empty()) {
     throw UserError(SourceLocation{path, 0}, "data", "an identify study needs [[data]]");
   }
-  const std::vector<std::string> known_outputs = optim::VehicleSpectralOutputs();
+  const std::vector<SpectralOutput> known_outputs = model->spectral()->Outputs();
   std::vector<PlannedRun> planned;
   planned.reserve(data->size());
   std::set<std::string> run_names;
@@ -171,12 +174,12 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
     const signal::MeasuredPsd psd = signal::ReadMeasuredPsdCsv(file, read);
 
     ResolvedModel resolved = Resolve(model_study, assignments);
-    optim::FitRun fit_run{.name = name,
-                          .base = resolved.parameters,
-                          .frequency_hz = {},
-                          .channels = {},
-                          .edof = psd.edof,
-                          .source = file};
+    identify::FitRun fit_run{.name = name,
+                             .base = resolved.parameters,
+                             .frequency_hz = {},
+                             .channels = {},
+                             .edof = psd.edof,
+                             .source = file};
     PlannedRun plan{std::move(resolved), std::move(fit_run)};
     std::vector<size_t> rows;
     for (size_t k = 0; k < psd.frequency_hz.size(); ++k) {
@@ -198,14 +201,19 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
       if (!output)
         throw UserError(where, context + "channels." + column,
                         "expected a model output name (string)");
-      bool known = false;
-      for (const auto& o : known_outputs) known = known || o == *output;
-      if (!known) {
+      const SpectralOutput* spec = nullptr;
+      for (const auto& o : known_outputs) {
+        if (o.name == *output) {
+          spec = &o;
+          break;
+        }
+      }
+      if (spec == nullptr) {
         std::string list;
-        for (const auto& o : known_outputs) list += (list.empty() ? "" : ", ") + o;
-        throw UserError(
-            where, context + "channels." + column,
-            "the vehicle model has no output PSD '" + *output + "' (known: " + list + ")");
+        for (const auto& o : known_outputs) list += (list.empty() ? "" : ", ") + o.name;
+        throw UserError(where, context + "channels." + column,
+                        "the " + std::string(model->name()) + " model has no output PSD '" +
+                            *output + "' (known: " + list + ")");
       }
       const signal::Channel* channel = psd.Find(column);
       if (channel == nullptr) {
@@ -216,16 +224,16 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
       }
       // Unit: the data column's unit converted to the output's (squared for a PSD).
       std::string error;
-      const auto output_unit = signal::ParseColumnUnit(OutputUnit(*output), &error);
-      RAILOPT_CHECK(output_unit.has_value(), "vehicle output units parse: " + error);
+      const auto output_unit = signal::ParseColumnUnit(spec->unit, &error);
+      RAILOPT_CHECK(output_unit.has_value(), "model output units parse: " + error);
       if (!(channel->column.parsed.dimension == output_unit->dimension)) {
         throw UserError(where, context + "channels." + column,
                         "wrong units: column '" + channel->column.name + "' of " + file +
                             " is in " + channel->column.unit + ", the output '" + *output +
-                            "' in " + OutputUnit(*output));
+                            "' in " + spec->unit);
       }
       const double factor = channel->column.parsed.factor / output_unit->factor;
-      optim::FitChannel fc;
+      identify::FitChannel fc;
       fc.name = column;
       fc.output = *output;
       for (size_t k : rows) {
@@ -243,7 +251,7 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
   }
   // The runs' ParameterSets point to their own resolved model's schema, which
   // `planned` keeps alive until the fit is over.
-  std::vector<optim::FitRun> runs;
+  std::vector<identify::FitRun> runs;
   for (const auto& p : planned) runs.push_back(p.run);
 
   // [[parameters]]
@@ -252,13 +260,13 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
     throw UserError(SourceLocation{path, 0}, "parameters",
                     "an identify study needs [[parameters]]");
   }
-  std::vector<optim::FitParameter> parameters;
+  std::vector<identify::FitParameter> parameters;
   for (size_t i = 0; i < list->size(); ++i) {
     const std::string context = "parameters[" + std::to_string(i) + "].";
     const auto* entry = (*list)[i].as_table();
     if (entry == nullptr) throw UserError(Where(path, (*list)[i]), context, "expected a table");
     CheckKeys(path, *entry, context, {"key", "lower", "upper", "initial", "scale"});
-    optim::FitParameter p;
+    identify::FitParameter p;
     p.key = GetString(path, *entry, "key", context, true);
     p.where = Where(path, *entry->get("key"));
     p.lower = GetNumber(path, *entry, "lower", context, true);
@@ -306,8 +314,8 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
     parameters.push_back(std::move(p));
   }
 
-  const auto model = optim::MakeVehicleSpectralModel();
-  const optim::IdentifySummary summary = optim::Identify(*model, runs, parameters, fit_options);
+  const identify::IdentifySummary summary =
+      identify::Identify(*model->spectral(), runs, parameters, fit_options);
   if (options.show_progress) std::fprintf(stderr, "%s\n", summary.FullReport().c_str());
 
   StudyResult result;
@@ -318,7 +326,7 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
   result.title = GetString(path, *study, "description", "study.", false);
   CaseResult c;
   c.name = "fit";
-  c.model_name = "vehicle";
+  c.model_name = std::string(model->name());
   c.wall_time_s = summary.wall_time_s;
   for (const auto& p : summary.parameters) c.inputs.emplace_back(p.key, p.value);
   Metrics& metrics = c.evaluation.metrics;
@@ -365,10 +373,10 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
          {"channel_residual_correlation",
           r < summary.channel_correlation.size() ? summary.channel_correlation[r] : 0.0}});
   }
-  result.summary = {{"cost", optim::ToString(fit_options.cost)},
-                    {"loss", optim::ToString(fit_options.loss)},
-                    {"derivatives", optim::ToString(fit_options.derivatives)},
-                    {"bin_correlation", optim::ToString(fit_options.bin_correlation)},
+  result.summary = {{"cost", identify::ToString(fit_options.cost)},
+                    {"loss", identify::ToString(fit_options.loss)},
+                    {"derivatives", identify::ToString(fit_options.derivatives)},
+                    {"bin_correlation", identify::ToString(fit_options.bin_correlation)},
                     {"confidence_level", fit_options.confidence_level},
                     {"converged", summary.converged},
                     {"covariance_ok", summary.covariance_ok},

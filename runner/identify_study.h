@@ -1,6 +1,8 @@
-// Study kind "identify" (issue 6, "The fit" and "Contract"): fits parameters of
-// the vehicle model to measured output PSDs of one or more ride-test runs with
-// Ceres (optim/identify.h). The study-file shape is in docs/identification.md:
+// Study kind "identify": fits parameters of a model to measured output PSDs of
+// one or more ride-test runs with Ceres (identify/identify.h). The model is the
+// one the model study names (runner/model_registry.h); it must offer output
+// spectra (Model::spectral(), model/spectral.h), e.g. "vehicle". The study-file
+// shape is in docs/identification.md:
 //
 //   [study]
 //   kind = "identify"
@@ -19,11 +21,14 @@
 //   band_hz = [0.3, 10.0]
 //   cost = "log-spectral"             # or "whittle"
 //
-// Result: one case "fit" whose inputs are the fitted values and whose metrics hold
-// K.std_error (and K.lower_95, K.upper_95) for every key K, final_cost,
-// iterations, reduced_chi_square, condition_number and corr.K1.K2; its tables
-// fit_<run>_<channel> hold frequency_hz, measured, fitted, lower_95, upper_95
-// (chi-square band of the measurement), residual.
+// Result: one case "fit" (model: the model's name) whose inputs are the fitted
+// values and whose metrics hold K.std_error, K.ci_lower and K.ci_upper (the
+// interval at fit.confidence_level, 0.95 by default) for every key K, then
+// final_cost, initial_cost, iterations, model_evaluations, residuals,
+// reduced_chi_square, condition_number and corr.K1.K2 for every pair; its tables
+// fit_<run>_<channel> hold frequency_hz, measured, fitted, measured_lower,
+// measured_upper (the chi-square band of the measurement at the same level) and
+// residual (the standardized residual of the cost).
 #pragma once
 
 #include <string>
@@ -32,8 +37,9 @@
 
 namespace railopt::runner {
 
-// Throws UserError naming the file, line and key for a bad study file, and the
-// file, line and column for bad data, before the fit starts.
+// Throws UserError naming the file, line and key for a bad study file (a model
+// without output spectra: key study.model), and the file, line and column for
+// bad data, before the fit starts.
 StudyResult RunIdentify(const std::string& path, const RunOptions& options);
 
 }  // namespace railopt::runner

@@ -1,9 +1,9 @@
 # Tests live beside their subject by name: tests/pneumatic/orifice_flow_test.cc
 # tests src/pneumatic/orifice_flow.*. Labels: "unit" (fast, default CI suite),
 # "reproduction" (thesis tables), "slow".
-foreach(domain core model analytic ode pneumatic track ride vehicle signal optim runner apps)
+foreach(domain core model analytic ode pneumatic track ride vehicle signal optim identify runner apps)
   if(RAILOPT_ONLY_DOMAINS AND NOT domain IN_LIST RAILOPT_ONLY_DOMAINS
-     AND NOT domain MATCHES "^(optim|runner|apps)$")
+     AND NOT domain MATCHES "^(optim|identify|runner|apps)$")
     continue()
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${domain}/CMakeLists.txt)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Dependencies point one way: src/ (core) <- optim/ <- runner/ <- apps/.
-# Fails if a file includes a header of a layer above its own.
+# Dependencies point one way: src/ (core) <- optim/ <- runner/ <- apps/ and
+# src/ <- identify/ <- runner/; optim/ and identify/ are independent of each
+# other. Fails if a file includes a header of a layer above its own or beside it.
 set -u
 root=${1:-.}
 status=0
@@ -13,8 +14,9 @@ check() {  # check DIR FORBIDDEN_PREFIX...
     fi
   done
 }
-check src optim runner apps
-check optim runner apps
+check src optim identify runner apps
+check optim identify runner apps
+check identify optim runner apps
 check runner apps
 [ $status -eq 0 ] && echo "layering ok"
 exit $status

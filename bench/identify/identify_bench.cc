@@ -1,15 +1,21 @@
 // Fitting five parameters (conicity, k_py, k_px, c_sy, track scale) to two
 // channels (front and rear lateral acceleration) at two speeds (60 and 80 mph),
 // 193 Welch bins each (0.4-10 Hz at 0.05 Hz), from synthetic ride tests
-// (tests/optim/synthetic_ride.h). Issue 6 asks for convergence in under 2 s on
+// (tests/identify/synthetic_ride.h). The target is convergence in under 2 s on
 // one core. Data generation is outside the timed loop.
 #include <benchmark/benchmark.h>
 
-#include "optim/identify.h"
+#include "identify/identify.h"
 #include "synthetic_ride.h"
+#include "vehicle/vehicle_spectra_adapter.h"
 
-namespace railopt::optim {
+namespace railopt::identify {
 namespace {
+
+// The vehicle's output spectra (what VehicleModel::spectral() returns).
+std::unique_ptr<SpectralModel> MakeVehicleSpectralModel() {
+  return std::make_unique<vehicle::VehicleSpectraAdapter>();
+}
 
 const ParameterSchema& Schema() {
   static const ParameterSchema schema = vehicle::VehicleSchema();
@@ -77,6 +83,6 @@ BENCHMARK(BM_IdentifyFiveParametersTwoChannelsTwoSpeeds)
     ->Iterations(3);
 
 }  // namespace
-}  // namespace railopt::optim
+}  // namespace railopt::identify
 
 BENCHMARK_MAIN();

@@ -1,4 +1,4 @@
-// The `identify` study kind (runner/identify_study.h): the issue-6 contract
+// The `identify` study kind (runner/identify_study.h): the contract
 // (inputs = fitted values, metrics K.std_error, final_cost, iterations), the
 // section 2.4 study on its synthetic ride-test data, the generator of that data,
 // and errors naming file/line/key and file/line/column.
@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "../optim/synthetic_ride.h"
+#include "../identify/synthetic_ride.h"
 #include "runner/output.h"
 #include "runner/run.h"
 #include "runner/study_file.h"
@@ -49,7 +49,7 @@ struct RunSpec {
 const RunSpec kRuns[] = {{"ride-test-60mph.csv", 60.0, 60}, {"ride-test-80mph.csv", 80.0, 80}};
 
 // The generator of studies/data/ride-test/: synthetic ride test of the truth at
-// a speed (tests/optim/synthetic_ride.h), thesis Welch processing (0.2 Hz, 20
+// a speed (tests/identify/synthetic_ride.h), thesis Welch processing (0.2 Hz, 20
 // independent Hann segments, nu = 40).
 signal::MeasuredPsd GenerateRun(const RunSpec& spec) {
   const ModelStudy study = LoadModelStudy(kDataDir + "/amcoach.toml");
@@ -251,6 +251,27 @@ TEST(IdentifyStudy, BadStudyFilesNameFileLineAndKey) {
   text.replace(text.find("band_hz = [0.3, 10.0]"), 21, "band_hz = [30.0, 40.0]");
   e = ErrorOf(dir.Write("k.toml", text));
   EXPECT_NE(e.find("fit.band_hz"), std::string::npos) << e;
+}
+
+TEST(IdentifyStudy, AModelWithoutSpectraIsRefusedAtStudyModel) {
+  testing::TempDir dir;
+  // The oscillator is a model (its metrics are rms responses) without output PSDs.
+  const std::string model = dir.Write("oscillator.toml", "[study]\nmodel = \"oscillator\"\n");
+  std::string text = StudyText(kGoodData);
+  const std::string vehicle = kDataDir + "/amcoach.toml";
+  text.replace(text.find(vehicle), vehicle.size(), model);
+  const std::string study = dir.Write("no-spectra.toml", text);
+  try {
+    RunOptions options;
+    options.show_progress = false;
+    RunStudy(study, options);
+    ADD_FAILURE() << "a model without spectra was identified";
+  } catch (const UserError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("no-spectra.toml:3"), std::string::npos) << message;
+    EXPECT_NE(message.find("study.model"), std::string::npos) << message;
+    EXPECT_NE(message.find("oscillator"), std::string::npos) << message;
+  }
 }
 
 TEST(IdentifyStudy, BadDataNamesFileLineAndColumn) {

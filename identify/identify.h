@@ -1,7 +1,8 @@
-// Parameter identification from measured output PSDs (issue 6, "The fit"):
-// Ceres fits model parameters (any numeric key of a model schema) to one-sided
-// PSDs of several channels in several runs (speeds) jointly, with shared
-// parameters. docs/identification.md gives the method and its reasons.
+// Parameter identification from measured output PSDs: Ceres fits model
+// parameters (any numeric key of a model schema) to one-sided PSDs of several
+// channels in several runs (speeds) jointly, with shared parameters, through a
+// model's output spectra (SpectralModel, model/spectral.h: Model::spectral()).
+// docs/identification.md gives the method and its reasons.
 //
 // Cost (per bin k of channel c in run r, measured S^_k with nu degrees of freedom,
 // model S_k(theta)); S^_k nu / S_k is chi-square with nu dof for a Gaussian process:
@@ -14,10 +15,10 @@
 //  - kWhittle: the Whittle (chi-square) likelihood as signed deviance residuals
 //      r_k = sign(x - 1) sqrt(nu (x - ln x - 1)),  x = S^_k / S_k,
 //    so that 1/2 sum r_k^2 is the negative log-likelihood up to a constant.
-// Derivatives: numeric, through Ceres (central differences or Ridders). The
-// vehicle model is not templated on a scalar type (it solves complex 15x15
-// systems and an eigenvalue problem with Eigen on double), so Ceres' Jets cannot
-// pass through it.
+// Derivatives: numeric, through Ceres (central differences or Ridders). A
+// SpectralModel computes on double (the vehicle solves complex 15x15 systems and
+// an eigenvalue problem with Eigen on double), so Ceres' Jets cannot pass
+// through it.
 // Parameters are fitted in scaled coordinates: log for a positive lower bound
 // (stiffnesses, conicity, scales: relative steps, symmetric in ratio), linear
 // normalized by the bound width otherwise.
@@ -27,43 +28,21 @@
 // through the common track input, the reported covariance is the sandwich
 // B (J^T R J) B with that correlation R (docs/identification.md, "Covariance").
 //
-// Thread safety: Identify() is reentrant; the SpectralModel must be callable
-// concurrently (const), since runs are evaluated on `threads` threads.
+// Thread safety: Identify() is reentrant; it calls the SpectralModel
+// concurrently (its methods are const and must allow that, model/spectral.h),
+// since runs are evaluated on `threads` threads.
 #pragma once
 
 #include <Eigen/Dense>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/error.h"
 #include "model/model.h"
 #include "model/parameter.h"
+#include "model/spectral.h"
 
-namespace railopt::optim {
-
-// The model side of an identification: output PSDs (one-sided, unit^2/Hz, in the
-// unit each output name ends with) at given frequencies for a parameter set.
-class SpectralModel {
- public:
-  virtual ~SpectralModel() = default;
-  // Throws UserError for an output name the model does not have.
-  virtual void CheckOutputs(const std::vector<std::string>& outputs) const = 0;
-  // psd->at(i) receives outputs[i] on f_hz. A numerical failure (unstable design)
-  // is a status with *reason set, never an exception. Must be safe to call
-  // concurrently.
-  virtual EvaluationStatus Compute(const ParameterSet& parameters, const std::vector<double>& f_hz,
-                                   const std::vector<std::string>& outputs,
-                                   std::vector<std::vector<double>>* psd,
-                                   std::string* reason) const = 0;
-};
-
-// The vehicle model (src/vehicle) as a SpectralModel: DesignFromParameters, then
-// ComputeVehicleSpectra. Outputs: front_accel_g, rear_accel_g, cg_accel_g,
-// yaw_accel_rad_s2, roll_accel_rad_s2, front_stroke_in, rear_stroke_in,
-// front/rear_actuator_force_lb, front/rear_actuator_velocity_ft_s.
-std::unique_ptr<SpectralModel> MakeVehicleSpectralModel();
-std::vector<std::string> VehicleSpectralOutputs();
+namespace railopt::identify {
 
 enum class SpectralCost { kLogSpectral, kWhittle };
 enum class RobustLoss { kNone, kHuber, kCauchy };
@@ -207,4 +186,4 @@ IdentifySummary Identify(const SpectralModel& model, const std::vector<FitRun>& 
                          const std::vector<FitParameter>& parameters,
                          const IdentifyOptions& options);
 
-}  // namespace railopt::optim
+}  // namespace railopt::identify

@@ -1,7 +1,7 @@
-// Tests of optim/identify.h: exact-data recovery, the synthetic ride tests'
-// coverage of the reported 95 % intervals (issue 6 "Checks"), robust loss,
-// identifiability warnings and input errors.
-#include "optim/identify.h"
+// Tests of identify/identify.h: exact-data recovery, the synthetic ride tests'
+// coverage of the reported 95 % intervals, robust loss, identifiability warnings
+// and input errors.
+#include "identify/identify.h"
 
 #include <gtest/gtest.h>
 
@@ -16,9 +16,15 @@
 
 #include "synthetic_ride.h"
 #include "vehicle/vehicle_model.h"
+#include "vehicle/vehicle_spectra_adapter.h"
 
-namespace railopt::optim {
+namespace railopt::identify {
 namespace {
+
+// The vehicle's output spectra (what VehicleModel::spectral() returns).
+std::unique_ptr<SpectralModel> MakeVehicleSpectralModel() {
+  return std::make_unique<vehicle::VehicleSpectraAdapter>();
+}
 
 const ParameterSchema& Schema() {
   static const ParameterSchema schema = vehicle::VehicleSchema();
@@ -304,4 +310,4 @@ TEST(IdentifyTest, HuberLossResistsAnOutlierBin) {
 #endif  // RAILOPT_IDENTIFY_SLOW_TESTS
 
 }  // namespace
-}  // namespace railopt::optim
+}  // namespace railopt::identify

@@ -1,4 +1,4 @@
-#include "optim/identify.h"
+#include "identify/identify.h"
 
 #include <ceres/ceres.h>
 #include <algorithm>
@@ -15,81 +15,11 @@
 #include <sstream>
 
 #include "signal/welch.h"
-#include "vehicle/vehicle_model.h"
 
-namespace railopt::optim {
+namespace railopt::identify {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// ------------------------------------------------------------ vehicle outputs
-
-using SpectrumMember = std::vector<double> vehicle::VehicleSpectra::*;
-struct OutputEntry {
-  const char* name;
-  SpectrumMember member;
-};
-const OutputEntry kVehicleOutputs[] = {
-    {"front_accel_g", &vehicle::VehicleSpectra::front_accel_g},
-    {"rear_accel_g", &vehicle::VehicleSpectra::rear_accel_g},
-    {"cg_accel_g", &vehicle::VehicleSpectra::cg_accel_g},
-    {"yaw_accel_rad_s2", &vehicle::VehicleSpectra::yaw_accel_rad_s2},
-    {"roll_accel_rad_s2", &vehicle::VehicleSpectra::roll_accel_rad_s2},
-    {"front_stroke_in", &vehicle::VehicleSpectra::front_stroke_in},
-    {"rear_stroke_in", &vehicle::VehicleSpectra::rear_stroke_in},
-    {"front_actuator_force_lb", &vehicle::VehicleSpectra::front_actuator_force_lb},
-    {"rear_actuator_force_lb", &vehicle::VehicleSpectra::rear_actuator_force_lb},
-    {"front_actuator_velocity_ft_s", &vehicle::VehicleSpectra::front_actuator_velocity_ft_s},
-    {"rear_actuator_velocity_ft_s", &vehicle::VehicleSpectra::rear_actuator_velocity_ft_s},
-};
-
-const OutputEntry* FindOutput(const std::string& name) {
-  for (const auto& entry : kVehicleOutputs) {
-    if (name == entry.name) return &entry;
-  }
-  return nullptr;
-}
-
-class VehicleSpectralModel final : public SpectralModel {
- public:
-  void CheckOutputs(const std::vector<std::string>& outputs) const override {
-    for (const auto& name : outputs) {
-      if (FindOutput(name) == nullptr) {
-        std::string known;
-        for (const auto& entry : kVehicleOutputs)
-          known += std::string(known.empty() ? "" : ", ") + entry.name;
-        throw UserError("the vehicle model has no output PSD '" + name + "' (known: " + known +
-                        ")");
-      }
-    }
-  }
-
-  EvaluationStatus Compute(const ParameterSet& parameters, const std::vector<double>& f_hz,
-                           const std::vector<std::string>& outputs,
-                           std::vector<std::vector<double>>* psd,
-                           std::string* reason) const override {
-    vehicle::VehicleDesign design;
-    try {
-      design = vehicle::DesignFromParameters(parameters);
-    } catch (const UserError& e) {
-      *reason = e.what();
-      return EvaluationStatus::kInfeasibleDesign;
-    }
-    design.compute_critical_speed = false;  // not needed for spectra: keeps evaluations cheap
-    vehicle::VehicleSpectra spectra = vehicle::ComputeVehicleSpectra(design, f_hz);
-    if (spectra.status != EvaluationStatus::kOk) {
-      *reason = spectra.reason;
-      return spectra.status;
-    }
-    psd->resize(outputs.size());
-    for (size_t i = 0; i < outputs.size(); ++i) {
-      const OutputEntry* entry = FindOutput(outputs[i]);
-      RAILOPT_CHECK(entry != nullptr, "output checked before the fit");
-      (*psd)[i] = std::move(spectra.*(entry->member));
-    }
-    return EvaluationStatus::kOk;
-  }
-};
 
 // ------------------------------------------------------------ coordinates
 
@@ -400,16 +330,6 @@ Eigen::MatrixXd DenseJacobian(const ceres::CRSMatrix& crs) {
 }
 
 }  // namespace
-
-std::unique_ptr<SpectralModel> MakeVehicleSpectralModel() {
-  return std::make_unique<VehicleSpectralModel>();
-}
-
-std::vector<std::string> VehicleSpectralOutputs() {
-  std::vector<std::string> names;
-  for (const auto& entry : kVehicleOutputs) names.emplace_back(entry.name);
-  return names;
-}
 
 const char* ToString(SpectralCost cost) {
   return cost == SpectralCost::kLogSpectral ? "log-spectral" : "whittle";
@@ -849,4 +769,4 @@ std::string IdentifySummary::FullReport() const {
   return out.str();
 }
 
-}  // namespace railopt::optim
+}  // namespace railopt::identify
