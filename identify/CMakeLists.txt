@@ -5,6 +5,7 @@
 if(TARGET railopt_vehicle AND TARGET railopt_signal)
   find_package(Ceres REQUIRED)
   railopt_upper_library(railopt_identify
-    SOURCES identify.cc
+    SOURCES identify.cc identify_inputs.cc identify_setup.cc identify_solve.cc
+            identify_covariance.cc identify_diagnostics.cc identify_report.cc
     DEPS railopt_model railopt_signal Ceres::ceres Boost::headers)
 endif()
