@@ -2,6 +2,9 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <atomic>
+
 namespace railopt::optim {
 
 int ResolveThreads(int requested) { return requested > 0 ? requested : omp_get_num_procs(); }
@@ -35,12 +38,27 @@ std::vector<FitnessResult> BatchEvaluator::Evaluate(
   const bool nested = omp_in_parallel() != 0;
   const int outer_thread = omp_get_thread_num();
   const int threads = nested ? 1 : std::min(threads_, std::max(n, 1));
+  // Once one thread has seen the stop request, every point not yet started is
+  // skipped (the request is not asked again).
+  std::atomic<bool> stopped{false};
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (int i = 0; i < n; ++i) {
     const int thread = nested ? outer_thread : omp_get_thread_num();
-    results[static_cast<size_t>(i)] = ForThread(thread).Fitness(points[static_cast<size_t>(i)]);
+    const Problem& instance = ForThread(thread);
+    FitnessResult& result = results[static_cast<size_t>(i)];
+    if (stopped.load(std::memory_order_relaxed) || instance.ShouldStop()) {
+      stopped.store(true, std::memory_order_relaxed);
+      result = FitnessResult::NotEvaluated();
+      continue;
+    }
+    result = instance.Fitness(points[static_cast<size_t>(i)]);
   }
   return results;
+}
+
+bool BatchEvaluator::AnySkipped(const std::vector<FitnessResult>& results) {
+  return std::any_of(results.begin(), results.end(),
+                     [](const FitnessResult& r) { return !r.evaluated; });
 }
 
 }  // namespace railopt::optim

@@ -3,6 +3,11 @@
 // thread safety: shares a kConstant problem, clones a kBasic one per thread, and
 // runs a kNone one on a single thread. No locks on the hot path; results are in
 // input order, so they are identical for 1 and N threads.
+//
+// Before each point it asks the problem's ShouldStop(); from the first true on
+// it evaluates no further point of the batch and returns
+// FitnessResult::NotEvaluated() (evaluated = false) for each point it skipped.
+// Points already running finish.
 #pragma once
 
 #include <memory>
@@ -18,6 +23,8 @@ class BatchEvaluator {
   BatchEvaluator(const Problem& problem, int threads);
 
   std::vector<FitnessResult> Evaluate(const std::vector<std::vector<double>>& points) const;
+  // True when `results` holds a point skipped on a stop request.
+  static bool AnySkipped(const std::vector<FitnessResult>& results);
 
   int threads() const { return threads_; }
   // The instance a given thread should use (the shared problem or its clone).

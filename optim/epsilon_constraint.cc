@@ -56,6 +56,7 @@ class EpsilonSubproblem final : public Problem {
   std::unique_ptr<Problem> Clone() const override {
     return std::make_unique<EpsilonSubproblem>(inner_, inner_.Clone(), minimized_, bounds_);
   }
+  bool ShouldStop() const override { return inner_.ShouldStop(); }
 
  private:
   std::unique_ptr<Problem> owned_;
@@ -71,7 +72,19 @@ struct Run {
   OptimizationSummary summary;
 };
 
-// Solves every run in `runs`, in parallel where the solver allows it.
+// The summary of a run a stop request kept from starting: nothing evaluated.
+OptimizationSummary NotStarted(const OptimizerOptions& options) {
+  OptimizationSummary summary;
+  summary.algorithm = options.algorithm;
+  summary.termination = TerminationType::kNoFeasiblePoint;
+  summary.message = "not started: stopped on request";
+  summary.best = FitnessResult::NotEvaluated();
+  summary.stopped = true;
+  return summary;
+}
+
+// Solves every run in `runs`, in parallel where the solver allows it; a run
+// not yet started when the problem asks to stop is skipped (NotStarted).
 void SolveAll(const Problem& problem, const EpsilonConstraintOptions& options, int budget,
               int first_seed_index, std::vector<Run>* runs) {
   const bool ipopt = options.subproblem.algorithm == "ipopt";
@@ -98,8 +111,16 @@ void SolveAll(const Problem& problem, const EpsilonConstraintOptions& options, i
     sub.max_evaluations = budget;
     sub.seed = options.subproblem.seed + static_cast<std::uint64_t>(first_seed_index + j);
     sub.threads = parallel ? 1 : threads;
-    run.summary = Minimize(subproblem, sub);
+    if (subproblem.ShouldStop()) {
+      run.summary = NotStarted(sub);
+    } else {
+      run.summary = Minimize(subproblem, sub);
+    }
   }
+}
+
+bool AnyStopped(const std::vector<Run>& runs) {
+  return std::any_of(runs.begin(), runs.end(), [](const Run& r) { return r.summary.stopped; });
 }
 
 // The problem's own evaluation of a run's best point: the eps constraints
@@ -108,6 +129,88 @@ FitnessResult Original(const FitnessResult& best, size_t constraint_count) {
   FitnessResult r = best;
   if (r.ok) r.constraints.resize(constraint_count);
   return r;
+}
+
+// The payoff table's range of each objective over the anchors' best points;
+// ok = false when an anchor found no feasible point (or was stopped first).
+struct Payoff {
+  bool ok = true;
+  std::vector<double> low, high;
+};
+
+Payoff PayoffTable(const std::vector<Run>& anchors, size_t own_constraints, double tolerance) {
+  const size_t m = anchors.size();
+  Payoff payoff;
+  payoff.low.assign(m, std::numeric_limits<double>::infinity());
+  payoff.high.assign(m, -std::numeric_limits<double>::infinity());
+  for (const Run& run : anchors) {
+    const FitnessResult& best = run.summary.best;
+    if (!best.ok || !Original(best, own_constraints).Feasible(tolerance)) {
+      payoff.ok = false;
+      continue;
+    }
+    for (size_t k = 0; k < m; ++k) {
+      payoff.low[k] = std::min(payoff.low[k], best.objectives[k]);
+      payoff.high[k] = std::max(payoff.high[k], best.objectives[k]);
+    }
+  }
+  return payoff;
+}
+
+// The subproblems: minimize objective 1 under one eps level per objective
+// 2..m, levels spanning the payoff range, endpoints included.
+std::vector<Run> EpsilonGrid(const Payoff& payoff, size_t m, size_t levels) {
+  const size_t grid = m == 2 ? levels : levels * levels;
+  std::vector<Run> subproblems;
+  for (size_t cell = 0; cell < grid; ++cell) {
+    Run run;
+    run.minimized = 0;
+    size_t rest = cell;
+    for (size_t k = 1; k < m; ++k) {
+      const double t = static_cast<double>(rest % levels) / static_cast<double>(levels - 1);
+      rest /= levels;
+      const double range = payoff.high[k] - payoff.low[k];
+      run.bounds.push_back({k, payoff.low[k] + t * range, range > 0.0 ? range : 1.0});
+    }
+    subproblems.push_back(std::move(run));
+  }
+  return subproblems;
+}
+
+// The best points that make the front, with the problem's own evaluation.
+struct FrontRuns {
+  std::vector<std::vector<double>> points;
+  std::vector<FitnessResult> results;
+  int unattainable = 0;  // subproblems with no feasible point for their eps levels
+  int finished = 0;      // runs that ended without a stop request
+};
+
+// Gathers the runs' best points and adds their evaluations to *summary; sets
+// summary->generations to the subproblems that finished.
+FrontRuns CollectFront(const std::vector<Run>& anchors, const std::vector<Run>& subproblems,
+                       size_t own_constraints, ParetoSummary* summary) {
+  FrontRuns front;
+  // A subproblem whose eps box is empty (with 3 objectives many grid cells ask
+  // for an unattainable pair of levels) returns its least-violating point,
+  // which need not be Pareto-optimal: only subproblems that met their eps
+  // constraints contribute. Anchors always do. A run stopped before its first
+  // evaluation has no point.
+  for (const auto* runs : {&anchors, &subproblems}) {
+    for (const Run& run : *runs) {
+      summary->evaluations += run.summary.evaluations;
+      summary->failed_evaluations += run.summary.failed_evaluations;
+      if (!run.summary.stopped) ++front.finished;
+      if (runs == &subproblems && !run.summary.stopped) ++summary->generations;
+      if (run.summary.best_x.empty() || !run.summary.best.evaluated) continue;
+      if (!run.bounds.empty() && !run.summary.found_feasible) {
+        ++front.unattainable;
+        continue;
+      }
+      front.points.push_back(run.summary.best_x);
+      front.results.push_back(Original(run.summary.best, own_constraints));
+    }
+  }
+  return front;
 }
 
 }  // namespace
@@ -160,72 +263,35 @@ ParetoSummary MinimizeEpsilonConstraint(const Problem& problem,
   std::vector<Run> anchors(m);
   for (size_t k = 0; k < m; ++k) anchors[k].minimized = k;
   SolveAll(problem, options, budget, 0, &anchors);
-  std::vector<double> low(m, std::numeric_limits<double>::infinity());
-  std::vector<double> high(m, -std::numeric_limits<double>::infinity());
-  bool anchors_ok = true;
-  for (const Run& run : anchors) {
-    const FitnessResult& best = run.summary.best;
-    if (!best.ok || !Original(best, own_constraints).Feasible(tolerance)) {
-      anchors_ok = false;
-      continue;
-    }
-    for (size_t k = 0; k < m; ++k) {
-      low[k] = std::min(low[k], best.objectives[k]);
-      high[k] = std::max(high[k], best.objectives[k]);
-    }
-  }
+  Payoff payoff = PayoffTable(anchors, own_constraints, tolerance);
 
-  // 2. The eps grid over objectives 2..m, payoff range endpoints included.
+  // 2. The eps grid over objectives 2..m (no grid once a stop request came).
   std::vector<Run> subproblems;
-  if (anchors_ok) {
-    for (size_t cell = 0; cell < grid; ++cell) {
-      Run run;
-      run.minimized = 0;
-      size_t rest = cell;
-      for (size_t k = 1; k < m; ++k) {
-        const double t = static_cast<double>(rest % levels) / static_cast<double>(levels - 1);
-        rest /= levels;
-        const double range = high[k] - low[k];
-        run.bounds.push_back({k, low[k] + t * range, range > 0.0 ? range : 1.0});
-      }
-      subproblems.push_back(std::move(run));
-    }
+  const bool stopped_in_anchors = AnyStopped(anchors);
+  if (payoff.ok && !stopped_in_anchors) {
+    subproblems = EpsilonGrid(payoff, m, levels);
     SolveAll(problem, options, budget, static_cast<int>(m), &subproblems);
   }
+  const bool stopped = stopped_in_anchors || AnyStopped(subproblems);
 
   // 3. The front: non-dominated set of every run's best point.
-  std::vector<std::vector<double>> points;
-  std::vector<FitnessResult> results;
-  // A subproblem whose eps box is empty (with 3 objectives many grid cells ask
-  // for an unattainable pair of levels) returns its least-violating point,
-  // which need not be Pareto-optimal: only subproblems that met their eps
-  // constraints contribute. Anchors always do.
-  int unattainable = 0;
-  for (const auto* runs : {&anchors, &subproblems}) {
-    for (const Run& run : *runs) {
-      summary.evaluations += run.summary.evaluations;
-      summary.failed_evaluations += run.summary.failed_evaluations;
-      if (run.summary.best_x.empty()) continue;
-      if (!run.bounds.empty() && !run.summary.found_feasible) {
-        ++unattainable;
-        continue;
-      }
-      points.push_back(run.summary.best_x);
-      results.push_back(Original(run.summary.best, own_constraints));
-    }
-  }
-  summary.generations = static_cast<int>(subproblems.size());
-  summary.SetFront(ParetoFront::FromEvaluations(points, results, tolerance));
+  const FrontRuns runs = CollectFront(anchors, subproblems, own_constraints, &summary);
+  summary.SetFront(ParetoFront::FromEvaluations(runs.points, runs.results, tolerance));
   std::ostringstream message;
   if (!summary.front.feasible) {
     summary.termination = ParetoTermination::kNoFeasiblePoint;
     message << "no feasible design found";
+    if (stopped) message << " before the stop request";
+  } else if (stopped) {
+    summary.termination = ParetoTermination::kStopped;
+    message << "stopped on request after " << runs.finished << " of " << m + grid << " runs";
   } else {
     summary.termination = ParetoTermination::kCompleted;
-    message << m << " anchor runs and " << subproblems.size() << " subproblems (" << unattainable
-            << " with no feasible point for their eps levels)";
+    message << m << " anchor runs and " << subproblems.size() << " subproblems ("
+            << runs.unattainable << " with no feasible point for their eps levels)";
   }
-  if (!anchors_ok) message << "; an anchor run found no feasible point, so no eps grid was built";
+  if (!payoff.ok && !stopped_in_anchors)
+    message << "; an anchor run found no feasible point, so no eps grid was built";
   message << "; " << budget << " evaluations per run";
   summary.message = message.str();
   summary.wall_time_s =

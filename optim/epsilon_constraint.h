@@ -40,7 +40,10 @@ struct EpsilonConstraintOptions {
 // Throws UserError for invalid options, a problem without 2 or 3 objectives,
 // or a reference point of the wrong size. The front is the non-dominated set
 // of the anchor and subproblem solutions (feasible for the problem's own
-// constraints); `generations` counts the subproblems solved.
+// constraints); `generations` counts the subproblems solved. A stop request
+// (Problem::ShouldStop()) ends the runs in progress, starts no other one and
+// builds no eps grid if it came during the anchor runs: the front is that of
+// the points evaluated so far, the termination kStopped.
 ParetoSummary MinimizeEpsilonConstraint(const Problem& problem,
                                         const EpsilonConstraintOptions& options);
 

@@ -14,7 +14,9 @@ using Ipopt::Index;
 using Ipopt::Number;
 
 // min f(z) s.t. g(z) <= 0, 0 <= z <= 1. Failed evaluations return false, which
-// makes Ipopt cut its step back: a failed point is avoided, not fatal.
+// makes Ipopt cut its step back: a failed point is avoided, not fatal. Once the
+// run is stopped every evaluation returns false without evaluating, and the
+// next intermediate callback ends the run.
 class UnitBoxNlp final : public Ipopt::TNLP {
  public:
   UnitBoxNlp(RunContext* context, std::vector<double> z0, size_t inequalities, size_t equalities)
@@ -69,6 +71,7 @@ class UnitBoxNlp final : public Ipopt::TNLP {
     const auto gradient = context_->ObjectiveGradient(z, [](const FitnessResult& r) {
       return r.ok ? r.objective : std::numeric_limits<double>::quiet_NaN();
     });
+    if (context_->stopped()) return false;  // the stencil was cut short
     for (Index i = 0; i < n; ++i) {
       grad_f[i] = gradient[static_cast<size_t>(i)];
       if (!std::isfinite(grad_f[i])) return false;
@@ -97,6 +100,7 @@ class UnitBoxNlp final : public Ipopt::TNLP {
     if (!context_->Evaluate(z).ok) return false;
     auto jacobian = context_->ConstraintJacobian(z);
     for (auto& row : context_->EqualityJacobian(z)) jacobian.push_back(std::move(row));
+    if (context_->stopped()) return false;
     Index k = 0;
     for (Index i = 0; i < m; ++i) {
       for (Index j = 0; j < n; ++j, ++k) {
@@ -109,7 +113,9 @@ class UnitBoxNlp final : public Ipopt::TNLP {
   bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
                              Number, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
-    return !context_->BudgetExhausted();  // false stops Ipopt: budget exhausted
+    // false stops Ipopt (User_Requested_Stop): the budget is spent, or the
+    // problem asks the run to stop.
+    return !context_->BudgetExhausted() && !context_->StopRequested();
   }
   void finalize_solution(Ipopt::SolverReturn, Index, const Number*, const Number*, const Number*,
                          Index, const Number*, const Number*, Number, const Ipopt::IpoptData*,
@@ -170,9 +176,12 @@ StartSummary RunIpopt(const Problem& instance, const std::vector<double>& lower,
   StartSummary summary;
   summary.index = start_index;
   Ipopt::ApplicationReturnStatus status = app->Initialize();
-  if (status == Ipopt::Solve_Succeeded) {
+  if (context.StopRequested()) {
+    summary.result = "stopped";  // not started
+  } else if (status == Ipopt::Solve_Succeeded) {
     status = app->OptimizeTNLP(nlp);
-    summary.result = StatusName(status);
+    // However Ipopt reacted to the skipped points, the stop request ended the run.
+    summary.result = context.stopped() ? "stopped" : StatusName(status);
   } else {
     summary.result = "ipopt-initialization-failed";
   }

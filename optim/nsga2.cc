@@ -192,6 +192,140 @@ std::vector<std::vector<double>> Offspring(const std::vector<Individual>& parent
   return children;
 }
 
+// `pool` with the evaluated points of a batch appended (points skipped on a
+// stop request are left out).
+std::vector<Individual> Join(std::vector<Individual> pool, std::vector<std::vector<double>> units,
+                             std::vector<FitnessResult> results) {
+  pool.reserve(pool.size() + units.size());
+  for (size_t i = 0; i < units.size(); ++i) {
+    if (!results[i].evaluated) continue;
+    Individual member;
+    member.u = std::move(units[i]);
+    member.fitness = std::move(results[i]);
+    pool.push_back(std::move(member));
+  }
+  return pool;
+}
+
+// A design's exact bits (problem coordinates): what reuse_repeated_designs
+// compares.
+std::string KeyOf(const std::vector<double>& x) {
+  return std::string(reinterpret_cast<const char*>(x.data()), x.size() * sizeof(double));
+}
+
+// Evaluates the generations of one run as batches, answers repeated designs
+// from their first evaluation, counts evaluations into the summary and keeps
+// the archive of every evaluation (Nsga2Options::archive).
+class GenerationEvaluator {
+ public:
+  GenerationEvaluator(const Problem& problem, const Nsga2Options& options, ParetoSummary* summary)
+      : options_(options),
+        evaluator_(problem, options.threads),
+        lower_(problem.lower_bounds()),
+        upper_(problem.upper_bounds()),
+        objectives_(problem.objective_count()),
+        summary_(summary) {
+    RAILOPT_CHECK(lower_.size() == problem.dimension() && upper_.size() == problem.dimension(),
+                  "bounds of the wrong size");
+  }
+
+  std::vector<double> ToProblem(const std::vector<double>& u) const {
+    std::vector<double> x(u.size());
+    for (size_t i = 0; i < u.size(); ++i) x[i] = lower_[i] + u[i] * (upper_[i] - lower_[i]);
+    return x;
+  }
+
+  // One generation's points (unit box), in order. A child that repeats one of
+  // `parents` (or an earlier child of this batch) takes that result; the rest
+  // are computed as one batch. Points skipped on a stop request come back with
+  // evaluated = false and are not counted.
+  std::vector<FitnessResult> Evaluate(const std::vector<std::vector<double>>& units,
+                                      const std::vector<Individual>& parents);
+
+  ParetoFront ArchiveFront() const {
+    return ParetoFront::FromEvaluations(archive_points_, archive_results_,
+                                        options_.constraint_tolerance);
+  }
+  ParetoFront FrontOf(const std::vector<Individual>& members) const {
+    std::vector<std::vector<double>> xs;
+    std::vector<FitnessResult> results;
+    for (const auto& member : members) {
+      xs.push_back(ToProblem(member.u));
+      results.push_back(member.fitness);
+    }
+    return ParetoFront::FromEvaluations(xs, results, options_.constraint_tolerance);
+  }
+
+ private:
+  const Nsga2Options& options_;
+  const BatchEvaluator evaluator_;
+  std::vector<double> lower_, upper_;
+  size_t objectives_;
+  ParetoSummary* summary_;
+  std::vector<std::vector<double>> archive_points_;
+  std::vector<FitnessResult> archive_results_;
+};
+
+std::vector<FitnessResult> GenerationEvaluator::Evaluate(
+    const std::vector<std::vector<double>>& units, const std::vector<Individual>& parents) {
+  std::vector<std::vector<double>> xs;
+  xs.reserve(units.size());
+  for (const auto& u : units) xs.push_back(ToProblem(u));
+  std::vector<FitnessResult> results(units.size());
+  std::vector<size_t> computed_slots;                   // not repeats
+  std::vector<std::pair<size_t, size_t>> repeats;       // (slot, slot it repeats)
+  std::unordered_map<std::string, size_t> batch_first;  // key -> first slot
+  // A child repeats a design when crossover and mutation both left a parent
+  // as it was, so the parents' designs are the ones to look in.
+  std::unordered_map<std::string, const FitnessResult*> parent_result;
+  if (options_.reuse_repeated_designs) {
+    parent_result.reserve(parents.size());
+    batch_first.reserve(units.size());
+    for (const Individual& parent : parents)
+      parent_result.emplace(KeyOf(ToProblem(parent.u)), &parent.fitness);
+  }
+  for (size_t j = 0; j < units.size(); ++j) {
+    if (options_.reuse_repeated_designs) {
+      std::string key = KeyOf(xs[j]);
+      if (const auto it = parent_result.find(key); it != parent_result.end()) {
+        results[j] = *it->second;
+        ++summary_->repeated_evaluations;
+        continue;
+      }
+      if (const auto [it, inserted] = batch_first.emplace(std::move(key), j); !inserted) {
+        repeats.emplace_back(j, it->second);
+        continue;
+      }
+    }
+    computed_slots.push_back(j);
+  }
+  std::vector<std::vector<double>> points;
+  points.reserve(computed_slots.size());
+  for (size_t slot : computed_slots) points.push_back(xs[slot]);
+  auto computed = evaluator_.Evaluate(points);
+  for (size_t f = 0; f < computed.size(); ++f) {
+    if (computed[f].ok) {
+      RAILOPT_CHECK(computed[f].objectives.size() == objectives_,
+                    "a multi-objective problem must fill objective_count() objectives");
+    }
+    results[computed_slots[f]] = std::move(computed[f]);
+  }
+  for (const auto& [slot, first] : repeats) {
+    results[slot] = results[first];
+    if (results[slot].evaluated) ++summary_->repeated_evaluations;
+  }
+  for (size_t j = 0; j < results.size(); ++j) {
+    if (!results[j].evaluated) continue;
+    ++summary_->evaluations;
+    if (!results[j].ok) ++summary_->failed_evaluations;
+    if (options_.archive) {
+      archive_points_.push_back(xs[j]);
+      archive_results_.push_back(results[j]);
+    }
+  }
+  return results;
+}
+
 }  // namespace
 
 bool Nsga2Options::IsValid(std::string* error) const {
@@ -225,8 +359,8 @@ bool Nsga2Options::IsValid(std::string* error) const {
   return true;
 }
 
-Nsga2::Nsga2(const Problem& problem, Nsga2Options options, EvaluationRecord record)
-    : problem_(problem), options_(std::move(options)), record_(std::move(record)) {
+Nsga2::Nsga2(const Problem& problem, Nsga2Options options)
+    : problem_(problem), options_(std::move(options)) {
   std::string error;
   if (!options_.IsValid(&error)) throw UserError(SourceLocation{}, "optimizer", error);
   if (problem_.objective_count() < 2) {
@@ -236,198 +370,50 @@ Nsga2::Nsga2(const Problem& problem, Nsga2Options options, EvaluationRecord reco
   }
   error = CheckReferencePoint(options_.reference_point, problem_.objective_count());
   if (!error.empty()) throw UserError(SourceLocation{}, "reference_point", error);
-  if (record_.points.size() != record_.results.size()) {
-    throw UserError("resume record: " + std::to_string(record_.points.size()) + " points but " +
-                    std::to_string(record_.results.size()) + " results");
-  }
-  for (size_t k = 0; k < record_.results.size(); ++k) {
-    const FitnessResult& r = record_.results[k];
-    if (r.ok && r.objectives.size() != problem_.objective_count()) {
-      throw UserError("resume record: evaluation " + std::to_string(k) + " has " +
-                      std::to_string(r.objectives.size()) + " objectives, the study has " +
-                      std::to_string(problem_.objective_count()));
-    }
-  }
 }
 
 ParetoSummary Nsga2::Run() {
   const auto start_time = std::chrono::steady_clock::now();
   const size_t n = problem_.dimension();
-  const size_t m = problem_.objective_count();
-  const auto lower = problem_.lower_bounds();
-  const auto upper = problem_.upper_bounds();
-  RAILOPT_CHECK(lower.size() == n && upper.size() == n, "bounds of the wrong size");
   const size_t population = static_cast<size_t>(options_.population);
   const int generations = options_.max_evaluations / options_.population;
   const double mutation = options_.mutation_probability > 0.0
                               ? options_.mutation_probability
                               : 1.0 / static_cast<double>(std::max<size_t>(n, 1));
-  const BatchEvaluator evaluator(problem_, options_.threads);
-
-  auto to_problem = [&](const std::vector<double>& u) {
-    std::vector<double> x(n);
-    for (size_t i = 0; i < n; ++i) x[i] = lower[i] + u[i] * (upper[i] - lower[i]);
-    return x;
-  };
-
   ParetoSummary summary;
   summary.algorithm = "nsga2";
   summary.reference_point = options_.reference_point;
-  std::vector<std::vector<double>> archive_points;
-  std::vector<FitnessResult> archive_results;
-  size_t next_index = 0;  // global index of the next evaluation
-
-  // A design's exact bits (problem coordinates): what reuse_repeated_designs
-  // compares.
-  auto key_of = [](const std::vector<double>& x) {
-    return std::string(reinterpret_cast<const char*>(x.data()), x.size() * sizeof(double));
-  };
-
-  // Evaluates one generation's points: evaluations already in the record are
-  // taken from it (after checking that the record made the same point), a
-  // child that repeats one of `parents` (or an earlier child of this batch)
-  // from that result, the rest are computed as one batch.
-  auto evaluate = [&](const std::vector<std::vector<double>>& units,
-                      const std::vector<Individual>& parents) {
-    std::vector<std::vector<double>> xs;
-    xs.reserve(units.size());
-    for (const auto& u : units) xs.push_back(to_problem(u));
-    std::vector<FitnessResult> results(units.size());
-    std::vector<size_t> fresh_slots;                      // not from the record
-    std::vector<size_t> computed_slots;                   // of those: computed, not repeats
-    std::vector<std::pair<size_t, size_t>> repeats;       // (slot, slot it repeats)
-    std::unordered_map<std::string, size_t> batch_first;  // key -> first fresh slot
-    // A child repeats a design when crossover and mutation both left a parent
-    // as it was, so the parents' designs are the ones to look in.
-    std::unordered_map<std::string, const FitnessResult*> parent_result;
-    if (options_.reuse_repeated_designs) {
-      parent_result.reserve(parents.size());
-      batch_first.reserve(units.size());
-      for (const Individual& parent : parents)
-        parent_result.emplace(key_of(to_problem(parent.u)), &parent.fitness);
-    }
-    for (size_t j = 0; j < units.size(); ++j) {
-      const size_t k = next_index + j;
-      if (k < record_.points.size()) {
-        const auto& recorded = record_.points[k];
-        bool same = recorded.size() == n;
-        for (size_t i = 0; same && i < n; ++i) {
-          // Exact in binary; a decimal round trip with 17 digits is exact too,
-          // so a relative 1e-12 of the range only absorbs a lossy recorder.
-          same = std::fabs(recorded[i] - xs[j][i]) <= 1.0e-12 * std::fabs(upper[i] - lower[i]);
-        }
-        if (!same) {
-          throw UserError("resume record does not match this study at evaluation " +
-                          std::to_string(k) +
-                          ": the recorded design differs from the one this run makes (was the "
-                          "study file, seed or optimizer changed?)");
-        }
-        results[j] = record_.results[k];
-        ++summary.reused_evaluations;
-      } else {
-        fresh_slots.push_back(j);
-        if (options_.reuse_repeated_designs) {
-          std::string key = key_of(xs[j]);
-          if (const auto it = parent_result.find(key); it != parent_result.end()) {
-            results[j] = *it->second;
-            ++summary.repeated_evaluations;
-            continue;
-          }
-          if (const auto [it, inserted] = batch_first.emplace(std::move(key), j); !inserted) {
-            repeats.emplace_back(j, it->second);
-            ++summary.repeated_evaluations;
-            continue;
-          }
-        }
-        computed_slots.push_back(j);
-      }
-    }
-    if (!fresh_slots.empty()) {
-      std::vector<std::vector<double>> points;
-      points.reserve(computed_slots.size());
-      for (size_t slot : computed_slots) points.push_back(xs[slot]);
-      auto computed = evaluator.Evaluate(points);
-      for (size_t f = 0; f < computed.size(); ++f) {
-        if (computed[f].ok) {
-          RAILOPT_CHECK(computed[f].objectives.size() == m,
-                        "a multi-objective problem must fill objective_count() objectives");
-        }
-        results[computed_slots[f]] = std::move(computed[f]);
-      }
-      for (const auto& [slot, first] : repeats) results[slot] = results[first];
-      // The callback sees every evaluation not taken from the record, repeats
-      // included, in evaluation order: as without reuse.
-      if (callback_) {
-        std::vector<std::vector<double>> given_points;
-        std::vector<FitnessResult> given;
-        for (size_t slot : fresh_slots) {
-          given_points.push_back(xs[slot]);
-          given.push_back(results[slot]);
-        }
-        callback_(given_points, given);
-      }
-    }
-    next_index += units.size();
-    summary.evaluations += static_cast<int>(units.size());
-    for (const auto& r : results) summary.failed_evaluations += r.ok ? 0 : 1;
-    if (options_.archive) {
-      archive_points.insert(archive_points.end(), xs.begin(), xs.end());
-      archive_results.insert(archive_results.end(), results.begin(), results.end());
-    }
-    return results;
-  };
+  GenerationEvaluator evaluator(problem_, options_, &summary);
 
   // Generation 0: a Latin hypercube of the box (even coverage of every variable).
-  std::vector<Individual> parents;
-  {
-    auto units = LatinHypercube(population, n, GenerationSeed(options_.seed, 0));
-    auto results = evaluate(units, {});
-    std::vector<Individual> pool(population);
-    for (size_t i = 0; i < population; ++i) {
-      pool[i].u = std::move(units[i]);
-      pool[i].fitness = std::move(results[i]);
-    }
-    parents = Survive(std::move(pool), population, options_.constraint_tolerance);
-  }
-  summary.generations = 1;
-  bool stopped = false;
-  for (int g = 1; g < generations; ++g) {
-    if (stop_ && stop_()) {
+  auto units = LatinHypercube(population, n, GenerationSeed(options_.seed, 0));
+  auto results = evaluator.Evaluate(units, {});
+  bool stopped = BatchEvaluator::AnySkipped(results);
+  std::vector<Individual> parents = Survive(Join({}, std::move(units), std::move(results)),
+                                            population, options_.constraint_tolerance);
+  if (!stopped) summary.generations = 1;
+  for (int g = 1; g < generations && !stopped; ++g) {
+    if (StopRequested()) {
       stopped = true;
       break;
     }
     Random random(GenerationSeed(options_.seed, g));
-    auto units = Offspring(parents, options_, mutation, random);
-    auto results = evaluate(units, parents);
-    std::vector<Individual> pool = std::move(parents);
-    pool.reserve(2 * population);
-    for (size_t i = 0; i < units.size(); ++i) {
-      Individual child;
-      child.u = std::move(units[i]);
-      child.fitness = std::move(results[i]);
-      pool.push_back(std::move(child));
-    }
-    parents = Survive(std::move(pool), population, options_.constraint_tolerance);
-    ++summary.generations;
+    units = Offspring(parents, options_, mutation, random);
+    results = evaluator.Evaluate(units, parents);
+    // A generation cut short by a stop request keeps the children it evaluated.
+    stopped = BatchEvaluator::AnySkipped(results);
+    parents = Survive(Join(std::move(parents), std::move(units), std::move(results)), population,
+                      options_.constraint_tolerance);
+    if (!stopped) ++summary.generations;
   }
 
-  if (options_.archive) {
-    summary.SetFront(ParetoFront::FromEvaluations(archive_points, archive_results,
-                                                  options_.constraint_tolerance));
-  } else {
-    std::vector<std::vector<double>> xs;
-    std::vector<FitnessResult> results;
-    for (const auto& member : parents) {
-      xs.push_back(to_problem(member.u));
-      results.push_back(member.fitness);
-    }
-    summary.SetFront(ParetoFront::FromEvaluations(xs, results, options_.constraint_tolerance));
-  }
+  summary.SetFront(options_.archive ? evaluator.ArchiveFront() : evaluator.FrontOf(parents));
   std::ostringstream message;
   if (!summary.front.feasible) {
     summary.termination = ParetoTermination::kNoFeasiblePoint;
-    message << (summary.front.empty() ? "every evaluation failed"
-                                      : "no evaluated design satisfies the constraints");
+    message << (summary.evaluations == 0 ? "no design evaluated"
+                : summary.front.empty()  ? "every evaluation failed"
+                                         : "no evaluated design satisfies the constraints");
   } else if (stopped) {
     summary.termination = ParetoTermination::kStopped;
     message << "stopped on request";
@@ -437,11 +423,6 @@ ParetoSummary Nsga2::Run() {
   }
   message << " after " << summary.generations << " of " << generations << " generations of "
           << population;
-  if (record_.points.size() > static_cast<size_t>(summary.evaluations)) {
-    message << "; the record held "
-            << record_.points.size() - static_cast<size_t>(summary.evaluations)
-            << " evaluations beyond this run's budget (unused)";
-  }
   summary.message = message.str();
   summary.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();

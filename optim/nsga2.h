@@ -9,9 +9,14 @@
 // Determinism: the random stream of generation g is std::mt19937_64 seeded by a
 // hash of (seed, g), with our own [0, 1) conversion, and batches return in input
 // order; the run is a function of (problem, options) only, identical for 1 and N
-// threads. Resume: a run constructed with a record of the first K evaluations
-// (problem coordinates and fitness, in evaluation order) replays them instead of
-// evaluating, and continues exactly as the uninterrupted run did. See docs/pareto.md.
+// threads. That is what resume relies on: the study runner's recorder
+// (runner/recording_problem.h) answers the points of a killed run from its
+// record, and the run continues exactly as the uninterrupted one did.
+//
+// Stop: the problem's ShouldStop() (and a caller's StopRequest, if set) is
+// asked before each generation, and by the batch evaluator before each point.
+// A generation cut short keeps the children it evaluated; the run then ends
+// (kStopped) with the front of what it evaluated. See docs/pareto.md.
 #pragma once
 
 #include <cstdint>
@@ -52,51 +57,37 @@ struct Nsga2Options {
   // true: a child whose design is bit for bit one of its parents' (no
   // crossover and no mutation hit it: ~6 % of the children), or an earlier
   // child's of the same generation, takes that result instead of a second
-  // model evaluation. It still counts as an
-  // evaluation of the budget and reaches the callback, so the run, its front and
-  // its record are those of a run with false; only the model is called less.
+  // model evaluation. It still counts as an evaluation of the budget, so the
+  // run and its front are those of a run with false; only the model is called
+  // less (and a recorder inside the problem sees each design once).
   bool reuse_repeated_designs = true;
 
   bool IsValid(std::string* error) const;
 };
 
-// Evaluations already made by an earlier run with the same problem and
-// options, in evaluation order: points[k] (problem coordinates) and results[k]
-// are evaluation k. Used to resume a killed run.
-struct EvaluationRecord {
-  std::vector<std::vector<double>> points;
-  std::vector<FitnessResult> results;
-};
-
-// Called after every generation with the evaluations it computed (problem
-// coordinates, in evaluation order). Evaluations replayed from a record are not
-// passed again, so a recorder that appends what it is given holds every
-// evaluation exactly once. Runs on the calling thread.
-using GenerationCallback = std::function<void(const std::vector<std::vector<double>>& points,
-                                              const std::vector<FitnessResult>& results)>;
-// Asked before each generation after the first; true ends the run (kStopped)
-// with the front of the generations done so far.
+// A caller's stop predicate, asked before each generation after the first
+// together with the problem's ShouldStop(); true ends the run (kStopped) with
+// the front of the generations done so far. Problem::ShouldStop() is the stop
+// request every driver honours; this one is for callers that have no problem
+// of their own to carry it.
 using StopRequest = std::function<bool()>;
 
 class Nsga2 {
  public:
   // Throws UserError for invalid options, a problem with fewer than 2
   // objectives, or a reference point of the wrong size.
-  Nsga2(const Problem& problem, Nsga2Options options, EvaluationRecord record = {});
+  Nsga2(const Problem& problem, Nsga2Options options);
 
-  void set_callback(GenerationCallback callback) { callback_ = std::move(callback); }
   void set_stop_request(StopRequest stop) { stop_ = std::move(stop); }
 
-  // Runs to the budget (or the stop request). Throws UserError when the record
-  // does not match the evaluations this run makes (another seed, options or
-  // problem), naming the first evaluation that differs.
+  // Runs to the budget (or the stop request).
   ParetoSummary Run();
 
  private:
+  bool StopRequested() const { return (stop_ && stop_()) || problem_.ShouldStop(); }
+
   const Problem& problem_;
   Nsga2Options options_;
-  EvaluationRecord record_;
-  GenerationCallback callback_;
   StopRequest stop_;
 };
 

@@ -25,10 +25,24 @@ struct NloptRun {
   double penalty;
 };
 
+// NLopt's way to end a run from a callback: throwing nlopt::forced_stop makes
+// it force-stop the algorithm (nlopt_force_stop) and rethrow from optimize().
+// The run is stopped before the point's value is used: the point was skipped.
+void StopIfRequested(RunContext& context) {
+  if (context.stopped()) throw nlopt::forced_stop();
+}
+
+// After a callback's evaluations (the point, its gradient stencil): the budget
+// is spent, or a stop request cut the stencil short.
+void EndIfSpent(RunContext& context) {
+  if (context.BudgetExhausted() || context.stopped()) throw nlopt::forced_stop();
+}
+
 double NloptObjective(unsigned n, const double* z, double* gradient, void* data) {
   auto* run = static_cast<NloptRun*>(data);
   std::vector<double> point(z, z + n);
   const FitnessResult& f = run->context->Evaluate(point);
+  StopIfRequested(*run->context);
   auto value = [run](const FitnessResult& r) {
     if (!r.ok) return kFailedObjective;
     double v = r.objective;
@@ -59,7 +73,7 @@ double NloptObjective(unsigned n, const double* z, double* gradient, void* data)
       std::copy(grad.begin(), grad.end(), gradient);
     }
   }
-  if (run->context->BudgetExhausted()) throw nlopt::forced_stop();
+  EndIfSpent(*run->context);
   return here;
 }
 
@@ -68,6 +82,7 @@ void NloptConstraints(unsigned m, double* result, unsigned n, const double* z, d
   auto* run = static_cast<NloptRun*>(data);
   std::vector<double> point(z, z + n);
   const FitnessResult& f = run->context->Evaluate(point);
+  StopIfRequested(*run->context);
   for (unsigned i = 0; i < m; ++i) result[i] = f.ok ? f.constraints[i] : kFailedConstraint;
   if (gradient != nullptr) {
     const auto jacobian = run->context->ConstraintJacobian(point);
@@ -75,7 +90,7 @@ void NloptConstraints(unsigned m, double* result, unsigned n, const double* z, d
       for (unsigned j = 0; j < n; ++j) gradient[i * n + j] = jacobian[i][j];
     }
   }
-  if (run->context->BudgetExhausted()) throw nlopt::forced_stop();
+  EndIfSpent(*run->context);
 }
 
 void NloptEqualities(unsigned m, double* result, unsigned n, const double* z, double* gradient,
@@ -83,6 +98,7 @@ void NloptEqualities(unsigned m, double* result, unsigned n, const double* z, do
   auto* run = static_cast<NloptRun*>(data);
   std::vector<double> point(z, z + n);
   const FitnessResult& f = run->context->Evaluate(point);
+  StopIfRequested(*run->context);
   for (unsigned i = 0; i < m; ++i) result[i] = f.ok ? f.equalities[i] : kFailedConstraint;
   if (gradient != nullptr) {
     const auto jacobian = run->context->EqualityJacobian(point);
@@ -90,7 +106,7 @@ void NloptEqualities(unsigned m, double* result, unsigned n, const double* z, do
       for (unsigned j = 0; j < n; ++j) gradient[i * n + j] = jacobian[i][j];
     }
   }
-  if (run->context->BudgetExhausted()) throw nlopt::forced_stop();
+  EndIfSpent(*run->context);
 }
 
 const char* NloptResultName(nlopt::result result) {
@@ -180,14 +196,15 @@ StartSummary RunNlopt(nlopt::algorithm algorithm, const Problem& instance,
   try {
     summary.result = NloptResultName(opt.optimize(z, value));
   } catch (const nlopt::forced_stop&) {
-    summary.result = "budget-exhausted";
+    summary.result = context.stopped() ? "stopped" : "budget-exhausted";
   } catch (const nlopt::roundoff_limited&) {
     summary.result = "roundoff-limited";
   } catch (const std::runtime_error& error) {
     summary.result = std::string("failure: ") + error.what();
   }
   summary.initial_x = context.ToProblem(z0);
-  summary.best_x = context.ToProblem(context.best_z());
+  // Stopped before its first evaluation: the start point, not evaluated.
+  summary.best_x = context.ToProblem(context.best_z().empty() ? z0 : context.best_z());
   summary.best = context.best();
   summary.evaluations = context.evaluations();
   summary.failed_evaluations = context.failed_evaluations();
@@ -211,6 +228,8 @@ const char* ToString(TerminationType type) {
       return "no-feasible-point";
     case TerminationType::kFailure:
       return "failure";
+    case TerminationType::kStopped:
+      return "stopped";
   }
   return "unknown";
 }
@@ -242,6 +261,7 @@ bool Better(const FitnessResult& a, const FitnessResult& b, double tolerance) {
   if (fa != fb) return fa;
   if (fa) return a.objective < b.objective;
   if (a.ok != b.ok) return a.ok;
+  if (a.evaluated != b.evaluated) return a.evaluated;  // a failure beats a skipped point
   return a.Violation() < b.Violation();
 }
 
@@ -284,6 +304,7 @@ OptimizationSummary Minimize(const Problem& problem, const OptimizerOptions& opt
     summary.evaluations += run.evaluations;
     summary.failed_evaluations += run.failed_evaluations;
     any_converged = any_converged || Converged(run.result);
+    summary.stopped = summary.stopped || run.result == "stopped";
     if (summary.best_x.empty() || Better(run.best, summary.best, options.constraint_tolerance)) {
       summary.best = run.best;
       summary.best_x = run.best_x;
@@ -293,7 +314,12 @@ OptimizationSummary Minimize(const Problem& problem, const OptimizerOptions& opt
   if (!summary.found_feasible) {
     summary.termination = TerminationType::kNoFeasiblePoint;
     summary.message = summary.best.ok ? "best point violates a constraint"
-                                      : "every evaluation failed: " + summary.best.reason;
+                      : summary.evaluations == 0
+                          ? "stopped on request before the first evaluation"
+                          : "every evaluation failed: " + summary.best.reason;
+  } else if (summary.stopped) {
+    summary.termination = TerminationType::kStopped;
+    summary.message = "stopped on request; best point of the evaluations made so far";
   } else if (any_converged) {
     summary.termination = TerminationType::kConverged;
     summary.message = "a run met its tolerances";

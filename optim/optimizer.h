@@ -2,6 +2,8 @@
 // seeded random points, variables scaled to the unit box, gradients by parallel
 // finite differences (or the problem's own), failed evaluations treated as
 // infeasible points. Results are identical for 1 and N threads with the same seed.
+// A stop request (Problem::ShouldStop()) ends every run before its next
+// evaluation: NLopt by a forced stop, Ipopt from its intermediate callback.
 #pragma once
 
 #include <cstdint>
@@ -42,6 +44,7 @@ enum class TerminationType {
   kBudgetExhausted,  // max_evaluations reached; best feasible point reported
   kNoFeasiblePoint,  // no evaluated point satisfied the constraints
   kFailure,          // the algorithm itself failed (bad options, roundoff)
+  kStopped,          // the problem's stop request ended a run early; best feasible point reported
 };
 const char* ToString(TerminationType type);
 
@@ -52,7 +55,7 @@ struct StartSummary {
   FitnessResult best;
   int evaluations = 0;
   int failed_evaluations = 0;
-  std::string result;  // the algorithm's own termination code
+  std::string result;  // the algorithm's own termination code; "stopped" on a stop request
 };
 
 struct OptimizationSummary {
@@ -65,6 +68,7 @@ struct OptimizationSummary {
   std::vector<double> best_x;  // problem coordinates
   FitnessResult best;
   bool found_feasible = false;
+  bool stopped = false;  // a stop request ended a run (or kept it from starting)
   std::vector<StartSummary> starts;
 
   std::string BriefReport() const;
@@ -75,7 +79,8 @@ struct OptimizationSummary {
 OptimizationSummary Minimize(const Problem& problem, const OptimizerOptions& options);
 
 // True when a is a better point than b: feasible beats infeasible, then lower
-// objective among feasible points, lower violation among infeasible ones.
+// objective among feasible points, lower violation among infeasible ones, and
+// a failed evaluation over a point skipped on a stop request.
 bool Better(const FitnessResult& a, const FitnessResult& b, double tolerance);
 
 }  // namespace railopt::optim

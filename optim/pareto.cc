@@ -362,7 +362,6 @@ std::string ParetoSummary::BriefReport() const {
   std::ostringstream out;
   out << algorithm << ": " << ToString(termination) << " after " << evaluations << " evaluations ("
       << failed_evaluations << " failed";
-  if (reused_evaluations > 0) out << ", " << reused_evaluations << " reused from the record";
   if (repeated_evaluations > 0)
     out << ", " << repeated_evaluations << " repeated designs not computed again";
   out << ") in " << wall_time_s << " s; front of " << front.size()

@@ -92,8 +92,9 @@ struct ParetoSummary {
   std::string algorithm;  // "nsga2" or "epsilon-constraint (<subproblem algorithm>)"
   ParetoTermination termination = ParetoTermination::kNoFeasiblePoint;
   std::string message;
-  int evaluations = 0;         // problem evaluations in this run, reused ones included
-  int reused_evaluations = 0;  // taken from a resume record instead of computed
+  // Evaluations in this run, repeated designs included; points skipped on a
+  // stop request are not evaluations.
+  int evaluations = 0;
   // Repeats of a design already evaluated in this run, answered from that
   // evaluation (NSGA-II: Nsga2Options::reuse_repeated_designs); counted in
   // `evaluations`, not computed again.

@@ -23,6 +23,12 @@ FitnessResult FitnessResult::Failed(EvaluationStatus status, std::string reason)
   return result;
 }
 
+FitnessResult FitnessResult::NotEvaluated() {
+  FitnessResult result = Failed(EvaluationStatus::kInfeasibleDesign, "study stopped");
+  result.evaluated = false;
+  return result;
+}
+
 bool Problem::Gradient(const std::vector<double>&, std::vector<double>*,
                        std::vector<std::vector<double>>*) const {
   return false;

@@ -3,6 +3,13 @@
 // lower <= x <= upper. A failed evaluation (unstable design, integrator failure,
 // NaN) is a FitnessResult with ok = false and its reason: drivers treat it as an
 // infeasible point, never as a crash.
+//
+// Stopping: every driver (Minimize's NLopt and Ipopt runs, the batch evaluator,
+// NSGA-II, the epsilon-constraint method) asks Problem::ShouldStop() before it
+// evaluates a point and between its iterations or generations. Once it says
+// true the driver evaluates nothing more and ends with a "stopped" termination
+// and the best of what it did evaluate; a point it skipped is reported as
+// FitnessResult::NotEvaluated(), never as a failed design.
 #pragma once
 
 #include <memory>
@@ -22,12 +29,20 @@ struct FitnessResult {
   std::vector<double> constraints;  // feasible when every entry <= 0
   std::vector<double> equalities;   // feasible when every entry == 0 (within tolerance)
   Metrics metrics;                  // everything the model reported (model problems)
+  // false: the point was skipped because the run was stopped (ok is false too,
+  // so that code unaware of stops sees an unusable point). Drivers neither count
+  // nor keep such a point.
+  bool evaluated = true;
 
   // Largest positive constraint value or |equality| (0 when feasible); +inf for
   // a failed point.
   double Violation() const;
   bool Feasible(double tolerance = 1e-9) const { return ok && Violation() <= tolerance; }
   static FitnessResult Failed(EvaluationStatus status, std::string reason);
+  // A point not evaluated because the run was stopped: evaluated = false, and
+  // the status and reason ("study stopped") a stopped study has always shown
+  // for such a point.
+  static FitnessResult NotEvaluated();
 };
 
 class Problem {
@@ -53,6 +68,12 @@ class Problem {
   // evaluator clones one instance per thread; kNone: evaluated on one thread only.
   virtual ThreadSafety thread_safety() const = 0;
   virtual std::unique_ptr<Problem> Clone() const = 0;
+
+  // The stop request every driver polls (see the top of this file): true once
+  // the run must end (a signal, a wall-time budget). Once true it should stay
+  // true. Called often and from any thread, so it must be cheap and thread-safe.
+  // A decorator forwards it to the problem it wraps. Default: never.
+  virtual bool ShouldStop() const { return false; }
 };
 
 }  // namespace railopt::optim

@@ -14,7 +14,12 @@ RunContext::RunContext(const Problem& instance, std::vector<double> lower,
       budget_(budget),
       options_(options),
       batch_(batch) {
-  best_ = FitnessResult::Failed(EvaluationStatus::kOk, "not evaluated");
+  best_ = FitnessResult::NotEvaluated();
+}
+
+bool RunContext::StopRequested() {
+  if (!stopped_ && instance_.ShouldStop()) stopped_ = true;
+  return stopped_;
 }
 
 std::vector<double> RunContext::ToProblem(const std::vector<double>& z) const {
@@ -26,6 +31,10 @@ std::vector<double> RunContext::ToProblem(const std::vector<double>& z) const {
 }
 
 void RunContext::Record(const std::vector<double>& z, const FitnessResult& result) {
+  if (!result.evaluated) {
+    stopped_ = true;  // skipped by the batch evaluator on the stop request
+    return;
+  }
   ++evaluations_;
   if (!result.ok) ++failed_;
   if (best_z_.empty() || Better(result, best_, options_.constraint_tolerance)) {
@@ -36,7 +45,7 @@ void RunContext::Record(const std::vector<double>& z, const FitnessResult& resul
 
 const FitnessResult& RunContext::Evaluate(const std::vector<double>& z) {
   if (z == last_z_) return last_;
-  last_ = instance_.Fitness(ToProblem(z));
+  last_ = StopRequested() ? FitnessResult::NotEvaluated() : instance_.Fitness(ToProblem(z));
   last_z_ = z;
   Record(z, last_);
   return last_;
@@ -63,7 +72,9 @@ void RunContext::Stencil(const std::vector<double>& z) {
   if (batch_ != nullptr) {
     results = batch_->Evaluate(points);
   } else {
-    for (const auto& p : points) results.push_back(instance_.Fitness(p));
+    for (const auto& p : points) {
+      results.push_back(StopRequested() ? FitnessResult::NotEvaluated() : instance_.Fitness(p));
+    }
   }
   stencil_minus_.clear();
   stencil_plus_.clear();
@@ -76,7 +87,8 @@ void RunContext::Stencil(const std::vector<double>& z) {
     Record(minus, results[2 * j]);
     Record(plus, results[2 * j + 1]);
   }
-  stencil_z_ = z;
+  // A stencil cut short by a stop request is not kept for reuse.
+  stencil_z_ = BatchEvaluator::AnySkipped(results) ? std::vector<double>{} : z;
 }
 
 std::vector<double> RunContext::ObjectiveGradient(
@@ -114,6 +126,7 @@ bool RunContext::ExactGradient(const std::vector<double>& z, std::vector<double>
                                std::vector<std::vector<double>>* constraints) {
   if (!instance_.has_gradient() || instance_.equality_constraint_count() > 0) return false;
   if (z != exact_z_) {
+    if (StopRequested()) return false;
     exact_z_ = z;
     std::vector<double> gx;
     std::vector<std::vector<double>> jx;

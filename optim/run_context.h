@@ -2,7 +2,10 @@
 // the problem's coordinates, counts evaluations against the run's budget, keeps
 // the best point, caches the last point (algorithms ask for the objective and
 // the constraints of the same point separately) and computes central-difference
-// gradients as one batch. Internal to optim/.
+// gradients as one batch. It is also where a run meets the stop request: before
+// each new point it asks the problem's ShouldStop(), and from the first true on
+// it evaluates nothing more (stopped()); the driver then ends its run. Internal
+// to optim/.
 #pragma once
 
 #include <functional>
@@ -27,6 +30,7 @@ class RunContext {
   RunContext(const Problem& instance, std::vector<double> lower, std::vector<double> upper,
              int budget, const OptimizerOptions& options, const BatchEvaluator* batch);
 
+  // FitnessResult::NotEvaluated() once the run is stopped.
   const FitnessResult& Evaluate(const std::vector<double>& z);
   // Central differences (one-sided at the box faces) of value(F(z)), in z.
   std::vector<double> ObjectiveGradient(const std::vector<double>& z,
@@ -40,8 +44,14 @@ class RunContext {
   std::vector<std::vector<double>> EqualityJacobian(const std::vector<double>& z);
 
   bool BudgetExhausted() const { return evaluations_ >= budget_; }
+  // Asks the problem's stop request (unless already stopped); true from then on.
+  bool StopRequested();
+  // True once a stop request has been seen: a point was skipped, or will be.
+  bool stopped() const { return stopped_; }
   int evaluations() const { return evaluations_; }
   int failed_evaluations() const { return failed_; }
+  // The best evaluated point; FitnessResult::NotEvaluated() and an empty best_z
+  // when the run was stopped before its first evaluation.
   const FitnessResult& best() const { return best_; }
   const std::vector<double>& best_z() const { return best_z_; }
   std::vector<double> ToProblem(const std::vector<double>& z) const;
@@ -60,6 +70,7 @@ class RunContext {
   const BatchEvaluator* batch_;
   int evaluations_ = 0;
   int failed_ = 0;
+  bool stopped_ = false;
   FitnessResult best_;
   std::vector<double> best_z_;
   std::vector<double> last_z_;

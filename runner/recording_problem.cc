@@ -102,10 +102,6 @@ optim::FitnessResult RecordingProblem::Fitness(const std::vector<double>& x) con
     UpdateBest(monitor_, f, inner_->objective_count());
     return f;
   }
-  if (monitor_->ShouldStop()) {
-    // The driver winds down on cheap failures; nothing is recorded from here on.
-    return optim::FitnessResult::Failed(EvaluationStatus::kInfeasibleDesign, "study stopped");
-  }
   const auto start = std::chrono::steady_clock::now();
   optim::FitnessResult f = inner_->Fitness(x);
   const double wall = ElapsedS(start);

@@ -1,7 +1,9 @@
 // A Problem decorator that records every evaluation in the case recorder, takes
 // points already recorded (a resumed study) from the record instead of
-// recomputing them, shows progress on stderr and stops a study on a signal or
-// when its wall-time budget is spent.
+// recomputing them, shows progress on stderr, and is the study's stop request:
+// its ShouldStop() turns true on a signal or when the wall-time budget is spent,
+// and every driver then stops (optim/problem.h). Points a driver skipped are
+// never evaluated, so never recorded.
 //
 // Why replay works for every driver: each driver is deterministic given its seed
 // and the fitness values it sees (and independent of the thread count), so
@@ -37,7 +39,8 @@ struct StudyMonitor {
   std::atomic<long> last_report_ms{0};
   std::atomic<bool> budget_spent{false};
 
-  // True once the study must stop (signal or wall-time budget).
+  // True once the study must stop (signal or wall-time budget); sets
+  // budget_spent when the budget is the reason. Thread-safe.
   bool ShouldStop();
   void MaybeReport();
 };
@@ -62,6 +65,7 @@ class RecordingProblem final : public optim::Problem {
   optim::FitnessResult Fitness(const std::vector<double>& x) const override;
   ThreadSafety thread_safety() const override { return inner_->thread_safety(); }
   std::unique_ptr<optim::Problem> Clone() const override;
+  bool ShouldStop() const override { return monitor_->ShouldStop(); }
 
  private:
   std::unique_ptr<optim::Problem> inner_;

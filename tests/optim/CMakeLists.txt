@@ -1,5 +1,5 @@
 railopt_test(railopt_optim_test
-  SOURCES optimizer_test.cc model_problem_test.cc design_space_test.cc
+  SOURCES optimizer_test.cc model_problem_test.cc design_space_test.cc stop_test.cc
   DEPS railopt_optim railopt_analytic)
 
 # Multi-objective search (issue 5): Pareto machinery, NSGA-II, epsilon-constraint.

@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <set>
 
 #include "pareto_problems.h"
+#include "stop_after.h"
 
 namespace railopt::optim {
 namespace {
@@ -260,7 +262,7 @@ TEST(Nsga2, BasicThreadSafetyProblemsAreClonedPerThread) {
   ExpectSameFront(a, b);
 }
 
-// The small ZDT1 runs of the resume and reuse tests: 50 generations of 40.
+// The small ZDT1 runs of the reuse and stop tests: 50 generations of 40.
 Nsga2Options SmallRunOptions(std::uint64_t seed) {
   Nsga2Options options;
   options.population = 40;
@@ -271,65 +273,23 @@ Nsga2Options SmallRunOptions(std::uint64_t seed) {
   return options;
 }
 
-// A callback that appends every evaluation it is given to *record.
-GenerationCallback AppendTo(EvaluationRecord* record) {
-  return [record](const auto& points, const auto& results) {
-    record->points.insert(record->points.end(), points.begin(), points.end());
-    record->results.insert(record->results.end(), results.begin(), results.end());
-  };
-}
-
-TEST(Nsga2, ResumeFromAPartialRecordEqualsTheUninterruptedRun) {
-  const Nsga2Options options = SmallRunOptions(21);
-  EvaluationRecord full;
-  Zdt1 reference_problem(30, 0.6, 0.65, 2.0);  // with failures, so they replay too
-  Nsga2 reference(reference_problem, options);
-  reference.set_callback(AppendTo(&full));
-  const auto uninterrupted = reference.Run();
-  ASSERT_EQ(full.points.size(), 2000u);
-  ASSERT_GT(uninterrupted.failed_evaluations, 0);
-
-  // A kill after whole generations (recorder transaction per batch) and one in
-  // the middle of a generation.
-  for (const size_t kept : {size_t{0}, size_t{40}, size_t{1000}, size_t{1017}, size_t{2000}}) {
-    EvaluationRecord partial;
-    partial.points.assign(full.points.begin(), full.points.begin() + static_cast<long>(kept));
-    partial.results.assign(full.results.begin(), full.results.begin() + static_cast<long>(kept));
-    Zdt1 problem(30, 0.6, 0.65, 2.0);
-    Nsga2 resumed(problem, options, partial);
-    EvaluationRecord appended = partial;
-    resumed.set_callback(AppendTo(&appended));
-    const auto summary = resumed.Run();
-    ExpectSameFront(uninterrupted, summary);
-    EXPECT_EQ(summary.reused_evaluations, static_cast<int>(kept));
-    EXPECT_EQ(summary.failed_evaluations, uninterrupted.failed_evaluations);
-    // Nothing recomputed, nothing lost, nothing recorded twice.
-    EXPECT_EQ(problem.evaluations() + summary.repeated_evaluations, static_cast<long>(2000 - kept))
-        << kept;
-    ASSERT_EQ(appended.points.size(), 2000u) << kept;
-    EXPECT_EQ(appended.points, full.points) << kept;
-  }
-}
-
 // A child that repeats an evaluated design takes that result: the model is
-// called less, and nothing else changes (front, counts, failures, and the
-// evaluations the callback sees, repeats included and in order).
+// called less, and nothing else changes (front, counts, failures), and the
+// designs computed are those of the run without reuse, each once.
 TEST(Nsga2, RepeatedDesignsAreNotComputedAgainAndChangeNothingElse) {
   Nsga2Options options = SmallRunOptions(5);
   options.crossover_probability = 0.5;  // more copied parents: more repeats
-  auto run = [&options](bool reuse, EvaluationRecord* seen, long* computed) {
+  auto run = [&options](bool reuse, std::vector<std::vector<double>>* computed) {
     options.reuse_repeated_designs = reuse;
-    Zdt1 problem(10, 0.6, 0.65, 2.0);  // with failures, so failed repeats are reused too
-    Nsga2 nsga2(problem, options);
-    nsga2.set_callback(AppendTo(seen));
-    const auto summary = nsga2.Run();
-    *computed = problem.evaluations();
+    Zdt1 zdt(10, 0.6, 0.65, 2.0);               // with failures, so failed repeats are reused too
+    testing::StopAfter problem(zdt, 1L << 40);  // never stops: records the points
+    const auto summary = Nsga2(problem, options).Run();
+    *computed = problem.points();
     return summary;
   };
-  EvaluationRecord with_reuse, without_reuse;
-  long computed_with = 0, computed_without = 0;
-  const auto a = run(true, &with_reuse, &computed_with);
-  const auto b = run(false, &without_reuse, &computed_without);
+  std::vector<std::vector<double>> with_reuse, without_reuse;
+  const auto a = run(true, &with_reuse);
+  const auto b = run(false, &without_reuse);
   ExpectSameFront(a, b);
   EXPECT_EQ(a.evaluations, 2000);
   EXPECT_EQ(b.evaluations, 2000);
@@ -337,47 +297,80 @@ TEST(Nsga2, RepeatedDesignsAreNotComputedAgainAndChangeNothingElse) {
   EXPECT_GT(a.failed_evaluations, 0);
   EXPECT_EQ(b.repeated_evaluations, 0);
   EXPECT_GT(a.repeated_evaluations, 0) << "this setup copies parents unchanged";
-  EXPECT_EQ(computed_without, 2000);
-  EXPECT_EQ(computed_with + a.repeated_evaluations, 2000);
-  ASSERT_EQ(with_reuse.points, without_reuse.points);
-  ASSERT_EQ(with_reuse.results.size(), without_reuse.results.size());
-  for (size_t k = 0; k < with_reuse.results.size(); ++k) {
-    EXPECT_EQ(with_reuse.results[k].ok, without_reuse.results[k].ok) << k;
-    EXPECT_EQ(with_reuse.results[k].objectives, without_reuse.results[k].objectives) << k;
-  }
+  EXPECT_EQ(without_reuse.size(), 2000u);
+  EXPECT_EQ(static_cast<int>(with_reuse.size()) + a.repeated_evaluations, 2000);
+  // Every design computed with reuse is one the run without it computed, and
+  // the run with reuse computes each design once.
+  const std::set<std::vector<double>> distinct_with(with_reuse.begin(), with_reuse.end());
+  const std::set<std::vector<double>> distinct_without(without_reuse.begin(), without_reuse.end());
+  EXPECT_EQ(distinct_with.size(), with_reuse.size());
+  EXPECT_EQ(distinct_with, distinct_without);
   EXPECT_NE(a.BriefReport().find("repeated designs not computed again"), std::string::npos)
       << a.BriefReport();
 }
 
-TEST(Nsga2, ResumeRefusesARecordOfAnotherRun) {
-  Nsga2Options options;
-  options.population = 20;
-  options.max_evaluations = 200;
-  options.seed = 1;
-  EvaluationRecord record;
-  Zdt1 problem(5);
-  Nsga2 first(problem, options);
-  first.set_callback(AppendTo(&record));
-  first.Run();
-  options.seed = 2;
-  Nsga2 other(problem, options, record);
-  EXPECT_THROW(other.Run(), UserError);
-  record.results.pop_back();
-  EXPECT_THROW(Nsga2(problem, options, record), UserError);
-  record.points.pop_back();
-  record.results[3].objectives.pop_back();  // a foreign or corrupt record
-  EXPECT_THROW(Nsga2(problem, options, record), UserError);
+// The problem's stop request in the middle of generation 3 (after 100 of its
+// 40 + 40 + 40 evaluations): nothing more is evaluated, the children evaluated
+// so far count, and the run ends as stopped with the front of what it made.
+TEST(Nsga2, ProblemStopRequestEndsTheRunWithoutFurtherEvaluations) {
+  for (const bool archive : {false, true}) {
+    Nsga2Options options = SmallRunOptions(3);
+    options.threads = 1;
+    options.reuse_repeated_designs = false;  // every evaluation reaches the problem
+    options.archive = archive;
+    Zdt1 zdt(10);
+    testing::StopAfter problem(zdt, 100);
+    const auto summary = Nsga2(problem, options).Run();
+    EXPECT_EQ(summary.termination, ParetoTermination::kStopped) << summary.message;
+    EXPECT_NE(summary.message.find("stopped on request"), std::string::npos) << summary.message;
+    EXPECT_EQ(problem.evaluations(), 100);
+    EXPECT_EQ(problem.after_stop(), 0);
+    EXPECT_EQ(summary.evaluations, 100);
+    EXPECT_EQ(summary.failed_evaluations, 0);
+    EXPECT_EQ(summary.generations, 2) << "the third generation did not complete";
+    EXPECT_FALSE(summary.front.empty());
+    ExpectNonDominated(summary.front);
+  }
+  // On two threads at most the evaluation in flight on the other thread ends.
+  Nsga2Options options = SmallRunOptions(3);
+  Zdt1 zdt(10);
+  testing::StopAfter problem(zdt, 100);
+  const auto summary = Nsga2(problem, options).Run();
+  EXPECT_EQ(summary.termination, ParetoTermination::kStopped);
+  EXPECT_LE(problem.after_stop(), 1);
+  EXPECT_EQ(summary.evaluations + 0L, problem.evaluations() + summary.repeated_evaluations);
 }
 
-TEST(Nsga2, StopRequestEndsTheRunWithTheFrontSoFar) {
+// Stopped inside the initial population: the front is that of the points it
+// evaluated, or empty with kNoFeasiblePoint when it evaluated none.
+TEST(Nsga2, StopRequestDuringTheInitialPopulation) {
+  Nsga2Options options = SmallRunOptions(3);
+  options.threads = 1;
+  Zdt1 zdt(10);
+  testing::StopAfter some(zdt, 7);
+  const auto summary = Nsga2(some, options).Run();
+  EXPECT_EQ(summary.termination, ParetoTermination::kStopped);
+  EXPECT_EQ(summary.evaluations, 7);
+  EXPECT_EQ(summary.generations, 0);
+  EXPECT_FALSE(summary.front.empty());
+  testing::StopAfter none(zdt, 0);
+  const auto nothing = Nsga2(none, options).Run();
+  EXPECT_EQ(nothing.termination, ParetoTermination::kNoFeasiblePoint);
+  EXPECT_EQ(nothing.evaluations, 0);
+  EXPECT_EQ(none.evaluations(), 0);
+  EXPECT_TRUE(nothing.front.empty());
+  EXPECT_NE(nothing.message.find("no design evaluated"), std::string::npos) << nothing.message;
+}
+
+// A caller's own predicate, asked between generations, ends the run the same way.
+TEST(Nsga2, CallerStopRequestEndsTheRunWithTheFrontSoFar) {
   Zdt1 problem(10);
   Nsga2Options options;
   options.population = 20;
   options.max_evaluations = 2000;
-  int generations = 0;
+  options.reuse_repeated_designs = false;
   Nsga2 run(problem, options);
-  run.set_callback([&generations](const auto&, const auto&) { ++generations; });
-  run.set_stop_request([&generations] { return generations >= 5; });
+  run.set_stop_request([&problem] { return problem.evaluations() >= 100; });
   const auto summary = run.Run();
   EXPECT_EQ(summary.termination, ParetoTermination::kStopped);
   EXPECT_EQ(summary.generations, 5);

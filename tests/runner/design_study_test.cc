@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "runner/output.h"
+#include "runner/recorder.h"
 #include "test_files.h"
 
 namespace railopt::runner {
@@ -126,6 +130,106 @@ seed = 3
   for (size_t i = 0; i < 25; ++i) {
     EXPECT_EQ(lhs.cases[i].evaluation.metrics.Get("rms_displacement_in"),
               again.cases[i].evaluation.metrics.Get("rms_displacement_in"));
+  }
+}
+
+const char* kParetoStudy = R"([study]
+kind = "pareto"
+model = "osc.toml"
+[[variables]]
+key = "oscillator.stiffness"
+lower = 500.0
+upper = 8000.0
+[[variables]]
+key = "oscillator.damping"
+lower = 50.0
+upper = 400.0
+[objectives]
+metrics = ["rms_displacement_in", "natural_frequency_hz"]
+[[constraints]]
+metric = "damping_ratio"
+max = 0.3
+[optimizer]
+method = "METHOD"
+population = 20
+max_evaluations = 400
+levels = 4
+seed = 3
+)";
+
+const char* kStoppedSweep = R"([study]
+kind = "sweep"
+model = "osc.toml"
+[[variables]]
+key = "oscillator.damping"
+lower = -50.0
+upper = 400.0
+levels = 30
+[[variables]]
+key = "oscillator.stiffness"
+lower = 1000.0
+upper = 4000.0
+levels = 30
+[sweep]
+method = "grid"
+)";
+
+// Cases whose design the study skipped on its stop request.
+int SkippedCases(const StudyResult& result) {
+  int skipped = 0;
+  for (const auto& c : result.cases) skipped += c.evaluation.reason == "study stopped" ? 1 : 0;
+  return skipped;
+}
+
+// A wall-time budget spent before the first evaluation, or during the run:
+// every study kind stops through the drivers' stop request, records only what
+// it evaluated, reports the budget as its termination, and a resume without
+// the budget gives the uninterrupted result.
+TEST(StoppedStudy, EveryKindStopsOnItsBudgetAndResumesToTheSameResult) {
+  TempDir dir;
+  dir.Write("osc.toml", kOscillatorStudy);
+  std::string nsga2 = kParetoStudy, epsilon = kParetoStudy;
+  nsga2.replace(nsga2.find("METHOD"), 6, "nsga2");
+  epsilon.replace(epsilon.find("METHOD"), 6, "epsilon");
+  const std::vector<std::pair<std::string, std::string>> studies = {{"optimize", kOptimizeStudy},
+                                                                    {"sweep", kStoppedSweep},
+                                                                    {"nsga2", nsga2},
+                                                                    {"epsilon", epsilon}};
+  for (const auto& [name, text] : studies) {
+    const auto path = dir.Write(name + ".toml", text);
+    RunOptions options;
+    options.threads = 2;
+    options.show_progress = false;
+    const auto reference = ToJson(RunStudy(path, options));
+    for (const double budget : {1e-9, 0.002}) {
+      options.out_dir = dir.path() + "/" + name + (budget < 1e-6 ? "-at-once" : "-during");
+      options.max_wall_time_s = budget;
+      options.resume = false;
+      const auto stopped = RunStudy(path, options);
+      const auto json = ToJson(stopped);
+      const long recorded = CaseReader::Open(options.out_dir)->Count();
+      EXPECT_EQ(json["summary"]["recorder"]["cases"], recorded) << name;
+      if (budget < 1e-6) {
+        EXPECT_EQ(recorded, 0) << name << ": nothing evaluated, nothing recorded";
+      }
+      if (name == "sweep") {
+        EXPECT_EQ(static_cast<long>(stopped.cases.size()) - SkippedCases(stopped), recorded)
+            << "skipped points are reported, not recorded";
+      } else if (budget < 1e-6) {
+        EXPECT_EQ(json["summary"]["termination"], "wall-time-budget") << name;
+      }
+      options.max_wall_time_s = 0.0;
+      options.resume = true;
+      const auto resumed = ToJson(RunStudy(path, options));
+      // A design asked for twice is recorded once and replayed twice.
+      EXPECT_GE(resumed["summary"]["replayed_evaluations"].get<long>(), recorded) << name;
+      EXPECT_EQ(resumed["cases"].size(), reference["cases"].size()) << name;
+      for (size_t i = 0; i < reference["cases"].size() && i < resumed["cases"].size(); ++i) {
+        EXPECT_EQ(resumed["cases"][i]["inputs"], reference["cases"][i]["inputs"]) << name << i;
+        EXPECT_EQ(resumed["cases"][i]["metrics"], reference["cases"][i]["metrics"]) << name << i;
+      }
+      EXPECT_EQ(resumed["summary"]["evaluations"], reference["summary"]["evaluations"]) << name;
+    }
   }
 }
 
