@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <fstream>
 
+#include "core/format.h"
+
 namespace railopt::signal {
 namespace {
 
@@ -15,12 +17,6 @@ std::optional<double> ParseNumber(const std::string& text) {
     return std::nullopt;
   }
   return value;
-}
-
-std::string Format(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.6g", value);
-  return buffer;
 }
 
 }  // namespace
@@ -77,12 +73,12 @@ MeasuredPsd ParseMeasuredPsdCsv(std::string_view text, const std::string& file,
   for (size_t r = 0; r < n; ++r) {
     if (psd.frequency_hz[r] < 0.0) {
       throw CsvError(file, table.lines[r], 1, table.header[0],
-                     "negative frequency " + Format(table.columns[0][r]));
+                     "negative frequency " + FormatNumber(table.columns[0][r]));
     }
     if (r > 0 && !(psd.frequency_hz[r] > psd.frequency_hz[r - 1])) {
       throw CsvError(file, table.lines[r], 1, table.header[0],
-                     "frequency not increasing: " + Format(table.columns[0][r]) + " after " +
-                         Format(table.columns[0][r - 1]) + " on line " +
+                     "frequency not increasing: " + FormatNumber(table.columns[0][r]) + " after " +
+                         FormatNumber(table.columns[0][r - 1]) + " on line " +
                          std::to_string(table.lines[r - 1]));
     }
   }
@@ -101,7 +97,7 @@ MeasuredPsd ParseMeasuredPsdCsv(std::string_view text, const std::string& file,
       if (table.columns[c][r] < 0.0) {
         throw CsvError(
             file, table.lines[r], column_index, table.header[c],
-            "negative PSD " + Format(table.columns[c][r]) + " (a one-sided density is >= 0)");
+            "negative PSD " + FormatNumber(table.columns[c][r]) + " (a one-sided density is >= 0)");
       }
     }
     psd.channels.push_back(Channel{*column, column_index, std::move(table.columns[c])});
@@ -117,8 +113,8 @@ MeasuredPsd ParseMeasuredPsdCsv(std::string_view text, const std::string& file,
     }
     if (options.averages && *options.averages != *file_averages) {
       throw CsvError(file, line, 0, "",
-                     "the file says averages = " + Format(*file_averages) +
-                         " but the caller (study) says " + Format(*options.averages));
+                     "the file says averages = " + FormatNumber(*file_averages) +
+                         " but the caller (study) says " + FormatNumber(*options.averages));
     }
   }
   if (options.averages) {
@@ -136,7 +132,7 @@ MeasuredPsd ParseMeasuredPsdCsv(std::string_view text, const std::string& file,
     if (!edof || !(*edof > 0.0) || *edof > 2.0 * psd.averages * (1.0 + 1e-9)) {
       throw CsvError(file, table.metadata_lines.at("edof"), 0, "",
                      "'# edof = " + it->second + "' must be a number in (0, 2 x averages = " +
-                         Format(2.0 * psd.averages) + "]");
+                         FormatNumber(2.0 * psd.averages) + "]");
     }
     psd.edof = *edof;
   }

@@ -3,17 +3,12 @@
 #include <cmath>
 #include <optional>
 
+#include "core/format.h"
 #include "core/units.h"
 #include "signal/csv.h"
 
 namespace railopt::signal {
 namespace {
-
-std::string Format(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.6g", value);
-  return buffer;
-}
 
 constexpr units::Dimension kLength{1, 0, 0, 0};
 constexpr units::Dimension kNone{0, 0, 0, 0};
@@ -52,8 +47,9 @@ LinearizationFit Fit(const WheelRailProfile& profile, const std::vector<double>&
   if (n < needed) {
     throw UserError(SourceLocation{profile.source, 0}, "",
                     std::string(what) + ": " + std::to_string(n) + " profile point(s) in the " +
-                        "tread range [" + Format(range.lower_in) + ", " + Format(range.upper_in) +
-                        "] in, at least " + std::to_string(needed) + " needed");
+                        "tread range [" + FormatNumber(range.lower_in) + ", " +
+                        FormatNumber(range.upper_in) + "] in, at least " + std::to_string(needed) +
+                        " needed");
   }
   double y_mean = 0.0;
   double d_mean = 0.0;
@@ -209,8 +205,8 @@ WheelRailProfile ParseProfileCsv(std::string_view text, const std::string& file)
   for (size_t r = 1; r < n; ++r) {
     if (!(profile.wheelset_displacement_in[r] > profile.wheelset_displacement_in[r - 1])) {
       throw CsvError(file, table.lines[r], 1, table.header[0],
-                     "wheelset displacement not increasing: " + Format(table.columns[0][r]) +
-                         " after " + Format(table.columns[0][r - 1]) + " on line " +
+                     "wheelset displacement not increasing: " + FormatNumber(table.columns[0][r]) +
+                         " after " + FormatNumber(table.columns[0][r - 1]) + " on line " +
                          std::to_string(table.lines[r - 1]));
     }
   }
@@ -250,7 +246,7 @@ LinearizationFit ContactAngleConstant(const WheelRailProfile& profile, double ha
                                       const TreadRange& range) {
   if (!(half_gauge_in > 0.0 && std::isfinite(half_gauge_in))) {
     throw UserError(SourceLocation{profile.source, 0}, "",
-                    "half gauge a must be > 0 in, got " + Format(half_gauge_in));
+                    "half gauge a must be > 0 in, got " + FormatNumber(half_gauge_in));
   }
   if (profile.contact_angle_difference_rad.empty()) {
     throw UserError(SourceLocation{profile.source, 0}, "",

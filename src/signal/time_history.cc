@@ -6,18 +6,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/format.h"
 #include "core/units.h"
 
 namespace railopt::signal {
-namespace {
-
-std::string Format(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.6g", value);
-  return buffer;
-}
-
-}  // namespace
 
 double TimeHistory::duration_s() const {
   if (sample_rate_hz <= 0.0) return 0.0;
@@ -103,8 +95,8 @@ TimeHistory ParseTimeHistoryCsv(std::string_view text, const std::string& file,
     steps[r - 1] = history.time_s[r] - history.time_s[r - 1];
     if (!(steps[r - 1] > 0.0)) {
       throw CsvError(file, table.lines[r], 1, time_name,
-                     "time not increasing: " + Format(table.columns[0][r]) + " after " +
-                         Format(table.columns[0][r - 1]) + " on line " +
+                     "time not increasing: " + FormatNumber(table.columns[0][r]) + " after " +
+                         FormatNumber(table.columns[0][r - 1]) + " on line " +
                          std::to_string(table.lines[r - 1]));
     }
   }
@@ -117,9 +109,10 @@ TimeHistory ParseTimeHistoryCsv(std::string_view text, const std::string& file,
     if (std::abs(deviation) > options.sampling_tolerance) {
       const std::string what = deviation > 0.0 ? "gap in time" : "irregular sampling";
       throw CsvError(file, table.lines[r], 1, time_name,
-                     what + ": step " + Format(steps[r - 1]) + " s from line " +
+                     what + ": step " + FormatNumber(steps[r - 1]) + " s from line " +
                          std::to_string(table.lines[r - 1]) + ", the sampling interval is " +
-                         Format(median) + " s (" + Format(steps[r - 1] / median) + " intervals)");
+                         FormatNumber(median) + " s (" + FormatNumber(steps[r - 1] / median) +
+                         " intervals)");
     }
   }
   history.sample_rate_hz = static_cast<double>(n - 1) / (history.time_s[n - 1] - history.time_s[0]);

@@ -6,16 +6,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/format.h"
 #include "signal/fft.h"
 
 namespace railopt::signal {
 namespace {
-
-std::string Format(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.6g", value);
-  return buffer;
-}
 
 // Removes the mean or the least-squares line of x in place.
 void RemoveTrend(std::span<double> x, Detrend detrend) {
@@ -139,8 +134,8 @@ WelchPlan PlanWelch(double sample_rate_hz, size_t samples, const WelchOptions& o
   const double exact_length = sample_rate_hz / options.resolution_hz;
   if (exact_length < 4.0) {
     throw UserError(SourceLocation{source, 0}, "",
-                    "resolution " + Format(options.resolution_hz) + " Hz is too coarse for " +
-                        Format(sample_rate_hz) + " Hz sampling (segments under 4 samples)");
+                    "resolution " + FormatNumber(options.resolution_hz) + " Hz is too coarse for " +
+                        FormatNumber(sample_rate_hz) + " Hz sampling (segments under 4 samples)");
   }
   WelchPlan plan;
   plan.sample_rate_hz = sample_rate_hz;
@@ -153,13 +148,13 @@ WelchPlan PlanWelch(double sample_rate_hz, size_t samples, const WelchOptions& o
   if (samples < needed) {
     throw UserError(SourceLocation{source, 0}, "",
                     "record too short for the requested resolution: " + std::to_string(samples) +
-                        " samples (" + Format(static_cast<double>(samples) / sample_rate_hz) +
-                        " s) at " + Format(sample_rate_hz) + " Hz, but " +
+                        " samples (" + FormatNumber(static_cast<double>(samples) / sample_rate_hz) +
+                        " s) at " + FormatNumber(sample_rate_hz) + " Hz, but " +
                         std::to_string(options.min_segments) + " segment(s) of " +
-                        std::to_string(n) + " samples for " + Format(options.resolution_hz) +
-                        " Hz with " + Format(100.0 * options.overlap) + " % overlap need " +
+                        std::to_string(n) + " samples for " + FormatNumber(options.resolution_hz) +
+                        " Hz with " + FormatNumber(100.0 * options.overlap) + " % overlap need " +
                         std::to_string(needed) + " samples (" +
-                        Format(static_cast<double>(needed) / sample_rate_hz) + " s)");
+                        FormatNumber(static_cast<double>(needed) / sample_rate_hz) + " s)");
   }
   plan.segments =
       static_cast<int>((samples - static_cast<size_t>(n)) / static_cast<size_t>(plan.step)) + 1;
