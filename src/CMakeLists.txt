@@ -2,7 +2,14 @@
 # CMakeLists.txt. RAILOPT_ONLY_DOMAINS (a list) restricts the build to some
 # domains, for work on one domain while another is in progress.
 set(RAILOPT_ONLY_DOMAINS "" CACHE STRING "Build only these core domains (empty: all)")
-set(RAILOPT_DOMAINS core model analytic ode pneumatic track ride vehicle signal)
+# In dependency order, tier by tier (docs/architecture.md; checked by
+# tests/layering_test.sh): a library links and includes only libraries of a
+# lower tier.
+set(RAILOPT_DOMAINS
+    core                           # tier 0
+    model ode ride track           # tier 1
+    analytic pneumatic signal      # tier 2
+    vehicle)                       # tier 3
 foreach(domain ${RAILOPT_DOMAINS})
   if(RAILOPT_ONLY_DOMAINS AND NOT domain IN_LIST RAILOPT_ONLY_DOMAINS)
     continue()

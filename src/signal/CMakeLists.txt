@@ -1,7 +1,8 @@
-# Ride-test data in (issue 6): CSV readers for time histories, measured PSDs and
+# Ride-test data in: CSV readers for time histories, measured PSDs and
 # wheel/rail profiles; Welch PSDs (FFTW) with equivalent degrees of freedom and
 # chi-square bands; profile conicity (eq 2.3.1) and contact-angle constant
 # (eq 2.3.2); Gaussian synthesis from a one-sided PSD. See docs/signal.md.
+# Above ride: its PSDs are ride::Spectrum.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 railopt_core_library(railopt_signal
