@@ -8,7 +8,7 @@ railopt_upper_library(railopt_optim
           optimizer.cc ipopt_run.cc pareto.cc nsga2.cc epsilon_constraint.cc
   DEPS railopt_model OpenMP::OpenMP_CXX NLopt::nlopt PkgConfig::IPOPT)
 
-# Parameter identification from measured PSDs (issue 6): Ceres over the vehicle
+# Parameter identification from measured PSDs: Ceres over the vehicle
 # model's output spectra. A separate library so that railopt_optim does not
 # depend on Ceres or on a particular model.
 if(TARGET railopt_vehicle AND TARGET railopt_signal)

@@ -3,7 +3,7 @@
 railopt_upper_library(railopt_runner
   SOURCES toml_util.cc study_file.cc model_registry.cc run.cc output.cc design_study.cc
           recorder.cc recording_problem.cc pareto_study.cc
-          report.cc svg_plot.cc  # study reports (issue 5)
+          report.cc svg_plot.cc  # study reports
   DEPS railopt_model railopt_analytic railopt_optim tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
        OpenMP::OpenMP_CXX SQLite::SQLite3 Threads::Threads)
 foreach(model_library railopt_pneumatic railopt_vehicle)
@@ -14,7 +14,7 @@ foreach(model_library railopt_pneumatic railopt_vehicle)
   endif()
 endforeach()
 
-# Study kind "identify" (issue 6): Ceres fits of the vehicle's output PSDs.
+# Study kind "identify": Ceres fits of the vehicle's output PSDs.
 if(TARGET railopt_identify)
   target_sources(railopt_runner PRIVATE identify_study.cc)
   target_link_libraries(railopt_runner PUBLIC railopt_identify)

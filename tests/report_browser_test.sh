@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Browser check of `railopt report` (issue 5): runs two small real studies with
+# Browser check of `railopt report`: runs two small real studies with
 # --out (a vehicle Pareto study over the local controller's gains and a
 # pneumatic Pareto study over kf, valve size and dead volume), writes their
 # reports, and loads each page in Debian's headless Chromium:

@@ -1,4 +1,4 @@
-# Identification speed (issue 6, "Speed"): five parameters, two channels, two
+# Identification speed: five parameters, two channels, two
 # speeds, ~200 frequency points each.
 if(TARGET railopt_identify)
   add_executable(railopt_identify_bench identify_bench.cc)

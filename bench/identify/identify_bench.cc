@@ -1,7 +1,7 @@
 // Fitting five parameters (conicity, k_py, k_px, c_sy, track scale) to two
 // channels (front and rear lateral acceleration) at two speeds (60 and 80 mph),
 // 193 Welch bins each (0.4-10 Hz at 0.05 Hz), from synthetic ride tests
-// (tests/optim/synthetic_ride.h). Issue 6 asks for convergence in under 2 s on
+// (tests/optim/synthetic_ride.h). The target is convergence in under 2 s on
 // one core. Data generation is outside the timed loop.
 #include <benchmark/benchmark.h>
 

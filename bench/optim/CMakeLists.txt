@@ -1,4 +1,4 @@
-# NSGA-II and Pareto machinery overhead (issue 5): cost per evaluation of the
+# NSGA-II and Pareto machinery overhead: cost per evaluation of the
 # algorithm itself on a trivial problem, and a 20,000-evaluation study of a
 # 0.5 ms model on every core.
 add_executable(railopt_optim_bench nsga2_bench.cc)

@@ -1,4 +1,4 @@
-// Cost of the multi-objective machinery itself. Target (issue 5): a 20,000
+// Cost of the multi-objective machinery itself. Target: a 20,000
 // evaluation study of a 0.5 ms model finishes in < 60 s on 2 cores, so the
 // algorithm's own cost per evaluation must be negligible against 0.5 ms.
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// The design engine's speed (issue 4): parallel efficiency of batches of model
+// The design engine's speed: parallel efficiency of batches of model
 // evaluations on 1 and 2 threads, and a two-variable constrained gain
 // optimization on the vehicle model. Run on an otherwise idle machine:
 //   build/bench/runner/railopt_engine_bench --benchmark_repetitions=5
@@ -94,7 +94,7 @@ void BM_GainOptimization(benchmark::State& state) {
 }
 BENCHMARK(BM_GainOptimization)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Issue 5: what recording one case costs the evaluation thread (rendering its
+// What recording one case costs the evaluation thread (rendering its
 // columns and queueing them; the writer thread commits meanwhile), for a case
 // shaped like the vehicle's: 3 inputs, 24 metrics, 2 objectives.
 void BM_RecorderRecordCase(benchmark::State& state) {
@@ -122,7 +122,7 @@ void BM_RecorderRecordCase(benchmark::State& state) {
 }
 BENCHMARK(BM_RecorderRecordCase);
 
-// Issue 5: a two-objective vehicle Pareto study of 20,000 evaluations, with
+// A two-objective vehicle Pareto study of 20,000 evaluations, with
 // (recorder:1) and without (recorder:0) the case recorder; the recorder's cost
 // is the difference.
 void BM_VehicleParetoStudy20k(benchmark::State& state) {

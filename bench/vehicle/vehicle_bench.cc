@@ -1,5 +1,6 @@
-// Speed requirements of issue 3: one full evaluation of an active design (all
-// indices, rms converged to 0.1 %) <= 0.5 ms; a critical-speed search <= 2 ms.
+// Speed requirements of the vehicle model: one full evaluation of an active
+// design (all indices, rms converged to 0.1 %) <= 0.5 ms; a critical-speed
+// search <= 2 ms.
 #include <benchmark/benchmark.h>
 
 #include "vehicle/vehicle_model.h"

@@ -1,5 +1,6 @@
 // Model "airmass": AIRMASS.FOR's single-mass vehicle (section 4.5c) behind the
-// Model interface; the contract keys and metrics of issue 2.
+// Model interface, with the keys and metrics its study files and reproduction
+// tables are written against.
 #include <cmath>
 #include <numbers>
 #include <string>

@@ -1,4 +1,4 @@
-// Measured PSDs from CSV (issue 6: the data of an `identify` study).
+// Measured PSDs from CSV: the data of an `identify` study.
 //
 // File convention (docs/signal.md "Measured PSDs"):
 //   # Amcoach 80 mph, HP analyzer

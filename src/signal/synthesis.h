@@ -1,5 +1,5 @@
-// Gaussian time histories with a given one-sided PSD (issue 6: the synthetic ride
-// tests of the identification; a PSD -> time history -> Welch round trip).
+// Gaussian time histories with a given one-sided PSD: the synthetic ride tests
+// of the identification (a PSD -> time history -> Welch round trip).
 //
 // Frequency-domain synthesis on n samples at fs (docs/signal.md "Synthesis"): on the
 // bins f_k = k fs / n, k = 1..n/2, the Fourier coefficient Y_k of a realization is

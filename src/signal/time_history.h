@@ -1,4 +1,4 @@
-// Ride-test time histories from CSV (issue 6, "Ride-test data in").
+// Ride-test time histories from CSV: the input of Welch PSDs for identification.
 //
 // File convention (docs/signal.md "Time histories"):
 //   # Amcoach, Baltimore-Wilmington, 80 mph          <- '#' lines are comments

@@ -1,7 +1,7 @@
-// Frequency response of the closed loop by modal superposition (issue 3,
-// "Speed"). One real eigendecomposition of the closed-loop state matrix per
-// design, A P = P D (P: real pseudo-eigenvectors, D: 1x1 and 2x2 blocks), then
-// at each frequency
+// Frequency response of the closed loop by modal superposition, for the
+// evaluation's speed target. One real eigendecomposition of the closed-loop
+// state matrix per design, A P = P D (P: real pseudo-eigenvectors, D: 1x1 and
+// 2x2 blocks), then at each frequency
 //   z(jw) = P (jw I - D)^-1 P^-1 b q(jw),   q(jw) = sum_j e^{-jw tau_j} (BK + jw BC - w^2 BM) u_j
 // with P^-1 b BK etc. and the output rows times P formed once: the cost per
 // frequency is O(n (inputs + outputs)) instead of a 15x15 complex LU.

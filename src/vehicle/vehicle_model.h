@@ -3,7 +3,7 @@
 //
 // `vehicle`: ride, stroke, actuator force/velocity/power, critical speed and
 // ride indices of a passive or locally controlled car on random track (thesis
-// chapter 3, issue 3 contract). `modes`: the modal table below 10 Hz and the
+// chapter 3). `modes`: the modal table below 10 Hz and the
 // critical speed (thesis 2.4, Figure 2.4.2).
 #pragma once
 
@@ -97,11 +97,12 @@ class VehicleModel final : public Model {
                       const EvaluationOptions& options) const override;
   std::unique_ptr<Model> Clone() const override;
 
-  // Exact derivatives (issue 4) for keys control.cv (lb-s/ft) and control.ca
-  // (lb-s^2/ft) of the metrics kGradientMetrics below; true for any
-  // non-empty subset of those two keys. MetricGradients() returns false for
-  // another key or metric, for a passive car or a measured actuator, and when
-  // the evaluation would fail (invalid, unstable, non-finite).
+  // Exact derivatives (for gradient-based gain optimization) for keys
+  // control.cv (lb-s/ft) and control.ca (lb-s^2/ft) of the metrics
+  // kGradientMetrics below; true for any non-empty subset of those two keys.
+  // MetricGradients() returns false for another key or metric, for a passive
+  // car or a measured actuator, and when the evaluation would fail (invalid,
+  // unstable, non-finite).
   bool MetricGradients(const ParameterSet& parameters, const std::vector<std::string>& keys,
                        const std::vector<std::string>& metrics,
                        std::vector<std::vector<double>>* jacobian) const override;

@@ -2,12 +2,12 @@ railopt_test(railopt_optim_test
   SOURCES optimizer_test.cc model_problem_test.cc design_space_test.cc stop_test.cc
   DEPS railopt_optim railopt_analytic)
 
-# Multi-objective search (issue 5): Pareto machinery, NSGA-II, epsilon-constraint.
+# Multi-objective search: Pareto machinery, NSGA-II, epsilon-constraint.
 railopt_test(railopt_pareto_test
   SOURCES pareto_test.cc nsga2_test.cc epsilon_constraint_test.cc
   DEPS railopt_optim)
 
-# Identification from measured PSDs (issue 6): fits, synthetic ride tests and the
+# Identification from measured PSDs: fits, synthetic ride tests and the
 # coverage of the reported intervals (20 trials in the unit test).
 if(TARGET railopt_identify)
   railopt_test(railopt_identify_test SOURCES identify_test.cc DEPS railopt_identify)

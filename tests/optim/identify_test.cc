@@ -1,5 +1,5 @@
 // Tests of optim/identify.h: exact-data recovery, the synthetic ride tests'
-// coverage of the reported 95 % intervals (issue 6 "Checks"), robust loss,
+// coverage of the reported 95 % intervals, robust loss,
 // identifiability warnings and input errors.
 #include "optim/identify.h"
 

@@ -5,9 +5,9 @@ add_dependencies(railopt_runner_test railopt)
 railopt_test(railopt_gain_search_test SOURCES gain_search_test.cc DEPS railopt_runner
              LABELS reproduction)
 
-# The `identify` study kind (issue 6): contract, section 2.4 study, data errors.
+# The `identify` study kind: contract, section 2.4 study, data errors.
 if(TARGET railopt_identify)
   railopt_test(railopt_identify_study_test SOURCES identify_study_test.cc DEPS railopt_runner)
 endif()
-# Study reports: SVG plotting and the HTML report of study folders (issue 5).
+# Study reports: SVG plotting and the HTML report of study folders.
 railopt_test(railopt_report_test SOURCES report_test.cc DEPS railopt_runner)

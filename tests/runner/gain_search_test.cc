@@ -1,4 +1,4 @@
-// Issue 4 checks on the vehicle model: the two-variable gain search of
+// Gain optimization checks on the vehicle model: the two-variable gain search of
 // studies/optimize-gains.toml (section 3.4c, ideal actuators, rms stroke <= 0.5 in)
 // against a brute-force grid over the same box, and the thesis' Cv = 9000
 // lb-s/ft, Ca = 400 lb-s^2/ft judged against the same criteria.

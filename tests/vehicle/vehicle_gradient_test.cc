@@ -1,4 +1,4 @@
-// Exact gain gradients of the vehicle model (issue 4) against central finite
+// Exact gain gradients of the vehicle model against central finite
 // differences of the model's own metrics (Evaluate(), which takes the modal
 // path: the gradient differentiates the direct solve, equal to rounding).
 #include <chrono>
