@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Quick start, command 1: install dependencies, build, and run the main job:
 #  - the thesis-reproduction studies, writing their tables under results/;
-#  - a short Pareto study (ride against power over the local controller's gains)
-#    with its HTML report in results/pareto-ride-power/report.html;
+#  - the short Pareto studies (ride against power, and against power and stroke,
+#    over the local controller's gains; ride against supply flow of the pneumatic
+#    single-mass model) with their HTML reports in results/pareto-*/report.html
+#    (reports are regenerated here, not committed);
 #  - the joint design study of the full car with pneumatic actuators (gains,
 #    force-loop gain, valve size and speed, dead volume against compressor
 #    power; airspring and cylinder, 20 000 evaluations each, ~10 s each) and
@@ -16,10 +18,11 @@ for study in studies/pneumatic-reproduction.toml studies/vehicle-reproduction.to
   echo "== railopt run $study --out results"
   ./build/railopt run "$study" --out results || status=$?
 done
-echo "== railopt run studies/pareto-ride-power.toml --out results/pareto-ride-power"
-./build/railopt run studies/pareto-ride-power.toml --out results/pareto-ride-power --overwrite \
-  || status=$?
-./build/railopt report results/pareto-ride-power || status=$?
+for study in pareto-ride-power pareto-ride-power-stroke pareto-pneumatic-flow; do
+  echo "== railopt run studies/$study.toml --out results/$study"
+  ./build/railopt run "studies/$study.toml" --out "results/$study" --overwrite || status=$?
+  ./build/railopt report "results/$study" || status=$?
+done
 echo "== python3 scripts/full-car-pneumatic.py"
 python3 scripts/full-car-pneumatic.py || status=$?
 exit $status
