@@ -3,7 +3,7 @@
 # results. Depends on src/, optim/ and identify/.
 railopt_upper_library(railopt_runner
   SOURCES toml_util.cc study_file.cc model_registry.cc run.cc output.cc design_study.cc
-          recorder.cc recording_problem.cc study_kind.cc
+          recorder.cc recorder_sqlite.cc case_reader.cc recording_problem.cc study_kind.cc
           kinds/evaluate_kind.cc kinds/reproduce_kind.cc kinds/optimize_kind.cc
           kinds/sweep_kind.cc kinds/pareto_kind.cc
           # study reports: runner/report/report.h

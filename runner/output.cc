@@ -34,16 +34,6 @@ std::string Format(double value, int digits = 4) {
   return out.str();
 }
 
-std::string SafeFileName(const std::string& name) {
-  std::string out;
-  for (char c : name) {
-    const bool keep =
-        std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
-    out += keep ? c : '_';
-  }
-  return out;
-}
-
 void WriteAtomically(const fs::path& path, const std::string& content) {
   const fs::path temporary = path.string() + ".tmp";
   {
@@ -69,6 +59,16 @@ std::string TableCsv(const Table& table) {
 }
 
 }  // namespace
+
+std::string SafeFileName(const std::string& name) {
+  std::string out;
+  for (char c : name) {
+    const bool keep =
+        std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+    out += keep ? c : '_';
+  }
+  return out;
+}
 
 nlohmann::json RecordJson(const CaseRecorder::Statistics& statistics) {
   return {{"cases", statistics.cases},

@@ -28,6 +28,11 @@ std::string ReproductionMarkdown(const StudyResult& result, const std::string& c
 // the value came from, description.
 std::string KeysListing(const ResolvedModel& resolved);
 
+// `name` with every character but letters, digits, '-', '_' and '.' replaced
+// by '_': the file name WriteOutputs gives a case's table, and the one the
+// report looks for.
+std::string SafeFileName(const std::string& name);
+
 // Writes cases.json, metrics.csv, one CSV per recorded table and, for a
 // reproduce study, its markdown report into `directory` (created if needed).
 // Each file is written to a temporary name and renamed, so a reader never sees a

@@ -12,15 +12,8 @@
 namespace railopt::identify {
 namespace {
 
-// The vehicle's output spectra (what VehicleModel::spectral() returns).
-std::unique_ptr<SpectralModel> MakeVehicleSpectralModel() {
-  return std::make_unique<vehicle::VehicleSpectraAdapter>();
-}
-
-const ParameterSchema& Schema() {
-  static const ParameterSchema schema = vehicle::VehicleSchema();
-  return schema;
-}
+using testing::MakeVehicleSpectralModel;
+const ParameterSchema& Schema() { return testing::VehicleParameterSchema(); }
 
 FitRun MakeRun(double speed_mph, std::uint64_t seed) {
   ParameterSet truth(&Schema());

@@ -234,10 +234,8 @@ class ParetoKind final : public StudyKind {
     RecordingProblem recorded(problem->Clone(), &design.space, recording.monitor.get());
     ParetoStudySummary summary;
     if (spec.method == "nsga2") {
-      optim::Nsga2 driver(recorded, spec.nsga2);
-      StudyMonitor* monitor = recording.monitor.get();
-      driver.set_stop_request([monitor] { return monitor->ShouldStop(); });
-      summary.run = driver.Run();
+      // The recording problem carries the study's stop request (ShouldStop).
+      summary.run = optim::Nsga2(recorded, spec.nsga2).Run();
     } else {
       summary.run = optim::MinimizeEpsilonConstraint(recorded, spec.epsilon);
     }

@@ -1,23 +1,13 @@
 #include "runner/report/figures.h"
+#include "runner/report/plot_aliases.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-// Figures are described with C++20 designated initializers that name only the
-// fields differing from svg::Series' defaults; GCC 12 flags every omitted field
-// although each has a default member initializer.
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-
 namespace railopt::runner::report {
 namespace {
-
-using svg::Marker;
-using svg::Plot;
-using svg::PlotOptions;
-using svg::Scale;
-using svg::Series;
 
 // Studies with more evaluations draw their cloud without per-point tooltips.
 constexpr size_t kMaxCloudTooltips = 3000;

@@ -9,23 +9,13 @@
 #include "runner/report/figures.h"
 #include "runner/report/kind_report.h"
 #include "runner/report/page.h"
+#include "runner/report/plot_aliases.h"
 #include "runner/report/report.h"
 #include "runner/report/selection.h"
 #include "runner/report/study_folder.h"
 
-// Figures are described with C++20 designated initializers that name only the
-// fields differing from the defaults; GCC 12 flags every omitted field although
-// each has a default member initializer.
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-
 namespace railopt::runner::report {
 namespace {
-
-using svg::Marker;
-using svg::Plot;
-using svg::PlotOptions;
-using svg::Scale;
-using svg::Series;
 
 // Every evaluation in the order the optimizer asked for it, and the best
 // feasible objective so far as a staircase.

@@ -8,22 +8,13 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "runner/output.h"
 #include "runner/run.h"
 
 namespace railopt::runner::report {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string SafeFileName(const std::string& name) {
-  std::string out;
-  for (char c : name) {
-    const bool keep =
-        std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
-    out += keep ? c : '_';
-  }
-  return out;
-}
 
 }  // namespace
 

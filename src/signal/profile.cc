@@ -101,67 +101,67 @@ LinearizationFit Fit(const WheelRailProfile& profile, const std::vector<double>&
 
 }  // namespace
 
-bool TreadRange::IsValid(std::string* error) const {
-  if (!(std::isfinite(lower_in) && std::isfinite(upper_in) && lower_in < upper_in)) {
-    if (error) *error = "tread range must have finite lower_in < upper_in";
-    return false;
-  }
-  return true;
-}
+namespace {
 
-WheelRailProfile ParseProfileCsv(std::string_view text, const std::string& file) {
-  const CsvTable table = ParseCsvTable(text, file);
+// Where each profile quantity goes, and whether its unit is an angle's.
+struct QuantitySlot {
+  const char* quantity;
+  int Columns::*slot;
+  bool angle;
+};
+constexpr QuantitySlot kQuantities[] = {
+    {"wheelset_displacement", &Columns::displacement, false},
+    {"rolling_radius_left", &Columns::radius_left, false},
+    {"rolling_radius_right", &Columns::radius_right, false},
+    {"rolling_radius_difference", &Columns::radius_difference, false},
+    {"contact_angle_left", &Columns::angle_left, true},
+    {"contact_angle_right", &Columns::angle_right, true},
+    {"contact_angle_difference", &Columns::angle_difference, true}};
+
+// The column of each quantity in the header, with its parsed name and unit.
+Columns AssignColumns(const CsvTable& table, const std::string& file,
+                      std::vector<ColumnName>* names) {
   const int header_line = table.header_line;
   Columns columns;
-  std::vector<ColumnName> names;
   for (size_t c = 0; c < table.header.size(); ++c) {
     const int index = static_cast<int>(c);
     std::string error;
     const std::optional<ColumnName> name = SplitColumnName(table.header[c], &error);
     if (!name) throw CsvError(file, header_line, index + 1, table.header[c], error);
-    names.push_back(*name);
-    const std::string& q = name->quantity;
-    int* slot = nullptr;
-    bool angle = false;
-    if (q == "wheelset_displacement") {
-      slot = &columns.displacement;
-    } else if (q == "rolling_radius_left") {
-      slot = &columns.radius_left;
-    } else if (q == "rolling_radius_right") {
-      slot = &columns.radius_right;
-    } else if (q == "rolling_radius_difference") {
-      slot = &columns.radius_difference;
-    } else if (q == "contact_angle_left") {
-      slot = &columns.angle_left;
-      angle = true;
-    } else if (q == "contact_angle_right") {
-      slot = &columns.angle_right;
-      angle = true;
-    } else if (q == "contact_angle_difference") {
-      slot = &columns.angle_difference;
-      angle = true;
-    } else {
+    names->push_back(*name);
+    const QuantitySlot* known = nullptr;
+    for (const auto& q : kQuantities) {
+      if (name->quantity == q.quantity) known = &q;
+    }
+    if (known == nullptr) {
       throw CsvError(file, header_line, index + 1, table.header[c],
                      "unknown profile column; expected wheelset_displacement_<unit>, "
                      "rolling_radius_left/right/difference_<unit>, "
                      "contact_angle_left/right/difference_<rad|deg>");
     }
-    if (*slot >= 0) {
+    int& slot = columns.*(known->slot);
+    if (slot >= 0) {
       throw CsvError(file, header_line, index + 1, table.header[c],
-                     "'" + q + "' also in column " + std::to_string(*slot + 1));
+                     "'" + name->quantity + "' also in column " + std::to_string(slot + 1));
     }
-    if (angle ? !AngleFactor(*name) : !(name->parsed.dimension == kLength)) {
+    if (known->angle ? !AngleFactor(*name) : !(name->parsed.dimension == kLength)) {
       throw CsvError(file, header_line, index + 1, table.header[c],
                      "wrong units: '" + name->unit + "' is not " +
-                         (angle ? "an angle unit (rad or deg)" : "a length unit"));
+                         (known->angle ? "an angle unit (rad or deg)" : "a length unit"));
     }
-    *slot = index;
+    slot = index;
   }
   if (columns.displacement != 0) {
     throw CsvError(file, header_line, 1, table.header[0],
                    "the first column must be the wheelset displacement, e.g. "
                    "'wheelset_displacement_in'");
   }
+  return columns;
+}
+
+// One rolling-radius description (a left/right pair or the difference) and at
+// most one contact-angle description.
+void CheckColumnSet(const Columns& columns, const std::string& file, int header_line) {
   const bool pair = columns.radius_left >= 0 || columns.radius_right >= 0;
   if (pair && (columns.radius_left < 0 || columns.radius_right < 0)) {
     throw CsvError(file, header_line, 0, "",
@@ -183,6 +183,26 @@ WheelRailProfile ParseProfileCsv(std::string_view text, const std::string& file)
     throw CsvError(file, header_line, 0, "",
                    "give either contact_angle_left/right or contact_angle_difference, not both");
   }
+}
+
+}  // namespace
+
+bool TreadRange::IsValid(std::string* error) const {
+  if (!(std::isfinite(lower_in) && std::isfinite(upper_in) && lower_in < upper_in)) {
+    if (error) *error = "tread range must have finite lower_in < upper_in";
+    return false;
+  }
+  return true;
+}
+
+WheelRailProfile ParseProfileCsv(std::string_view text, const std::string& file) {
+  const CsvTable table = ParseCsvTable(text, file);
+  const int header_line = table.header_line;
+  std::vector<ColumnName> names;
+  const Columns columns = AssignColumns(table, file, &names);
+  CheckColumnSet(columns, file, header_line);
+  const bool pair = columns.radius_left >= 0;
+  const bool angle_pair = columns.angle_left >= 0;
   const size_t n = table.rows();
   if (n < 2) {
     throw CsvError(file, n == 0 ? header_line : table.lines.back(), 0, "",

@@ -21,15 +21,8 @@
 namespace railopt::identify {
 namespace {
 
-// The vehicle's output spectra (what VehicleModel::spectral() returns).
-std::unique_ptr<SpectralModel> MakeVehicleSpectralModel() {
-  return std::make_unique<vehicle::VehicleSpectraAdapter>();
-}
-
-const ParameterSchema& Schema() {
-  static const ParameterSchema schema = vehicle::VehicleSchema();
-  return schema;
-}
+using testing::MakeVehicleSpectralModel;
+const ParameterSchema& Schema() { return testing::VehicleParameterSchema(); }
 
 // The vehicle schema's defaults (Table 3.4.1 car, passive, class 6 track) at a
 // speed, with a few keys set.

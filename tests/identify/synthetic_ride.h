@@ -10,6 +10,7 @@
 
 #include <complex>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@
 #include "signal/welch.h"
 #include "vehicle/lateral_model.h"
 #include "vehicle/vehicle_model.h"
+#include "vehicle/vehicle_spectra_adapter.h"
 
 namespace railopt::testing {
 
@@ -143,6 +145,17 @@ inline signal::MeasuredPsd RideTestPsd(
     const signal::TimeHistory& history,
     const signal::WelchOptions& welch = signal::WelchOptions::Thesis()) {
   return signal::MeasuredPsdFromWelch(signal::WelchPsd(history, welch), history.source);
+}
+
+// The vehicle's output spectra (what VehicleModel::spectral() returns).
+inline std::unique_ptr<SpectralModel> MakeVehicleSpectralModel() {
+  return std::make_unique<vehicle::VehicleSpectraAdapter>();
+}
+
+// The vehicle's parameter schema, built once.
+inline const ParameterSchema& VehicleParameterSchema() {
+  static const ParameterSchema schema = vehicle::VehicleSchema();
+  return schema;
 }
 
 }  // namespace railopt::testing

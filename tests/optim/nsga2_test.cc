@@ -33,17 +33,24 @@ double DenseHypervolume(const std::vector<std::vector<double>>& curve,
   return Hypervolume(curve, reference);
 }
 
+// NSGA-II options of a ZDT run: reference point (1.1, 1.1), the usual ZDT
+// choice, on two threads (the result does not depend on the thread count).
+Nsga2Options ZdtOptions(int population, int max_evaluations, std::uint64_t seed) {
+  Nsga2Options options;
+  options.population = population;
+  options.max_evaluations = max_evaluations;
+  options.seed = seed;
+  options.reference_point = {1.1, 1.1};
+  options.threads = 2;
+  return options;
+}
+
 TEST(Nsga2, Zdt1ReachesNinetyNinePercentOfTheTrueHypervolume) {
   // Budget: 25,000 evaluations (population 100, 250 generations), Deb 2002's
   // ZDT1 setting. Reference (1.1, 1.1), the usual ZDT choice: true hypervolume
   // r1 r2 - 1/3 = 0.876667.
   Zdt1 problem(30);
-  Nsga2Options options;
-  options.population = 100;
-  options.max_evaluations = 25000;
-  options.seed = 42;
-  options.reference_point = {1.1, 1.1};
-  const auto summary = MinimizeNsga2(problem, options);
+  const auto summary = MinimizeNsga2(problem, ZdtOptions(100, 25000, 42));
   const double truth = 1.1 * 1.1 - 1.0 / 3.0;
   EXPECT_EQ(summary.termination, ParetoTermination::kBudgetExhausted) << summary.BriefReport();
   EXPECT_EQ(summary.evaluations, 25000);
@@ -251,11 +258,7 @@ TEST(Nsga2, BasicThreadSafetyProblemsAreClonedPerThread) {
   // instance, and the front must equal that of the same function declared kConstant.
   testing::ExclusiveZdt1 basic(10);
   Zdt1 constant(10);
-  Nsga2Options options;
-  options.population = 40;
-  options.max_evaluations = 2000;
-  options.threads = 2;
-  options.reference_point = {1.1, 1.1};
+  const Nsga2Options options = ZdtOptions(40, 2000, 1);
   const auto a = MinimizeNsga2(basic, options);
   const auto b = MinimizeNsga2(constant, options);
   EXPECT_EQ(basic.overlaps(), 0);
@@ -263,15 +266,7 @@ TEST(Nsga2, BasicThreadSafetyProblemsAreClonedPerThread) {
 }
 
 // The small ZDT1 runs of the reuse and stop tests: 50 generations of 40.
-Nsga2Options SmallRunOptions(std::uint64_t seed) {
-  Nsga2Options options;
-  options.population = 40;
-  options.max_evaluations = 2000;
-  options.seed = seed;
-  options.reference_point = {1.1, 1.1};
-  options.threads = 2;
-  return options;
-}
+Nsga2Options SmallRunOptions(std::uint64_t seed) { return ZdtOptions(40, 2000, seed); }
 
 // A child that repeats an evaluated design takes that result: the model is
 // called less, and nothing else changes (front, counts, failures), and the

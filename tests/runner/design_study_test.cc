@@ -18,26 +18,7 @@ using railopt::testing::kOscillatorStudy;
 using railopt::testing::TempDir;
 using railopt::testing::WriteOscillatorStudy;
 
-const char* kOptimizeStudy = R"([study]
-kind = "optimize"
-model = "osc.toml"
-set = { "oscillator.stiffness" = 2500.0 }
-[[variables]]
-key = "oscillator.damping"
-lower = -100.0
-upper = 2000.0
-scale = "linear"
-[objective]
-terms = [{ metric = "rms_velocity_in_s", weight = 1.0, scale = 0.1 }]
-[[constraints]]
-metric = "damping_ratio"
-max = 0.2
-[optimizer]
-algorithm = "nlopt:LN_COBYLA"
-starts = 4
-seed = 1
-max_evaluations = 800
-)";
+const std::string kOptimizeStudy = railopt::testing::OscillatorOptimize("", -100.0, 4, 800);
 
 TEST(OptimizeStudy, BestFeasibleDesignIsTheFirstCaseWithASummary) {
   TempDir dir;
@@ -132,46 +113,9 @@ seed = 3
   }
 }
 
-const char* kParetoStudy = R"([study]
-kind = "pareto"
-model = "osc.toml"
-[[variables]]
-key = "oscillator.stiffness"
-lower = 500.0
-upper = 8000.0
-[[variables]]
-key = "oscillator.damping"
-lower = 50.0
-upper = 400.0
-[objectives]
-metrics = ["rms_displacement_in", "natural_frequency_hz"]
-[[constraints]]
-metric = "damping_ratio"
-max = 0.3
-[optimizer]
-method = "METHOD"
-population = 20
-max_evaluations = 400
-levels = 4
-seed = 3
-)";
+const std::string kParetoStudy = railopt::testing::OscillatorPareto("METHOD", "", "levels = 4\n");
 
-const char* kStoppedSweep = R"([study]
-kind = "sweep"
-model = "osc.toml"
-[[variables]]
-key = "oscillator.damping"
-lower = -50.0
-upper = 400.0
-levels = 30
-[[variables]]
-key = "oscillator.stiffness"
-lower = 1000.0
-upper = 4000.0
-levels = 30
-[sweep]
-method = "grid"
-)";
+const std::string kStoppedSweep = railopt::testing::OscillatorGridSweep(30, 5);
 
 // Cases whose design the study skipped on its stop request.
 int SkippedCases(const StudyResult& result) {

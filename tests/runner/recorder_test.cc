@@ -216,22 +216,7 @@ TEST(Recorder, ReadableWhileAStudyWrites) {
   EXPECT_EQ(reader->Count(), 20);
 }
 
-const char* kSweepStudy = R"([study]
-kind = "sweep"
-model = "osc.toml"
-[[variables]]
-key = "oscillator.damping"
-lower = -50.0
-upper = 400.0
-levels = 40
-[[variables]]
-key = "oscillator.stiffness"
-lower = 1000.0
-upper = 4000.0
-levels = 40
-[sweep]
-method = "grid"
-)";
+const std::string kSweepStudy = railopt::testing::OscillatorGridSweep(40, 40);
 
 // A study run recording into `out_dir`, without progress lines.
 RunOptions QuietInto(const std::string& out_dir) {

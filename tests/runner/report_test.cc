@@ -318,26 +318,8 @@ TEST(ReportSelection, FrontOfRecordedEvaluationsKeepsEveryNonDominatedDesignInOr
 // ---- report ------------------------------------------------------------------
 
 // A study file with characters that must be escaped in the report's <pre>.
-const char* kOptimizeStudy = R"(# optimize <damping> & "ratio" for the report test
-[study]
-kind = "optimize"
-model = "osc.toml"
-set = { "oscillator.stiffness" = 2500.0 }
-[[variables]]
-key = "oscillator.damping"
-lower = -2000.0
-upper = 2000.0
-[objective]
-terms = [{ metric = "rms_velocity_in_s", weight = 1.0, scale = 0.1 }]
-[[constraints]]
-metric = "damping_ratio"
-max = 0.2
-[optimizer]
-algorithm = "nlopt:LN_COBYLA"
-starts = 3
-seed = 1
-max_evaluations = 300
-)";
+const std::string kOptimizeStudy = railopt::testing::OscillatorOptimize(
+    "# optimize <damping> & \"ratio\" for the report test\n", -2000.0, 3, 300);
 
 const char* kSweepStudy = R"([study]
 kind = "sweep"
@@ -357,37 +339,15 @@ levels = 5
 method = "grid"
 )";
 
-// Stiffer is less displacement but a higher natural frequency: a real front.
-const char* kParetoStudy = R"([study]
-kind = "pareto"
-model = "osc.toml"
-[[variables]]
-key = "oscillator.stiffness"
-lower = 500.0
-upper = 8000.0
-[[variables]]
-key = "oscillator.damping"
-lower = 50.0
-upper = 400.0
-[objectives]
-metrics = ["rms_displacement_in", "natural_frequency_hz"]
-reference_point = [10.0, 2.0]
-[[constraints]]
-metric = "damping_ratio"
-max = 0.3
-[optimizer]
-method = "nsga2"
-population = 20
-max_evaluations = 400
-seed = 3
-)";
+const std::string kParetoStudy =
+    railopt::testing::OscillatorPareto("nsga2", "reference_point = [10.0, 2.0]\n", "");
 
 struct RanStudy {
   std::string out_dir;
   StudyResult result;
 };
 
-RanStudy RunInFolder(const TempDir& dir, const std::string& name, const char* text) {
+RanStudy RunInFolder(const TempDir& dir, const std::string& name, const std::string& text) {
   dir.Write("osc.toml", kOscillatorStudy);
   const std::string path = dir.Write(name + ".toml", text);
   RunOptions options;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 
 namespace railopt::testing {
@@ -50,6 +51,89 @@ damping = 200.0
 [excitation]
 force_psd = 1.0e4
 )";
+
+// An optimize study of osc.toml's damping at a stiffness of 2500 lbf/ft: the
+// least rms velocity with a damping ratio of at most 0.2, by COBYLA. `heading`
+// precedes the [study] table (a comment line).
+inline std::string OscillatorOptimize(const std::string& heading, double damping_lower, int starts,
+                                      int max_evaluations) {
+  std::ostringstream text;
+  text << heading << R"([study]
+kind = "optimize"
+model = "osc.toml"
+set = { "oscillator.stiffness" = 2500.0 }
+[[variables]]
+key = "oscillator.damping"
+lower = )"
+       << std::showpoint << damping_lower << std::noshowpoint << R"(
+upper = 2000.0
+[objective]
+terms = [{ metric = "rms_velocity_in_s", weight = 1.0, scale = 0.1 }]
+[[constraints]]
+metric = "damping_ratio"
+max = 0.2
+[optimizer]
+algorithm = "nlopt:LN_COBYLA"
+starts = )"
+       << starts << "\nseed = 1\nmax_evaluations = " << max_evaluations << "\n";
+  return text.str();
+}
+
+// A grid sweep of osc.toml's damping (-50 to 400 lbf-s/ft) and stiffness (1000
+// to 4000 lbf/ft) at the given numbers of levels.
+inline std::string OscillatorGridSweep(int damping_levels, int stiffness_levels) {
+  return R"([study]
+kind = "sweep"
+model = "osc.toml"
+[[variables]]
+key = "oscillator.damping"
+lower = -50.0
+upper = 400.0
+levels = )" +
+         std::to_string(damping_levels) +
+         R"(
+[[variables]]
+key = "oscillator.stiffness"
+lower = 1000.0
+upper = 4000.0
+levels = )" +
+         std::to_string(stiffness_levels) +
+         R"(
+[sweep]
+method = "grid"
+)";
+}
+
+// A two-objective pareto study of osc.toml's stiffness and damping: stiffer is
+// less displacement but a higher natural frequency, a real front. `objectives`
+// and `optimizer` are extra lines of those tables.
+inline std::string OscillatorPareto(const std::string& method, const std::string& objectives,
+                                    const std::string& optimizer) {
+  return R"([study]
+kind = "pareto"
+model = "osc.toml"
+[[variables]]
+key = "oscillator.stiffness"
+lower = 500.0
+upper = 8000.0
+[[variables]]
+key = "oscillator.damping"
+lower = 50.0
+upper = 400.0
+[objectives]
+metrics = ["rms_displacement_in", "natural_frequency_hz"]
+)" + objectives +
+         R"([[constraints]]
+metric = "damping_ratio"
+max = 0.3
+[optimizer]
+method = ")" +
+         method + R"("
+population = 20
+max_evaluations = 400
+seed = 3
+)" + optimizer;
+}
 
 // Writes the oscillator model study as osc.toml and `text` as `name` beside
 // it (a study that varies or reproduces osc.toml); returns the study's path.

@@ -1,0 +1,66 @@
+// The SQLite side of the case database that the writer (recorder.cc) and the
+// reader (case_reader.cc) share: the schema version, statements, opening and
+// checking a database, and reading cases and metadata back. Internal to
+// runner/.
+#pragma once
+
+#include <sqlite3.h>
+
+#include <string>
+#include <vector>
+
+#include "runner/recorder.h"
+
+namespace railopt::runner::recorder_detail {
+
+// 2: inputs and metrics as JSON arrays of values with their names stored once
+// (table name_sets, view case_values); 1 stored a JSON object per case.
+constexpr int kSchemaVersion = 2;
+
+[[noreturn]] void Fail(const std::string& path, const std::string& what);
+void Exec(sqlite3* db, const std::string& path, const std::string& sql);
+
+struct Statement {
+  Statement(sqlite3* db, const std::string& path, const std::string& sql) : path_(path) {
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt, nullptr) != SQLITE_OK) {
+      Fail(path, std::string("case database error: ") + sqlite3_errmsg(db));
+    }
+  }
+  ~Statement() { sqlite3_finalize(stmt); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+  void Text(int index, const std::string& value) {
+    sqlite3_bind_text(stmt, index, value.c_str(), static_cast<int>(value.size()), SQLITE_TRANSIENT);
+  }
+  // Text that outlives the step (no copy by SQLite).
+  void StaticText(int index, const char* text, size_t size) {
+    sqlite3_bind_text(stmt, index, text, static_cast<int>(size), SQLITE_STATIC);
+  }
+  void Real(int index, double value) { sqlite3_bind_double(stmt, index, value); }
+  void Integer(int index, std::int64_t value) { sqlite3_bind_int64(stmt, index, value); }
+  std::string ColumnText(int index) const {
+    const unsigned char* text = sqlite3_column_text(stmt, index);
+    return text ? reinterpret_cast<const char*>(text) : "";
+  }
+  sqlite3_stmt* stmt = nullptr;
+  std::string path_;
+};
+
+sqlite3* OpenDatabase(const std::string& path, int flags);
+
+// Checks that `db` is a railopt case database of a schema this code reads.
+void CheckSchema(sqlite3* db, const std::string& path);
+
+using NameSets = std::vector<std::vector<std::string>>;  // id - 1 -> names
+// Every name list, by id (ids are 1, 2, ... in registration order).
+NameSets LoadNameSets(sqlite3* db, const std::string& path);
+
+// The columns CaseFromRow reads, in order.
+inline constexpr const char* kCaseColumns =
+    "id, point, input_names, inputs, status, reason, metric_names, metrics, objective, objectives,"
+    " constraints, equalities, wall_time_s, thread";
+
+RecordedCase CaseFromRow(const Statement& s, const NameSets& sets);
+RecorderMetadata ReadMetadata(sqlite3* db, const std::string& path);
+
+}  // namespace railopt::runner::recorder_detail
