@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/format.h"
 #include "identify/identify.h"
 
 namespace railopt::identify::internal {
@@ -31,10 +32,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A number for messages and reports: `digits` significant digits, "n/a" when
 // not finite.
 inline std::string Number(double value, int digits = 4) {
-  if (!std::isfinite(value)) return "n/a";
-  std::ostringstream out;
-  out << std::setprecision(digits) << value;
-  return out.str();
+  return FormatNumber(value, digits, "n/a");
 }
 
 // ------------------------------------------------------------ setup

@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "core/format.h"
 #include "runner/recorder.h"
 #include "runner/study_kind.h"
 
@@ -27,12 +28,7 @@ nlohmann::json NumberJson(double value) {
   return nullptr;  // JSON has no NaN; a missing number is null
 }
 
-std::string Format(double value, int digits = 4) {
-  if (!std::isfinite(value)) return "n/a";
-  std::ostringstream out;
-  out << std::setprecision(digits) << value;
-  return out.str();
-}
+std::string Format(double value, int digits = 4) { return FormatNumber(value, digits, "n/a"); }
 
 void WriteAtomically(const fs::path& path, const std::string& content) {
   const fs::path temporary = path.string() + ".tmp";

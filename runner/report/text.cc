@@ -8,18 +8,14 @@
 #include <utility>
 #include <vector>
 
+#include "core/format.h"
 #include "runner/report/svg_plot.h"
 
 namespace railopt::runner::report {
 
 std::string Esc(const std::string& text) { return svg::EscapeXml(text); }
 
-std::string Fmt(double value, int digits) {
-  if (!std::isfinite(value)) return "–";
-  char buffer[48];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
-  return buffer;
-}
+std::string Fmt(double value, int digits) { return FormatNumber(value, digits, "–"); }
 
 std::string JsonText(const nlohmann::json& v) {
   if (v.is_string()) return v.get<std::string>();
