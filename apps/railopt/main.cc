@@ -2,6 +2,7 @@
 // logic of its own. Exit codes: runner::ExitCode (runner/run.h, docs/cli.md).
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -51,6 +52,21 @@ int Report(const railopt::runner::StudyResult& result, const std::string& out_di
   return railopt::runner::StudyExitCode(result, railopt::runner::StopRequested());
 }
 
+// A number >= 0. (CLI11's NonNegativeNumber names the whole range of a double
+// in its message.)
+CLI::Validator NonNegative() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !(value >= 0.0)) {
+          return "expected a number >= 0, got '" + text + "'";
+        }
+        return {};
+      },
+      "NUMBER >= 0");
+}
+
 // Everything the command line can set.
 struct Arguments {
   std::string study_path;
@@ -83,10 +99,10 @@ CLI::App* AddRun(CLI::App& app, Arguments& a) {
   run->add_option("--out", a.out_dir, "Output folder: results, reports and the case database");
   run->add_flag("--json", a.json, "Print one JSON document on stdout, logs on stderr");
   run->add_option("--threads", a.threads, "Worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   run->add_flag("--overwrite", a.overwrite, "Replace a study already recorded in --out");
   run->add_option("--max-time", a.max_time, "Wall-time budget in seconds (design studies)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   run->add_flag("--quiet", a.quiet, "No progress lines on stderr");
   run->add_flag("--traces", a.traces,
                 "Write time traces and spectra CSVs into --out for every case (default: only "
@@ -101,7 +117,7 @@ Commands AddCommands(CLI::App& app, Arguments& a) {
   c.resume->add_option("dir", a.directory, "The study's output folder")->required();
   c.resume->add_flag("--json", a.json, "Print one JSON document on stdout, logs on stderr");
   c.resume->add_option("--threads", a.threads, "Worker threads (default: as recorded)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   c.resume->add_flag("--quiet", a.quiet, "No progress lines on stderr");
   c.cases = app.add_subcommand("cases", "Query the recorded cases of a study folder");
   c.cases->add_option("dir", a.directory, "The study's output folder")->required();
@@ -177,7 +193,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   Arguments arguments;
   const Commands commands = AddCommands(app, arguments);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    // --help is a "parse error" of code 0: the help text, exit 0.
+    if (error.get_exit_code() == 0) return app.exit(error);
+    // Bad input like any other (exit 2, one line), not CLI11's own codes.
+    std::cerr << "railopt: error: " << error.what() << " (railopt --help)\n";
+    return railopt::runner::kExitBadInput;
+  }
   try {
     if (commands.run->parsed() || commands.resume->parsed()) {
       railopt::runner::InstallStopHandlers();

@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "test_files.h"
 
@@ -92,6 +94,27 @@ TEST(Cli, OutWritesResultFiles) {
   ASSERT_EQ(outcome.exit_code, 0) << outcome.err;
   EXPECT_TRUE(std::filesystem::exists(dir.path() + "/out/osc.json"));
   EXPECT_TRUE(std::filesystem::exists(dir.path() + "/out/osc-metrics.csv"));
+}
+
+// A command-line error is bad input like any other: exit 2 and one line on
+// stderr, whatever the parser's own code for it; --help is not an error.
+TEST(Cli, CommandLineErrorsExitWithTwoAndHelpWithZero) {
+  TempDir dir;
+  const auto path = dir.Write("osc.toml", kOscillatorStudy);
+  const std::vector<std::string> errors = {"run " + path + " --no-such-flag", "run",
+                                           "run " + path + " --threads many", "no-such-command",
+                                           ""};
+  for (const std::string& arguments : errors) {
+    const auto outcome = RunCli(arguments, dir);
+    EXPECT_EQ(outcome.exit_code, 2) << arguments << ": " << outcome.err;
+    EXPECT_TRUE(outcome.out.empty()) << arguments;
+    EXPECT_EQ(std::count(outcome.err.begin(), outcome.err.end(), '\n'), 1) << outcome.err;
+    EXPECT_EQ(outcome.err.rfind("railopt: error: ", 0), 0u) << outcome.err;
+  }
+  const auto help = RunCli("--help", dir);
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("run"), std::string::npos);
+  EXPECT_EQ(RunCli("run --help", dir).exit_code, 0);
 }
 
 TEST(Cli, FailedCaseExitsWithOne) {
