@@ -16,11 +16,9 @@ class IdentifyKind final : public StudyKind {
 
   // The identification reads its study file as it sets up the fit: all of it is
   // checked before the first model evaluation.
-  std::unique_ptr<StudySpec> Parse(const StudySource& source,
+  std::unique_ptr<StudySpec> Parse(const StudySource& /*source*/,
                                    const RunOptions& /*options*/) const override {
-    auto spec = std::make_unique<StudySpec>();
-    spec->source = source;
-    return spec;
+    return std::make_unique<StudySpec>();  // ParseStudy sets the source
   }
 
   StudyResult Run(const StudySpec& spec, const RunOptions& options) const override {
