@@ -8,6 +8,7 @@
 #endif
 #if HAVE_RAILOPT_VEHICLE
 #include "vehicle/vehicle_model.h"
+#include "vehicle/vehicle_time_model.h"
 #endif
 
 namespace railopt::runner {
@@ -26,6 +27,7 @@ std::map<std::string, ModelFactory>& Registry() {
 #if HAVE_RAILOPT_VEHICLE
     (*models)["vehicle"] = [] { return std::make_unique<vehicle::VehicleModel>(); };
     (*models)["modes"] = [] { return std::make_unique<vehicle::ModesModel>(); };
+    (*models)["vehicle-time"] = [] { return std::make_unique<vehicle::VehicleTimeModel>(); };
 #endif
     return models;
   }();

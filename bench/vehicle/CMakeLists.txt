@@ -3,3 +3,6 @@ target_link_libraries(vehicle_bench PRIVATE railopt_vehicle benchmark::benchmark
 add_executable(vehicle_pneumatic_bench pneumatic_car_bench.cc)
 target_link_libraries(vehicle_pneumatic_bench PRIVATE railopt_vehicle benchmark::benchmark
   railopt_options)
+add_executable(vehicle_time_bench vehicle_time_bench.cc)
+target_link_libraries(vehicle_time_bench PRIVATE railopt_vehicle benchmark::benchmark
+  railopt_options)

@@ -177,9 +177,8 @@ class AirmassModel final : public Model {
     m.Add("avg_flow_lbm_s", flow);
     m.Add("peak_flow_lbm_s", r.settled_flow.PeakAbs());
     const double trucks = static_cast<double>(p.Integer("vehicle.trucks_per_car"));
-    const double pe = o.supply.exhaust_pressure, ps = o.supply.supply_pressure;
-    const double temp = o.supply.temperature;
-    const double cfm = FreeAirFlowCfm(flow, o.gas.R, temp, pe);
+    const double cfm =
+        FreeAirFlowCfm(flow, o.gas.R, o.supply.temperature, o.supply.exhaust_pressure);
     m.Add("avg_flow_cfm", cfm);
     m.Add("avg_flow_cfm_per_car", cfm * trucks);
     m.Add("rms_accel_g", r.accel.Rms());
@@ -187,10 +186,8 @@ class AirmassModel final : public Model {
     m.Add("mean_pressure_a_psia", r.pressure_a.Mean());
     m.Add("mean_pressure_b_psia", r.pressure_b.Mean());
     // eqs 4.4.16-4.4.18: compressor from ambient (P_e, T_s) to P_s, per car.
-    const double w_iso = SpecificWorkIsothermal(o.gas.R, temp, pe, ps);
-    const double w_adi = SpecificWorkAdiabatic(o.gas.k, o.gas.R, temp, pe, ps);
-    const double hp_iso = trucks * CompressorPowerHp(flow, w_iso);
-    const double hp_adi = trucks * CompressorPowerHp(flow, w_adi);
+    const CompressorPower power = CompressorPowerOf(flow, trucks, o.gas, o.supply);
+    const double hp_iso = power.isothermal_hp, hp_adi = power.adiabatic_hp;
     m.Add("power_isothermal_hp_per_car", hp_iso);
     m.Add("power_adiabatic_hp_per_car", hp_adi);
     const double kw_per_hp = units::kInLbfPerSecPerHp / units::kInLbfPerSecPerKw;

@@ -40,7 +40,8 @@ class ForceLoop {
   // command, the spool's k_f e or the bang-bang state times the full area (that
   // state advances only when `update_valve`, at the controller's samples).
   // Without the spool's response the command is the valve's area; with it the
-  // area is s, and the command, stored in *command, drives ds/dt (SpoolRate).
+  // area is s, and the command drives ds/dt (SpoolRate). Either way the command
+  // (before saturation) is stored in *command.
   template <class State>
   ValveFlows Flows(double t, const State& y, double desired, double force, bool update_valve,
                    double* command) {
@@ -54,13 +55,12 @@ class ForceLoop {
       const int state = update_valve ? bang_.Update(t, error) : bang_.state();
       area_command = state * valve.max_area;
     }
+    *command = area_command;
     if constexpr (kLagged) {
       // A failure state (closed, supply, atmosphere, split) overrides s inside
       // Flows; |s| <= max_area holds as the lag's input is clamped.
-      *command = area_command;
       return valve_.Flows(y[kSpool], pa, pb);
     } else {
-      (void)command;
       return valve_.Flows(area_command, pa, pb);
     }
   }

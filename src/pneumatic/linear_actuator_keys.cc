@@ -33,4 +33,21 @@ void ValidateLinearActuator(const ParameterSet& p) {
   internal::ValidateSupplyAndChambers(p);
 }
 
+TruckActuatorOptions ReadTruckActuator(const ParameterSet& p) {
+  TruckActuatorOptions o;
+  internal::ReadActuatorCommon(p, &o);
+  return o;
+}
+
+void ValidateTruckActuator(const ParameterSet& p) {
+  internal::ValidateSupplyAndChambers(p);
+  if (p.Internal("valve.bandwidth_hz") > 0.0 && p.Choice("valve.kind") != "spool")
+    throw UserError(p.Source("valve.bandwidth_hz"), "valve.bandwidth_hz",
+                    "applies only to valve.kind = \"spool\" (a bang-bang valve's speed is "
+                    "valve.switch_time); set it to 0");
+  std::string why;
+  if (!ReadTruckActuator(p).IsValid(&why))
+    throw UserError(p.Source("actuator.dynamics"), "actuator.dynamics", why);
+}
+
 }  // namespace railopt::pneumatic

@@ -1,11 +1,12 @@
-// The study-file keys of the linearized pneumatic actuator, for models outside
-// src/pneumatic that carry it (the 15-DOF car): the same keys, units and
-// meaning as the airmass model's (actuator.*, valve.*, supply.*, gas.*,
-// failure), read by the same code.
+// The study-file keys of the pneumatic actuator, linearized or nonlinear, for
+// models outside src/pneumatic that carry it (the 15-DOF car in the frequency
+// and time domains): the same keys, units and meaning as the airmass model's
+// (actuator.*, valve.*, supply.*, gas.*, failure), read by the same code.
 #pragma once
 
 #include "model/model.h"
 #include "pneumatic/linear_actuator.h"
+#include "pneumatic/truck_actuator.h"
 
 namespace railopt::pneumatic {
 
@@ -17,5 +18,11 @@ LinearActuatorOptions ReadLinearActuator(const ParameterSet& parameters);
 // Cross-key checks of a linearized actuator; throws UserError naming the key:
 // a spool valve, no failure state, supply above exhaust, a cylinder's dead volume.
 void ValidateLinearActuator(const ParameterSet& parameters);
+
+// The nonlinear actuator of one truck (any valve, any failure state).
+TruckActuatorOptions ReadTruckActuator(const ParameterSet& parameters);
+// Its cross-key checks: supply above exhaust, a cylinder's dead volume, a
+// valve bandwidth only on a spool valve; throws UserError naming the key.
+void ValidateTruckActuator(const ParameterSet& parameters);
 
 }  // namespace railopt::pneumatic

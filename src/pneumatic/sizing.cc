@@ -76,4 +76,16 @@ double ValveResistance(double time_constant, double volume, double bulk_modulus)
   return time_constant / (volume / bulk_modulus);  // eqs 3.5.1-3.5.2
 }
 
+CompressorPower CompressorPowerOf(double flow_lbm_s, double actuators, const GasProperties& gas,
+                                  const SupplyConditions& supply) {
+  const double pe = supply.exhaust_pressure, ps = supply.supply_pressure;
+  const double temp = supply.temperature;
+  CompressorPower power;
+  power.isothermal_hp =
+      actuators * CompressorPowerHp(flow_lbm_s, SpecificWorkIsothermal(gas.R, temp, pe, ps));
+  power.adiabatic_hp =
+      actuators * CompressorPowerHp(flow_lbm_s, SpecificWorkAdiabatic(gas.k, gas.R, temp, pe, ps));
+  return power;
+}
+
 }  // namespace railopt::pneumatic

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "pneumatic/orifice_flow.h"
+#include "pneumatic/valve.h"
 
 namespace railopt::pneumatic {
 
@@ -32,6 +33,16 @@ double SpecificWorkHpSecPerLbm(double specific_work);
 
 // Eq 4.4.18: power (hp) of a mass flow given in lbm/s.
 double CompressorPowerHp(double flow_lbm_s, double specific_work);
+
+// Eqs 4.4.16-4.4.18: the compressor power (hp) for `actuators` actuators that
+// each draw flow_lbm_s, compressing from ambient (P_e, T_s) to P_s. The
+// adiabatic figure is the thesis' upper bound, which sizes a compressor (5.5).
+struct CompressorPower {
+  double isothermal_hp = 0.0;
+  double adiabatic_hp = 0.0;
+};
+CompressorPower CompressorPowerOf(double flow_lbm_s, double actuators, const GasProperties& gas,
+                                  const SupplyConditions& supply);
 
 // Free-air volume flow (ft^3/min) of a mass flow (lbm/s) at pressure p (psia) and
 // temperature T (degR): Q = m R T / p.

@@ -76,20 +76,22 @@ bool IsValid(const Spectrum& s, std::string* error) {
   }
   for (size_t i = 0; i < s.frequency_hz.size(); ++i) {
     const double f = s.frequency_hz[i];
-    std::ostringstream m;
-    if (!std::isfinite(f) || f < 0.0) {
+    const bool bad_frequency = !std::isfinite(f) || f < 0.0;
+    const bool not_increasing = i > 0 && !(f > s.frequency_hz[i - 1]);
+    const bool bad_psd = !std::isfinite(s.psd[i]) || s.psd[i] < 0.0;
+    if (!bad_frequency && !not_increasing && !bad_psd) continue;
+    std::ostringstream m;  // only on the way out: a stream per value costs more than the check
+    if (bad_frequency) {
       m << "frequency_hz[" << i << "] = " << f << " is not a finite value >= 0";
       return fail(m.str());
     }
-    if (i > 0 && !(f > s.frequency_hz[i - 1])) {
+    if (not_increasing) {
       m << "frequency_hz[" << i << "] = " << f << " does not exceed frequency_hz[" << i - 1
         << "] = " << s.frequency_hz[i - 1] << " (grid must be strictly increasing)";
       return fail(m.str());
     }
-    if (!std::isfinite(s.psd[i]) || s.psd[i] < 0.0) {
-      m << "psd[" << i << "] = " << s.psd[i] << " is not a finite value >= 0";
-      return fail(m.str());
-    }
+    m << "psd[" << i << "] = " << s.psd[i] << " is not a finite value >= 0";
+    return fail(m.str());
   }
   return true;
 }

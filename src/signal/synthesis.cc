@@ -45,7 +45,7 @@ std::vector<std::complex<double>> SynthesisCoefficients(const ride::Spectrum& ps
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> uniform(0.0, 2.0 * std::numbers::pi);
   std::vector<std::complex<double>> y(bins, {0.0, 0.0});
-  for (size_t k = 1; k < bins; ++k) {
+  for (size_t k = 1; k < bins && static_cast<double>(k) * df <= options.max_frequency_hz; ++k) {
     const bool nyquist = n % 2 == 0 && k == bins - 1;
     const double power = InterpolatePsd(psd, static_cast<double>(k) * df) * df;
     if (nyquist) {

@@ -20,6 +20,7 @@
 
 #include <complex>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -35,6 +36,11 @@ struct SynthesisOptions {
   int samples = 1 << 15;          // n (>= 4), the length of the realization
   std::uint64_t seed = 1;         // seed of the realization
   SynthesisMethod method = SynthesisMethod::kGaussian;
+  // Bins above this frequency (Hz) are left zero and draw no random numbers,
+  // for a PSD that vanishes there (a band-limited input). The bins below are
+  // drawn in the same order as without the limit: the same realization.
+  // +inf (the default) draws every bin.
+  double max_frequency_hz = std::numeric_limits<double>::infinity();
   bool IsValid(std::string* error) const;
 };
 

@@ -191,16 +191,11 @@ void AddPneumaticMetrics(const pneumatic::LinearActuator& actuator, const Pneuma
   const double lbm_per_weight = units::kStandardGravity / o.gas.g;
   const double flow = 0.5 * (front.mean_supply_flow + rear.mean_supply_flow) * lbm_per_weight;
   mt->Add("avg_flow_lbm_s", flow);
-  const double pe = o.supply.exhaust_pressure, ps = o.supply.supply_pressure;
-  const double temp = o.supply.temperature;
-  mt->Add("free_air_cfm", pneumatic::FreeAirFlowCfm(flow, o.gas.R, temp, pe));
-  // eqs 4.4.16-4.4.18 (5.5.1-5.5.2): a compressor from ambient (P_e, T_s) to P_s.
-  const double hp_iso =
-      kTrucksPerCar *
-      pneumatic::CompressorPowerHp(flow, pneumatic::SpecificWorkIsothermal(o.gas.R, temp, pe, ps));
-  const double hp_adi =
-      kTrucksPerCar * pneumatic::CompressorPowerHp(
-                          flow, pneumatic::SpecificWorkAdiabatic(o.gas.k, o.gas.R, temp, pe, ps));
+  mt->Add("free_air_cfm", pneumatic::FreeAirFlowCfm(flow, o.gas.R, o.supply.temperature,
+                                                    o.supply.exhaust_pressure));
+  const pneumatic::CompressorPower power =
+      pneumatic::CompressorPowerOf(flow, kTrucksPerCar, o.gas, o.supply);
+  const double hp_iso = power.isothermal_hp, hp_adi = power.adiabatic_hp;
   // The adiabatic figure sizes the compressor (the thesis' upper bound, 5.5).
   mt->Add("compressor_power_hp", hp_adi);
   mt->Add("power_isothermal_hp_per_car", hp_iso);

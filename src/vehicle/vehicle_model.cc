@@ -311,7 +311,7 @@ ParameterSchema VehicleSchema() {
   return s;
 }
 
-VehicleDesign DesignFromParameters(const ParameterSet& ps) {
+VehicleDesign DesignFromParameters(const ParameterSet& ps, PneumaticForm form) {
   VehicleDesign d;
   for (const VehicleKey& k : kVehicleKeys) d.vehicle.*(k.field) = ps.Internal(k.key);
   d.speed_in_per_s = ps.Internal("operation.speed_mph");
@@ -330,7 +330,7 @@ VehicleDesign DesignFromParameters(const ParameterSet& ps) {
                     : dyn == "lag2"     ? Actuator::Kind::kLag2
                     : dyn == "measured" ? Actuator::Kind::kMeasured
                                         : Actuator::Kind::kIdeal;
-  if (dyn == "pneumatic") {
+  if (dyn == "pneumatic" && form == PneumaticForm::kLinearized) {
     const pneumatic::LinearActuatorOptions options = pneumatic::ReadLinearActuator(ps);
     std::string why;
     if (!options.IsValid(&why))
@@ -357,14 +357,16 @@ VehicleDesign DesignFromParameters(const ParameterSet& ps) {
   return d;
 }
 
-void ValidateVehicleParameters(const ParameterSet& ps) {
+void ValidateVehicleParameters(const ParameterSet& ps, PneumaticForm form) {
   // Measured inputs: the file must be named and must parse (UserError naming
   // the file, line and column otherwise).
   if (ps.Choice("track.kind") == "measured")
     (void)track::TabulatedSpatialPsd::FromCsv(RequiredPath(ps, "track.file", "track.kind"));
   if (ps.Choice("actuator.dynamics") == "measured")
     (void)Actuator::FromCsv(RequiredPath(ps, "actuator.file", "actuator.dynamics"));
-  if (ps.Choice("actuator.dynamics") == "pneumatic") {
+  if (ps.Choice("actuator.dynamics") == "pneumatic" && form == PneumaticForm::kNonlinear)
+    pneumatic::ValidateTruckActuator(ps);
+  if (ps.Choice("actuator.dynamics") == "pneumatic" && form == PneumaticForm::kLinearized) {
     pneumatic::ValidateLinearActuator(ps);
     std::string why;
     if (!pneumatic::ReadLinearActuator(ps).IsValid(&why))

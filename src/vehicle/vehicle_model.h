@@ -83,12 +83,19 @@ CriticalSpeedResult DesignCriticalSpeed(const VehicleDesign& design);
 // Schema shared by both models: vehicle.*, operation.*, track.*, control.*,
 // actuator.*, solver.*, model.*.
 ParameterSchema VehicleSchema();
+// How a model carries actuator.dynamics = "pneumatic": linearized about its
+// operating point (the frequency-domain car: VehicleDesign::pneumatic is set)
+// or nonlinear (the time-domain car reads pneumatic::ReadTruckActuator itself;
+// the design's actuator is then left ideal).
+enum class PneumaticForm { kLinearized, kNonlinear };
 // Reads a ParameterSet of VehicleSchema() (converting to internal units).
-VehicleDesign DesignFromParameters(const ParameterSet& parameters);
+VehicleDesign DesignFromParameters(const ParameterSet& parameters,
+                                   PneumaticForm form = PneumaticForm::kLinearized);
 // The cross-key checks of a ParameterSet of VehicleSchema() (measured files
 // named and readable, the pneumatic actuator, the solver's ranges); throws
 // UserError naming the key.
-void ValidateVehicleParameters(const ParameterSet& parameters);
+void ValidateVehicleParameters(const ParameterSet& parameters,
+                               PneumaticForm form = PneumaticForm::kLinearized);
 
 // What both models of the car share: a schema of VehicleSchema()'s keys (and
 // the model's own), constant thread safety, its checks and Clone.

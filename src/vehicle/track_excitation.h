@@ -1,0 +1,62 @@
+// Synthesized track irregularities for the time-domain car. One Gaussian
+// realization each of alignment and cross-level (signal::SynthesisCoefficients,
+// independent seeds drawn from `seed`) from the temporal PSDs a TrackInput
+// gives at the car's speed, periodic over the record. Every wheelset sees the
+// same track delayed by tau_j (LateralMatrices::delay_s). What the car needs of
+// it is formed exactly in the frequency domain (a delay is exp(-j w tau_j), a
+// derivative j w) and then sampled:
+//   - the generalized track force q = BK u + BC u' + BM u'' (eq 3.4.2) on the
+//     DOFs it reaches (lbf, lbf-in);
+//   - the track part of each truck's secondary stroke, stroke_u[k] u (in), and
+//     its rate (in/s).
+// Internal units; time s.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "track/track_psd.h"
+#include "vehicle/lateral_model.h"
+
+namespace railopt::vehicle {
+
+struct TrackExcitationOptions {
+  double duration_s = 60.0;  // record length T (the realization's period), > 0
+  double interval_s = 5e-4;  // sample interval, > 0; T / interval samples (rounded)
+  double f_max_hz = 200.0;   // the PSDs are zero above this (the frequency model's grid end), > 0
+  std::uint64_t seed = 1;    // alignment and cross-level realizations follow from it
+  bool IsValid(std::string* error) const;
+};
+
+class TrackExcitation {
+ public:
+  // Throws UserError when the options are invalid.
+  TrackExcitation(const LateralMatrices& m, const track::TrackInput& track,
+                  const TrackExcitationOptions& options);
+
+  long samples() const { return samples_; }
+  double interval_s() const { return interval_s_; }
+  // The DOFs with a nonzero generalized track force (Dof indices).
+  const std::vector<int>& force_dofs() const { return force_dofs_; }
+  // Sample i (periodic: any i >= 0 is taken modulo samples()) of the track
+  // force on force_dofs()[j], of stroke_u[k] u and of its rate.
+  double Force(size_t j, long i) const { return force_[j][Index(i)]; }
+  double Stroke(int k, long i) const { return stroke_[k][Index(i)]; }
+  double StrokeRate(int k, long i) const { return stroke_rate_[k][Index(i)]; }
+  // The alignment and cross-level the first wheelset sees at sample i (in).
+  double Alignment(long i) const { return alignment_[Index(i)]; }
+  double Crosslevel(long i) const { return crosslevel_[Index(i)]; }
+
+ private:
+  long samples_ = 0;
+  double interval_s_ = 0.0;
+  size_t Index(long i) const { return static_cast<size_t>(i % samples_); }
+  std::vector<int> force_dofs_;
+  std::vector<std::vector<double>> force_;  // per force DOF
+  std::array<std::vector<double>, 2> stroke_, stroke_rate_;
+  std::vector<double> alignment_, crosslevel_;
+};
+
+}  // namespace railopt::vehicle

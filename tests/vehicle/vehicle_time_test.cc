@@ -1,0 +1,210 @@
+// The time-domain car (vehicle/vehicle_time_model.h) against the
+// frequency-domain car on the same inputs, and its own checks: stroke
+// statistics, failures, bad input, a diverging integration.
+#include "vehicle/vehicle_time_model.h"
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/error.h"
+#include "vehicle/vehicle_model.h"
+
+#include <gtest/gtest.h>
+
+namespace railopt::vehicle {
+namespace {
+
+const SourceLocation kHere{"<test>", 1};
+using Assignments = std::vector<std::pair<std::string, ParameterValue>>;
+
+ParameterSet Parameters(const Model& model, const Assignments& values) {
+  ParameterSet ps(&model.schema());
+  for (const auto& [key, value] : values)
+    if (model.schema().Find(key) != nullptr) ps.Set(key, value, kHere);
+  return ps;
+}
+
+Metrics Evaluate(const Model& model, const Assignments& values) {
+  const ParameterSet ps = Parameters(model, values);
+  model.Validate(ps);
+  const Evaluation ev = model.Evaluate(ps, {});
+  EXPECT_TRUE(ev.ok()) << ev.reason;
+  return ev.metrics;
+}
+
+// 100 mph on class 6 track; the record's band [1/T, 200 Hz] given to the
+// frequency model too (a periodic realization of length T has no content
+// below 1/T). 8 realizations of 60 s after a 5 s warm-up.
+Assignments LinearCase(const std::string& law, const std::string& dynamics) {
+  constexpr double kDuration = 65.0;
+  return {{"control.law", law},
+          {"actuator.dynamics", dynamics},
+          {"actuator.bandwidth_hz", 3.0},
+          {"solver.compute_critical_speed", false},
+          {"solver.f_min_hz", 1.0 / kDuration},
+          {"solver.f_max_hz", 200.0},
+          {"sim.duration", kDuration},
+          {"sim.warmup", 5.0},
+          {"track.realizations", static_cast<std::int64_t>(8)},
+          {"track.seed", static_cast<std::int64_t>(11)}};
+}
+
+// Ensemble rms against the frequency model: within its 95 % interval (1.96
+// standard errors) and within 3 %.
+void ExpectAgreement(const Metrics& time, const Metrics& frequency, const std::string& metric) {
+  const double t = time.Get(metric), f = frequency.Get(metric);
+  const double se = time.Get(metric + ".std_error");
+  EXPECT_LE(std::abs(t - f), 1.96 * se) << metric << ": time " << t << ", frequency " << f;
+  EXPECT_LE(std::abs(t - f), 0.03 * f) << metric << ": time " << t << ", frequency " << f;
+}
+
+class LinearActuators : public ::testing::TestWithParam<std::pair<const char*, const char*>> {};
+
+TEST_P(LinearActuators, EnsembleRmsAgreesWithTheFrequencyModel) {
+  const auto [law, dynamics] = GetParam();
+  const Assignments values = LinearCase(law, dynamics);
+  const Metrics time = Evaluate(VehicleTimeModel(), values);
+  const Metrics frequency = Evaluate(VehicleModel(), values);
+  for (const char* metric :
+       {"rms_front_accel_g", "rms_rear_accel_g", "rms_cg_accel_g", "rms_front_stroke_in",
+        "rms_rear_stroke_in", "iso2631_wd_rms_front_m_s2"})
+    ExpectAgreement(time, frequency, metric);
+  if (std::string(law) == "local") {
+    ExpectAgreement(time, frequency, "rms_front_actuator_force_lb");
+    ExpectAgreement(time, frequency, "rms_rear_actuator_force_lb");
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(PassiveIdealLag1, LinearActuators,
+                         ::testing::Values(std::make_pair("passive", "ideal"),
+                                           std::make_pair("local", "ideal"),
+                                           std::make_pair("local", "lag1")));
+
+// The thesis pneumatic design (0.14 in^2 valves, k_f = 0.003 in^2/lb) at a
+// tenth of the class 6 PSD: the valve rarely saturates, and the nonlinear car
+// agrees with the equivalent linearization within 5 %.
+TEST(VehicleTime, PneumaticAtSmallAmplitudeAgreesWithTheLinearizedCar) {
+  Assignments values = LinearCase("local", "pneumatic");
+  values.push_back({"track.scale", 0.1});
+  values.push_back({"actuator.kf", 0.003});
+  values.push_back({"valve.max_area", 0.14});
+  values.push_back({"valve.bandwidth_hz", 30.0});
+  const Metrics time = Evaluate(VehicleTimeModel(), values);
+  const Metrics frequency = Evaluate(VehicleModel(), values);
+  for (const char* metric :
+       {"rms_front_accel_g", "rms_rear_accel_g", "rms_front_stroke_in", "rms_rear_stroke_in",
+        "rms_front_actuator_force_lb", "iso2631_wd_rms_front_m_s2", "avg_flow_lbm_s"}) {
+    const double t = time.Get(metric), f = frequency.Get(metric);
+    EXPECT_NEAR(t, f, 0.05 * f) << metric << ": time " << t << ", frequency " << f;
+  }
+  EXPECT_LT(time.Get("valve_saturation_fraction"), 0.02);
+}
+
+// Without bump stops the stroke of a long run is Gaussian: its largest |y|
+// lies near Davenport's expectation sigma (sqrt(2 ln N) + 0.5772 / sqrt(2 ln N))
+// with N = 2 nu_0 T peaks of either sign, nu_0 = sigma_v / (2 pi sigma) the
+// zero-upcrossing rate (sigma_v the stroke rate's rms, from the frequency model).
+TEST(VehicleTime, PeakStrokeOfALongRunIsNearTheGaussianExpectation) {
+  Assignments values = LinearCase("local", "ideal");
+  values.push_back({"sim.duration", 605.0});
+  values.push_back({"track.realizations", static_cast<std::int64_t>(1)});
+  values.push_back({"bumpstop.stiffness", 0.0});
+  values.push_back({"solver.f_min_hz", 1.0 / 605.0});
+  const Metrics time = Evaluate(VehicleTimeModel(), values);
+  const Metrics frequency = Evaluate(VehicleModel(), values);
+  const double sigma = time.Get("rms_front_stroke_in");
+  const double sigma_v = frequency.Get("rms_front_actuator_velocity_ft_s") * 12.0;
+  const double peaks = 2.0 * sigma_v / (2.0 * 3.141592653589793 * sigma) * 600.0;
+  const double root = std::sqrt(2.0 * std::log(peaks));
+  const double expected = sigma * (root + 0.5772 / root);
+  EXPECT_NEAR(time.Get("peak_front_stroke_in"), expected, 0.2 * expected);
+  EXPECT_EQ(time.Get("bumpstop_contacts"), 0.0);
+}
+
+TEST(VehicleTime, BumpStopsLimitTheStrokeAndAreCounted) {
+  Assignments values = LinearCase("local", "ideal");
+  values.push_back({"track.scale", 4.0});  // twice the class 6 roughness amplitude
+  values.push_back({"track.realizations", static_cast<std::int64_t>(2)});
+  Assignments free = values;
+  free.push_back({"bumpstop.stiffness", 0.0});
+  const Metrics stopped = Evaluate(VehicleTimeModel(), values);
+  const Metrics unstopped = Evaluate(VehicleTimeModel(), free);
+  EXPECT_GT(stopped.Get("bumpstop_contacts"), 0.0);
+  EXPECT_LT(stopped.Get("peak_front_stroke_in"), unstopped.Get("peak_front_stroke_in"));
+}
+
+// A failed rear actuator (valves closed: a sealed airspring pair) leaves the
+// front one working: the rear valve area is zero, the front one is not.
+TEST(VehicleTime, AFailureActsOnTheTrucksNamed) {
+  Assignments values = LinearCase("local", "pneumatic");
+  values.push_back({"track.realizations", static_cast<std::int64_t>(1)});
+  values.push_back({"sim.duration", 20.0});
+  values.push_back({"failure", std::string("closed")});
+  values.push_back({"failure.truck", std::string("rear")});
+  const Metrics m = Evaluate(VehicleTimeModel(), values);
+  EXPECT_EQ(m.Get("rms_rear_valve_area_in2"), 0.0);
+  EXPECT_GT(m.Get("rms_front_valve_area_in2"), 0.01);
+}
+
+TEST(VehicleTime, BangBangValvesRun) {
+  Assignments values = LinearCase("local", "pneumatic");
+  values.push_back({"track.realizations", static_cast<std::int64_t>(1)});
+  values.push_back({"sim.duration", 20.0});
+  values.push_back({"valve.kind", std::string("bang-bang")});
+  values.push_back({"valve.switch_time", 0.01});
+  values.push_back({"valve.dead_zone", 50.0});
+  const Metrics m = Evaluate(VehicleTimeModel(), values);
+  EXPECT_GT(m.Get("avg_flow_lbm_s"), 0.0);
+  EXPECT_EQ(m.Get("valve_saturation_fraction"), 0.0);  // a spool's figure only
+}
+
+// The classic RK4 on the car at 20 mph with a 2 ms step: |lambda h| = 3.5 for
+// the fastest creep mode, beyond RK4's 2.785. The run diverges, and that is a
+// failed case with its reason, not a crash; the exponential RK4 runs.
+TEST(VehicleTime, ADivergingIntegrationIsAFailedCase) {
+  const VehicleTimeModel model;
+  Assignments values = LinearCase("passive", "ideal");
+  values.push_back({"operation.speed_mph", 20.0});
+  values.push_back({"sim.dt", 0.002});
+  values.push_back({"sim.duration", 20.0});
+  values.push_back({"track.realizations", static_cast<std::int64_t>(1)});
+  values.push_back({"sim.integrator", std::string("rk4")});
+  const Evaluation failed = model.Evaluate(Parameters(model, values), {});
+  EXPECT_FALSE(failed.ok());
+  EXPECT_NE(failed.reason.find("diverging integration"), std::string::npos) << failed.reason;
+  values.back() = {"sim.integrator", std::string("exponential-rk4")};
+  EXPECT_TRUE(model.Evaluate(Parameters(model, values), {}).ok());
+}
+
+// Bad input names the key.
+std::string RejectedKey(const Assignments& values) {
+  const VehicleTimeModel model;
+  try {
+    const ParameterSet ps = Parameters(model, values);
+    model.Validate(ps);
+  } catch (const UserError& e) {
+    return e.key();
+  }
+  return "";
+}
+
+TEST(VehicleTime, BadInputNamesTheKey) {
+  EXPECT_EQ(RejectedKey({{"sim.dt", 0.0}}), "sim.dt");
+  EXPECT_EQ(RejectedKey({{"sim.dt", -0.001}}), "sim.dt");
+  EXPECT_EQ(RejectedKey({{"sim.duration", 4.0}}), "sim.duration");  // below the 5 s warm-up
+  EXPECT_EQ(RejectedKey({{"sim.warmup", 60.0}}), "sim.warmup");     // the whole 60 s run
+  EXPECT_EQ(RejectedKey({{"sim.warmup", 70.0}, {"sim.duration", 60.0}}), "sim.warmup");
+  EXPECT_EQ(RejectedKey({{"actuator.dynamics", std::string("measured")},
+                         {"actuator.file", std::string("x.csv")}}),
+            "actuator.file");  // the file is read (and missing) first
+  EXPECT_EQ(RejectedKey(
+                {{"actuator.dynamics", std::string("pneumatic")}, {"valve.bandwidth_hz", 1000.0}}),
+            "valve.bandwidth_hz");
+  EXPECT_EQ(RejectedKey({}), "");
+}
+
+}  // namespace
+}  // namespace railopt::vehicle
