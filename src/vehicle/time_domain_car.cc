@@ -181,6 +181,7 @@ TrackExcitationOptions TimeDomainCar::TrackOptions(std::uint64_t seed) const {
   t.interval_s = 0.5 * options_.step_s();
   t.f_max_hz = plant_->f_max_hz;
   t.seed = seed;
+  t.ramp_s = 0.5 * options_.warmup_s;  // the second half lets the response settle
   return t;
 }
 

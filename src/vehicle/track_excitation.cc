@@ -99,6 +99,7 @@ bool TrackExcitationOptions::IsValid(std::string* error) const {
   if (!(interval_s > 0.0) || interval_s > duration_s / 4.0)
     return fail("sample interval must be > 0 and at most a quarter of the duration");
   if (!(f_max_hz > 0.0)) return fail("f_max must be > 0 Hz");
+  if (!(ramp_s >= 0.0) || ramp_s > duration_s) return fail("ramp must be in [0, duration]");
   if (duration_s / interval_s > 2.0e8) return fail("more than 2e8 track samples");
   return true;
 }
@@ -137,6 +138,20 @@ TrackExcitation::TrackExcitation(const LateralMatrices& m, const track::TrackInp
   }
   alignment_ = signal::CoefficientsToTimeHistory(a, ni);
   crosslevel_ = signal::CoefficientsToTimeHistory(c, ni);
+  FadeIn(o.ramp_s, o.interval_s);
+}
+
+void TrackExcitation::FadeIn(double ramp_s, double interval_s) {
+  if (!(ramp_s > 0.0)) return;
+  const long end = std::min(samples_, std::lround(ramp_s / interval_s));
+  std::vector<std::vector<double>*> signals = {&alignment_, &crosslevel_};
+  for (auto& f : force_) signals.push_back(&f);
+  for (int k = 0; k < 2; ++k) signals.insert(signals.end(), {&stroke_[k], &stroke_rate_[k]});
+  for (long i = 0; i < end; ++i) {
+    const double x = static_cast<double>(i) / static_cast<double>(end);
+    const double fade = 0.5 * (1.0 - std::cos(0.5 * kTwoPi * x));
+    for (std::vector<double>* signal : signals) (*signal)[static_cast<size_t>(i)] *= fade;
+  }
 }
 
 }  // namespace railopt::vehicle

@@ -27,6 +27,11 @@ struct TrackExcitationOptions {
   double interval_s = 5e-4;  // sample interval, > 0; T / interval samples (rounded)
   double f_max_hz = 200.0;   // the PSDs are zero above this (the frequency model's grid end), > 0
   std::uint64_t seed = 1;    // alignment and cross-level realizations follow from it
+  // Every signal is faded in over [0, ramp_s] by (1 - cos(pi t / ramp_s)) / 2,
+  // so that a car starting at rest meets the track gently (the record's start
+  // is a random point of the track, inches off the car's rest position); 0:
+  // no fade. The time-domain car fades over its warm-up.
+  double ramp_s = 0.0;
   bool IsValid(std::string* error) const;
 };
 
@@ -53,6 +58,7 @@ class TrackExcitation {
   long samples_ = 0;
   double interval_s_ = 0.0;
   size_t Index(long i) const { return static_cast<size_t>(i % samples_); }
+  void FadeIn(double ramp_s, double interval_s);
   std::vector<int> force_dofs_;
   std::vector<std::vector<double>> force_;  // per force DOF
   std::array<std::vector<double>, 2> stroke_, stroke_rate_;

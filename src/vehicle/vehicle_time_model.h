@@ -21,7 +21,7 @@ struct VehicleTimeDesign {
   std::optional<PneumaticTrucks> pneumatic;
   TimeDomainOptions sim;
   std::uint64_t seed = 1;  // realization i uses the track of seed + i
-  int realizations = 4;    // >= 1
+  int realizations = 4;    // >= 2 (the standard errors)
 };
 
 // Reads a ParameterSet of the vehicle-time schema (converting to internal units).

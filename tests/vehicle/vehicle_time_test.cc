@@ -109,10 +109,10 @@ TEST(VehicleTime, PneumaticAtSmallAmplitudeAgreesWithTheLinearizedCar) {
 // zero-upcrossing rate (sigma_v the stroke rate's rms, from the frequency model).
 TEST(VehicleTime, PeakStrokeOfALongRunIsNearTheGaussianExpectation) {
   Assignments values = LinearCase("local", "ideal");
-  values.push_back({"sim.duration", 605.0});
-  values.push_back({"track.realizations", static_cast<std::int64_t>(1)});
+  values.push_back({"sim.duration", 305.0});
+  values.push_back({"track.realizations", static_cast<std::int64_t>(2)});  // 600 s kept
   values.push_back({"bumpstop.stiffness", 0.0});
-  values.push_back({"solver.f_min_hz", 1.0 / 605.0});
+  values.push_back({"solver.f_min_hz", 1.0 / 305.0});
   const Metrics time = Evaluate(VehicleTimeModel(), values);
   const Metrics frequency = Evaluate(VehicleModel(), values);
   const double sigma = time.Get("rms_front_stroke_in");
@@ -140,7 +140,7 @@ TEST(VehicleTime, BumpStopsLimitTheStrokeAndAreCounted) {
 // front one working: the rear valve area is zero, the front one is not.
 TEST(VehicleTime, AFailureActsOnTheTrucksNamed) {
   Assignments values = LinearCase("local", "pneumatic");
-  values.push_back({"track.realizations", static_cast<std::int64_t>(1)});
+  values.push_back({"track.realizations", static_cast<std::int64_t>(2)});
   values.push_back({"sim.duration", 20.0});
   values.push_back({"failure", std::string("closed")});
   values.push_back({"failure.truck", std::string("rear")});
@@ -151,7 +151,7 @@ TEST(VehicleTime, AFailureActsOnTheTrucksNamed) {
 
 TEST(VehicleTime, BangBangValvesRun) {
   Assignments values = LinearCase("local", "pneumatic");
-  values.push_back({"track.realizations", static_cast<std::int64_t>(1)});
+  values.push_back({"track.realizations", static_cast<std::int64_t>(2)});
   values.push_back({"sim.duration", 20.0});
   values.push_back({"valve.kind", std::string("bang-bang")});
   values.push_back({"valve.switch_time", 0.01});
@@ -170,7 +170,7 @@ TEST(VehicleTime, ADivergingIntegrationIsAFailedCase) {
   values.push_back({"operation.speed_mph", 20.0});
   values.push_back({"sim.dt", 0.002});
   values.push_back({"sim.duration", 20.0});
-  values.push_back({"track.realizations", static_cast<std::int64_t>(1)});
+  values.push_back({"track.realizations", static_cast<std::int64_t>(2)});
   values.push_back({"sim.integrator", std::string("rk4")});
   const Evaluation failed = model.Evaluate(Parameters(model, values), {});
   EXPECT_FALSE(failed.ok());
@@ -203,6 +203,8 @@ TEST(VehicleTime, BadInputNamesTheKey) {
   EXPECT_EQ(RejectedKey(
                 {{"actuator.dynamics", std::string("pneumatic")}, {"valve.bandwidth_hz", 1000.0}}),
             "valve.bandwidth_hz");
+  EXPECT_EQ(RejectedKey({{"track.realizations", static_cast<std::int64_t>(1)}}),
+            "track.realizations");  // a standard error needs two
   EXPECT_EQ(RejectedKey({}), "");
 }
 
