@@ -37,6 +37,7 @@ run pneumatic "$build/bench/pneumatic/railopt_pneumatic_bench" "$pin"
 run vehicle "$build/bench/vehicle/vehicle_bench" "$pin" --benchmark_repetitions=5
 run vehicle_pneumatic "$build/bench/vehicle/vehicle_pneumatic_bench" "$pin" \
   --benchmark_filter=PneumaticOverIdeal
+run vehicle_time "$build/bench/vehicle/vehicle_time_bench" "$pin" --benchmark_repetitions=5
 run engine "$build/bench/runner/railopt_engine_bench" "" --benchmark_filter='-(Pareto|Batch)' \
   --benchmark_repetitions=5
 # Parallel efficiency of the batches of 1000: rounds of (1 thread, 2 threads)
@@ -140,6 +141,11 @@ def median(v):
     return 0.5 * (v[(len(v) - 1) // 2] + v[len(v) // 2])
 lines += ["", "## Derived figures against the targets", "",
           "| figure | value | target |", "|---|---:|---|"]
+realization = minimum.get("BM_Realization/pneumatic:1")
+if realization is not None:
+    lines.append("| time-domain car: 60 s at a 1 ms output step with pneumatic actuators, one "
+                 "core (track synthesis and integration; least of 5 repetitions of "
+                 f"`BM_Realization/pneumatic:1`) | {realization:.4g} ms | <= 200 ms |")
 rounds_path = os.path.join(out, "batch_rounds.txt")
 if os.path.exists(rounds_path):
     times = {}  # (model, threads) -> [ms per round]
