@@ -408,8 +408,15 @@ std::string SampleFailure(const CarSystem& system, const Eigen::VectorXd& p, con
       *infeasible = true;
       return "stroke " + std::to_string(h.stroke[k]) + " in leaves no chamber volume, " + where(k);
     }
-    if (!(system.Pressure(p, k, 0) > 0.0) || !(system.Pressure(p, k, 1) > 0.0))
-      return "chamber pressure not positive, " + where(k);
+    if (!(system.Pressure(p, k, 0) > 0.0) || !(system.Pressure(p, k, 1) > 0.0)) {
+      // Near the end of its travel a chamber's volume vanishes and eq 4.4.8
+      // with it: the design bottoms its actuator (the frequency model cannot
+      // see this), rather than the numerics failing.
+      const double limit = system.actuator(k).StrokeLimit();
+      *infeasible = std::abs(h.stroke[k]) > 0.9 * limit;
+      return "chamber pressure not positive at stroke " + std::to_string(h.stroke[k]) +
+             " in (the chambers empty at " + std::to_string(limit) + " in), " + where(k);
+    }
   }
   return {};
 }
