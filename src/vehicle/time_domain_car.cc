@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <random>
 
 #include "core/error.h"
 #include "core/units.h"
@@ -63,6 +64,7 @@ bool TimeDomainOptions::IsValid(std::string* error) const {
     return fail("duration must exceed the warm-up");
   if (duration_s - warmup_s < 4.0 * dt_s) return fail("fewer than 4 samples after the warm-up");
   if (substeps < 1) return fail("substeps must be >= 1");
+  if (!(trace_accel_noise_g >= 0.0)) return fail("sensor noise must be >= 0");
   if (!(bumpstops.clearance_in > 0.0) || !(bumpstops.stiffness_lbf_per_in >= 0.0))
     return fail("bump stops need clearance > 0 and stiffness >= 0");
   return true;
@@ -326,8 +328,12 @@ const char* const kPneumaticTraceColumns[] = {"front_pressure_a_psia",   "front_
 class SampleRecorder {
  public:
   SampleRecorder(const TimeDomainOptions& o, bool record_trace, bool pneumatic, long samples,
-                 TimeDomainCarResult* r)
-      : o_(o), trace_(record_trace), first_kept_(std::lround(o.warmup_s / o.dt_s)), r_(r) {
+                 std::uint64_t seed, TimeDomainCarResult* r)
+      : o_(o),
+        trace_(record_trace),
+        first_kept_(std::lround(o.warmup_s / o.dt_s)),
+        r_(r),
+        rng_(seed ^ 0xD1B54A32D192ED03ULL) {
     for (auto& record : wd_record_) record.reserve(static_cast<size_t>(samples - first_kept_ + 1));
     if (!trace_) return;
     r->trace.columns.assign(std::begin(kTraceColumns), std::end(kTraceColumns));
@@ -361,12 +367,14 @@ class SampleRecorder {
       r_->cg_accel_g.Add(accel[2] / g);
     }
     if (!trace_) return;
+    const double noise = o_.trace_accel_noise_g;
+    auto sensed = [&](double a) { return a / g + (noise > 0.0 ? noise * normal_(rng_) : 0.0); };
     const double row[] = {static_cast<double>(j) * o_.dt_s,
                           track[0],
                           track[1],
-                          accel[0] / g,
-                          accel[1] / g,
-                          accel[2] / g,
+                          sensed(accel[0]),
+                          sensed(accel[1]),
+                          sensed(accel[2]),
                           h.stroke[0],
                           h.stroke[1],
                           0.5 * truck_force[0],
@@ -390,6 +398,8 @@ class SampleRecorder {
   TimeDomainCarResult* r_;
   std::array<bool, 2> in_contact_{};
   std::array<std::vector<double>, 2> wd_record_;
+  std::mt19937_64 rng_;  // the trace's sensor noise
+  std::normal_distribution<double> normal_;
 };
 
 // Why a sample stops the run, or empty: a stroke that empties a chamber, a
@@ -441,7 +451,8 @@ TimeDomainCarResult TimeDomainCar::Run(const TrackExcitation& track, bool record
           : 1e300;
   const double lbm_per_weight =
       pneumatic_ ? units::kStandardGravity / pneumatic_->truck[0].gas.g : 0.0;
-  SampleRecorder recorder(options_, record_trace, system.pneumatic(), samples, &result);
+  SampleRecorder recorder(options_, record_trace, system.pneumatic(), samples, track.seed(),
+                          &result);
   auto observer = [&](long i, const Eigen::VectorXd& zi, const Eigen::VectorXd& pi) {
     if (i % substeps != 0) return true;
     const long j = i / substeps;

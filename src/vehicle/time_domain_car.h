@@ -36,6 +36,10 @@ struct TimeDomainOptions {
   int substeps = 1;          // integrator steps per output sample, >= 1
   ode::LinearPartMethod integrator = ode::LinearPartMethod::kLawsonRk4;
   BumpStops bumpstops;
+  // White Gaussian noise (g rms, independent per sample and channel, seeded by
+  // the track's seed) added to the trace's acceleration columns only: the
+  // sensor noise of a simulated ride test. The metrics are the car's motion.
+  double trace_accel_noise_g = 0.0;  // >= 0
   bool IsValid(std::string* error) const;
   double step_s() const { return dt_s / substeps; }
 };

@@ -109,6 +109,7 @@ TrackExcitation::TrackExcitation(const LateralMatrices& m, const track::TrackInp
   std::string why;
   if (!o.IsValid(&why)) throw UserError("track excitation: " + why);
   samples_ = std::lround(o.duration_s / o.interval_s);
+  seed_ = o.seed;
   interval_s_ = o.interval_s;
   const long n = samples_;
   const double df = 1.0 / (static_cast<double>(n) * o.interval_s);

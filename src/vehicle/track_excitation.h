@@ -42,6 +42,7 @@ class TrackExcitation {
                   const TrackExcitationOptions& options);
 
   long samples() const { return samples_; }
+  std::uint64_t seed() const { return seed_; }
   double interval_s() const { return interval_s_; }
   // The DOFs with a nonzero generalized track force (Dof indices).
   const std::vector<int>& force_dofs() const { return force_dofs_; }
@@ -56,6 +57,7 @@ class TrackExcitation {
 
  private:
   long samples_ = 0;
+  std::uint64_t seed_ = 0;
   double interval_s_ = 0.0;
   size_t Index(long i) const { return static_cast<size_t>(i % samples_); }
   void FadeIn(double ramp_s, double interval_s);

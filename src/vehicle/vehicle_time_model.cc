@@ -101,6 +101,10 @@ void AddTimeSchema(ParameterSchema* s) {
   s->Add(Spec::Real("bumpstop.stiffness", "lb/ft", 88800.0, "",
                     "bump stop stiffness per truck (section 3.4b); 0 removes the stops")
              .NonNegative());
+  s->Add(Spec::Real("sensor.accel_noise_g", "g", 0.0, "",
+                    "white noise (rms) added to the trace's accelerations: a simulated ride "
+                    "test's sensors (the metrics are the car's motion)")
+             .NonNegative());
   s->Add(Spec::Choice("failure.truck", {"both", "front", "rear"}, "both",
                       "the trucks whose pneumatic actuator is in the `failure` state"));
 }
@@ -182,6 +186,7 @@ VehicleTimeDesign TimeDesignFromParameters(const ParameterSet& p) {
                                                          : ode::LinearPartMethod::kLawsonRk4;
   d.sim.bumpstops.clearance_in = p.Internal("bumpstop.clearance");
   d.sim.bumpstops.stiffness_lbf_per_in = p.Internal("bumpstop.stiffness");
+  d.sim.trace_accel_noise_g = p.Real("sensor.accel_noise_g");
   d.seed = static_cast<std::uint64_t>(p.Integer("track.seed"));
   d.realizations = static_cast<int>(p.Integer("track.realizations"));
   return d;
