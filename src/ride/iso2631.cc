@@ -154,6 +154,37 @@ double WeightingMagnitude(Weighting weighting, double f_hz) {
   return std::sqrt(WeightingSquared(ParametersOf(weighting), f_hz));
 }
 
+namespace {
+
+// 1 + s/(Q w) + (s/w)^2 with w = 2 pi fc at s = j 2 pi f.
+std::complex<double> Section(double f, double fc, double q) {
+  const double r = f / fc;
+  return {1.0 - r * r, r / q};
+}
+
+}  // namespace
+
+std::complex<double> WeightingResponse(Weighting weighting, double f_hz) {
+  RAILOPT_CHECK(f_hz >= 0.0 && !std::isnan(f_hz), "WeightingResponse: f_hz must be >= 0");
+  const WeightingParameters p = ParametersOf(weighting);
+  if (f_hz == 0.0 || std::isinf(f_hz)) return 0.0;
+  constexpr double kButterworthQ = 0.7071067811865476;
+  const std::complex<double> j(0.0, 1.0);
+  // Band limiting (eq A.1, A.2): high pass (s/w1)^2 / section, low pass 1 / section.
+  const double r1 = f_hz / p.f1;
+  std::complex<double> h =
+      -r1 * r1 / Section(f_hz, p.f1, kButterworthQ) / Section(f_hz, p.f2, kButterworthQ);
+  if (std::isfinite(p.f4)) {  // a-v transition (eq A.3)
+    const std::complex<double> num = std::isfinite(p.f3) ? 1.0 + j * (f_hz / p.f3) : 1.0;
+    h *= num / Section(f_hz, p.f4, p.q4);
+  }
+  if (std::isfinite(p.f5) && std::isfinite(p.f6)) {  // upward step (eq A.4)
+    const double k = (p.f5 / p.f6) * (p.f5 / p.f6);
+    h *= Section(f_hz, p.f5, p.q5) / Section(f_hz, p.f6, p.q6) * k;
+  }
+  return p.gain * h;
+}
+
 Spectrum WeightedSpectrum(const Spectrum& spectrum, Weighting weighting) {
   RAILOPT_CHECK(spectrum.frequency_hz.size() == spectrum.psd.size(),
                 "WeightedSpectrum: frequency_hz and psd differ in size");

@@ -4,6 +4,7 @@
 // Sources of every table and constant: docs/ride-indices.md.
 #pragma once
 
+#include <complex>
 #include <vector>
 
 #include "ride/spectrum.h"
@@ -62,6 +63,11 @@ enum class Weighting {
 // realisable filter of ISO 2631-1:1997 Annex A (Wb: EN 12299 Annex A / ISO
 // 2631-4). Dimensionless; f_hz: Hz, >= 0 (checked); |H(0)| = 0.
 double WeightingMagnitude(Weighting weighting, double f_hz);
+
+// H(j 2 pi f) of the same analogue filter, magnitude and phase (the filter is
+// causal: a time-domain realisation, signal/weighting_filter.h, needs the phase).
+// |WeightingResponse| = WeightingMagnitude. f_hz: Hz, >= 0 (checked); H(0) = 0.
+std::complex<double> WeightingResponse(Weighting weighting, double f_hz);
 
 // Frequency-weighted rms sqrt(integral |W(f)|^2 psd(f) df) over the whole grid
 // (the weighting's band limiting does the frequency restriction), with

@@ -1,6 +1,8 @@
 #include "ride/iso2631.h"
 
 #include <cmath>
+#include <complex>
+#include <numbers>
 #include <utility>
 #include <vector>
 
@@ -9,6 +11,7 @@
 namespace railopt::ride {
 namespace {
 
+constexpr double kPi = std::numbers::pi;
 constexpr double kInPerM = 1.0 / 0.0254;
 
 double Centre(int n) { return std::pow(10.0, n / 10.0); }
@@ -119,6 +122,22 @@ TEST(WeightingTest, LimitsAndShape) {
   }
   // Wd: flat (within 1.1 %) from 0.8 to 1.6 Hz, then the a-v transition at 2 Hz.
   EXPECT_NEAR(WeightingMagnitude(Weighting::kWd, 1.0), 1.011, 1e-3);
+}
+
+TEST(WeightingTest, ComplexResponseHasTheTabulatedMagnitudeAndACausalPhase) {
+  for (const Factor& r : kIso8041AnnexB) {
+    const double f = Centre(r.n);
+    EXPECT_NEAR(std::abs(WeightingResponse(Weighting::kWb, f)), r.wb, kFourFigureTolerance * r.wb);
+    EXPECT_NEAR(std::abs(WeightingResponse(Weighting::kWc, f)), r.wc, kFourFigureTolerance * r.wc);
+    EXPECT_NEAR(std::abs(WeightingResponse(Weighting::kWd, f)), r.wd, kFourFigureTolerance * r.wd);
+    EXPECT_NEAR(std::abs(WeightingResponse(Weighting::kWk, f)), r.wk, kFourFigureTolerance * r.wk);
+  }
+  // Wd's phase: +180 deg at very low frequency (the 2nd-order high pass), -90 deg
+  // far up the a-v transition's 1/f slope below the low pass (1st-order zero at
+  // 2 Hz over a 2nd-order pole pair: +90 - 180).
+  EXPECT_NEAR(std::abs(std::arg(WeightingResponse(Weighting::kWd, 0.001))), kPi, 0.01);
+  EXPECT_NEAR(std::arg(WeightingResponse(Weighting::kWd, 10.0)), -kPi / 2, 0.1);
+  EXPECT_EQ(WeightingResponse(Weighting::kWd, 0.0), std::complex<double>(0.0, 0.0));
 }
 
 TEST(WeightingTest, WeightedRmsOfANarrowBandIsTheWeightingTimesTheRms) {
