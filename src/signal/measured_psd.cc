@@ -84,7 +84,10 @@ MeasuredPsd ParseMeasuredPsdCsv(std::string_view text, const std::string& file,
   }
   for (size_t c = 1; c < table.header.size(); ++c) {
     const int column_index = static_cast<int>(c + 1);
-    const std::optional<ColumnName> column = SplitColumnName(table.header[c], &error);
+    std::optional<ColumnName> column = SplitColumnName(table.header[c], &error);
+    if (!column && options.allow_unitless && table.header[c].find('_') == std::string::npos) {
+      column = ColumnName{table.header[c], table.header[c], "", units::Unit{}};
+    }
     if (!column) throw CsvError(file, header_line, column_index, table.header[c], error);
     for (const Channel& previous : psd.channels) {
       if (previous.column.quantity == column->quantity) {

@@ -6,7 +6,8 @@
 //   # edof = 40            <- optional: chi-square degrees of freedom per bin
 //   frequency_hz,front_accel_g,rear_accel_g
 //   0.2,1.3e-4,2.1e-4
-// Frequency strictly increasing and >= 0. Each PSD column "<quantity>_<unit>" is a
+// Frequency strictly increasing and >= 0. Each PSD column "<quantity>_<unit>" (or,
+// on request, a unitless "<quantity>": MeasuredPsdReadOptions) is a
 // ONE-SIDED density PER HZ in unit^2/Hz ("front_accel_g": g^2/Hz); values finite
 // and >= 0.
 // Degrees of freedom: the edof comment if present, else 2 x averages (each
@@ -42,6 +43,12 @@ struct MeasuredPsdReadOptions {
   // the file also has "# averages = N", both must agree; when neither gives it,
   // reading fails.
   std::optional<double> averages;
+  // Accept PSD columns named without a unit: a name with no '_' at all ("front")
+  // is kept with an empty column.unit (and a dimensionless parsed unit); the
+  // caller says what unit it is in (an identification: the unit of the model
+  // output the column is mapped to, squared, per Hz). A name with a '_' must
+  // still end in a known unit, so that a misspelt unit is never taken for none.
+  bool allow_unitless = false;
   bool IsValid(std::string* error) const;
 };
 

@@ -123,6 +123,20 @@ TimeHistory ReadTimeHistoryCsv(const std::string& path, const TimeHistoryReadOpt
   return ParseTimeHistoryCsv(ReadTextFile(path), path, options);
 }
 
+bool HasTimeHistoryHeader(std::string_view text) {
+  size_t start = 0;
+  while (start < text.size()) {
+    size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(start, end - start);
+    const size_t first = line.find_first_not_of(" \t\r");
+    start = end + 1;
+    if (first == std::string_view::npos || line[first] == '#') continue;
+    return line.substr(first).starts_with("time_");
+  }
+  return false;
+}
+
 std::vector<double> ChannelValues(const TimeHistory& history, std::string_view name_with_unit) {
   std::string error;
   const std::optional<ColumnName> wanted = SplitColumnName(name_with_unit, &error);

@@ -64,6 +64,10 @@ TimeHistory ParseTimeHistoryCsv(std::string_view text, const std::string& file,
                                 const TimeHistoryReadOptions& options = {});
 TimeHistory ReadTimeHistoryCsv(const std::string& path, const TimeHistoryReadOptions& options = {});
 
+// Whether the header of CSV text (its first line that is neither blank nor a
+// comment) begins with a "time_" column: a time history rather than a PSD table.
+bool HasTimeHistoryHeader(std::string_view text);
+
 // The values of the channel a caller asks for by "<quantity>_<unit>", converted to
 // that unit: ChannelValues(history, "front_accel_g") finds quantity "front_accel"
 // (in whatever unit the file has it) and converts to g. Throws CsvError (line of
