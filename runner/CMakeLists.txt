@@ -5,16 +5,17 @@ railopt_upper_library(railopt_runner
   SOURCES toml_util.cc study_file.cc model_registry.cc run.cc output.cc design_study.cc
           recorder.cc recorder_sqlite.cc case_reader.cc recording_problem.cc study_kind.cc
           kinds/evaluate_kind.cc kinds/reproduce_kind.cc kinds/optimize_kind.cc
-          kinds/sweep_kind.cc kinds/pareto_kind.cc
+          kinds/sweep_kind.cc kinds/pareto_kind.cc kinds/ride_test_kind.cc
+          welch_section.cc ride_test_study.cc ride_test_case.cc
           # study reports: runner/report/report.h
           report/report.cc report/study_folder.cc report/study_outline.cc report/selection.cc
           report/reevaluation.cc report/text.cc report/page.cc report/style.cc report/figures.cc
           report/design_table.cc report/chosen_section.cc report/kind_report.cc
           report/evaluate_section.cc report/reproduce_section.cc report/optimize_section.cc
-          report/sweep_section.cc report/pareto_section.cc
+          report/sweep_section.cc report/pareto_section.cc report/ride_test_section.cc
           report/svg_plot.cc report/svg_ticks.cc report/svg_layout.cc report/svg_axes.cc
           report/svg_series.cc report/svg_legend.cc
-  DEPS railopt_model railopt_analytic railopt_optim tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  DEPS railopt_model railopt_analytic railopt_signal railopt_optim tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
        OpenMP::OpenMP_CXX SQLite::SQLite3 Threads::Threads)
 foreach(model_library railopt_pneumatic railopt_vehicle)
   if(TARGET ${model_library})
@@ -26,7 +27,7 @@ endforeach()
 
 # Study kind "identify": Ceres fits of a model's output PSDs (identify/).
 if(TARGET railopt_identify)
-  target_sources(railopt_runner PRIVATE identify_study.cc kinds/identify_kind.cc)
+  target_sources(railopt_runner PRIVATE identify_study.cc identify_multistart.cc kinds/identify_kind.cc)
   target_link_libraries(railopt_runner PUBLIC railopt_identify)
   target_compile_definitions(railopt_runner PRIVATE HAVE_RAILOPT_IDENTIFY=1)
 endif()

@@ -16,6 +16,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Tables of more rows are named, not printed, in the human-readable text.
+constexpr size_t kLongestPrintedTable = 60;
+
 nlohmann::json ValueJson(const ParameterValue& value) {
   if (const auto* real = std::get_if<double>(&value)) return *real;
   if (const auto* integer = std::get_if<std::int64_t>(&value)) return *integer;
@@ -45,6 +48,7 @@ void WriteAtomically(const fs::path& path, const std::string& content) {
 std::string TableCsv(const Table& table) {
   std::ostringstream out;
   out << std::setprecision(9);
+  for (const std::string& comment : table.comments) out << "# " << comment << '\n';
   for (size_t c = 0; c < table.columns.size(); ++c) out << (c ? "," : "") << table.columns[c];
   out << '\n';
   for (size_t r = 0; r < table.rows(); ++r) {
@@ -158,7 +162,12 @@ std::string HumanReport(const StudyResult& result) {
             << Format(value, 6) << "\n";
       }
       for (const auto& table : c.evaluation.tables) {
-        if (table.name == "trace") continue;  // long; written to --out only
+        if (table.name == "trace") continue;        // long; written to --out only
+        if (table.rows() > kLongestPrintedTable) {  // a spectrum: its CSV is the place
+          out << "\n  table " << table.name << ": " << table.rows()
+              << " rows (--out DIR: " << SafeFileName(c.name + "-" + table.name + ".csv") << ")\n";
+          continue;
+        }
         out << "\n  table " << table.name << "\n  ";
         for (const auto& column : table.columns) out << std::setw(16) << column;
         out << "\n";

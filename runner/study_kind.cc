@@ -17,6 +17,7 @@ std::unique_ptr<StudyKind> MakeReproduceKind();
 std::unique_ptr<StudyKind> MakeOptimizeKind();
 std::unique_ptr<StudyKind> MakeSweepKind();
 std::unique_ptr<StudyKind> MakeParetoKind();
+std::unique_ptr<StudyKind> MakeRideTestKind();
 #ifdef HAVE_RAILOPT_IDENTIFY
 std::unique_ptr<StudyKind> MakeIdentifyKind();
 #endif
@@ -38,6 +39,7 @@ const std::map<std::string, std::unique_ptr<StudyKind>, std::less<>>& Registry()
     add(MakeOptimizeKind());
     add(MakeSweepKind());
     add(MakeParetoKind());
+    add(MakeRideTestKind());
 #ifdef HAVE_RAILOPT_IDENTIFY
     add(MakeIdentifyKind());
 #endif

@@ -59,5 +59,8 @@ std::unique_ptr<KindReport> MakeOptimizeReport();
 std::unique_ptr<KindReport> MakeSweepReport();
 // pareto: the front, variables, designs on the front; extremes and knee chosen.
 std::unique_ptr<KindReport> MakeParetoReport();
+// ride-test: the cases' metrics, each run's spectra with their confidence bands
+// and its 1/3-octave band rms against the ISO 2631 (1974) boundaries.
+std::unique_ptr<KindReport> MakeRideTestReport();
 
 }  // namespace railopt::runner::report

@@ -84,7 +84,9 @@ std::optional<Table> ReadTableCsv(const fs::path& path, const std::string& name)
   Table table;
   table.name = name;
   std::string line;
-  if (!std::getline(file, line)) return std::nullopt;
+  do {  // "# ..." comment lines (Table::comments) precede the header
+    if (!std::getline(file, line)) return std::nullopt;
+  } while (line.starts_with('#'));
   std::stringstream header(line);
   std::string cell;
   while (std::getline(header, cell, ',')) table.columns.push_back(cell);

@@ -44,6 +44,9 @@ struct Table {
   std::string name;  // "trace", "psd", ...
   std::vector<std::string> columns;
   std::vector<std::vector<double>> data;  // data[column][row]
+  // Lines written as "# line" before the header of the table's CSV (metadata such
+  // as "averages = 20", which the CSV readers of src/signal/ keep).
+  std::vector<std::string> comments;
   size_t rows() const { return data.empty() ? 0 : data.front().size(); }
 };
 

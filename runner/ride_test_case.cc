@@ -1,0 +1,99 @@
+// The case of one [[data]] entry of a ride-test study: metrics and tables from
+// its analysis (runner/ride_test_study.h).
+#include <cmath>
+
+#include "core/units.h"
+#include "ride/iso2631.h"
+#include "runner/ride_test_study.h"
+#include "signal/measured_psd.h"
+
+namespace railopt::runner {
+namespace {
+
+// The ISO 2631 1974 exposure times of the 1/3-octave table's boundaries, h: those
+// of the thesis' Figures 3.4.4 and 3.4.8 (and of the vehicle model's table).
+constexpr double kExposureHours[] = {1.0, 2.5, 8.0};
+constexpr const char* kExposureLabels[] = {"1h", "2_5h", "8h"};
+
+void AddMetrics(const signal::TimeHistory& history, const signal::RideTestAnalysis& analysis,
+                const signal::RideTestOptions& options, Metrics* metrics) {
+  metrics->Add("sample_rate_hz", history.sample_rate_hz);
+  metrics->Add("record_s", history.duration_s());
+  metrics->Add("welch_resolution_hz", analysis.plan.resolution_hz);
+  metrics->Add("welch_segments", analysis.plan.segments);
+  metrics->Add("welch_edof", analysis.plan.edof);
+  for (const auto& c : analysis.channels) metrics->Add("rms_" + c.column.name, c.rms.rms);
+  for (const auto& c : analysis.channels) {
+    if (!c.indices) continue;
+    const std::string& q = c.column.quantity;
+    if (options.iso2631) metrics->Add("iso2631_wd_rms_" + q + "_m_s2", c.indices->wd_rms_m_s2);
+    if (options.en12299) metrics->Add("en12299_nmv_" + q, c.indices->nmv);
+    if (options.sperling) metrics->Add("sperling_wz_" + q, c.indices->sperling_wz);
+  }
+}
+
+// frequency_hz, then each channel's PSD: the bins of one dof, with the dof.
+Table PsdTable(const signal::RideTestAnalysis& analysis, const std::string& source) {
+  std::vector<signal::PsdEstimate> estimates;
+  for (const auto& c : analysis.channels) estimates.push_back(c.psd);
+  const signal::MeasuredPsd psd = signal::MeasuredPsdFromWelch(estimates, source);
+  Table table;
+  table.name = "psd";
+  table.comments = {"Welch PSD of " + source + ", one-sided, unit^2/Hz of each column",
+                    "averages = " + std::to_string(analysis.plan.segments),
+                    "edof = " + std::to_string(analysis.plan.edof)};
+  table.columns.push_back("frequency_hz");
+  table.data.push_back(psd.frequency_hz);
+  for (const auto& channel : psd.channels) {
+    table.columns.push_back(channel.column.name);
+    table.data.push_back(channel.values);
+  }
+  return table;
+}
+
+// Band centres and edges, band rms per channel, ISO 1974 boundaries.
+Table ThirdOctaveTable(const signal::RideTestAnalysis& analysis) {
+  Table table;
+  table.name = "third_octave";
+  table.columns = {"center_hz", "nominal_center_hz", "lower_hz", "upper_hz"};
+  table.data.resize(4);
+  const auto& bands = analysis.channels.front().rms.third_octave;
+  for (const auto& band : bands) {
+    table.data[0].push_back(band.center_hz);
+    table.data[1].push_back(ride::NominalThirdOctaveCenterHz(band.center_hz));
+    table.data[2].push_back(band.lower_hz);
+    table.data[3].push_back(band.upper_hz);
+  }
+  for (const auto& c : analysis.channels) {
+    table.columns.push_back(c.column.name);
+    table.data.emplace_back();
+    for (const auto& band : c.rms.third_octave) table.data.back().push_back(band.rms);
+  }
+  for (size_t e = 0; e < std::size(kExposureHours); ++e) {
+    table.columns.push_back(std::string("iso1974_rc_") + kExposureLabels[e] + "_m/s^2");
+    table.data.emplace_back();
+    for (const auto& band : bands) {
+      const double limit = ride::Iso2631_1974HorizontalLimit(
+          band.center_hz, kExposureHours[e], ride::Iso1974Boundary::kReducedComfort);
+      table.data.back().push_back(units::FromInternal(limit, "m/s^2"));  // NaN outside 1-80 Hz
+    }
+  }
+  return table;
+}
+
+}  // namespace
+
+CaseResult RideTestCase(const RideTestData& data, const signal::TimeHistory& history,
+                        const signal::RideTestAnalysis& analysis,
+                        const signal::RideTestOptions& options) {
+  CaseResult c;
+  c.name = data.name;
+  c.model_name = "ride-test";
+  c.inputs.emplace_back("file", ParameterValue(data.file));
+  AddMetrics(history, analysis, options, &c.evaluation.metrics);
+  c.evaluation.tables.push_back(PsdTable(analysis, data.file));
+  c.evaluation.tables.push_back(ThirdOctaveTable(analysis));
+  return c;
+}
+
+}  // namespace railopt::runner
