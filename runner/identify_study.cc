@@ -5,12 +5,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <set>
 
 #include "identify/identify.h"
 #include "model/spectral.h"
+#include "runner/identify_multistart.h"
 #include "runner/model_registry.h"
+#include "runner/ride_test_study.h"
 #include "runner/toml_util.h"
+#include "runner/welch_section.h"
 #include "signal/csv.h"
 #include "signal/measured_psd.h"
 
@@ -122,6 +126,7 @@ struct DataContext {
   const std::vector<Assignment>& common;
   const Band& band;
   const RunOptions& options;
+  const signal::WelchOptions& welch;  // how a time history's PSDs are computed
 };
 
 // One channel of a run: `column` of the data file (rows: the bins in the band)
@@ -156,16 +161,18 @@ identify::FitChannel ReadChannel(const DataContext& data, const std::string& con
     throw UserError(where, context + "channels." + column,
                     "no column '" + column + "' in " + file + " (columns: " + list + ")");
   }
-  // Unit: the data column's unit converted to the output's (squared for a PSD).
+  // Unit: the data column's unit converted to the output's (squared for a PSD);
+  // a unitless column is in the output's unit.
   std::string error;
   const auto output_unit = signal::ParseColumnUnit(spec->unit, &error);
   RAILOPT_CHECK(output_unit.has_value(), "model output units parse: " + error);
-  if (!(channel->column.parsed.dimension == output_unit->dimension)) {
+  const bool unitless = channel->column.unit.empty();
+  if (!unitless && !(channel->column.parsed.dimension == output_unit->dimension)) {
     throw UserError(where, context + "channels." + column,
                     "wrong units: column '" + channel->column.name + "' of " + file + " is in " +
                         channel->column.unit + ", the output '" + *output + "' in " + spec->unit);
   }
-  const double factor = channel->column.parsed.factor / output_unit->factor;
+  const double factor = unitless ? 1.0 : channel->column.parsed.factor / output_unit->factor;
   identify::FitChannel fc;
   fc.name = column;
   fc.output = *output;
@@ -221,6 +228,51 @@ const toml::table& ChannelsOf(const DataContext& data, const toml::table& entry,
   return *channels;
 }
 
+// The PSDs of an entry's file: a measured-PSD table as read (unitless columns
+// allowed), or a time history's Welch PSDs of the mapped channels by [welch],
+// with their true degrees of freedom.
+signal::MeasuredPsd ReadRunPsd(const DataContext& data, const toml::table& entry,
+                               const std::string& context, const std::string& file,
+                               const toml::table& channels, signal::MeasuredPsdReadOptions read) {
+  const std::string text = signal::ReadTextFile(file);
+  if (!signal::HasTimeHistoryHeader(text)) {
+    read.allow_unitless = true;
+    return signal::ParseMeasuredPsdCsv(text, file, read);
+  }
+  if (const toml::node* averages = entry.get("averages")) {
+    throw UserError(Where(data.path, *averages), context + "averages",
+                    "a time history's PSDs take their segments from [welch]; drop averages");
+  }
+  const signal::TimeHistory history = signal::ParseTimeHistoryCsv(text, file);
+  std::vector<std::string> names;
+  for (const auto& [column_key, output_node] : channels) {
+    const signal::Channel* channel = history.Find(column_key.str());
+    names.push_back(channel == nullptr ? std::string(column_key.str()) : channel->column.name);
+  }
+  const signal::TimeHistory selected = SelectChannels(history, names);
+  signal::RideTestOptions options;
+  options.welch = data.welch;
+  options.iso2631 = options.en12299 = options.sperling = false;
+  const signal::RideTestAnalysis analysis = signal::AnalyzeRideTest(selected, options);
+  std::vector<signal::PsdEstimate> estimates;
+  for (const auto& c : analysis.channels) estimates.push_back(c.psd);
+  signal::MeasuredPsd psd = signal::MeasuredPsdFromWelch(estimates, file);
+  psd.header_line = history.header_line;
+  return psd;
+}
+
+// A unitless PSD column takes the unit of the output it is mapped to; one mapped
+// to none has no unit at all.
+void CheckUnitlessColumnsMapped(const signal::MeasuredPsd& psd, const toml::table& channels) {
+  for (const signal::Channel& c : psd.channels) {
+    if (!c.column.unit.empty() || channels.contains(c.column.name)) continue;
+    throw signal::CsvError(psd.source, psd.header_line, c.column_index, c.column.name,
+                           "no unit in column name '" + c.column.name +
+                               "', and it is mapped to no model output (a unitless PSD column "
+                               "is in the unit of the output it is mapped to in channels)");
+  }
+}
+
 // One [[data]] entry as a run: the model resolved, the bins in the band and
 // the channels. `name` is already checked to be unique.
 PlannedRun ReadRun(const DataContext& data, const toml::table& entry, const std::string& context,
@@ -232,7 +284,7 @@ PlannedRun ReadRun(const DataContext& data, const toml::table& entry, const std:
     throw UserError(Where(data.path, *entry.get("file")), context + "file",
                     "file not found: " + file);
   }
-  const signal::MeasuredPsd psd = signal::ReadMeasuredPsdCsv(file, read);
+  const signal::MeasuredPsd psd = ReadRunPsd(data, entry, context, file, channels, read);
   ResolvedModel resolved = Resolve(data.model_study, assignments);
   identify::FitRun fit_run{.name = name,
                            .base = resolved.parameters,
@@ -259,6 +311,7 @@ PlannedRun ReadRun(const DataContext& data, const toml::table& entry, const std:
     plan.run.channels.push_back(
         ReadChannel(data, context, std::string(column_key.str()), output_node, psd, file, rows));
   }
+  CheckUnitlessColumnsMapped(psd, channels);
   return plan;
 }
 
@@ -434,11 +487,49 @@ nlohmann::json FitSummary(const identify::IdentifySummary& summary,
           {"fit_wall_time_s", summary.wall_time_s}};
 }
 
+// fit.starts (>= 1; 1: the single fit from the initial values) and fit.seed.
+struct MultiStart {
+  size_t count = 1;
+  std::uint64_t seed = 1;
+};
+MultiStart ParseMultiStart(const std::string& path, const toml::table& fit) {
+  MultiStart m;
+  const std::int64_t count = GetInteger(path, fit, "starts", "fit.", false, 1);
+  if (count < 1 || count > 1000)
+    throw UserError(Where(path, *fit.get("starts")), "fit.starts", "must be in [1, 1000]");
+  const std::int64_t seed = GetInteger(path, fit, "seed", "fit.", false, 1);
+  if (seed < 0) throw UserError(Where(path, *fit.get("seed")), "fit.seed", "must be >= 0");
+  m.count = static_cast<size_t>(count);
+  m.seed = static_cast<std::uint64_t>(seed);
+  return m;
+}
+
+// Every start: where it began, its final cost, whether it converged.
+nlohmann::json StartsJson(const MultiStartResult& result,
+                          const std::vector<identify::FitParameter>& parameters) {
+  nlohmann::json list = nlohmann::json::array();
+  for (size_t s = 0; s < result.starts.size(); ++s) {
+    const StartOutcome& o = result.starts[s];
+    nlohmann::json initial = nlohmann::json::object();
+    for (size_t i = 0; i < parameters.size(); ++i) initial[parameters[i].key] = o.initial[i];
+    nlohmann::json entry = {
+        {"initial", initial},
+        {"final_cost",
+         std::isfinite(o.final_cost) ? nlohmann::json(o.final_cost) : nlohmann::json(nullptr)},
+        {"iterations", o.iterations},
+        {"converged", o.converged},
+        {"best", s == result.best_start}};
+    if (!o.failure.empty()) entry["failure"] = o.failure;
+    list.push_back(std::move(entry));
+  }
+  return list;
+}
+
 }  // namespace
 
 StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
   const toml::table root = ParseTomlFile(path);
-  CheckKeys(path, root, "", {"study", "data", "parameters", "fit"});
+  CheckKeys(path, root, "", {"study", "data", "parameters", "fit", "welch"});
   const auto* study = root["study"].as_table();
   if (study == nullptr) throw UserError(SourceLocation{path, 1}, "study", "missing [study] table");
   CheckKeys(path, *study, "study.", {"kind", "model", "name", "description", "set"});
@@ -454,11 +545,12 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
   CheckKeys(path, *fit, "fit.",
             {"band_hz", "cost", "loss", "loss_scale", "max_iterations", "derivatives",
              "relative_step", "bin_correlation", "channel_correlation", "confidence_level",
-             "correlation_warning", "condition_warning"});
+             "correlation_warning", "condition_warning", "starts", "seed"});
   const Band band = ParseBand(path, *fit);
   const identify::IdentifyOptions fit_options = ParseFitOptions(path, *fit, options);
 
-  const DataContext data{path, model_study, *model, common, band, options};
+  const signal::WelchOptions welch = ParseWelchSection(path, root["welch"].as_table());
+  const DataContext data{path, model_study, *model, common, band, options, welch};
   const std::vector<PlannedRun> planned = ReadRuns(data, root);
   // The runs' ParameterSets point to their own resolved model's schema, which
   // `planned` keeps alive until the fit is over.
@@ -467,8 +559,14 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
   const std::vector<identify::FitParameter> parameters =
       ReadParameters(path, root, runs.front().base);
 
+  const MultiStart multi = ParseMultiStart(path, *fit);
+  std::optional<MultiStartResult> starts;
+  if (multi.count > 1) {
+    starts = IdentifyMultiStart(*model->spectral(), runs, parameters, fit_options, multi.count,
+                                multi.seed);
+  }
   const identify::IdentifySummary summary =
-      identify::Identify(*model->spectral(), runs, parameters, fit_options);
+      starts ? starts->best : identify::Identify(*model->spectral(), runs, parameters, fit_options);
   if (options.show_progress) std::fprintf(stderr, "%s\n", summary.FullReport().c_str());
 
   StudyResult result;
@@ -478,6 +576,7 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
   result.title = GetString(path, *study, "description", "study.", false);
   result.cases.push_back(FitCase(summary, std::string(model->name())));
   result.summary = FitSummary(summary, runs, fit_options);
+  if (starts) result.summary["starts"] = StartsJson(*starts, parameters);
   result.goal_met = summary.converged;
   return result;
 }
