@@ -293,5 +293,68 @@ TEST(IdentifyStudy, BadDataNamesFileLineAndColumn) {
   EXPECT_NE(e.find("order.csv:5"), std::string::npos) << e;
 }
 
+// kGoodData with its front column renamed (and its values scaled by `factor`).
+std::string RenamedFront(const testing::TempDir& dir, const std::string& file,
+                         const std::string& front, const std::string& rear, double factor) {
+  const signal::MeasuredPsd psd = signal::ReadMeasuredPsdCsv(kGoodData);
+  std::vector<double> scaled = psd.channels[0].values;
+  for (double& v : scaled) v *= factor;
+  const std::string path = dir.path() + "/" + file;
+  signal::WriteMeasuredPsdCsv(path, psd.frequency_hz, {front, rear},
+                              {scaled, psd.channels[1].values}, psd.averages, psd.edof);
+  return path;
+}
+
+double FinalCost(const std::string& study) {
+  RunOptions options;
+  options.show_progress = false;
+  options.threads = 1;
+  return RunStudy(study, options).cases.front().evaluation.metrics.Get("final_cost");
+}
+
+TEST(IdentifyStudy, UnitlessPsdColumnsAreInTheMappedOutputsUnit) {
+  testing::TempDir dir;
+  const double reference = FinalCost(dir.Write("ref.toml", StudyText(kGoodData)));
+  // "front", no unit, mapped to front_accel_g: read as g^2/Hz, the same fit.
+  const std::string unitless = RenamedFront(dir, "unitless.csv", "front", "rear_accel_g", 1.0);
+  EXPECT_DOUBLE_EQ(
+      FinalCost(dir.Write("a.toml", StudyText(unitless, "", "{ front = \"front_accel_g\" }"))),
+      reference);
+  // A column with a unit is still converted: in/s^2 (values x 386.09^2) to g.
+  const double g_in_s2 = 9.80665 / 0.0254;
+  const std::string inches =
+      RenamedFront(dir, "inches.csv", "front_accel_in/s^2", "rear_accel_g", g_in_s2 * g_in_s2);
+  EXPECT_NEAR(
+      FinalCost(dir.Write("b.toml", StudyText(inches, "", "{ front_accel = \"front_accel_g\" }"))),
+      reference, 1e-6 * reference);
+  // A unitless column mapped to no output has no unit at all: an error naming it.
+  const std::string both = RenamedFront(dir, "both.csv", "front", "rear", 1.0);
+  const std::string e =
+      ErrorOf(dir.Write("c.toml", StudyText(both, "", "{ front = \"front_accel_g\" }")));
+  EXPECT_NE(e.find("both.csv:"), std::string::npos) << e;
+  EXPECT_NE(e.find("column 3 'rear'"), std::string::npos) << e;
+  EXPECT_NE(e.find("mapped to no model output"), std::string::npos) << e;
+  // A misspelt unit is never taken for none.
+  const std::string typo = RenamedFront(dir, "typo.csv", "front_accel_gg", "rear_accel_g", 1.0);
+  EXPECT_NE(ErrorOf(dir.Write("d.toml", StudyText(typo))).find("unknown unit 'gg'"),
+            std::string::npos);
+}
+
+TEST(IdentifyStudy, TimeHistoryDataErrorsNameTheFileAndKey) {
+  testing::TempDir dir;
+  const std::string history = kSource + "/studies/ride-test-example/amcoach-80mph.csv";
+  // Its PSDs take their segments from [welch]: an averages key is refused.
+  std::string e = ErrorOf(dir.Write("a.toml", StudyText(history)));
+  EXPECT_NE(e.find("a.toml:9: key 'data[0].averages'"), std::string::npos) << e;
+  // A channel the file lacks: the channels it has, at its header line.
+  std::string text = StudyText(history, "", "{ cg_accel_g = \"cg_accel_g\" }");
+  text.replace(text.find("averages = 20\n"), 14, "");
+  e = ErrorOf(dir.Write("b.toml", text));
+  EXPECT_NE(e.find("amcoach-80mph.csv:5:"), std::string::npos) << e;
+  EXPECT_NE(e.find("no channel 'cg_accel_g' in the file; it has 'front_accel_g' 'rear_accel_g'"),
+            std::string::npos)
+      << e;
+}
+
 }  // namespace
 }  // namespace railopt::runner

@@ -118,6 +118,42 @@ TEST(RideTestStudy, ReportShowsSpectraWithBandsAndThirdOctaveBars) {
   EXPECT_EQ(page.find(">nan<"), std::string::npos);
 }
 
+// The segments [welch] picks (docs/study-files.md "[welch]") on a 120 s, 200 Hz record.
+double Segments(const std::string& welch) {
+  TempDir dir;
+  dir.Write("a.csv", RecordCsv());
+  const std::string path = dir.Write(
+      "rt.toml", "[study]\nkind = \"ride-test\"\n[[data]]\nfile = \"a.csv\"\n[welch]\n" + welch);
+  RunOptions options;
+  options.show_progress = false;
+  return RunStudy(path, options).cases.front().evaluation.metrics.Get("welch_segments");
+}
+
+TEST(RideTestStudy, WelchSectionPicksTheSegments) {
+  EXPECT_EQ(Segments("resolution_hz = 0.5\naverages = 20\n"), 20.0);  // 2 s each, no overlap
+  EXPECT_EQ(Segments("segment_s = 2.0\noverlap = 0.5\n"), 119.0);     // all that fit at 50 %
+  EXPECT_EQ(Segments("segment_s = 2.0\naverages = 30\noverlap = 0.5\n"), 30.0);
+  EXPECT_EQ(Segments("segment_s = 2.0\n"), 119.0);  // neither: 50 %
+  EXPECT_EQ(Segments("segment_s = 2.0\noverlap = 0.0\n"), 60.0);
+  TempDir dir;
+  dir.Write("a.csv", RecordCsv(100));
+  for (const char* bad :
+       {"resolution_hz = 0.5\nsegment_s = 2.0\n", "averages = 0\n", "overlap = 0.95\n",
+        "window = \"kaiser\"\n", "detrend = \"cubic\"\n", "colour = 1\n"}) {
+    const std::string path = dir.Write(
+        "bad.toml",
+        "[study]\nkind = \"ride-test\"\n[[data]]\nfile = \"a.csv\"\n[welch]\n" + std::string(bad));
+    RunOptions options;
+    EXPECT_THROW(RunStudy(path, options), UserError) << bad;
+    try {
+      RunStudy(path, options);
+    } catch (const UserError& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.toml:"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("welch."), std::string::npos) << e.what();
+    }
+  }
+}
+
 struct Outcome {
   int exit_code;
   std::string err;
