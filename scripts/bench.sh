@@ -74,6 +74,7 @@ if [ -x "$build/bench/runner/railopt_engine_bench" ]; then
 fi
 run optim "$build/bench/optim/railopt_optim_bench" ""
 run identify "$build/bench/identify/railopt_identify_bench" "$pin"
+run signal "$build/bench/signal/railopt_signal_bench" "$pin" --benchmark_repetitions=5
 # The recorder's cost: the 20 000-case Pareto study without and with the
 # recorder, in alternating pairs (host noise drifts over minutes: pairs cancel it).
 pairs=${RAILOPT_BENCH_PAIRS:-12}
