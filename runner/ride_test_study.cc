@@ -3,10 +3,10 @@
 #include <toml++/toml.h>
 #include <filesystem>
 #include <optional>
-#include <set>
 
 #include <chrono>
 
+#include "runner/data_entries.h"
 #include "runner/toml_util.h"
 #include "runner/welch_section.h"
 
@@ -47,31 +47,10 @@ std::vector<std::string> ParseChannelList(const std::string& path, const toml::t
 }
 
 std::vector<RideTestData> ParseData(const std::string& path, const toml::table& root) {
-  const auto* entries = root["data"].as_array();
-  if (entries == nullptr || entries->empty()) {
-    throw UserError(SourceLocation{path, 0}, "data", "a ride-test study needs [[data]]");
-  }
   std::vector<RideTestData> data;
-  std::set<std::string> names;
-  for (size_t i = 0; i < entries->size(); ++i) {
-    const std::string context = "data[" + std::to_string(i) + "].";
-    const auto* entry = (*entries)[i].as_table();
-    if (entry == nullptr) throw UserError(Where(path, (*entries)[i]), context, "expected a table");
-    CheckKeys(path, *entry, context, {"file", "name", "channels"});
-    RideTestData d;
-    d.file = RelativeTo(path, GetString(path, *entry, "file", context, true));
-    if (!std::filesystem::is_regular_file(d.file)) {
-      throw UserError(Where(path, *entry->get("file")), context + "file",
-                      "file not found: " + d.file);
-    }
-    d.name = GetString(path, *entry, "name", context, false,
-                       std::filesystem::path(d.file).stem().string());
-    if (!names.insert(d.name).second) {
-      throw UserError(Where(path, *entry), context + "name",
-                      "two runs named '" + d.name + "' (give each [[data]] a distinct name)");
-    }
-    d.channels = ParseChannelList(path, *entry, context);
-    data.push_back(std::move(d));
+  for (const DataEntry& entry :
+       ParseDataEntries(path, root, "ride-test", {"file", "name", "channels"})) {
+    data.push_back({entry.file, entry.name, ParseChannelList(path, *entry.table, entry.context)});
   }
   return data;
 }

@@ -18,6 +18,7 @@ std::unique_ptr<StudyKind> MakeOptimizeKind();
 std::unique_ptr<StudyKind> MakeSweepKind();
 std::unique_ptr<StudyKind> MakeParetoKind();
 std::unique_ptr<StudyKind> MakeRideTestKind();
+std::unique_ptr<StudyKind> MakeProfileKind();
 #ifdef HAVE_RAILOPT_IDENTIFY
 std::unique_ptr<StudyKind> MakeIdentifyKind();
 #endif
@@ -40,6 +41,7 @@ const std::map<std::string, std::unique_ptr<StudyKind>, std::less<>>& Registry()
     add(MakeSweepKind());
     add(MakeParetoKind());
     add(MakeRideTestKind());
+    add(MakeProfileKind());
 #ifdef HAVE_RAILOPT_IDENTIFY
     add(MakeIdentifyKind());
 #endif

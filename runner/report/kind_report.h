@@ -62,5 +62,8 @@ std::unique_ptr<KindReport> MakeParetoReport();
 // ride-test: the cases' metrics, each run's spectra with their confidence bands
 // and its 1/3-octave band rms against the ISO 2631 (1974) boundaries.
 std::unique_ptr<KindReport> MakeRideTestReport();
+// profile: the cases' metrics, the conicity and contact-angle constant against
+// the shift amplitude they are fitted over.
+std::unique_ptr<KindReport> MakeProfileReport();
 
 }  // namespace railopt::runner::report

@@ -1,0 +1,27 @@
+// The [[data]] entries of a study that reads data files (ride-test, profile):
+// each a table with a `file` (resolved against the study file, which must exist)
+// and an optional `name` (default: the file's stem), names distinct. Internal to
+// runner/.
+#pragma once
+
+#include <toml++/toml.h>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace railopt::runner {
+
+struct DataEntry {
+  const toml::table* table = nullptr;  // the entry, for its other keys
+  std::string context;                 // "data[0]."
+  std::string file;
+  std::string name;
+};
+
+// Throws UserError naming the file, line and key: no [[data]], an entry that is
+// not a table, a key outside `keys` (which must hold "file" and "name"), a file
+// not found, two entries of one name. `kind` words the first error.
+std::vector<DataEntry> ParseDataEntries(const std::string& path, const toml::table& root,
+                                        const std::string& kind, const std::set<std::string>& keys);
+
+}  // namespace railopt::runner

@@ -1,0 +1,35 @@
+// Kind "profile": wheel/rail contact data to the effective conicity (eq 2.3.1)
+// and contact-angle constant (eq 2.3.2) (runner/profile_study.h).
+#include "runner/profile_study.h"
+#include "runner/report/kind_report.h"
+#include "runner/study_kind.h"
+
+namespace railopt::runner {
+namespace {
+
+class ProfileKind final : public StudyKind {
+ public:
+  std::string_view name() const override { return "profile"; }
+  std::string_view description() const override {
+    return "wheel/rail profile data to effective conicity and contact-angle constant";
+  }
+
+  std::unique_ptr<StudySpec> Parse(const StudySource& source,
+                                   const RunOptions& /*options*/) const override {
+    return ParseProfileStudy(source);
+  }
+
+  StudyResult Run(const StudySpec& spec, const RunOptions& /*options*/) const override {
+    return RunProfileStudy(static_cast<const ProfileSpec&>(spec));
+  }
+
+  std::unique_ptr<report::KindReport> MakeReport() const override {
+    return report::MakeProfileReport();
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<StudyKind> MakeProfileKind() { return std::make_unique<ProfileKind>(); }
+
+}  // namespace railopt::runner

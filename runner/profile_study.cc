@@ -1,0 +1,133 @@
+#include "runner/profile_study.h"
+
+#include <toml++/toml.h>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <set>
+
+#include "runner/data_entries.h"
+#include "runner/toml_util.h"
+
+namespace railopt::runner {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::vector<ProfileData> ParseProfileData(const std::string& path, const toml::table& root) {
+  std::vector<ProfileData> data;
+  for (const DataEntry& entry : ParseDataEntries(path, root, "profile", {"file", "name"})) {
+    data.push_back({entry.file, entry.name});
+  }
+  return data;
+}
+
+void ParseProfileSection(const std::string& path, const toml::table* section, ProfileSpec* spec) {
+  if (section == nullptr) return;
+  CheckKeys(path, *section, "profile.", {"amplitude_in", "half_gauge_in", "fit_intercept"});
+  spec->amplitude_in = GetNumber(path, *section, "amplitude_in", "profile.", false, 0.25);
+  if (!(spec->amplitude_in > 0.0)) {
+    throw UserError(Where(path, *section->get("amplitude_in")), "profile.amplitude_in",
+                    "must be > 0 in");
+  }
+  spec->half_gauge_in = GetNumber(path, *section, "half_gauge_in", "profile.", false, 28.2);
+  if (!(spec->half_gauge_in > 0.0)) {
+    throw UserError(Where(path, *section->get("half_gauge_in")), "profile.half_gauge_in",
+                    "must be > 0 in");
+  }
+  if (const toml::node* flag = section->get("fit_intercept")) {
+    const auto value = flag->value<bool>();
+    if (!value)
+      throw UserError(Where(path, *flag), "profile.fit_intercept", "expected true or false");
+    spec->fit_intercept = *value;
+  }
+}
+
+signal::TreadRange RangeOf(double amplitude_in, bool fit_intercept) {
+  return signal::TreadRange{-amplitude_in, amplitude_in, fit_intercept};
+}
+
+// The linearizations over -A .. +A for every shift amplitude A of the profile
+// that holds enough points for the fit.
+Table LinearizationTable(const signal::WheelRailProfile& profile, const ProfileSpec& spec) {
+  std::set<double> amplitudes;
+  for (double y : profile.wheelset_displacement_in) {
+    if (y != 0.0) amplitudes.insert(std::abs(y));
+  }
+  Table table;
+  table.name = "linearization";
+  table.columns = {"amplitude_in", "conicity", "conicity_std_error", "contact_angle_constant"};
+  table.data.resize(4);
+  const bool angles = !profile.contact_angle_difference_rad.empty();
+  for (double a : amplitudes) {
+    const signal::TreadRange range = RangeOf(a * (1.0 + 1e-9), spec.fit_intercept);
+    try {
+      const signal::LinearizationFit fit = signal::EffectiveConicity(profile, range);
+      table.data[0].push_back(a);
+      table.data[1].push_back(fit.value);
+      table.data[2].push_back(fit.std_error);
+      table.data[3].push_back(
+          angles ? signal::ContactAngleConstant(profile, spec.half_gauge_in, range).value : kNaN);
+    } catch (const UserError&) {  // too few points inside this amplitude: not a row
+    }
+  }
+  return table;
+}
+
+CaseResult ProfileCase(const ProfileData& data, const ProfileSpec& spec) {
+  const signal::WheelRailProfile profile = signal::ReadProfileCsv(data.file);
+  const signal::TreadRange range = RangeOf(spec.amplitude_in, spec.fit_intercept);
+  CaseResult c;
+  c.name = data.name;
+  c.model_name = "profile";
+  c.inputs.emplace_back("file", ParameterValue(data.file));
+  Metrics& m = c.evaluation.metrics;
+  m.Add("amplitude_in", spec.amplitude_in);
+  try {
+    const signal::LinearizationFit conicity = signal::EffectiveConicity(profile, range);
+    m.Add("conicity", conicity.value);
+    m.Add("conicity_std_error", conicity.std_error);
+    m.Add("conicity_two_extremes", conicity.two_extremes);
+    m.Add("conicity_points", conicity.points);
+    if (!profile.contact_angle_difference_rad.empty()) {
+      const signal::LinearizationFit delta =
+          signal::ContactAngleConstant(profile, spec.half_gauge_in, range);
+      m.Add("contact_angle_constant", delta.value);
+      m.Add("contact_angle_constant_std_error", delta.std_error);
+    }
+  } catch (const UserError& error) {
+    throw UserError(SourceLocation{spec.source.path, 0}, "profile.amplitude_in",
+                    error.message() + " (" + data.file + ")");
+  }
+  c.evaluation.tables.push_back(LinearizationTable(profile, spec));
+  return c;
+}
+
+}  // namespace
+
+std::unique_ptr<ProfileSpec> ParseProfileStudy(const StudySource& source) {
+  const std::string& path = source.path;
+  const toml::table root = ParseTomlText(source.text, path);
+  CheckKeys(path, root, "", {"study", "data", "profile"});
+  const auto* study = root["study"].as_table();
+  if (study == nullptr) throw UserError(SourceLocation{path, 1}, "study", "missing [study] table");
+  CheckKeys(path, *study, "study.", {"kind", "name", "description"});
+  auto spec = std::make_unique<ProfileSpec>();
+  spec->name =
+      GetString(path, *study, "name", "study.", false, std::filesystem::path(path).stem().string());
+  spec->title = GetString(path, *study, "description", "study.", false);
+  spec->data = ParseProfileData(path, root);
+  ParseProfileSection(path, root["profile"].as_table(), spec.get());
+  return spec;
+}
+
+StudyResult RunProfileStudy(const ProfileSpec& spec) {
+  StudyResult result;
+  result.path = spec.source.path;
+  result.name = spec.name;
+  result.title = spec.title;
+  for (const ProfileData& data : spec.data) result.cases.push_back(ProfileCase(data, spec));
+  return result;
+}
+
+}  // namespace railopt::runner

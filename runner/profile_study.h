@@ -1,0 +1,53 @@
+// Study kind "profile": wheel/rail contact data (signal/profile.h: rolling
+// radii and, optionally, contact angles against the wheelset's lateral shift) to
+// the effective conicity (eq 2.3.1) and contact-angle constant (eq 2.3.2) over a
+// range of shift amplitudes, and their values at a stated amplitude as metrics.
+// docs/study-files.md "profile":
+//
+//   [study]
+//   kind = "profile"
+//   [[data]]
+//   file = "amcoach-wheelset.csv"   # wheelset_displacement_in, rolling_radius_left_in, ...
+//   name = "amcoach"                # the case name; default: the file's stem
+//   [profile]
+//   amplitude_in = 0.25             # the metrics' tread range: -amplitude .. +amplitude
+//   half_gauge_in = 28.2            # a of eq 2.3.2 (Table 2.4.1: 2.35 ft)
+//   fit_intercept = true            # fit an offset of the difference too
+//
+// Result: one case per [[data]]. Metrics: conicity, conicity_std_error,
+// conicity_two_extremes (the thesis' average of the two ends), conicity_points,
+// and with contact angles contact_angle_constant and its _std_error. Table
+// "linearization": amplitude_in, then conicity, conicity_std_error and
+// contact_angle_constant (NaN without angles) fitted over -A .. +A for every
+// amplitude A of the profile's own shifts that holds enough points.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "runner/study_kind.h"
+#include "signal/profile.h"
+
+namespace railopt::runner {
+
+struct ProfileData {
+  std::string file;  // resolved against the study file
+  std::string name;
+};
+
+struct ProfileSpec final : StudySpec {
+  std::vector<ProfileData> data;
+  double amplitude_in = 0.25;
+  double half_gauge_in = 28.2;
+  bool fit_intercept = true;
+};
+
+// Throws UserError naming the file, line and key.
+std::unique_ptr<ProfileSpec> ParseProfileStudy(const StudySource& source);
+
+// Throws CsvError for bad profile data, UserError (naming the profile file and
+// [profile] amplitude_in) when the stated amplitude holds too few points.
+StudyResult RunProfileStudy(const ProfileSpec& spec);
+
+}  // namespace railopt::runner
