@@ -6,6 +6,20 @@
 
 namespace railopt::runner {
 
+toml::table ParseDataStudy(const StudySource& source, const std::set<std::string>& keys,
+                           StudySpec* spec) {
+  const std::string& path = source.path;
+  toml::table root = ParseTomlText(source.text, path);
+  CheckKeys(path, root, "", keys);
+  const auto* study = root["study"].as_table();
+  if (study == nullptr) throw UserError(SourceLocation{path, 1}, "study", "missing [study] table");
+  CheckKeys(path, *study, "study.", {"kind", "name", "description"});
+  spec->name =
+      GetString(path, *study, "name", "study.", false, std::filesystem::path(path).stem().string());
+  spec->title = GetString(path, *study, "description", "study.", false);
+  return root;
+}
+
 std::vector<DataEntry> ParseDataEntries(const std::string& path, const toml::table& root,
                                         const std::string& kind,
                                         const std::set<std::string>& keys) {

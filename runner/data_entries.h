@@ -1,7 +1,7 @@
-// The [[data]] entries of a study that reads data files (ride-test, profile):
-// each a table with a `file` (resolved against the study file, which must exist)
-// and an optional `name` (default: the file's stem), names distinct. Internal to
-// runner/.
+// Studies that read data files (ride-test, profile): their [study] table and
+// their [[data]] entries, each a table with a `file` (resolved against the study
+// file, which must exist) and an optional `name` (default: the file's stem),
+// names distinct. Internal to runner/.
 #pragma once
 
 #include <toml++/toml.h>
@@ -9,7 +9,15 @@
 #include <string>
 #include <vector>
 
+#include "runner/study_kind.h"
+
 namespace railopt::runner {
+
+// The study file parsed, its top-level keys checked against `keys`, and [study]
+// (kind, name, description) read into spec->name (default: the file's stem) and
+// spec->title. Throws UserError naming the file, line and key.
+toml::table ParseDataStudy(const StudySource& source, const std::set<std::string>& keys,
+                           StudySpec* spec);
 
 struct DataEntry {
   const toml::table* table = nullptr;  // the entry, for its other keys

@@ -107,15 +107,8 @@ CaseResult ProfileCase(const ProfileData& data, const ProfileSpec& spec) {
 
 std::unique_ptr<ProfileSpec> ParseProfileStudy(const StudySource& source) {
   const std::string& path = source.path;
-  const toml::table root = ParseTomlText(source.text, path);
-  CheckKeys(path, root, "", {"study", "data", "profile"});
-  const auto* study = root["study"].as_table();
-  if (study == nullptr) throw UserError(SourceLocation{path, 1}, "study", "missing [study] table");
-  CheckKeys(path, *study, "study.", {"kind", "name", "description"});
   auto spec = std::make_unique<ProfileSpec>();
-  spec->name =
-      GetString(path, *study, "name", "study.", false, std::filesystem::path(path).stem().string());
-  spec->title = GetString(path, *study, "description", "study.", false);
+  const toml::table root = ParseDataStudy(source, {"study", "data", "profile"}, spec.get());
   spec->data = ParseProfileData(path, root);
   ParseProfileSection(path, root["profile"].as_table(), spec.get());
   return spec;

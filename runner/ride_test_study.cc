@@ -68,15 +68,9 @@ void ParseIndices(const std::string& path, const toml::table* indices,
 
 std::unique_ptr<RideTestSpec> ParseRideTest(const StudySource& source) {
   const std::string& path = source.path;
-  const toml::table root = ParseTomlText(source.text, path);
-  CheckKeys(path, root, "", {"study", "data", "welch", "indices"});
-  const auto* study = root["study"].as_table();
-  if (study == nullptr) throw UserError(SourceLocation{path, 1}, "study", "missing [study] table");
-  CheckKeys(path, *study, "study.", {"kind", "name", "description"});
   auto spec = std::make_unique<RideTestSpec>();
-  spec->name =
-      GetString(path, *study, "name", "study.", false, std::filesystem::path(path).stem().string());
-  spec->title = GetString(path, *study, "description", "study.", false);
+  const toml::table root =
+      ParseDataStudy(source, {"study", "data", "welch", "indices"}, spec.get());
   spec->data = ParseData(path, root);
   spec->options.welch = ParseWelchSection(path, root["welch"].as_table());
   ParseIndices(path, root["indices"].as_table(), &spec->options);

@@ -66,11 +66,9 @@ TEST(ProfileStudy, ConicityAtTheStatedAmplitudeAndAgainstAmplitude) {
   const std::string out = dir.path() + "/out";
   WriteOutputs(result, out, "railopt run p.toml");
   WriteReport(out, ReportOptions{});
-  std::ifstream file(out + "/report.html");
-  std::ostringstream html;
-  html << file.rdbuf();
-  EXPECT_NE(html.str().find("amcoach: effective conicity"), std::string::npos);
-  EXPECT_NE(html.str().find("amcoach: contact-angle constant"), std::string::npos);
+  const std::string html = railopt::testing::ReadText(out + "/report.html");
+  EXPECT_NE(html.find("amcoach: effective conicity"), std::string::npos);
+  EXPECT_NE(html.find("amcoach: contact-angle constant"), std::string::npos);
 }
 
 TEST(ProfileStudy, AnAmplitudeWithTooFewPointsNamesTheKey) {

@@ -106,10 +106,7 @@ TEST(RideTestStudy, ReportShowsSpectraWithBandsAndThirdOctaveBars) {
   const std::string out = dir.path() + "/out";
   WriteOutputs(result, out, "railopt run rt.toml");
   WriteReport(out, ReportOptions{});
-  std::ifstream file(out + "/report.html");
-  std::ostringstream html;
-  html << file.rdbuf();
-  const std::string page = html.str();
+  const std::string page = railopt::testing::ReadText(out + "/report.html");
   EXPECT_NE(page.find("id=\"spectra\""), std::string::npos);
   EXPECT_NE(page.find("run-a: front_accel"), std::string::npos);
   EXPECT_NE(page.find("95 % band"), std::string::npos);
@@ -164,10 +161,7 @@ Outcome RunBinary(const std::string& study, const TempDir& dir) {
   const std::string command =
       std::string(RAILOPT_BINARY) + " run " + study + " > /dev/null 2>" + err_file;
   const int status = std::system(command.c_str());
-  std::ifstream err(err_file);
-  std::ostringstream text;
-  text << err.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, railopt::testing::ReadText(err_file)};
 }
 
 void ExpectBadData(const std::string& csv, const std::string& data_entry,

@@ -38,6 +38,14 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+// The whole text of a file ("" when it cannot be read).
+inline std::string ReadText(const std::string& path) {
+  std::ifstream file(path);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
 inline const char* kOscillatorStudy = R"(# a test study
 [study]
 model = "oscillator"
