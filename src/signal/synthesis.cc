@@ -91,4 +91,11 @@ std::vector<double> SynthesizeFromPsd(const ride::Spectrum& psd, const Synthesis
   return CoefficientsToTimeHistory(y, options.samples);
 }
 
+void AddWhiteNoise(std::span<double> x, double sample_rate_hz, double psd, std::uint64_t seed) {
+  RAILOPT_CHECK(sample_rate_hz > 0.0 && psd >= 0.0, "AddWhiteNoise: fs > 0 and psd >= 0");
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, std::sqrt(psd * sample_rate_hz / 2.0));
+  for (double& v : x) v += normal(rng);
+}
+
 }  // namespace railopt::signal

@@ -57,4 +57,10 @@ std::vector<double> CoefficientsToTimeHistory(std::span<const std::complex<doubl
 // One realization x_t, t = 0..n-1, in the unit of the PSD's square root.
 std::vector<double> SynthesizeFromPsd(const ride::Spectrum& psd, const SynthesisOptions& options);
 
+// Adds white Gaussian noise of one-sided density `psd` (unit^2/Hz, flat from 0 to
+// Nyquist, so of variance psd fs / 2) to the samples x taken at sample_rate_hz:
+// the sensor noise of a simulated ride test. psd >= 0, sample_rate_hz > 0
+// (checked). Seeded as above.
+void AddWhiteNoise(std::span<double> x, double sample_rate_hz, double psd, std::uint64_t seed);
+
 }  // namespace railopt::signal

@@ -15,9 +15,11 @@
 #include <vector>
 
 #include "../identify/synthetic_ride.h"
+#include "runner/output.h"
 #include "runner/run.h"
 #include "runner/study_file.h"
 #include "signal/time_history.h"
+#include "test_files.h"
 
 namespace railopt::runner {
 namespace {
@@ -92,6 +94,37 @@ TEST(RideTestExample, RideTestStudyProcessesBothRuns) {
   const double* nmv = result.cases[1].evaluation.metrics.Find("en12299_nmv_front_accel");
   ASSERT_NE(nmv, nullptr);
   EXPECT_GT(*nmv, 0.0);
+}
+
+TEST(RideTestExample, PsdFilesOfARideTestFeedAnIdentifyStudy) {
+  // ride-test --out writes DIR/NAME-psd.csv; an identify study reads it as measured
+  // PSDs, with the averages and edof of its comments, and fits as from the time
+  // histories themselves (same bins, same dof).
+  testing::TempDir dir;
+  RunOptions options;
+  options.show_progress = false;
+  options.threads = 1;
+  const StudyResult processed = RunStudy(kExample + "/ride-test.toml", options);
+  WriteOutputs(processed, dir.path(), "railopt run ride-test.toml");
+  // identify.toml with the PSD files for data and no [welch]: they carry their dof.
+  std::string text = testing::ReadText(kExample + "/identify.toml");
+  for (const char* speed : {"60", "80"}) {
+    const std::string from = "file = \"amcoach-" + std::string(speed) + "mph.csv\"";
+    text.replace(text.find(from), from.size(),
+                 "file = \"" + dir.path() + "/" + speed + "mph-psd.csv\"");
+  }
+  const std::string welch = "[welch]\nresolution_hz = 0.2\noverlap = 0.5\n";
+  ASSERT_NE(text.find(welch), std::string::npos);
+  text.erase(text.find(welch), welch.size());
+  const std::string model = "model = \"../";
+  text.replace(text.find(model), model.size(), "model = \"" + kExample + "/../");
+  const std::string study = dir.Write("from-psd.toml", text);
+  const StudyResult from_psd = RunStudy(study, options);
+  const StudyResult from_history = RunStudy(kExample + "/identify.toml", options);
+  EXPECT_NEAR(from_psd.cases[0].evaluation.metrics.Get("final_cost"),
+              from_history.cases[0].evaluation.metrics.Get("final_cost"), 1e-6);
+  EXPECT_NEAR(from_psd.summary["runs"][0]["edof"].get<double>(),
+              from_history.summary["runs"][0]["edof"].get<double>(), 1e-5);
 }
 
 TEST(RideTestExample, IdentifyFromTimeHistoriesRecoversTheSecondarySuspension) {

@@ -129,5 +129,20 @@ TEST(SynthesisTest, TransferFunctionShapesTheResponse) {
             0.02);
 }
 
+TEST(SynthesisTest, WhiteNoiseHasItsDensity) {
+  // 1e-6 unit^2/Hz at 200 Hz: variance 1e-4; its Welch PSD reads 1e-6 on average.
+  std::vector<double> x(40000, 0.5);
+  AddWhiteNoise(x, 200.0, 1e-6, 3);
+  double mean = 0.0, square = 0.0;
+  for (double v : x) mean += v / static_cast<double>(x.size());
+  for (double v : x) square += (v - mean) * (v - mean) / static_cast<double>(x.size());
+  EXPECT_NEAR(mean, 0.5, 1e-3);
+  EXPECT_NEAR(square, 1e-4, 3e-6);  // the variance of a 40 000-sample variance: 0.7 %
+  const PsdEstimate psd = WelchEstimator(200.0, x.size(), WelchOptions{}, "noise").Estimate(x);
+  double level = 0.0;
+  for (size_t k = 2; k + 1 < psd.psd.size(); ++k) level += psd.psd[k];
+  EXPECT_NEAR(level / static_cast<double>(psd.psd.size() - 3), 1e-6, 2e-8);
+}
+
 }  // namespace
 }  // namespace railopt::signal
