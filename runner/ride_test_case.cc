@@ -32,21 +32,52 @@ void AddMetrics(const signal::TimeHistory& history, const signal::RideTestAnalys
   }
 }
 
-// frequency_hz, then each channel's PSD: the bins of one dof, with the dof.
-Table PsdTable(const signal::RideTestAnalysis& analysis, const std::string& source) {
+// The Welch estimates as one measured PSD: the bins of one dof.
+signal::MeasuredPsd MeasuredOf(const signal::RideTestAnalysis& analysis,
+                               const std::string& source) {
   std::vector<signal::PsdEstimate> estimates;
   for (const auto& c : analysis.channels) estimates.push_back(c.psd);
-  const signal::MeasuredPsd psd = signal::MeasuredPsdFromWelch(estimates, source);
+  return signal::MeasuredPsdFromWelch(estimates, source);
+}
+
+// A heading line, then the dof comments a measured-PSD reader takes.
+std::vector<std::string> DofComments(const std::string& heading, const signal::WelchPlan& plan) {
+  return {heading, "averages = " + std::to_string(plan.segments),
+          "edof = " + std::to_string(plan.edof)};
+}
+
+// frequency_hz, then each channel's PSD under its own name.
+Table PsdTable(const signal::MeasuredPsd& psd, const signal::WelchPlan& plan) {
   Table table;
   table.name = "psd";
-  table.comments = {"Welch PSD of " + source + ", one-sided, unit^2/Hz of each column",
-                    "averages = " + std::to_string(analysis.plan.segments),
-                    "edof = " + std::to_string(analysis.plan.edof)};
+  table.comments =
+      DofComments("Welch PSD of " + psd.source + ", one-sided, unit^2/Hz of each column", plan);
   table.columns.push_back("frequency_hz");
   table.data.push_back(psd.frequency_hz);
   for (const auto& channel : psd.channels) {
     table.columns.push_back(channel.column.name);
     table.data.push_back(channel.values);
+  }
+  return table;
+}
+
+// frequency_hz, then each channel's chi-square band as Q_lower_U, Q_upper_U (the
+// PSD format: unit^2/Hz of U).
+Table PsdBandTable(const signal::MeasuredPsd& psd, const signal::WelchPlan& plan, double level) {
+  Table table;
+  table.name = "psd_band";
+  table.comments = DofComments(
+      "chi-square band of the Welch PSD, confidence_level = " + std::to_string(level), plan);
+  table.columns.push_back("frequency_hz");
+  table.data.push_back(psd.frequency_hz);
+  for (const auto& channel : psd.channels) {
+    const signal::ConfidenceBand band =
+        signal::ChiSquareBand(channel.values, std::vector<double>{psd.edof}, level);
+    const signal::ColumnName& c = channel.column;
+    table.columns.push_back(c.quantity + "_lower_" + c.unit);
+    table.data.push_back(band.lower);
+    table.columns.push_back(c.quantity + "_upper_" + c.unit);
+    table.data.push_back(band.upper);
   }
   return table;
 }
@@ -91,7 +122,9 @@ CaseResult RideTestCase(const RideTestData& data, const signal::TimeHistory& his
   c.model_name = "ride-test";
   c.inputs.emplace_back("file", ParameterValue(data.file));
   AddMetrics(history, analysis, options, &c.evaluation.metrics);
-  c.evaluation.tables.push_back(PsdTable(analysis, data.file));
+  const signal::MeasuredPsd psd = MeasuredOf(analysis, data.file);
+  c.evaluation.tables.push_back(PsdTable(psd, analysis.plan));
+  c.evaluation.tables.push_back(PsdBandTable(psd, analysis.plan, options.confidence_level));
   c.evaluation.tables.push_back(ThirdOctaveTable(analysis));
   return c;
 }

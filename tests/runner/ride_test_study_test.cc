@@ -94,6 +94,18 @@ TEST(RideTestStudy, MetricsAndPsdFilesFollowTheContract) {
   EXPECT_EQ(psd.channels[0].column.name, "front_accel_g");
   EXPECT_NEAR(psd.frequency_hz.front(), 1.0, 1e-9);  // bin 2 of 0.5 Hz: the first reliable
   EXPECT_TRUE(std::filesystem::exists(out + "/80mph-third_octave.csv"));
+  // The band file: the same bins, the 95 % chi-square band for nu = 40, [0.674, 1.637] x S.
+  const signal::MeasuredPsd band = signal::ReadMeasuredPsdCsv(out + "/80mph-psd_band.csv");
+  ASSERT_EQ(band.frequency_hz, psd.frequency_hz);
+  const signal::Channel* lower = band.Find("front_accel_lower_g");
+  const signal::Channel* upper = band.Find("front_accel_upper_g");
+  ASSERT_NE(lower, nullptr);
+  ASSERT_NE(upper, nullptr);
+  for (size_t k = 0; k < psd.frequency_hz.size(); k += 10) {
+    const double s = psd.channels[0].values[k];
+    EXPECT_NEAR(lower->values[k] / s, 0.674, 1e-3) << k;
+    EXPECT_NEAR(upper->values[k] / s, 1.637, 1e-3) << k;
+  }
 }
 
 TEST(RideTestStudy, ReportShowsSpectraWithBandsAndThirdOctaveBars) {
