@@ -240,6 +240,30 @@ double Hypervolume(const std::vector<std::vector<double>>& points,
   return volume;
 }
 
+size_t KneeIndex(const std::vector<std::vector<double>>& objectives) {
+  const size_t m = objectives.empty() ? 0 : objectives.front().size();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> lo(m, nan), hi(m, nan);
+  for (const auto& f : objectives) {
+    RAILOPT_CHECK(f.size() == m, "front designs with different objective counts");
+    for (size_t k = 0; k < m; ++k) {
+      lo[k] = std::isnan(lo[k]) ? f[k] : std::min(lo[k], f[k]);
+      hi[k] = std::isnan(hi[k]) ? f[k] : std::max(hi[k], f[k]);
+    }
+  }
+  size_t knee = 0;
+  double least = kInf;
+  for (size_t i = 0; i < objectives.size(); ++i) {
+    double sum = 0.0;
+    for (size_t k = 0; k < m; ++k) {
+      const double span = hi[k] - lo[k];
+      sum += span > 0.0 ? (objectives[i][k] - lo[k]) / span : 0.0;
+    }
+    if (sum < least) least = sum, knee = i;
+  }
+  return knee;
+}
+
 ParetoFront ParetoFront::FromEvaluations(const std::vector<std::vector<double>>& points,
                                          const std::vector<FitnessResult>& results,
                                          double tolerance) {

@@ -79,6 +79,15 @@ struct ParetoFront {
                                      const std::vector<FitnessResult>& results, double tolerance);
 };
 
+// The knee of a front given by its objective vectors (all of one size): with
+// each objective normalized to [0, 1] over the front, the design farthest
+// below the hyperplane through the extremes, i.e. the smallest sum of
+// normalized objectives (for a front whose extremes are the unit vectors'
+// corners the two coincide; Das 1999, Branke et al. 2004). An objective
+// without spread counts 0. The first such design on a tie; 0 for an empty
+// front.
+size_t KneeIndex(const std::vector<std::vector<double>>& objectives);
+
 enum class ParetoTermination {
   kBudgetExhausted,  // the evaluation budget was spent (NSGA-II's normal end)
   kCompleted,        // every subproblem was solved (epsilon-constraint)

@@ -83,25 +83,12 @@ std::vector<Design> FrontDesigns(const StudyFolder& f) {
 }
 
 size_t KneeIndex(const std::vector<Design>& front, const std::vector<Goal>& goals) {
-  std::vector<double> lo(goals.size(), kNaN), hi(goals.size(), kNaN);
-  for (size_t k = 0; k < goals.size(); ++k) {
-    for (const auto& d : front) {
-      const double v = goals[k].Of(d);
-      lo[k] = std::isnan(lo[k]) ? v : std::min(lo[k], v);
-      hi[k] = std::isnan(hi[k]) ? v : std::max(hi[k], v);
-    }
+  std::vector<std::vector<double>> objectives;
+  for (const auto& d : front) {
+    std::vector<double>& f = objectives.emplace_back();
+    for (const auto& g : goals) f.push_back(g.Of(d));
   }
-  size_t best = 0;
-  double best_sum = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < front.size(); ++i) {
-    double sum = 0.0;
-    for (size_t k = 0; k < goals.size(); ++k) {
-      const double span = hi[k] - lo[k];
-      sum += span > 0.0 ? (goals[k].Of(front[i]) - lo[k]) / span : 0.0;
-    }
-    if (sum < best_sum) best_sum = sum, best = i;
-  }
-  return best;
+  return optim::KneeIndex(objectives);
 }
 
 std::vector<Chosen> ChooseOnFront(const StudyFolder& f, const std::vector<Design>& front,

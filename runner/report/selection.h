@@ -28,11 +28,7 @@ struct Selection {
 // Ordered by the first goal. Needs at least two goals.
 std::vector<Design> FrontDesigns(const StudyFolder& f);
 
-// Knee of a front: with each objective normalized to [0, 1] over the front, the
-// design farthest below the hyperplane through the extremes, i.e. the smallest
-// sum of normalized objectives (for a front whose extremes are the unit
-// vectors' corners the two coincide; Das 1999, Branke et al. 2004). The first
-// such design on a tie.
+// The knee of a front on the goals (optim::KneeIndex, optim/pareto.h).
 size_t KneeIndex(const std::vector<Design>& front, const std::vector<Goal>& goals);
 
 // The chosen designs of each kind, at most max_chosen; a design chosen twice

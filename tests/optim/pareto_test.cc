@@ -254,6 +254,17 @@ TEST(Pareto, LargeFrontIsNonDominated) {
   }
 }
 
+// Normalized sums on the front {(0, 10), (2, 3), (4, 2), (10, 0)}: 1, 0.5,
+// 0.6, 1: the knee is the second design; a front without spread in an
+// objective counts only the others, and a tie takes the first.
+TEST(Pareto, KneeIsTheLeastSumOfNormalizedObjectives) {
+  EXPECT_EQ(KneeIndex({{0.0, 10.0}, {2.0, 3.0}, {4.0, 2.0}, {10.0, 0.0}}), 1u);
+  EXPECT_EQ(KneeIndex({{4.0, 2.0}, {2.0, 3.0}, {0.0, 10.0}, {10.0, 0.0}}), 1u);
+  EXPECT_EQ(KneeIndex({{1.0, 5.0, 7.0}, {1.0, 0.0, 9.0}, {1.0, 4.0, 0.0}}), 2u);
+  EXPECT_EQ(KneeIndex({{0.0, 1.0}, {1.0, 0.0}}), 0u);
+  EXPECT_EQ(KneeIndex({}), 0u);
+}
+
 TEST(Pareto, ReferencePointChecks) {
   EXPECT_EQ(CheckReferencePoint({}, 2), "");
   EXPECT_EQ(CheckReferencePoint({1, 1}, 2), "");
