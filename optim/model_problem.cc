@@ -56,6 +56,19 @@ ModelProblem::ModelProblem(std::unique_ptr<Model> model, const ParameterSet& bas
   for (const auto& c : constraints_) RequireMetric(*model_, c.metric, c.where);
 }
 
+ModelProblem::ModelProblem(NoGoals, std::unique_ptr<Model> model, const ParameterSet& base,
+                           DesignSpace space)
+    : model_(std::move(model)), base_(Rebind(base, model_->schema())), space_(std::move(space)) {
+  space_.Validate(model_->schema());
+}
+
+std::unique_ptr<ModelProblem> ModelProblem::MetricsOnly(std::unique_ptr<Model> model,
+                                                        const ParameterSet& base,
+                                                        DesignSpace space) {
+  return std::unique_ptr<ModelProblem>(
+      new ModelProblem(NoGoals{}, std::move(model), base, std::move(space)));
+}
+
 ModelProblem::ModelProblem(const ModelProblem& other)
     : Problem(),
       model_(other.model_->Clone()),

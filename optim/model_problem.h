@@ -48,6 +48,12 @@ class ModelProblem final : public Problem {
                                                       std::vector<MetricConstraint> constraints,
                                                       SourceLocation where);
 
+  // A problem without goals: Fitness() reports the model's metrics at a point
+  // (objective 0, no constraints). For evaluating, on a second model, designs
+  // another problem found.
+  static std::unique_ptr<ModelProblem> MetricsOnly(std::unique_ptr<Model> model,
+                                                   const ParameterSet& base, DesignSpace space);
+
   std::string name() const override;
   size_t dimension() const override { return space_.size(); }
   std::vector<double> lower_bounds() const override;
@@ -71,6 +77,9 @@ class ModelProblem final : public Problem {
   ParameterSet ParametersAt(const std::vector<double>& u) const;
 
  private:
+  struct NoGoals {};
+  ModelProblem(NoGoals, std::unique_ptr<Model> model, const ParameterSet& base, DesignSpace space);
+
   std::unique_ptr<Model> model_;
   ParameterSet base_;
   DesignSpace space_;

@@ -39,10 +39,7 @@ CaseReader::~CaseReader() { sqlite3_close(db_); }
 RecorderMetadata CaseReader::metadata() const { return ReadMetadata(db_, path_); }
 
 std::optional<std::string> CaseReader::State(const std::string& key) const {
-  Statement s(db_, path_, "SELECT value FROM railopt_state WHERE key = ?");
-  s.Text(1, key);
-  if (sqlite3_step(s.stmt) == SQLITE_ROW) return s.ColumnText(0);
-  return std::nullopt;
+  return ReadState(db_, path_, key);
 }
 
 std::int64_t CaseReader::Count() const {

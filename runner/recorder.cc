@@ -346,6 +346,12 @@ void CaseRecorder::SetState(const std::string& key, const std::string& value) {
   sqlite3_step(s.stmt);
 }
 
+std::optional<std::string> CaseRecorder::State(const std::string& key) {
+  Flush();
+  std::lock_guard<std::mutex> lock(mutex_);  // the writer thread is idle now
+  return ReadState(db_, path_, key);
+}
+
 CaseRecorder::Statistics CaseRecorder::statistics() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return statistics_;

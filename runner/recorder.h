@@ -97,6 +97,8 @@ class CaseRecorder {
   void Flush();
   // Study-level state (status "running"/"complete", summary JSON, ...).
   void SetState(const std::string& key, const std::string& value);
+  // A state entry (a resumed study's, before this run sets it). Flushes first.
+  std::optional<std::string> State(const std::string& key);
 
   const RecorderMetadata& metadata() const { return metadata_; }
   // Cases already in the database (for resume), in evaluation order.
@@ -207,6 +209,9 @@ class CaseReader {
 // Hex digest used for the study-file hash (FNV-1a 64-bit twice; a change
 // detector, not a cryptographic hash).
 std::string ContentHash(const std::string& text);
+// The status a recorded status text names (ToString(EvaluationStatus)); an
+// unknown text reads as an infeasible design.
+EvaluationStatus StatusFromString(const std::string& text);
 std::string DatabasePath(const std::string& directory);
 
 }  // namespace railopt::runner

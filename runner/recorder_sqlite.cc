@@ -5,8 +5,7 @@
 
 #include "core/error.h"
 
-namespace railopt::runner::recorder_detail {
-namespace {
+namespace railopt::runner {
 
 EvaluationStatus StatusFromString(const std::string& text) {
   for (auto status : {EvaluationStatus::kOk, EvaluationStatus::kUnstable,
@@ -16,6 +15,11 @@ EvaluationStatus StatusFromString(const std::string& text) {
   }
   return EvaluationStatus::kInfeasibleDesign;
 }
+
+}  // namespace railopt::runner
+
+namespace railopt::runner::recorder_detail {
+namespace {
 
 std::vector<double> Doubles(const std::string& text) {
   if (text.empty()) return {};
@@ -143,6 +147,13 @@ RecorderMetadata ReadMetadata(sqlite3* db, const std::string& path) {
     if (key == "threads") m.threads = std::stoi(value);
   }
   return m;
+}
+
+std::optional<std::string> ReadState(sqlite3* db, const std::string& path, const std::string& key) {
+  Statement s(db, path, "SELECT value FROM railopt_state WHERE key = ?");
+  s.Text(1, key);
+  if (sqlite3_step(s.stmt) == SQLITE_ROW) return s.ColumnText(0);
+  return std::nullopt;
 }
 
 }  // namespace railopt::runner::recorder_detail

@@ -6,6 +6,7 @@
 
 #include <sqlite3.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,5 +63,7 @@ inline constexpr const char* kCaseColumns =
 
 RecordedCase CaseFromRow(const Statement& s, const NameSets& sets);
 RecorderMetadata ReadMetadata(sqlite3* db, const std::string& path);
+// A study-level state entry (CaseRecorder::SetState), or nullopt.
+std::optional<std::string> ReadState(sqlite3* db, const std::string& path, const std::string& key);
 
 }  // namespace railopt::runner::recorder_detail
