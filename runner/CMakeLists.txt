@@ -4,6 +4,7 @@
 railopt_upper_library(railopt_runner
   SOURCES toml_util.cc study_file.cc model_registry.cc run.cc output.cc design_study.cc
           recorder.cc recorder_sqlite.cc case_reader.cc recording_problem.cc study_kind.cc
+          verification.cc verify_study.cc
           kinds/evaluate_kind.cc kinds/reproduce_kind.cc kinds/optimize_kind.cc
           kinds/sweep_kind.cc kinds/pareto_kind.cc
           # study reports: runner/report/report.h
@@ -11,7 +12,7 @@ railopt_upper_library(railopt_runner
           report/reevaluation.cc report/text.cc report/page.cc report/style.cc report/figures.cc
           report/design_table.cc report/chosen_section.cc report/kind_report.cc
           report/evaluate_section.cc report/reproduce_section.cc report/optimize_section.cc
-          report/sweep_section.cc report/pareto_section.cc
+          report/sweep_section.cc report/pareto_section.cc report/verification_section.cc
           report/svg_plot.cc report/svg_ticks.cc report/svg_layout.cc report/svg_axes.cc
           report/svg_series.cc report/svg_legend.cc
   DEPS railopt_model railopt_analytic railopt_optim tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json

@@ -11,6 +11,7 @@
 #include "model/spectral.h"
 #include "runner/model_registry.h"
 #include "runner/toml_util.h"
+#include "runner/verify_study.h"
 #include "signal/csv.h"
 #include "signal/measured_psd.h"
 
@@ -438,6 +439,7 @@ nlohmann::json FitSummary(const identify::IdentifySummary& summary,
 
 StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
   const toml::table root = ParseTomlFile(path);
+  RejectVerify(path, root, "identify");
   CheckKeys(path, root, "", {"study", "data", "parameters", "fit"});
   const auto* study = root["study"].as_table();
   if (study == nullptr) throw UserError(SourceLocation{path, 1}, "study", "missing [study] table");

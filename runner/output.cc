@@ -54,6 +54,53 @@ std::string TableCsv(const Table& table) {
   return out.str();
 }
 
+// Both models' metrics of one verified design, one row per metric: the search
+// model's first, then those only the verify model reports.
+void VerifiedDesignText(const VerifiedDesign& d, std::ostream& out) {
+  out << "design " << d.role << ":";
+  for (const auto& [key, value] : d.inputs) out << " " << key << " = " << Format(value, 6);
+  out << "\n";
+  if (!d.verify.ok()) {
+    out << "  verify model " << (d.evaluated ? "failed: " : "did not evaluate it: ")
+        << ToString(d.verify.status) << ": " << d.verify.reason << "\n";
+  }
+  std::vector<std::string> names;
+  for (const auto& [name, value] : d.search.items()) names.push_back(name);
+  for (const auto& [name, value] : d.verify.metrics.items()) {
+    if (d.search.Find(name) == nullptr) names.push_back(name);
+  }
+  size_t width = 6;
+  for (const auto& name : names) width = std::max(width, name.size());
+  const int w = static_cast<int>(width);
+  out << "  " << std::left << std::setw(w) << "metric"
+      << "  " << std::setw(14) << "search" << std::setw(14) << "verify"
+      << "difference\n";
+  for (const auto& name : names) {
+    const double* search = d.search.Find(name);
+    const double* verify = d.verify.metrics.Find(name);
+    out << "  " << std::setw(w) << name << "  " << std::setw(14)
+        << (search ? Format(*search, 6) : "-") << std::setw(14)
+        << (verify ? Format(*verify, 6) : "-");
+    if (search && verify) out << Format(100.0 * RelativeDifference(*search, *verify), 3) << " %";
+    out << "\n";
+  }
+}
+
+// The verification of a design study: both models' numbers side by side.
+void VerificationText(const Verification& v, std::ostream& out) {
+  out << "verification: designs \"" << v.designs << "\" of model " << v.search_model << " on model "
+      << v.verify_model << " (" << v.model_file << "): " << v.verified.size() << " designs, "
+      << v.evaluated << " evaluated, " << v.replayed << " from the record, " << v.failed
+      << " failed\n";
+  if (!v.skipped_keys.empty()) {
+    out << "  not applied to the verify model (no such key):";
+    for (const auto& key : v.skipped_keys) out << " " << key;
+    out << "\n";
+  }
+  if (!v.note.empty()) out << "  " << v.note << "\n";
+  for (const auto& d : v.verified) VerifiedDesignText(d, out);
+}
+
 }  // namespace
 
 std::string SafeFileName(const std::string& name) {
@@ -124,6 +171,7 @@ nlohmann::json ToJson(const StudyResult& result) {
   const nlohmann::json kind_summary = KindSummary(result);
   for (const auto& [key, value] : kind_summary.items()) summary[key] = value;
   document["summary"] = summary;
+  if (result.verification) document["verification"] = ToJson(*result.verification);
   return document;
 }
 
@@ -135,6 +183,7 @@ std::string HumanReport(const StudyResult& result) {
     for (const auto& [key, value] : kind_summary.items()) {
       out << key << ": " << value.dump() << "\n";
     }
+    if (result.verification) VerificationText(*result.verification, out);
     // A design study prints its first case (the best design of an optimization);
     // every case is in --json, --out and `railopt cases`.
     const size_t shown = result.kind->is_single_evaluation()

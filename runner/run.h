@@ -12,6 +12,7 @@
 #include "model/model.h"
 #include "runner/recorder.h"
 #include "runner/study_file.h"
+#include "runner/verification.h"
 
 namespace railopt::runner {
 
@@ -70,6 +71,9 @@ struct StudyResult {
   // recorder stopped if it did (a full disk, a folder removed under it).
   std::optional<CaseRecorder::Statistics> record;
   std::string recorder_error;
+  // Optimize and pareto studies with [verify]: the designs evaluated on the
+  // verify model after the search (runner/verify_study.h).
+  std::optional<Verification> verification;
   // False when the study's own goal failed (optimize: no feasible point).
   bool goal_met = true;
   // All cases evaluated without failure and every asserted expectation within tolerance.

@@ -9,12 +9,14 @@
 #include "runner/design_study.h"
 #include "runner/report/kind_report.h"
 #include "runner/toml_util.h"
+#include "runner/verify_study.h"
 
 namespace railopt::runner {
 namespace {
 
 struct OptimizeSpec final : DesignStudySpec {
   optim::OptimizerOptions optimizer;
+  std::optional<VerifySpec> verify;
 };
 
 optim::OptimizerOptions ParseOptimizer(const std::string& path, const toml::table& root) {
@@ -75,7 +77,8 @@ class OptimizeKind final : public StudyKind {
     const toml::table root = ParseTomlText(source.text, path);
     auto spec = std::make_unique<OptimizeSpec>();
     spec->study = LoadDesignStudy(source, root, options.overrides);
-    CheckKeys(path, root, "", {"study", "variables", "objective", "constraints", "optimizer"});
+    CheckKeys(path, root, "",
+              {"study", "variables", "objective", "constraints", "optimizer", "verify"});
     const auto* objective = root["objective"].as_table();
     if (objective == nullptr)
       throw UserError(SourceLocation{path, 0}, "objective", "missing [objective]");
@@ -90,6 +93,7 @@ class OptimizeKind final : public StudyKind {
                       "optimizer", error);
     }
     spec->study.constraint_tolerance = spec->optimizer.constraint_tolerance;
+    spec->verify = ParseVerify(path, root, spec->study, false);
     spec->name = GetString(path, *root["study"].as_table(), "name", "study.", false,
                            std::filesystem::path(path).stem().string());
     return spec;
@@ -122,6 +126,13 @@ class OptimizeKind final : public StudyKind {
     summary.replayed_evaluations = recording.monitor->replayed.load();
     summary.termination = StopReason(*recording.monitor, optim::ToString(run.termination));
     result.summary = summary.ToJson();
+    if (spec.verify) {
+      // An optimize study has one answer: "best" and "front" both verify it.
+      std::vector<DesignToVerify> designs;
+      if (run.found_feasible) designs.push_back({"best", run.best_x, run.best});
+      VerifyDesigns(*spec.verify, design, designs, "no feasible design: nothing to verify", options,
+                    &recording, &result);
+    }
     recording.Finish(&result);
     if (options.show_progress) std::fprintf(stderr, "%s\n", run.FullReport().c_str());
     return result;

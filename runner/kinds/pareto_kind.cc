@@ -12,6 +12,7 @@
 #include "runner/design_study.h"
 #include "runner/report/kind_report.h"
 #include "runner/toml_util.h"
+#include "runner/verify_study.h"
 
 namespace railopt::runner {
 namespace {
@@ -22,6 +23,7 @@ struct ParetoSpec final : DesignStudySpec {
   optim::EpsilonConstraintOptions epsilon;
   std::vector<double> reference;
   SourceLocation objectives_where;
+  std::optional<VerifySpec> verify;
 };
 
 // The typed summary of a pareto study, serialized here only.
@@ -206,8 +208,9 @@ class ParetoKind final : public StudyKind {
                                    const RunOptions& options) const override {
     const std::string& path = source.path;
     const toml::table root = ParseTomlText(source.text, path);
-    CheckKeys(path, root, "",
-              {"study", "variables", "objectives", "constraints", "optimizer", "objective"});
+    CheckKeys(
+        path, root, "",
+        {"study", "variables", "objectives", "constraints", "optimizer", "objective", "verify"});
     auto spec = std::make_unique<ParetoSpec>();
     spec->study = LoadDesignStudy(source, root, options.overrides);
     ParseObjectives(path, root, spec.get());
@@ -216,6 +219,7 @@ class ParetoKind final : public StudyKind {
     if (const auto* weighted = root["objective"].as_table()) {
       spec->study.terms = ParseObjectiveTerms(path, *weighted);
     }
+    spec->verify = ParseVerify(path, root, spec->study, true);
     spec->name = GetString(path, *root["study"].as_table(), "name", "study.", false,
                            std::filesystem::path(path).stem().string());
     return spec;
@@ -253,6 +257,12 @@ class ParetoKind final : public StudyKind {
     summary.replayed_evaluations = recording.monitor->replayed.load();
     summary.termination = StopReason(*recording.monitor, optim::ToString(summary.run.termination));
     result.summary = summary.ToJson();
+    if (spec.verify) {
+      VerifyDesigns(
+          *spec.verify, design,
+          FrontDesignsToVerify(summary.run.front, design.objectives, spec.verify->designs),
+          "the front holds no feasible design: nothing to verify", options, &recording, &result);
+    }
     recording.Finish(&result);
     if (options.show_progress) std::fprintf(stderr, "%s\n", summary.run.BriefReport().c_str());
     return result;

@@ -9,6 +9,7 @@
 #include "runner/report/kind_report.h"
 #include "runner/study_kind.h"
 #include "runner/toml_util.h"
+#include "runner/verify_study.h"
 
 namespace railopt::runner {
 namespace {
@@ -101,6 +102,7 @@ class ReproduceKind final : public StudyKind {
                                    const RunOptions& options) const override {
     const std::string& path = source.path;
     const toml::table root = ParseTomlText(source.text, path);
+    RejectVerify(path, root, name());
     CheckKeys(path, root, "", {"study", "cases"});
     const toml::table& study = *root["study"].as_table();
     CheckKeys(path, study, "study.", {"kind", "title", "output", "name", "description"});

@@ -8,6 +8,7 @@
 #include "runner/design_study.h"
 #include "runner/report/kind_report.h"
 #include "runner/toml_util.h"
+#include "runner/verify_study.h"
 
 namespace railopt::runner {
 namespace {
@@ -68,6 +69,7 @@ class SweepKind final : public StudyKind {
   std::unique_ptr<StudySpec> Parse(const StudySource& source,
                                    const RunOptions& options) const override {
     const toml::table root = ParseTomlText(source.text, source.path);
+    RejectVerify(source.path, root, name());
     CheckKeys(source.path, root, "", {"study", "variables", "sweep"});
     auto spec = std::make_unique<SweepSpec>();
     spec->study = LoadDesignStudy(source, root, options.overrides);

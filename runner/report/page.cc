@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "runner/report/verification_section.h"
 #include "runner/version.h"
 
 namespace railopt::runner::report {
@@ -49,6 +50,7 @@ void Head(std::ostream& html, const StudyFolder& f, const std::string& title) {
 void Nav(std::ostream& html, const StudyFolder& f) {
   html << "<nav><a href=\"#statistics\">statistics</a>";
   f.kind_report->NavLinks(html);
+  VerificationNavLink(html, f);
   html << "<a href=\"#chosen\">"
        << (f.kind_report->design_study() ? "chosen designs" : "spectra and traces")
        << "</a><a href=\"#study\">study file</a></nav>\n";

@@ -11,6 +11,7 @@
 #include "runner/report/reevaluation.h"
 #include "runner/report/selection.h"
 #include "runner/report/study_folder.h"
+#include "runner/report/verification_section.h"
 
 namespace railopt::runner {
 
@@ -41,6 +42,7 @@ std::string ReportHtml(const std::string& directory, const ReportOptions& option
   }
   Page page;
   kind.WriteSections(&page, f, selection, options);
+  VerificationSection(&page, f);
   ChosenSection(&page, f, selection.chosen);
   return PageHtml(f, page);
 }

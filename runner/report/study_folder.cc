@@ -150,8 +150,14 @@ std::unique_ptr<CaseReader> OpenSources(StudyFolder* f) {
       nlohmann::json s = nlohmann::json::parse(*summary, nullptr, false);
       if (s.is_object()) f->summary = s;
     }
+    if (const auto verification = reader->State("verification")) {
+      f->verification = VerificationFromJson(nlohmann::json::parse(*verification, nullptr, false));
+    }
   }
   FindResultDocument(f);
+  if (!f->verification && f->doc.is_object() && f->doc.contains("verification")) {
+    f->verification = VerificationFromJson(f->doc["verification"]);
+  }
   if (!f->has_db && f->doc.is_null()) {
     throw UserError(SourceLocation{f->directory, 0}, "",
                     "no study in this folder: neither cases.sqlite nor a result document "

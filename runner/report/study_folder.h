@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "runner/report/text.h"
 #include "runner/study_file.h"
 #include "runner/study_kind.h"
+#include "runner/verification.h"
 
 namespace railopt::runner {
 struct ReportOptions;
@@ -99,6 +101,8 @@ struct StudyFolder {
   std::string study_path;
   std::vector<Design> all;           // every evaluation (database), else the JSON cases
   std::vector<Design> result_cases;  // the JSON document's cases
+  // [verify]: the database's state "verification", else the result document's.
+  std::optional<Verification> verification;
   std::vector<Goal> goals;
   std::vector<std::string> key_metrics;
   std::vector<std::string> warnings;

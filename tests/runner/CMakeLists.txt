@@ -1,5 +1,5 @@
 railopt_test(railopt_runner_test SOURCES study_file_test.cc cli_test.cc design_study_test.cc recorder_test.cc
-             run_test.cc DEPS railopt_runner)
+             run_test.cc verify_study_test.cc DEPS railopt_runner)
 target_compile_definitions(railopt_runner_test PRIVATE RAILOPT_BINARY="$<TARGET_FILE:railopt>")
 add_dependencies(railopt_runner_test railopt)
 railopt_test(railopt_gain_search_test SOURCES gain_search_test.cc DEPS railopt_runner

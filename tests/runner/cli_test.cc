@@ -77,6 +77,18 @@ TEST(Cli, UnknownSetKeyExitsWithTwo) {
       << outcome.err;
 }
 
+TEST(Cli, KneeVerificationOfAnOptimizeStudyExitsWithTwoInOneLine) {
+  TempDir dir;
+  const auto path = railopt::testing::WriteOscillatorStudy(
+      dir, "opt.toml",
+      railopt::testing::OscillatorOptimize("", 10.0, 1, 50) +
+          "[verify]\nmodel = \"osc.toml\"\ndesigns = \"knee\"\n");
+  const auto outcome = RunCli("run " + path, dir);
+  EXPECT_EQ(outcome.exit_code, 2);
+  EXPECT_NE(outcome.err.find(path + ":21: key 'verify.designs'"), std::string::npos) << outcome.err;
+  EXPECT_EQ(std::count(outcome.err.begin(), outcome.err.end(), '\n'), 1) << outcome.err;
+}
+
 TEST(Cli, KeysListsEveryKeyWithValueAndUnit) {
   TempDir dir;
   const auto path = dir.Write("osc.toml", kOscillatorStudy);
