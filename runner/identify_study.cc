@@ -14,6 +14,7 @@
 #include "runner/model_registry.h"
 #include "runner/ride_test_study.h"
 #include "runner/toml_util.h"
+#include "runner/verify_study.h"
 #include "runner/welch_section.h"
 #include "signal/csv.h"
 #include "signal/measured_psd.h"
@@ -529,6 +530,7 @@ nlohmann::json StartsJson(const MultiStartResult& result,
 
 StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
   const toml::table root = ParseTomlFile(path);
+  RejectVerify(path, root, "identify");
   CheckKeys(path, root, "", {"study", "data", "parameters", "fit", "welch"});
   const auto* study = root["study"].as_table();
   if (study == nullptr) throw UserError(SourceLocation{path, 1}, "study", "missing [study] table");
