@@ -2,7 +2,7 @@
 """Writes results/full-car-pneumatic.md: the thesis' pneumatic design on the
 15-DOF car against the single-mass conclusions, ride against valve speed,
 flow against the frequency grid's reach, and the joint Pareto study (airspring
-and cylinder) with its knee designs. Every figure is computed here by
+and cylinder) with its knee designs, verified on the time-domain car. Every figure is computed here by
 `railopt run`; nothing is copied from a previous run.
 
   python3 scripts/full-car-pneumatic.py
@@ -140,17 +140,27 @@ def grid(lines):
     lines.append("")
 
 
-def knee(front):
-    """The front point farthest from the chord between its ends, objectives
-    normalized to [0, 1] (the usual knee)."""
-    xs = [c["metrics"]["compressor_power_hp"] for c in front]
-    ys = [c["metrics"]["iso2631_wd_rms_front_m_s2"] for c in front]
-    x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
-    def dist(c):
-        x = (c["metrics"]["compressor_power_hp"] - x0) / ((x1 - x0) or 1)
-        y = (c["metrics"]["iso2631_wd_rms_front_m_s2"] - y0) / ((y1 - y0) or 1)
-        return abs(x + y - 1) / 2 ** 0.5  # chord from (0, 1) to (1, 0)
-    return max(front, key=dist)
+VARIABLES = ["control.cv", "control.ca", "actuator.kf", "valve.max_area", "valve.bandwidth_hz",
+             "actuator.dead_volume"]
+
+
+def knee(front, verification=None):
+    """The front's knee: the design the study verified as its knee (optim::KneeIndex:
+    the least sum of the objectives normalized to [0, 1] over the front), else the
+    same rule here."""
+    for c in front:
+        if c.get("knee"):
+            return c
+    for v in (verification or {}).get("verified", []):
+        if v["role"] == "knee":
+            for c in front:
+                if all(c["inputs"][k] == v["inputs"][k] for k in VARIABLES):
+                    return c
+    objectives = ["compressor_power_hp", "iso2631_wd_rms_front_m_s2"]
+    lo = {o: min(c["metrics"][o] for c in front) for o in objectives}
+    hi = {o: max(c["metrics"][o] for c in front) for o in objectives}
+    return min(front, key=lambda c: sum((c["metrics"][o] - lo[o]) / ((hi[o] - lo[o]) or 1)
+                                        for o in objectives))
 
 
 def ideal_at(c):
@@ -185,7 +195,8 @@ def pareto(lines, kind, walls):
               "| Wd rms front, m/s^2 | / ideal | compressor, hp/car | C_v, lb-s/ft | C_a, lb-s^2/ft "
               "| k_f | valve area, in^2 | valve bandwidth, Hz | dead volume, in^3 | flow, lbm/s "
               "| saturated |", "|---|---|---|---|---|---|---|---|---|---|---|"]
-    k = knee(front)
+    k = knee(front, doc.get("verification"))
+    k["knee"] = True  # the knee of every later section
     step = max(1, len(front) // 12)
     rows = front[::step] + ([k] if k not in front[::step] else [])
     for c in sorted(rows, key=lambda c: c["metrics"]["compressor_power_hp"]):
@@ -197,7 +208,44 @@ def pareto(lines, kind, walls):
             i["valve.bandwidth_hz"], i["actuator.dead_volume"], m["avg_flow_lbm_s"],
             100 * m["valve_saturation_fraction"]))
     lines.append("")
+    verified(lines, kind, doc.get("verification"))
     return front
+
+
+VERIFIED_METRICS = ["iso2631_wd_rms_front_m_s2", "rms_front_accel_g", "rms_rear_accel_g",
+                    "rms_front_stroke_in", "rms_rear_stroke_in", "rms_front_actuator_force_lb",
+                    "avg_flow_lbm_s", "compressor_power_hp", "valve_saturation_fraction"]
+TIME_ONLY = ["peak_front_stroke_in", "peak_rear_stroke_in", "bumpstop_contacts",
+             "peak_actuator_force_lb", "peak_flow_lbm_s"]
+
+
+def verified(lines, kind, verification):
+    """The knee design run again on the time-domain car ([verify] in the study file)."""
+    lines += ["### %s knee on the time-domain car" % kind.capitalize(), ""]
+    if not verification or not verification.get("verified"):
+        lines += ["Not verified: %s" % ((verification or {}).get("note") or "no verification"), ""]
+        return
+    v = verification["verified"][0]
+    lines += ["The study's `[verify]` section ran its knee on `%s` (model %s: nonlinear "
+              "orifices, chambers and spool saturation, bump stops, 4 track realizations of 55 s; "
+              "docs/vehicle-time.md) after the search." % (verification["model"],
+                                                       verification["verify_model"]), ""]
+    if v["verify_status"] != "ok":
+        lines += ["The time-domain car **failed** on it: %s: %s." % (v["verify_status"],
+                                                                    v.get("verify_reason", "")),
+                  ""]
+        return
+    sm, vm = v["search_metrics"], v["verify_metrics"]
+    lines += ["| metric | frequency domain (search) | time domain | +- s.e. | difference |",
+              "|---|---|---|---|---|"]
+    for m in VERIFIED_METRICS:
+        se = vm.get(m + ".std_error")
+        diff = v["relative_difference"].get(m)
+        lines.append("| `%s` | %s | %s | %s | %s |" % (
+            m, fmt(sm[m]), fmt(vm[m]), fmt(se, 2) if se is not None else "-",
+            "%+.1f %%" % (100 * diff) if diff is not None and abs(sm[m]) > 1e-6 else "-"))
+    lines += ["", "Seen only in the time domain: " + ", ".join(
+        "`%s` %s" % (m, fmt(vm[m])) for m in TIME_ONLY) + ".", ""]
 
 
 def knee_sweep(lines, kind, front):

@@ -8,7 +8,10 @@
 #  - the joint design study of the full car with pneumatic actuators (gains,
 #    force-loop gain, valve size and speed, dead volume against compressor
 #    power; airspring and cylinder, 20 000 evaluations each, ~10 s each) and
-#    results/full-car-pneumatic.md, reports in results/full-car-pneumatic/*/.
+#    results/full-car-pneumatic.md, reports in results/full-car-pneumatic/*/,
+#    each study's knee verified on the time-domain car;
+#  - the time-domain car against the frequency-domain car
+#    (results/vehicle-time.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -25,4 +28,6 @@ for study in pareto-ride-power pareto-ride-power-stroke pareto-pneumatic-flow; d
 done
 echo "== python3 scripts/full-car-pneumatic.py"
 python3 scripts/full-car-pneumatic.py || status=$?
+echo "== python3 scripts/vehicle-time-check.py"
+python3 scripts/vehicle-time-check.py || status=$?
 exit $status
