@@ -12,6 +12,7 @@
 #include "pneumatic/linear_actuator_keys.h"
 #include "pneumatic/sizing.h"
 #include "ride/ride.h"
+#include "signal/profile.h"
 #include "vehicle/modal_response.h"
 
 namespace railopt::vehicle {
@@ -196,6 +197,16 @@ void AddCommonSchema(ParameterSchema* s) {
     }
     s->Add(spec);
   }
+  s->Add(ParameterSpec::Path("wheelrail.profile_file",
+                             "wheel/rail contact data CSV (the profile study's data: "
+                             "wheelset_displacement_in, rolling radii; docs/signal.md "
+                             "\"Conicity\"); when set, vehicle.conicity is its effective "
+                             "conicity (eq 2.3.1) fitted over +-wheelrail.amplitude, in place "
+                             "of vehicle.conicity"));
+  s->Add(ParameterSpec::Real("wheelrail.amplitude", "in", 0.25, "",
+                             "tread range of the conicity fit of wheelrail.profile_file "
+                             "(the profile study's amplitude_in)")
+             .Positive());
   s->Add(ParameterSpec::Real("operation.speed_mph", "mph", 100.0, "v", "forward speed").Positive());
   s->Add(ParameterSpec::Choice("track.kind", {"fra", "measured"}, "fra",
                                "fra: the analytic PSDs of track.class (eqs 3.4.6-3.4.7); "
@@ -294,6 +305,24 @@ void AddActuatorMetrics(const Actuator& actuator, Metrics* mt) {
   for (auto name = first + 1; name != std::end(kVehicleMetrics); ++name) mt->Add(*name, 0.0);
 }
 
+// The effective conicity of wheelrail.profile_file (eq 2.3.1) over
+// +-wheelrail.amplitude, with an intercept, as the profile study fits it.
+// It replaces vehicle.conicity (which the Table 3.4.1 include sets). Throws
+// UserError naming the file (bad data, too few points) or the key (a conicity
+// that is not positive).
+double ProfileConicity(const ParameterSet& ps) {
+  const std::string& path = ps.Path("wheelrail.profile_file");
+  signal::TreadRange range;
+  range.lower_in = -ps.Internal("wheelrail.amplitude");
+  range.upper_in = ps.Internal("wheelrail.amplitude");
+  const double conicity = signal::EffectiveConicity(signal::ReadProfileCsv(path), range).value;
+  if (!(conicity > 0.0))
+    throw UserError(
+        ps.Source("wheelrail.profile_file"), "wheelrail.profile_file",
+        "effective conicity " + std::to_string(conicity) + " of " + path + " is not positive");
+  return conicity;
+}
+
 }  // namespace
 
 track::TrackInput VehicleDesign::MakeTrack() const {
@@ -314,6 +343,7 @@ ParameterSchema VehicleSchema() {
 VehicleDesign DesignFromParameters(const ParameterSet& ps, PneumaticForm form) {
   VehicleDesign d;
   for (const VehicleKey& k : kVehicleKeys) d.vehicle.*(k.field) = ps.Internal(k.key);
+  if (!ps.Path("wheelrail.profile_file").empty()) d.vehicle.conicity = ProfileConicity(ps);
   d.speed_in_per_s = ps.Internal("operation.speed_mph");
   d.track_class = static_cast<int>(ps.Integer("track.class"));
   d.track_scale = ps.Real("track.scale");
@@ -364,6 +394,7 @@ void ValidateVehicleParameters(const ParameterSet& ps, PneumaticForm form) {
     (void)track::TabulatedSpatialPsd::FromCsv(RequiredPath(ps, "track.file", "track.kind"));
   if (ps.Choice("actuator.dynamics") == "measured")
     (void)Actuator::FromCsv(RequiredPath(ps, "actuator.file", "actuator.dynamics"));
+  if (!ps.Path("wheelrail.profile_file").empty()) (void)ProfileConicity(ps);
   if (ps.Choice("actuator.dynamics") == "pneumatic" && form == PneumaticForm::kNonlinear)
     pneumatic::ValidateTruckActuator(ps);
   if (ps.Choice("actuator.dynamics") == "pneumatic" && form == PneumaticForm::kLinearized) {

@@ -256,3 +256,32 @@ TEST(ModesModelTest, ModalTableBelowTenHertz) {
 
 }  // namespace
 }  // namespace railopt::vehicle
+
+namespace railopt::vehicle {
+namespace {
+
+// wheelrail.profile_file: the conicity of contact data, fitted as the profile
+// study fits it (eq 2.3.1), replaces vehicle.conicity.
+TEST(VehicleModelProfile, ConicityComesFromTheProfileFile) {
+  const std::string path = ::testing::TempDir() + "/railopt-profile.csv";
+  {
+    std::ofstream out(path);
+    out << "wheelset_displacement_in,rolling_radius_difference_in\n";
+    for (int i = -10; i <= 10; ++i) {
+      const double y = 0.05 * i;  // r_L - r_R = 2 lambda y with lambda 0.04
+      out << y << "," << 2.0 * 0.04 * y << "\n";
+    }
+  }
+  const VehicleModel model;
+  ParameterSet ps(&model.schema());
+  const SourceLocation here{"<test>", 1};
+  ps.Set("vehicle.conicity", 0.05, here);
+  ps.Set("wheelrail.profile_file", path, here);
+  model.Validate(ps);
+  EXPECT_NEAR(DesignFromParameters(ps).vehicle.conicity, 0.04, 1e-12);
+  ps.Set("wheelrail.profile_file", std::string(path + ".missing"), here);
+  EXPECT_THROW(model.Validate(ps), UserError);
+}
+
+}  // namespace
+}  // namespace railopt::vehicle
