@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "pneumatic/actuator_checks.h"
 
 namespace railopt::pneumatic {
 namespace {
@@ -21,19 +22,11 @@ double ChamberAFlowPerArea(const ServoValve& valve, double area_sign, double p) 
 }  // namespace
 
 bool LinearActuatorOptions::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& what) {
-    if (error) *error = what;
+  if (valve.kind != ValveKind::kSpool) {
+    if (error) *error = "the linearized actuator needs a spool valve";
     return false;
-  };
-  if (!(polytropic_n >= 1.0 && polytropic_n <= 1.4))
-    return fail("polytropic n must be in [1, 1.4]");
-  if (!(kf >= 0.0) || !std::isfinite(kf)) return fail("kf must be finite and >= 0");
-  if (valve.kind != ValveKind::kSpool) return fail("the linearized actuator needs a spool valve");
-  std::string sub;
-  if (!geometry.IsValid(&sub) || !gas.IsValid(&sub) || !supply.IsValid(&sub) ||
-      !valve.IsValid(&sub))
-    return fail(sub);
-  return true;
+  }
+  return internal::ValidActuatorParts(*this, error);
 }
 
 ActuatorOperatingPoint FindOperatingPoint(const ServoValve& valve, const SupplyConditions& s) {

@@ -3,6 +3,7 @@
 #include <variant>
 
 #include "core/error.h"
+#include "pneumatic/actuator_checks.h"
 #include "pneumatic/force_loop.h"
 
 namespace railopt::pneumatic {
@@ -12,17 +13,10 @@ bool TruckActuatorOptions::IsValid(std::string* error) const {
     if (error) *error = what;
     return false;
   };
-  if (!(polytropic_n >= 1.0 && polytropic_n <= 1.4))
-    return fail("polytropic n must be in [1, 1.4]");
-  if (!(kf >= 0.0) || !std::isfinite(kf)) return fail("kf must be finite and >= 0");
   if (!(initial_pressure > 0.0)) return fail("initial pressure must be > 0");
   if (valve.kind == ValveKind::kBangBang && valve.bandwidth_hz > 0.0)
     return fail("valve.bandwidth_hz applies only to a spool valve");
-  std::string sub;
-  if (!geometry.IsValid(&sub) || !gas.IsValid(&sub) || !supply.IsValid(&sub) ||
-      !valve.IsValid(&sub))
-    return fail(sub);
-  return true;
+  return internal::ValidActuatorParts(*this, error);
 }
 
 // The force loop with or without the spool's state (P_a, P_b at 0 and 1, s at 2).
