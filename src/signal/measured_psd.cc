@@ -39,6 +39,48 @@ bool MeasuredPsdReadOptions::IsValid(std::string* error) const {
   return true;
 }
 
+namespace {
+
+// The averages and equivalent degrees of freedom of a measured PSD, from the
+// file's "# averages" / "# edof" lines and the caller's options.
+void ReadAveragesAndDof(const CsvTable& table, const std::string& file,
+                        const MeasuredPsdReadOptions& options, MeasuredPsd* psd) {
+  std::optional<double> file_averages;
+  if (auto it = table.metadata.find("averages"); it != table.metadata.end()) {
+    const int line = table.metadata_lines.at("averages");
+    file_averages = ParseNumber(it->second);
+    if (!file_averages || *file_averages < 1.0) {
+      throw CsvError(file, line, 0, "", "'# averages = " + it->second + "' must be a number >= 1");
+    }
+    if (options.averages && *options.averages != *file_averages) {
+      throw CsvError(file, line, 0, "",
+                     "the file says averages = " + FormatNumber(*file_averages) +
+                         " but the caller (study) says " + FormatNumber(*options.averages));
+    }
+  }
+  if (options.averages) {
+    psd->averages = *options.averages;
+  } else if (file_averages) {
+    psd->averages = *file_averages;
+  } else {
+    throw CsvError(file, 0, 0, "",
+                   "number of averages unknown: give '# averages = N' in the file or "
+                   "`averages` in the study");
+  }
+  psd->edof = 2.0 * psd->averages;
+  if (auto it = table.metadata.find("edof"); it != table.metadata.end()) {
+    const std::optional<double> edof = ParseNumber(it->second);
+    if (!edof || !(*edof > 0.0) || *edof > 2.0 * psd->averages * (1.0 + 1e-9)) {
+      throw CsvError(file, table.metadata_lines.at("edof"), 0, "",
+                     "'# edof = " + it->second + "' must be a number in (0, 2 x averages = " +
+                         FormatNumber(2.0 * psd->averages) + "]");
+    }
+    psd->edof = *edof;
+  }
+}
+
+}  // namespace
+
 MeasuredPsd ParseMeasuredPsdCsv(std::string_view text, const std::string& file,
                                 const MeasuredPsdReadOptions& options) {
   std::string error;
@@ -106,39 +148,7 @@ MeasuredPsd ParseMeasuredPsdCsv(std::string_view text, const std::string& file,
     psd.channels.push_back(Channel{*column, column_index, std::move(table.columns[c])});
   }
 
-  // Averages and degrees of freedom.
-  std::optional<double> file_averages;
-  if (auto it = table.metadata.find("averages"); it != table.metadata.end()) {
-    const int line = table.metadata_lines.at("averages");
-    file_averages = ParseNumber(it->second);
-    if (!file_averages || *file_averages < 1.0) {
-      throw CsvError(file, line, 0, "", "'# averages = " + it->second + "' must be a number >= 1");
-    }
-    if (options.averages && *options.averages != *file_averages) {
-      throw CsvError(file, line, 0, "",
-                     "the file says averages = " + FormatNumber(*file_averages) +
-                         " but the caller (study) says " + FormatNumber(*options.averages));
-    }
-  }
-  if (options.averages) {
-    psd.averages = *options.averages;
-  } else if (file_averages) {
-    psd.averages = *file_averages;
-  } else {
-    throw CsvError(file, 0, 0, "",
-                   "number of averages unknown: give '# averages = N' in the file or "
-                   "`averages` in the study");
-  }
-  psd.edof = 2.0 * psd.averages;
-  if (auto it = table.metadata.find("edof"); it != table.metadata.end()) {
-    const std::optional<double> edof = ParseNumber(it->second);
-    if (!edof || !(*edof > 0.0) || *edof > 2.0 * psd.averages * (1.0 + 1e-9)) {
-      throw CsvError(file, table.metadata_lines.at("edof"), 0, "",
-                     "'# edof = " + it->second + "' must be a number in (0, 2 x averages = " +
-                         FormatNumber(2.0 * psd.averages) + "]");
-    }
-    psd.edof = *edof;
-  }
+  ReadAveragesAndDof(table, file, options, &psd);
   return psd;
 }
 

@@ -183,6 +183,39 @@ double IsoBandRatio(const ride::Spectrum& accel_in_s2, double hours) {
   return worst;
 }
 
+// The solver.* keys: the frequency grid, the critical-speed search and the
+// pneumatic actuator's equivalent linearization.
+void AddSolverSchema(ParameterSchema* s) {
+  s->Add(
+      ParameterSpec::Real("solver.f_min_hz", "Hz", 0.001, "", "lowest grid frequency").Positive());
+  s->Add(
+      ParameterSpec::Real("solver.f_max_hz", "Hz", 200.0, "", "highest grid frequency").Positive());
+  s->Add(ParameterSpec::Real("solver.points_per_decade", "", 40.0, "",
+                             "log-grid density (convergence: docs/vehicle.md)")
+             .Range(2.0, 10000.0));
+  s->Add(ParameterSpec::Flag("solver.compute_critical_speed", true,
+                             "search the critical speed (~18 eigenvalue solves, ~1 ms); false: "
+                             "critical_speed_mph is 0, meaning not computed"));
+  s->Add(ParameterSpec::Real("solver.critical_v_max_mph", "mph", 1000.0, "",
+                             "upper end of the critical-speed search")
+             .Positive());
+  s->Add(ParameterSpec::Real("solver.critical_growth", "", 1.25, "",
+                             "bracketing factor of the critical-speed scan (> 1)")
+             .OpenAbove(1.0));
+  s->Add(ParameterSpec::Real("solver.critical_tolerance_mph", "mph", 0.05, "",
+                             "bisection tolerance of the critical speed")
+             .Positive());
+  s->Add(ParameterSpec::Flag("solver.equivalent_linearization", true,
+                             "pneumatic: the valve saturation as its equivalent (statistical) "
+                             "gain at the predicted rms command; false: small signal"));
+  s->Add(ParameterSpec::Real("solver.equivalent_linearization_tolerance", "", 1e-4, "",
+                             "pneumatic: convergence tolerance on the valve's equivalent gain")
+             .Range(1e-12, 0.1));
+  s->Add(ParameterSpec::Integer("solver.equivalent_linearization_max_iterations", 40, "",
+                                "pneumatic: frequency responses allowed to converge the gain")
+             .Range(1, 1000));
+}
+
 void AddCommonSchema(ParameterSchema* s) {
   for (const VehicleKey& k : kVehicleKeys) {
     ParameterSpec spec = ParameterSpec::Real(k.key, k.unit, k.default_value, k.symbol,
@@ -243,34 +276,7 @@ void AddCommonSchema(ParameterSchema* s) {
   s->Add(ParameterSpec::Flag("actuator.lag_acceleration_feedback", true,
                              "true: the lag acts on the whole command (causal). false: printed "
                              "eq 3.4.5, acceleration feedback without lag (diagnostic only)"));
-  s->Add(
-      ParameterSpec::Real("solver.f_min_hz", "Hz", 0.001, "", "lowest grid frequency").Positive());
-  s->Add(
-      ParameterSpec::Real("solver.f_max_hz", "Hz", 200.0, "", "highest grid frequency").Positive());
-  s->Add(ParameterSpec::Real("solver.points_per_decade", "", 40.0, "",
-                             "log-grid density (convergence: docs/vehicle.md)")
-             .Range(2.0, 10000.0));
-  s->Add(ParameterSpec::Flag("solver.compute_critical_speed", true,
-                             "search the critical speed (~18 eigenvalue solves, ~1 ms); false: "
-                             "critical_speed_mph is 0, meaning not computed"));
-  s->Add(ParameterSpec::Real("solver.critical_v_max_mph", "mph", 1000.0, "",
-                             "upper end of the critical-speed search")
-             .Positive());
-  s->Add(ParameterSpec::Real("solver.critical_growth", "", 1.25, "",
-                             "bracketing factor of the critical-speed scan (> 1)")
-             .OpenAbove(1.0));
-  s->Add(ParameterSpec::Real("solver.critical_tolerance_mph", "mph", 0.05, "",
-                             "bisection tolerance of the critical speed")
-             .Positive());
-  s->Add(ParameterSpec::Flag("solver.equivalent_linearization", true,
-                             "pneumatic: the valve saturation as its equivalent (statistical) "
-                             "gain at the predicted rms command; false: small signal"));
-  s->Add(ParameterSpec::Real("solver.equivalent_linearization_tolerance", "", 1e-4, "",
-                             "pneumatic: convergence tolerance on the valve's equivalent gain")
-             .Range(1e-12, 0.1));
-  s->Add(ParameterSpec::Integer("solver.equivalent_linearization_max_iterations", 40, "",
-                                "pneumatic: frequency responses allowed to converge the gain")
-             .Range(1, 1000));
+  AddSolverSchema(s);
   // The thesis actuator by default: Table 4.5.1 with the 0.14 in^2 valve of 5.2.
   pneumatic::AddLinearActuatorSchema(s, 0.14);
   s->Add(ParameterSpec::Flag("model.roll_rate_creep_on_states", true,
