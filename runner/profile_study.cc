@@ -8,33 +8,46 @@
 
 #include "runner/data_entries.h"
 #include "runner/toml_util.h"
+#include "signal/contact_geometry.h"
 
 namespace railopt::runner {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// [[data]]: `file` is the contact table, or with `rail` the wheel's profile shape.
 std::vector<ProfileData> ParseProfileData(const std::string& path, const toml::table& root) {
   std::vector<ProfileData> data;
-  for (const DataEntry& entry : ParseDataEntries(path, root, "profile", {"file", "name"})) {
-    data.push_back({entry.file, entry.name});
+  for (const DataEntry& entry : ParseDataEntries(path, root, "profile", {"file", "name", "rail"})) {
+    ProfileData d{entry.file, entry.name, ""};
+    if (const toml::node* rail = entry.table->get("rail")) {
+      d.rail = RelativeTo(path, GetString(path, *entry.table, "rail", entry.context, true));
+      if (!std::filesystem::is_regular_file(d.rail))
+        throw UserError(Where(path, *rail), entry.context + "rail", "file not found: " + d.rail);
+    }
+    data.push_back(std::move(d));
   }
   return data;
 }
 
+// A positive length of [profile], or its default.
+double PositiveLength(const std::string& path, const toml::table& section, const char* key,
+                      double fallback) {
+  const double value = GetNumber(path, section, key, "profile.", false, fallback);
+  if (!(value > 0.0))
+    throw UserError(Where(path, *section.get(key)), std::string("profile.") + key,
+                    "must be > 0 in");
+  return value;
+}
+
 void ParseProfileSection(const std::string& path, const toml::table* section, ProfileSpec* spec) {
   if (section == nullptr) return;
-  CheckKeys(path, *section, "profile.", {"amplitude_in", "half_gauge_in", "fit_intercept"});
-  spec->amplitude_in = GetNumber(path, *section, "amplitude_in", "profile.", false, 0.25);
-  if (!(spec->amplitude_in > 0.0)) {
-    throw UserError(Where(path, *section->get("amplitude_in")), "profile.amplitude_in",
-                    "must be > 0 in");
-  }
-  spec->half_gauge_in = GetNumber(path, *section, "half_gauge_in", "profile.", false, 28.2);
-  if (!(spec->half_gauge_in > 0.0)) {
-    throw UserError(Where(path, *section->get("half_gauge_in")), "profile.half_gauge_in",
-                    "must be > 0 in");
-  }
+  CheckKeys(path, *section, "profile.",
+            {"amplitude_in", "half_gauge_in", "fit_intercept", "shift_max_in", "shift_step_in"});
+  spec->amplitude_in = PositiveLength(path, *section, "amplitude_in", 0.25);
+  spec->half_gauge_in = PositiveLength(path, *section, "half_gauge_in", 28.2);
+  spec->shift_max_in = PositiveLength(path, *section, "shift_max_in", 0.5);
+  spec->shift_step_in = PositiveLength(path, *section, "shift_step_in", 0.01);
   if (const toml::node* flag = section->get("fit_intercept")) {
     const auto value = flag->value<bool>();
     if (!value)
@@ -75,12 +88,17 @@ Table LinearizationTable(const signal::WheelRailProfile& profile, const ProfileS
 }
 
 CaseResult ProfileCase(const ProfileData& data, const ProfileSpec& spec) {
-  const signal::WheelRailProfile profile = signal::ReadProfileCsv(data.file);
+  const signal::WheelRailProfile profile =
+      data.rail.empty() ? signal::ReadProfileCsv(data.file)
+                        : signal::ContactTable(signal::ReadWheelShapeCsv(data.file),
+                                               signal::ReadRailShapeCsv(data.rail),
+                                               spec.shift_max_in, spec.shift_step_in);
   const signal::TreadRange range = RangeOf(spec.amplitude_in, spec.fit_intercept);
   CaseResult c;
   c.name = data.name;
   c.model_name = "profile";
   c.inputs.emplace_back("file", ParameterValue(data.file));
+  if (!data.rail.empty()) c.inputs.emplace_back("rail", ParameterValue(data.rail));
   Metrics& m = c.evaluation.metrics;
   m.Add("amplitude_in", spec.amplitude_in);
   try {

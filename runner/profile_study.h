@@ -9,10 +9,15 @@
 //   [[data]]
 //   file = "amcoach-wheelset.csv"   # wheelset_displacement_in, rolling_radius_left_in, ...
 //   name = "amcoach"                # the case name; default: the file's stem
+//   [[data]]                        # or the wheel and rail profile shapes
+//   file = "wheel.csv"              # lateral_in, radius_in (signal/contact_geometry.h)
+//   rail = "rail.csv"               # lateral_in, height_in
 //   [profile]
 //   amplitude_in = 0.25             # the metrics' tread range: -amplitude .. +amplitude
 //   half_gauge_in = 28.2            # a of eq 2.3.2 (Table 2.4.1: 2.35 ft)
 //   fit_intercept = true            # fit an offset of the difference too
+//   shift_max_in = 0.5              # shapes: the contact table's shifts, -max .. +max
+//   shift_step_in = 0.01            #   by this step
 //
 // Result: one case per [[data]]. Metrics: conicity, conicity_std_error,
 // conicity_two_extremes (the thesis' average of the two ends), conicity_points,
@@ -32,8 +37,9 @@
 namespace railopt::runner {
 
 struct ProfileData {
-  std::string file;  // resolved against the study file
+  std::string file;  // resolved against the study file: contact table, or the wheel's shape
   std::string name;
+  std::string rail;  // the rail's shape (then `file` is the wheel's); empty: a contact table
 };
 
 struct ProfileSpec final : StudySpec {
@@ -41,6 +47,9 @@ struct ProfileSpec final : StudySpec {
   double amplitude_in = 0.25;
   double half_gauge_in = 28.2;
   bool fit_intercept = true;
+  // Shapes (wheel and rail files): the contact table's shifts, -max .. +max by step, in.
+  double shift_max_in = 0.5;
+  double shift_step_in = 0.01;
 };
 
 // Throws UserError naming the file, line and key.

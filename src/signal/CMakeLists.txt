@@ -7,5 +7,5 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 railopt_core_library(railopt_signal
   SOURCES csv.cc time_history.cc measured_psd.cc welch.cc profile.cc synthesis.cc fft.cc
-          weighting_filter.cc ride_test.cc
+          weighting_filter.cc ride_test.cc contact_geometry.cc
   DEPS railopt_ride railopt_core Boost::headers PkgConfig::FFTW3)

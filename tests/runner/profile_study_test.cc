@@ -89,5 +89,45 @@ TEST(ProfileStudy, AnAmplitudeWithTooFewPointsNamesTheKey) {
   }
 }
 
+// [[data]] with `rail`: the file is the wheel's shape and the contact table is
+// computed (signal/contact_geometry.h): a cone of conicity 0.04 on a crowned rail.
+TEST(ProfileStudy, WheelAndRailShapesGiveTheirConicity) {
+  TempDir dir;
+  std::string wheel = "lateral_in,radius_in\n", rail = "lateral_in,height_in\n";
+  char line[100];
+  for (int i = -2000; i <= 2000; ++i) {
+    const double s = 0.001 * i;
+    std::snprintf(line, sizeof(line), "%.4f,%.12f\n", s, 18.0 - 0.04 * s);
+    wheel += line;
+    if (i >= -1000 && i <= 1000) {
+      std::snprintf(line, sizeof(line), "%.4f,%.12f\n", s, -s * s / 20.0);
+      rail += line;
+    }
+  }
+  dir.Write("wheel.csv", wheel);
+  dir.Write("rail.csv", rail);
+  const std::string path = dir.Write("p.toml",
+                                     "[study]\nkind = \"profile\"\n[[data]]\nfile = "
+                                     "\"wheel.csv\"\nrail = \"rail.csv\"\n[profile]\n"
+                                     "shift_max_in = 0.4\nshift_step_in = 0.02\n");
+  RunOptions options;
+  options.show_progress = false;
+  const StudyResult result = RunStudy(path, options);
+  ASSERT_EQ(result.cases.size(), 1u);
+  const Metrics& m = result.cases[0].evaluation.metrics;
+  EXPECT_NEAR(m.Get("conicity"), 0.04, 1e-9);
+  EXPECT_NEAR(m.Get("contact_angle_constant"), 0.0, 1e-9);
+  // A missing rail file is bad input naming the key.
+  const std::string bad = dir.Write("q.toml",
+                                    "[study]\nkind = \"profile\"\n[[data]]\nfile = "
+                                    "\"wheel.csv\"\nrail = \"none.csv\"\n");
+  try {
+    (void)RunStudy(bad, options);
+    FAIL() << "expected a UserError";
+  } catch (const UserError& e) {
+    EXPECT_EQ(e.key(), "data[0].rail") << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace railopt::runner
