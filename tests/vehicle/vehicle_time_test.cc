@@ -5,11 +5,14 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <fstream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "core/error.h"
+#include "track/track_psd.h"
 #include "vehicle/vehicle_model.h"
 
 #include <gtest/gtest.h>
@@ -103,6 +106,35 @@ TEST(VehicleTime, PneumaticAtSmallAmplitudeAgreesWithTheLinearizedCar) {
   EXPECT_LT(time.Get("valve_saturation_fraction"), 0.02);
 }
 
+// A measured track file (the class 6 PSDs tabulated, 40 points a decade):
+// the same seeds draw the same normals, so the realization differs from the
+// analytic class's only by the table's log-log interpolation, 0.5 % (the
+// frequency model's tolerance for the same file, vehicle_model_test).
+TEST(VehicleTime, AMeasuredTrackFileIsSynthesizedLikeTheClassItTabulates) {
+  const std::string path = ::testing::TempDir() + "/railopt-time-track.csv";
+  {
+    const track::AnalyticTrackParameters c6 = track::FraClass(6);
+    std::ofstream out(path);
+    out.precision(12);
+    out << "wavenumber_rad_per_ft,alignment_in2_per_rad_per_ft,crosslevel_in2_per_rad_per_ft\n";
+    for (int i = 0; i <= 200; ++i) {
+      const double omega_ft = 1e-4 * std::pow(10.0, 5.0 * i / 200.0);
+      out << omega_ft << "," << track::AlignmentPsd(c6, omega_ft / 12.0) / 12.0 << ","
+          << track::CrosslevelPsd(c6, omega_ft / 12.0) / 12.0 << "\n";
+    }
+  }
+  Assignments values = LinearCase("local", "ideal");
+  values.push_back({"track.realizations", static_cast<std::int64_t>(2)});
+  values.push_back({"sim.duration", 25.0});
+  const Metrics fra = Evaluate(VehicleTimeModel(), values);
+  values.push_back({"track.kind", std::string("measured")});
+  values.push_back({"track.file", path});
+  const Metrics measured = Evaluate(VehicleTimeModel(), values);
+  for (const char* m : {"rms_front_accel_g", "rms_rear_stroke_in", "rms_cg_accel_g"})
+    EXPECT_NEAR(measured.Get(m) / fra.Get(m), 1.0, 5e-3) << m;
+  std::remove(path.c_str());
+}
+
 // Without bump stops the stroke of a long run is Gaussian: its largest |y|
 // lies near Davenport's expectation sigma (sqrt(2 ln N) + 0.5772 / sqrt(2 ln N))
 // with N = 2 nu_0 T peaks of either sign, nu_0 = sigma_v / (2 pi sigma) the
@@ -159,6 +191,21 @@ TEST(VehicleTime, BangBangValvesRun) {
   const Metrics m = Evaluate(VehicleTimeModel(), values);
   EXPECT_GT(m.Get("avg_flow_lbm_s"), 0.0);
   EXPECT_EQ(m.Get("valve_saturation_fraction"), 0.0);  // a spool's figure only
+}
+
+// Pressure feedback (section 5.4: (P_a - P_b) A_po instead of a load cell)
+// runs through the same force loop; its force error differs from the load
+// cell's by the area terms, so the ride differs a little.
+TEST(VehicleTime, PressureFeedbackRuns) {
+  Assignments values = LinearCase("local", "pneumatic");
+  values.push_back({"track.realizations", static_cast<std::int64_t>(2)});
+  values.push_back({"sim.duration", 20.0});
+  const Metrics load_cell = Evaluate(VehicleTimeModel(), values);
+  values.push_back({"actuator.force_feedback", std::string("pressure")});
+  const Metrics pressure = Evaluate(VehicleTimeModel(), values);
+  const double a = load_cell.Get("rms_front_accel_g"), b = pressure.Get("rms_front_accel_g");
+  EXPECT_NE(a, b);
+  EXPECT_NEAR(b, a, 0.2 * a);
 }
 
 // The classic RK4 on the car at 20 mph with a 2 ms step: |lambda h| = 3.5 for
