@@ -133,6 +133,11 @@ std::uint64_t Fnv1a(const char* text, size_t size, std::uint64_t basis = 1469598
 
 }  // namespace
 
+// No point is recorded twice, whatever writes the database: the writer checks
+// its own map first, and the index refuses what escapes it (INSERT OR IGNORE).
+constexpr const char* kUniquePointIndexSql =
+    "CREATE UNIQUE INDEX IF NOT EXISTS cases_point ON cases(point);";
+
 std::string DatabasePath(const std::string& directory) {
   return (fs::path(directory) / "cases.sqlite").string();
 }
@@ -153,6 +158,7 @@ std::unique_ptr<CaseRecorder> CaseRecorder::Create(const std::string& directory,
   std::error_code error;
   fs::create_directories(directory, error);
   if (error) Fail(directory, "cannot create the study folder: " + error.message());
+  auto lock = std::make_unique<FolderLock>(directory);  // before --overwrite removes anything
   if (fs::exists(path)) {
     if (!overwrite) {
       Fail(directory, "this folder already holds a study's case database; use `railopt resume " +
@@ -176,7 +182,7 @@ std::unique_ptr<CaseRecorder> CaseRecorder::Create(const std::string& directory,
          " input_names INTEGER, inputs TEXT, status TEXT, reason TEXT, metric_names INTEGER,"
          " metrics TEXT, objective REAL, objectives TEXT, constraints TEXT, equalities TEXT,"
          " wall_time_s REAL, thread INTEGER, recorded_at REAL);" +
-             CaseValuesViewSql({}));
+             std::string(kUniquePointIndexSql) + CaseValuesViewSql({}));
     Statement insert(db, path, "INSERT INTO railopt_meta(key, value) VALUES (?, ?)");
     const std::vector<std::pair<std::string, std::string>> rows = {
         {"schema_version", std::to_string(kSchemaVersion)},
@@ -198,19 +204,25 @@ std::unique_ptr<CaseRecorder> CaseRecorder::Create(const std::string& directory,
     sqlite3_close(db);
     throw;
   }
-  return std::unique_ptr<CaseRecorder>(new CaseRecorder(path, db, metadata, options));
+  return std::unique_ptr<CaseRecorder>(
+      new CaseRecorder(path, db, metadata, options, std::move(lock)));
 }
 
 std::unique_ptr<CaseRecorder> CaseRecorder::OpenForResume(const std::string& directory) {
   const std::string path = DatabasePath(directory);
   if (!fs::exists(path)) Fail(directory, "no case database (cases.sqlite) in this folder");
+  auto folder_lock = std::make_unique<FolderLock>(directory);
   sqlite3* db = OpenDatabase(path, SQLITE_OPEN_READWRITE);
   try {
     CheckSchema(db, path);
     Exec(db, path, "PRAGMA journal_mode=WAL");
+    // A database of an earlier version gets the index now; one that already
+    // holds duplicate rows (written before it) cannot, and keeps the writer's
+    // own check.
+    sqlite3_exec(db, kUniquePointIndexSql, nullptr, nullptr, nullptr);
     const NameSets sets = LoadNameSets(db, path);
     std::unique_ptr<CaseRecorder> recorder(
-        new CaseRecorder(path, db, ReadMetadata(db, path), Options{}));
+        new CaseRecorder(path, db, ReadMetadata(db, path), Options{}, std::move(folder_lock)));
     std::lock_guard<std::mutex> lock(recorder->mutex_);
     recorder->name_sets_ = sets;
     recorder->name_sets_in_database_ = sets.size();
@@ -222,8 +234,9 @@ std::unique_ptr<CaseRecorder> CaseRecorder::OpenForResume(const std::string& dir
 }
 
 CaseRecorder::CaseRecorder(std::string path, sqlite3* db, RecorderMetadata metadata,
-                           Options options)
-    : path_(std::move(path)),
+                           Options options, std::unique_ptr<FolderLock> lock)
+    : lock_(std::move(lock)),
+      path_(std::move(path)),
       db_(db),
       metadata_(std::move(metadata)),
       options_(options),
@@ -519,6 +532,10 @@ void CaseRecorder::WriteBatch(const Queue& batch,
       Fail(path_, std::string("case database error: ") + sqlite3_errmsg(db_));
     }
     sqlite3_reset(insert.stmt);
+    if (sqlite3_changes(db_) == 0) {  // the unique index refused it: recorded by another path
+      ++duplicates;
+      continue;
+    }
     recorded_points_.emplace(hash, sqlite3_last_insert_rowid(db_));
   }
   Exec(db_, path_, "COMMIT");

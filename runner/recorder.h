@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "model/model.h"
+#include "runner/folder_lock.h"
 
 struct sqlite3;
 
@@ -117,7 +118,8 @@ class CaseRecorder {
   Statistics statistics() const;
 
  private:
-  CaseRecorder(std::string path, sqlite3* db, RecorderMetadata metadata, Options options);
+  CaseRecorder(std::string path, sqlite3* db, RecorderMetadata metadata, Options options,
+               std::unique_ptr<FolderLock> lock);
   // Pending cases, as one contiguous text buffer: each case's eight text
   // columns are appended to `text` (offsets in `spans`) with its numbers in
   // `rows`. The producers render into a thread-local scratch and append under
@@ -157,6 +159,7 @@ class CaseRecorder {
   void WriteBatch(const Queue& batch, const std::vector<std::vector<std::string>>& name_sets,
                   size_t first_new_name_set);
 
+  std::unique_ptr<FolderLock> lock_;  // first: held until the database is closed
   std::string path_;
   sqlite3* db_;
   RecorderMetadata metadata_;

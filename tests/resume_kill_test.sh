@@ -84,3 +84,26 @@ for study in sweep optimize; do
   "$railopt" resume "$work/$study-killed" --json --quiet > "$work/$study-resumed.json" 2>/dev/null
   compare "$work/$study-reference.json" "$work/$study-resumed.json" "$work/$study-killed/cases.sqlite"
 done
+
+# One writer per study folder: while a study runs, a second `resume` on its
+# folder is refused (exit 2, naming the pid), `cases` still reads; after a
+# SIGKILL the kernel has dropped the lock and `resume` completes the study with
+# every design recorded once.
+"$railopt" run "$work/sweep.toml" --out "$work/busy" --quiet --threads 2 > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 100); do [ -s "$work/busy/cases.sqlite" ] && break; sleep 0.05; done
+set +e
+message=$("$railopt" resume "$work/busy" --quiet 2>&1 >/dev/null)
+code=$?
+set -e
+kill -0 "$pid" 2>/dev/null || { echo "the first run ended before the second writer tried"; exit 1; }
+[ "$code" = 2 ] || { echo "second writer: exit $code, expected 2: $message"; exit 1; }
+case "$message" in *"in use by another railopt (pid $pid)"*) ;; *)
+  echo "second writer's message does not name pid $pid: $message"; exit 1 ;;
+esac
+"$railopt" cases "$work/busy" > /dev/null
+kill -KILL "$pid" 2>/dev/null || true
+wait "$pid" 2>/dev/null || true
+"$railopt" resume "$work/busy" --json --quiet > "$work/busy-resumed.json" 2>/dev/null
+compare "$work/sweep-reference.json" "$work/busy-resumed.json" "$work/busy/cases.sqlite"
+echo "second writer refused with exit 2 naming pid $pid; resume after SIGKILL completed"

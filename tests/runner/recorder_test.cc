@@ -83,6 +83,41 @@ TEST(Recorder, DuplicatePointsAreStoredOnce) {
   EXPECT_EQ(CaseReader::Open(dir.path())->Count(), 1);
 }
 
+// One writer per folder: while a recorder holds it, neither a resume nor an
+// overwrite can open it (the message names this process); once it is closed,
+// a resume can.
+TEST(Recorder, ASecondWriterOfAFolderIsRefusedWhileTheFirstHoldsIt) {
+  TempDir dir;
+  auto first = CaseRecorder::Create(dir.path(), Meta(), false);
+  first->Record(Case(0.1, 1.0));
+  first->Flush();
+  try {
+    CaseRecorder::OpenForResume(dir.path());
+    FAIL() << "a second writer was let in";
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("pid " + std::to_string(::getpid())), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(CaseRecorder::Create(dir.path(), Meta(), true), UserError);
+  EXPECT_EQ(CaseReader::Open(dir.path())->Count(), 1);  // readers are not locked out
+  first.reset();
+  EXPECT_NO_THROW(CaseRecorder::OpenForResume(dir.path()));
+}
+
+// The database itself refuses a second row for a recorded point, whatever
+// writes it (the unique index cases_point).
+TEST(Recorder, TheDatabaseRefusesADuplicatePoint) {
+  TempDir dir;
+  { CaseRecorder::Create(dir.path(), Meta(), false)->Record(Case(0.5, 1.0)); }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir.path() + "/cases.sqlite").c_str(), &db), SQLITE_OK);
+  const int code = sqlite3_exec(db, "INSERT INTO cases(point) SELECT point FROM cases LIMIT 1",
+                                nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  EXPECT_EQ(code, SQLITE_CONSTRAINT);
+  EXPECT_EQ(CaseReader::Open(dir.path())->Count(), 1);
+}
+
 // Cases whose name lists differ (a failed case has no metrics; another model
 // reports other metrics) are stored with their own lists and read back with
 // their own names; the view and --where see every name.
