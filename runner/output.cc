@@ -437,4 +437,15 @@ std::string CasesTable(const std::vector<RecordedCase>& cases, bool csv) {
   return out.str();
 }
 
+void WriteStudyOutputs(StudyResult* result, const std::string& directory,
+                       const std::string& command) {
+  try {
+    WriteOutputs(*result, directory, command);
+  } catch (const std::exception& e) {
+    const std::string why = "writing the results to " + directory + " failed: " + e.what();
+    result->recorder_error =
+        result->recorder_error.empty() ? why : result->recorder_error + "; " + why;
+  }
+}
+
 }  // namespace railopt::runner

@@ -40,6 +40,13 @@ std::string SafeFileName(const std::string& name);
 void WriteOutputs(const StudyResult& result, const std::string& directory,
                   const std::string& command);
 
+// WriteOutputs for a study that has run: a failure to write (a full disk, the
+// folder removed or not writable) does not lose the result. It is recorded in
+// result->recorder_error, so the summary says why and the exit code is 4 (the
+// result printed, the record incomplete), and the caller still prints it.
+void WriteStudyOutputs(StudyResult* result, const std::string& directory,
+                       const std::string& command);
+
 }  // namespace railopt::runner
 
 #include "runner/recorder.h"

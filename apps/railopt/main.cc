@@ -40,9 +40,9 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
-int Report(const railopt::runner::StudyResult& result, const std::string& out_dir,
+int Report(railopt::runner::StudyResult& result, const std::string& out_dir,
            const std::string& command, bool json) {
-  if (!out_dir.empty()) railopt::runner::WriteOutputs(result, out_dir, command);
+  if (!out_dir.empty()) railopt::runner::WriteStudyOutputs(&result, out_dir, command);
   if (json) {
     std::cout << railopt::runner::ToJson(result).dump(2) << "\n";
     std::cerr << railopt::runner::HumanReport(result);
@@ -164,7 +164,7 @@ int Resume(const Arguments& a) {
   options.threads = a.threads > 0 ? a.threads : metadata.threads;
   options.out_dir = a.directory;
   options.resume = true;
-  const auto result = runner::RunStudy(metadata.study_path, options);
+  auto result = runner::RunStudy(metadata.study_path, options);
   return Report(result, a.directory, "railopt resume " + a.directory, a.json);
 }
 
@@ -180,7 +180,7 @@ int Run(const Arguments& a) {
   options.out_dir = a.out_dir;
   options.overwrite = a.overwrite;
   options.max_wall_time_s = a.max_time;
-  const auto result = runner::RunStudy(a.study_path, options);
+  auto result = runner::RunStudy(a.study_path, options);
   return Report(result, a.out_dir,
                 "railopt run " + a.study_path + (a.out_dir.empty() ? "" : " --out " + a.out_dir),
                 a.json);

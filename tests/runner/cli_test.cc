@@ -108,6 +108,21 @@ TEST(Cli, OutWritesResultFiles) {
   EXPECT_TRUE(std::filesystem::exists(dir.path() + "/out/osc-metrics.csv"));
 }
 
+// Results that cannot be written (here the --out folder cannot be created; a
+// full disk is the same path) lose nothing: the result is printed, the summary
+// says why, and the exit code is 4 (docs/cli.md), not 2.
+TEST(Cli, OutputsThatCannotBeWrittenExitWithFourAndThePrintedResult) {
+  TempDir dir;
+  const auto path = dir.Write("osc.toml", kOscillatorStudy);
+  dir.Write("afile", "not a folder");
+  const auto outcome = RunCli("run " + path + " --json --out " + dir.path() + "/afile/out", dir);
+  ASSERT_EQ(outcome.exit_code, 4) << outcome.err;
+  const auto json = nlohmann::json::parse(outcome.out);
+  ASSERT_EQ(json["cases"].size(), 1u);
+  EXPECT_NE(json["summary"]["recorder_error"].get<std::string>().find("afile/out"),
+            std::string::npos);
+}
+
 // A command-line error is bad input like any other: exit 2 and one line on
 // stderr, whatever the parser's own code for it; --help is not an error.
 TEST(Cli, CommandLineErrorsExitWithTwoAndHelpWithZero) {
