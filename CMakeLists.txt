@@ -15,6 +15,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(RAILOPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RAILOPT_TSAN "Build with ThreadSanitizer (Clang; the recorder and batch tests)" OFF)
 option(RAILOPT_WERROR "Treat warnings as errors" ON)
 option(RAILOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RAILOPT_BUILD_BENCH "Build the Google Benchmark target" ON)

@@ -19,6 +19,20 @@ if(RAILOPT_SANITIZE)
     -Wno-maybe-uninitialized)
   target_link_options(railopt_options INTERFACE -fsanitize=address,undefined)
 endif()
+if(RAILOPT_TSAN)
+  # ThreadSanitizer sees a data race only in code it instrumented; GCC's libgomp
+  # is not, so its barriers read as races. Clang with LLVM's libomp and its
+  # Archer tool (OMP_TOOL_LIBRARIES, scripts/test.sh --tsan) tells TSan about
+  # OpenMP's synchronization, so the OpenMP batches are checked too.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RAILOPT_TSAN needs Clang (LLVM's libomp with Archer): CXX=clang++")
+  endif()
+  if(RAILOPT_SANITIZE)
+    message(FATAL_ERROR "RAILOPT_TSAN and RAILOPT_SANITIZE cannot be combined")
+  endif()
+  target_compile_options(railopt_options INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(railopt_options INTERFACE -fsanitize=thread)
+endif()
 
 # railopt_core_library(NAME SOURCES ... DEPS ...)
 # A core-physics library under src/: its include root is src/ only, so it cannot

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+
+#include "core/deadline.h"
 
 namespace railopt::optim {
 namespace {
@@ -131,6 +134,13 @@ FitnessResult ModelProblem::Fitness(const std::vector<double>& u) const {
     // Valid bounds one by one, but not together at this point (e.g. a supply
     // pressure below the chamber pressure): an infeasible point, not a crash.
     return FitnessResult::Failed(EvaluationStatus::kInfeasibleDesign, error.what());
+  } catch (const core::EvaluationTimeout&) {
+    throw;  // the runner that armed the time limit records it
+  } catch (const std::exception& error) {
+    // A model that throws anything else (memory exhausted by a huge grid, a
+    // library's own exception) fails this point; the study goes on.
+    return FitnessResult::Failed(EvaluationStatus::kInfeasibleDesign,
+                                 std::string("evaluation error: ") + error.what());
   }
   if (!evaluation.ok()) return FitnessResult::Failed(evaluation.status, evaluation.reason);
   std::string bad;

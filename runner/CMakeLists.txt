@@ -3,7 +3,7 @@
 # results. Depends on src/, optim/ and identify/.
 railopt_upper_library(railopt_runner
   SOURCES toml_util.cc study_file.cc model_registry.cc run.cc output.cc design_study.cc
-          recorder.cc recorder_sqlite.cc folder_lock.cc case_reader.cc recording_problem.cc study_kind.cc
+          recorder.cc recorder_sqlite.cc folder_lock.cc input_files.cc case_reader.cc recording_problem.cc study_kind.cc
           verification.cc verify_study.cc
           kinds/evaluate_kind.cc kinds/reproduce_kind.cc kinds/optimize_kind.cc
           kinds/sweep_kind.cc kinds/pareto_kind.cc kinds/ride_test_kind.cc kinds/profile_kind.cc

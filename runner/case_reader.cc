@@ -15,7 +15,7 @@ std::vector<RecordedCase> CaseRecorder::LoadCases() const {
   const NameSets sets = LoadNameSets(db_, path_);
   Statement s(db_, path_, std::string("SELECT ") + kCaseColumns + " FROM cases ORDER BY id");
   std::vector<RecordedCase> cases;
-  while (sqlite3_step(s.stmt) == SQLITE_ROW) cases.push_back(CaseFromRow(s, sets));
+  while (s.Next()) cases.push_back(CaseFromRow(s, sets));
   return cases;
 }
 
@@ -44,7 +44,7 @@ std::optional<std::string> CaseReader::State(const std::string& key) const {
 
 std::int64_t CaseReader::Count() const {
   Statement s(db_, path_, "SELECT COUNT(*) FROM cases");
-  return sqlite3_step(s.stmt) == SQLITE_ROW ? sqlite3_column_int64(s.stmt, 0) : 0;
+  return s.Next() ? sqlite3_column_int64(s.stmt, 0) : 0;
 }
 
 std::vector<RecordedCase> CaseReader::Cases(const std::string& where) const {
@@ -66,7 +66,7 @@ std::vector<RecordedCase> CaseReader::Cases(const std::string& where) const {
   const NameSets sets = LoadNameSets(db_, path_);
   Statement s(db_, path_, sql);
   std::vector<RecordedCase> cases;
-  while (sqlite3_step(s.stmt) == SQLITE_ROW) cases.push_back(CaseFromRow(s, sets));
+  while (s.Next()) cases.push_back(CaseFromRow(s, sets));
   return cases;
 }
 

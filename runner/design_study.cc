@@ -9,6 +9,7 @@
 
 #include "optim/batch_evaluator.h"
 #include "optim/optimizer.h"
+#include "runner/input_files.h"
 #include "runner/output.h"
 #include "runner/toml_util.h"
 #include "runner/version.h"
@@ -50,9 +51,55 @@ ResolvedModel ResolveDesign(const DesignStudy& design) {
 
 }  // namespace
 
+namespace {
+
+// A resumed study's recorder, refused when the study file or any input file
+// changed since the run started; its recorded cases become the replay.
+std::unique_ptr<CaseRecorder> ReopenRecorder(const StudySpec& spec, const std::string& directory,
+                                             StudyMonitor* monitor) {
+  auto recorder = CaseRecorder::OpenForResume(directory);
+  const auto& meta = recorder->metadata();
+  if (meta.study_hash != ContentHash(spec.source.text)) {
+    throw UserError(SourceLocation{spec.source.path, 0}, "",
+                    "the study file changed since the run in " + directory +
+                        " started; resume needs the same file (recorded hash " + meta.study_hash +
+                        ")");
+  }
+  if (const auto recorded = recorder->State("input_files"); recorded && spec.design()) {
+    CheckInputFilesUnchanged(
+        *recorded, StudyInputFiles(spec.design()->model_study, spec.design()->set), directory);
+  }
+  for (auto& c : recorder->LoadCases()) monitor->replay.emplace(PointKey(c.point), std::move(c));
+  std::fprintf(stderr, "[railopt] resuming: %zu evaluations recorded in %s\n",
+               monitor->replay.size(), directory.c_str());
+  return recorder;
+}
+
+std::unique_ptr<CaseRecorder> CreateRecorder(const StudySpec& spec, const RunOptions& options,
+                                             std::uint64_t seed) {
+  RecorderMetadata meta;
+  meta.study_path = std::filesystem::absolute(spec.source.path).lexically_normal().string();
+  meta.study_text = spec.source.text;
+  meta.study_hash = ContentHash(spec.source.text);
+  meta.code_version = kRailoptVersion;
+  meta.kind = std::string(spec.kind->name());
+  for (const auto& o : options.override_texts) meta.overrides += o + "\n";
+  meta.seed = seed;
+  meta.threads = options.threads;
+  // Read before the folder is created: an unreadable input leaves nothing behind.
+  const std::string inputs =
+      spec.design()
+          ? InputFilesJson(StudyInputFiles(spec.design()->model_study, spec.design()->set))
+          : "";
+  auto recorder = CaseRecorder::Create(options.out_dir, meta, options.overwrite);
+  if (!inputs.empty()) recorder->SetState("input_files", inputs);
+  return recorder;
+}
+
+}  // namespace
+
 StudyRecording OpenRecording(const StudySpec& spec, const RunOptions& options, std::uint64_t seed,
                              long expected_total) {
-  const std::string& path = spec.source.path;
   const double study_wall_time_s = spec.design() ? spec.design()->max_wall_time_s : 0.0;
   StudyRecording recording;
   recording.monitor = std::make_unique<StudyMonitor>();
@@ -60,35 +107,11 @@ StudyRecording OpenRecording(const StudySpec& spec, const RunOptions& options, s
   monitor.expected_total = expected_total;
   monitor.max_wall_time_s =
       options.max_wall_time_s > 0.0 ? options.max_wall_time_s : study_wall_time_s;
+  if (spec.design()) monitor.evaluation_timeout_s = spec.design()->evaluation_timeout_s;
   monitor.show_progress = options.show_progress;
   if (options.out_dir.empty()) return recording;
-  const std::string& text = spec.source.text;
-  if (options.resume) {
-    recording.recorder = CaseRecorder::OpenForResume(options.out_dir);
-    const auto& meta = recording.recorder->metadata();
-    if (meta.study_hash != ContentHash(text)) {
-      throw UserError(SourceLocation{path, 0}, "",
-                      "the study file changed since the run in " + options.out_dir +
-                          " started; resume needs the same file (recorded hash " + meta.study_hash +
-                          ")");
-    }
-    for (auto& c : recording.recorder->LoadCases()) {
-      monitor.replay.emplace(PointKey(c.point), std::move(c));
-    }
-    std::fprintf(stderr, "[railopt] resuming: %zu evaluations recorded in %s\n",
-                 monitor.replay.size(), options.out_dir.c_str());
-  } else {
-    RecorderMetadata meta;
-    meta.study_path = std::filesystem::absolute(path).lexically_normal().string();
-    meta.study_text = text;
-    meta.study_hash = ContentHash(text);
-    meta.code_version = kRailoptVersion;
-    meta.kind = std::string(spec.kind->name());
-    for (const auto& o : options.override_texts) meta.overrides += o + "\n";
-    meta.seed = seed;
-    meta.threads = options.threads;
-    recording.recorder = CaseRecorder::Create(options.out_dir, meta, options.overwrite);
-  }
+  recording.recorder = options.resume ? ReopenRecorder(spec, options.out_dir, &monitor)
+                                      : CreateRecorder(spec, options, seed);
   recording.recorder->SetState("status", "running");
   monitor.recorder = recording.recorder.get();
   return recording;
@@ -125,8 +148,9 @@ DesignStudy LoadDesignStudy(const StudySource& source, const toml::table& root,
                             const std::vector<Assignment>& overrides) {
   const std::string& path = source.path;
   const toml::table& study = StudyTable(path, root);
-  CheckKeys(path, study, "study.",
-            {"kind", "model", "set", "name", "description", "max_wall_time_s"});
+  CheckKeys(
+      path, study, "study.",
+      {"kind", "model", "set", "name", "description", "max_wall_time_s", "evaluation_timeout_s"});
   DesignStudy design;
   design.path = path;
   design.model_study =
@@ -135,6 +159,12 @@ DesignStudy LoadDesignStudy(const StudySource& source, const toml::table& root,
     design.set = InlineAssignments(path, *set, "study.set");
   design.set.insert(design.set.end(), overrides.begin(), overrides.end());
   design.max_wall_time_s = GetNumber(path, study, "max_wall_time_s", "study.", false, 0.0);
+  design.evaluation_timeout_s =
+      GetNumber(path, study, "evaluation_timeout_s", "study.", false, 0.0);
+  if (study.contains("evaluation_timeout_s") && !(design.evaluation_timeout_s > 0.0)) {
+    throw UserError(Where(path, *study.get("evaluation_timeout_s")), "study.evaluation_timeout_s",
+                    "must be > 0 s (leave it out for no limit)");
+  }
   const auto* variables = root["variables"].as_array();
   if (variables == nullptr || variables->empty()) {
     throw UserError(SourceLocation{path, 0}, "variables", "the study needs [[variables]]");

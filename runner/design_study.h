@@ -27,13 +27,14 @@ struct DesignStudy {
   optim::DesignSpace space;
   std::vector<size_t> levels;                        // [[variables]] levels (grid sweeps)
   double max_wall_time_s = 0.0;                      // [study] max_wall_time_s (0: none)
+  double evaluation_timeout_s = 0.0;                 // [study] evaluation_timeout_s (0: none)
   std::vector<std::string> objectives;               // pareto: [objectives] metrics
   std::vector<optim::ObjectiveTerm> terms;           // [objective] terms (weighted sum)
   std::vector<optim::MetricConstraint> constraints;  // [[constraints]]
   double constraint_tolerance = 1.0e-6;              // [optimizer] constraint_tolerance
 };
 
-// Parses [study] model/set/max_wall_time_s and [[variables]] (keys checked
+// Parses [study] model/set/max_wall_time_s/evaluation_timeout_s and [[variables]] (keys checked
 // against the model). The kind parses its goals and constraints.
 DesignStudy LoadDesignStudy(const StudySource& source, const toml::table& root,
                             const std::vector<Assignment>& overrides);

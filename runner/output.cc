@@ -40,7 +40,13 @@ void WriteAtomically(const fs::path& path, const std::string& content) {
     if (!file) throw UserError(SourceLocation{path.string(), 0}, "", "cannot write file");
     file << content;
     file.flush();
-    if (!file) throw UserError(SourceLocation{path.string(), 0}, "", "write failed");
+    if (!file) {
+      // A full disk: the partial file goes, the previous complete one (if any) stays.
+      file.close();
+      std::error_code ignored;
+      fs::remove(temporary, ignored);
+      throw UserError(SourceLocation{path.string(), 0}, "", "write failed");
+    }
   }
   fs::rename(temporary, path);
 }

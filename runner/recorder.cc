@@ -174,6 +174,9 @@ std::unique_ptr<CaseRecorder> CaseRecorder::Create(const std::string& directory,
     Exec(db, path, "PRAGMA page_size=65536");
     Exec(db, path, "PRAGMA journal_mode=WAL");
     Exec(db, path, "PRAGMA synchronous=NORMAL");
+    // The schema and the study in one transaction: a database either holds
+    // both or (its creation failed) is removed below.
+    Exec(db, path, "BEGIN IMMEDIATE");
     Exec(db, path,
          "CREATE TABLE railopt_meta(key TEXT PRIMARY KEY, value TEXT);"
          "CREATE TABLE railopt_state(key TEXT PRIMARY KEY, value TEXT);"
@@ -197,11 +200,15 @@ std::unique_ptr<CaseRecorder> CaseRecorder::Create(const std::string& directory,
     for (const auto& [key, value] : rows) {
       insert.Text(1, key);
       insert.Text(2, value);
-      sqlite3_step(insert.stmt);
+      insert.Run();
       sqlite3_reset(insert.stmt);
     }
+    Exec(db, path, "COMMIT");
   } catch (...) {
     sqlite3_close(db);
+    // Nothing was recorded in it yet: a half-made database would only make
+    // `resume` fail later, so it goes now.
+    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix, error);
     throw;
   }
   return std::unique_ptr<CaseRecorder>(
@@ -356,7 +363,7 @@ void CaseRecorder::SetState(const std::string& key, const std::string& value) {
   Statement s(db_, path_, "INSERT OR REPLACE INTO railopt_state(key, value) VALUES (?, ?)");
   s.Text(1, key);
   s.Text(2, value);
-  sqlite3_step(s.stmt);
+  s.Run();
 }
 
 std::optional<std::string> CaseRecorder::State(const std::string& key) {
@@ -394,7 +401,7 @@ void CaseRecorder::WriterLoop() {
   sqlite3_wal_hook(db_, CountWalPages, &wal_pages);
   try {  // the points already recorded (a resumed study)
     Statement points(db_, path_, "SELECT id, point FROM cases");
-    while (sqlite3_step(points.stmt) == SQLITE_ROW) {
+    while (points.Next()) {
       const std::string point = points.ColumnText(1);
       recorded_points_.emplace(Fnv1a(point.data(), point.size()),
                                sqlite3_column_int64(points.stmt, 0));

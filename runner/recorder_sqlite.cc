@@ -1,5 +1,6 @@
 #include "runner/recorder_sqlite.h"
 
+#include <cstdlib>
 #include <limits>
 #include <nlohmann/json.hpp>
 
@@ -8,9 +9,10 @@
 namespace railopt::runner {
 
 EvaluationStatus StatusFromString(const std::string& text) {
-  for (auto status : {EvaluationStatus::kOk, EvaluationStatus::kUnstable,
-                      EvaluationStatus::kIntegratorFailure, EvaluationStatus::kNonFinite,
-                      EvaluationStatus::kInfeasibleDesign, EvaluationStatus::kNotConverged}) {
+  for (auto status :
+       {EvaluationStatus::kOk, EvaluationStatus::kUnstable, EvaluationStatus::kIntegratorFailure,
+        EvaluationStatus::kNonFinite, EvaluationStatus::kInfeasibleDesign,
+        EvaluationStatus::kNotConverged, EvaluationStatus::kTimeout}) {
     if (text == ToString(status)) return status;
   }
   return EvaluationStatus::kInfeasibleDesign;
@@ -21,13 +23,20 @@ EvaluationStatus StatusFromString(const std::string& text) {
 namespace railopt::runner::recorder_detail {
 namespace {
 
-std::vector<double> Doubles(const std::string& text) {
+// A JSON array the recorder wrote; anything else is a damaged database.
+nlohmann::json ParseArray(const std::string& path, const std::string& text) {
+  nlohmann::json parsed = nlohmann::json::parse(text, nullptr, false);
+  if (!parsed.is_array()) Fail(path, "corrupt case database: a stored list is not a JSON array");
+  return parsed;
+}
+
+std::vector<double> Doubles(const std::string& path, const std::string& text) {
   if (text.empty()) return {};
   std::vector<double> out;
-  const nlohmann::json parsed = nlohmann::json::parse(text);
-  for (size_t i = 0; i < parsed.size(); ++i) {
-    out.push_back(parsed[i].is_null() ? std::numeric_limits<double>::quiet_NaN()
-                                      : parsed[i].get<double>());
+  for (const nlohmann::json& value : ParseArray(path, text)) {
+    if (!value.is_null() && !value.is_number())
+      Fail(path, "corrupt case database: a stored number is not a number");
+    out.push_back(value.is_null() ? std::numeric_limits<double>::quiet_NaN() : value.get<double>());
   }
   return out;
 }
@@ -35,7 +44,7 @@ std::vector<double> Doubles(const std::string& text) {
 std::vector<std::pair<std::string, double>> Named(const Statement& s, const NameSets& sets,
                                                   int id_column, int values_column) {
   const std::int64_t id = sqlite3_column_int64(s.stmt, id_column);
-  const std::vector<double> values = Doubles(s.ColumnText(values_column));
+  const std::vector<double> values = Doubles(s.path_, s.ColumnText(values_column));
   if (id < 1 || id > static_cast<std::int64_t>(sets.size()) ||
       sets[static_cast<size_t>(id - 1)].size() != values.size()) {
     Fail(s.path_, "corrupt case database: case " + std::to_string(sqlite3_column_int64(s.stmt, 0)) +
@@ -92,8 +101,13 @@ void CheckSchema(sqlite3* db, const std::string& path) {
     Fail(path, "not a railopt case database (" + message + ")");
   }
   int version = 0;
-  if (sqlite3_step(stmt) == SQLITE_ROW) version = sqlite3_column_int(stmt, 0);
+  const int step = sqlite3_step(stmt);
+  if (step == SQLITE_ROW) version = sqlite3_column_int(stmt, 0);
   sqlite3_finalize(stmt);
+  if (step != SQLITE_ROW || version == 0) {
+    Fail(path, std::string("not a railopt case database, or a damaged one (no schema version: ") +
+                   sqlite3_errstr(step) + ")");
+  }
   if (version != kSchemaVersion) {
     Fail(path, "case database schema version " + std::to_string(version) + ", this railopt reads " +
                    std::to_string(kSchemaVersion));
@@ -104,11 +118,16 @@ void CheckSchema(sqlite3* db, const std::string& path) {
 NameSets LoadNameSets(sqlite3* db, const std::string& path) {
   NameSets sets;
   Statement s(db, path, "SELECT id, names FROM name_sets ORDER BY id");
-  while (sqlite3_step(s.stmt) == SQLITE_ROW) {
+  while (s.Next()) {
     if (sqlite3_column_int64(s.stmt, 0) != static_cast<std::int64_t>(sets.size()) + 1) {
       Fail(path, "corrupt case database: name_sets ids are not 1, 2, ...");
     }
-    sets.push_back(nlohmann::json::parse(s.ColumnText(1)).get<std::vector<std::string>>());
+    std::vector<std::string> names;
+    for (const nlohmann::json& name : ParseArray(path, s.ColumnText(1))) {
+      if (!name.is_string()) Fail(path, "corrupt case database: a stored name is not text");
+      names.push_back(name.get<std::string>());
+    }
+    sets.push_back(std::move(names));
   }
   return sets;
 }
@@ -118,15 +137,15 @@ NameSets LoadNameSets(sqlite3* db, const std::string& path) {
 RecordedCase CaseFromRow(const Statement& s, const NameSets& sets) {
   RecordedCase c;
   c.id = sqlite3_column_int64(s.stmt, 0);
-  c.point = Doubles(s.ColumnText(1));
+  c.point = Doubles(s.path_, s.ColumnText(1));
   c.inputs = Named(s, sets, 2, 3);
   c.status = StatusFromString(s.ColumnText(4));
   c.reason = s.ColumnText(5);
   for (auto& [name, value] : Named(s, sets, 6, 7)) c.metrics.Add(std::move(name), value);
   c.objective = sqlite3_column_double(s.stmt, 8);
-  c.objectives = Doubles(s.ColumnText(9));
-  c.constraints = Doubles(s.ColumnText(10));
-  c.equalities = Doubles(s.ColumnText(11));
+  c.objectives = Doubles(s.path_, s.ColumnText(9));
+  c.constraints = Doubles(s.path_, s.ColumnText(10));
+  c.equalities = Doubles(s.path_, s.ColumnText(11));
   c.wall_time_s = sqlite3_column_double(s.stmt, 12);
   c.thread = sqlite3_column_int(s.stmt, 13);
   return c;
@@ -135,7 +154,7 @@ RecordedCase CaseFromRow(const Statement& s, const NameSets& sets) {
 RecorderMetadata ReadMetadata(sqlite3* db, const std::string& path) {
   RecorderMetadata m;
   Statement s(db, path, "SELECT key, value FROM railopt_meta");
-  while (sqlite3_step(s.stmt) == SQLITE_ROW) {
+  while (s.Next()) {
     const std::string key = s.ColumnText(0), value = s.ColumnText(1);
     if (key == "study_path") m.study_path = value;
     if (key == "study_text") m.study_text = value;
@@ -143,8 +162,15 @@ RecorderMetadata ReadMetadata(sqlite3* db, const std::string& path) {
     if (key == "code_version") m.code_version = value;
     if (key == "kind") m.kind = value;
     if (key == "overrides") m.overrides = value;
-    if (key == "seed") m.seed = std::stoull(value);
-    if (key == "threads") m.threads = std::stoi(value);
+    if (key == "seed") m.seed = std::strtoull(value.c_str(), nullptr, 10);
+    if (key == "threads") m.threads = std::atoi(value.c_str());
+  }
+  if (m.study_path.empty() || m.study_hash.empty()) {
+    // Created, but its study never recorded (the creating run failed at once):
+    // nothing was evaluated into it.
+    Fail(path,
+         "holds no recorded study (its creation did not complete); "
+         "start the study again with `railopt run ... --overwrite`");
   }
   return m;
 }
@@ -152,7 +178,7 @@ RecorderMetadata ReadMetadata(sqlite3* db, const std::string& path) {
 std::optional<std::string> ReadState(sqlite3* db, const std::string& path, const std::string& key) {
   Statement s(db, path, "SELECT value FROM railopt_state WHERE key = ?");
   s.Text(1, key);
-  if (sqlite3_step(s.stmt) == SQLITE_ROW) return s.ColumnText(0);
+  if (s.Next()) return s.ColumnText(0);
   return std::nullopt;
 }
 

@@ -39,6 +39,20 @@ struct Statement {
   }
   void Real(int index, double value) { sqlite3_bind_double(stmt, index, value); }
   void Integer(int index, std::int64_t value) { sqlite3_bind_int64(stmt, index, value); }
+  // Steps to the next row: true for a row, false once done. Any other outcome
+  // (a corrupt or truncated file, an I/O error) is a UserError naming the
+  // database: a damaged database is never read as a shorter one.
+  bool Next() {
+    const int rc = sqlite3_step(stmt);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    Fail(path_, std::string("case database unreadable (") + sqlite3_errstr(rc) +
+                    "): the file is damaged; it is left as it is");
+  }
+  // Steps a statement that returns no row (an insert); UserError otherwise.
+  void Run() {
+    if (Next()) Fail(path_, "case database error: a statement returned rows");
+  }
   std::string ColumnText(int index) const {
     const unsigned char* text = sqlite3_column_text(stmt, index);
     return text ? reinterpret_cast<const char*>(text) : "";

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -30,17 +31,38 @@ void UpdateBest(StudyMonitor* monitor, const optim::FitnessResult& f, size_t obj
 void InstallStopHandlers() {
   std::signal(SIGINT, HandleStopSignal);
   std::signal(SIGTERM, HandleStopSignal);
+  // A file grown past the size limit (RLIMIT_FSIZE, a quota) would kill the
+  // process with SIGXFSZ and lose the result; ignored, the write fails (EFBIG)
+  // and the recorder reports it as it reports a full disk.
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 
 bool StopRequested() { return g_stop_requested != 0; }
 
 bool StudyMonitor::ShouldStop() {
   if (StopRequested()) return true;
-  if (max_wall_time_s > 0.0 && ElapsedS(start) > max_wall_time_s) {
+  if (BudgetPassed()) {
     budget_spent = true;
     return true;
   }
   return false;
+}
+
+bool StudyMonitor::BudgetPassed() const {
+  return max_wall_time_s > 0.0 && ElapsedS(start) > max_wall_time_s;
+}
+
+core::SteadyTime StudyMonitor::EvaluationDeadline(core::SteadyTime started) const {
+  using std::chrono::duration;
+  using std::chrono::duration_cast;
+  core::SteadyTime at = core::SteadyTime::max();
+  if (evaluation_timeout_s > 0.0)
+    at = started + duration_cast<std::chrono::nanoseconds>(duration<double>(evaluation_timeout_s));
+  if (max_wall_time_s > 0.0) {
+    at = std::min(
+        at, start + duration_cast<std::chrono::nanoseconds>(duration<double>(max_wall_time_s)));
+  }
+  return at;
 }
 
 void StudyMonitor::MaybeReport() {
@@ -103,7 +125,20 @@ optim::FitnessResult RecordingProblem::Fitness(const std::vector<double>& x) con
     return f;
   }
   const auto start = std::chrono::steady_clock::now();
-  optim::FitnessResult f = inner_->Fitness(x);
+  optim::FitnessResult f;
+  try {
+    const core::ScopedDeadline deadline(monitor_->EvaluationDeadline(start));
+    f = inner_->Fitness(x);
+  } catch (const core::EvaluationTimeout&) {
+    // The study's budget ran out mid-evaluation: the point is not a result
+    // (it is not recorded, and resume computes it). Its own limit: a failed
+    // case, recorded like any other, and the study goes on.
+    if (monitor_->BudgetPassed()) {
+      monitor_->budget_spent = true;
+      return optim::FitnessResult::NotEvaluated();
+    }
+    f = optim::FitnessResult::Failed(EvaluationStatus::kTimeout, "timeout");
+  }
   const double wall = ElapsedS(start);
   ++monitor_->evaluated;
   if (!f.ok) ++monitor_->failed;

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "core/deadline.h"
 #include "optim/design_space.h"
 #include "optim/problem.h"
 #include "runner/recorder.h"
@@ -31,8 +32,9 @@ struct StudyMonitor {
   std::atomic<long> evaluated{0};              // computed in this process
   std::atomic<long> replayed{0};               // taken from the record
   std::atomic<long> failed{0};
-  long expected_total = 0;       // for the ETA (0: unknown)
-  double max_wall_time_s = 0.0;  // 0: no budget
+  long expected_total = 0;            // for the ETA (0: unknown)
+  double max_wall_time_s = 0.0;       // 0: no budget
+  double evaluation_timeout_s = 0.0;  // 0: no per-evaluation limit
   bool show_progress = true;
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   std::atomic<double> best_objective{1e300};  // single-objective studies
@@ -43,10 +45,16 @@ struct StudyMonitor {
   // budget_spent when the budget is the reason. Thread-safe.
   bool ShouldStop();
   void MaybeReport();
+  // When an evaluation started at `started` must stop: its own time limit or
+  // the end of the study's budget, whichever comes first (max(): neither).
+  core::SteadyTime EvaluationDeadline(core::SteadyTime started) const;
+  // True once the study's wall-time budget has passed.
+  bool BudgetPassed() const;
 };
 
-// Installs SIGINT/SIGTERM handlers that ask running studies to stop; the
-// recorder keeps everything evaluated so far.
+// Installs SIGINT/SIGTERM handlers that ask running studies to stop (the
+// recorder keeps everything evaluated so far) and ignores SIGXFSZ (a file past
+// its size limit is then a failed write, not a killed process).
 void InstallStopHandlers();
 bool StopRequested();
 

@@ -9,6 +9,13 @@ if(TARGET railopt_pneumatic)
   add_test(NAME resume_after_sigkill
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_kill_test.sh $<TARGET_FILE:railopt> ${PROJECT_SOURCE_DIR})
   set_tests_properties(resume_after_sigkill PROPERTIES LABELS "slow" TIMEOUT 300)
+  # Faults injected into studies: a full disk, a damaged database, inputs changed
+  # before resume, hanging evaluations; and 20 SIGKILLs of one Pareto study.
+  add_test(NAME faults_injected
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults/faults_test.sh $<TARGET_FILE:railopt> ${PROJECT_SOURCE_DIR})
+  add_test(NAME kill_cycles
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults/kill_cycles_test.sh $<TARGET_FILE:railopt> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(faults_injected kill_cycles PROPERTIES LABELS "slow" TIMEOUT 600)
 endif()
 # The HTML report in a real browser: two small Pareto studies, `railopt report`,
 # then Debian's headless Chromium loads each page (no errors, no network, a

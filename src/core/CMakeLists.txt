@@ -1,3 +1,3 @@
 railopt_core_library(railopt_core
-  SOURCES error.cc format.cc units.cc
+  SOURCES deadline.cc error.cc format.cc units.cc
   DEPS)

@@ -18,6 +18,8 @@ const char* ToString(EvaluationStatus status) {
       return "infeasible-design";
     case EvaluationStatus::kNotConverged:
       return "not-converged";
+    case EvaluationStatus::kTimeout:
+      return "timeout";
   }
   return "unknown";
 }

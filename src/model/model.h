@@ -35,6 +35,7 @@ enum class EvaluationStatus {
   kNonFinite,          // a NaN or infinity appeared in the states or metrics
   kInfeasibleDesign,   // parameters valid one by one but not together
   kNotConverged,       // an iterative solution (equivalent linearization) did not converge
+  kTimeout,            // the study's per-evaluation time limit passed (core/deadline.h)
 };
 const char* ToString(EvaluationStatus status);
 

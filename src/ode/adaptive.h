@@ -22,6 +22,7 @@
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
 
+#include "core/deadline.h"
 #include "ode/integration.h"
 #include "ode/rk4.h"
 
@@ -64,6 +65,7 @@ IntegrationSummary IntegrateAdaptive(Rhs& rhs, State<N>& y, double t0, double sa
   long next = 1;  // index of the next sample
   long attempts = 0;
   while (next <= samples) {
+    core::CheckDeadline();
     const double target = stop_at_samples ? sample_time(next) : t_end;
     double trial = std::min(dt, target - t);
     const bool truncated = trial < dt;

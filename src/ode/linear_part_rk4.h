@@ -35,6 +35,7 @@
 
 #include <Eigen/Dense>
 
+#include "core/deadline.h"
 #include "ode/integration.h"
 
 namespace railopt::ode {
@@ -82,6 +83,7 @@ IntegrationSummary LinearPartRk4::Integrate(System& system, Eigen::VectorXd& z, 
   const bool lawson = method_ == LinearPartMethod::kLawsonRk4;
   const double h = h_;
   for (long i = 0;; ++i) {
+    core::CheckDeadline();
     system.Inputs(2 * i, z, p, true, &w, &d1);
     ++s.rhs_evaluations;
     ++s.samples;

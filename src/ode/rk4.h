@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "core/deadline.h"
 #include "ode/integration.h"
 
 namespace railopt::ode {
@@ -64,6 +65,7 @@ IntegrationSummary FixedStepLoop(Step&& step, Before&& before, State<N>& y, doub
   summary.min_step = dt;
   summary.max_step = dt;
   for (long i = 0;; ++i) {
+    core::CheckDeadline();
     // Time from the step index, not by accumulation, so that t_end is exact.
     const double t = t0 + static_cast<double>(i) * dt;
     before(t, y);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/deadline.h"
 #include "core/error.h"
 #include "core/units.h"
 #include "vehicle/real_eigenvalues.h"
@@ -250,6 +251,7 @@ CriticalSpeedResult FindCriticalSpeedOfAbscissa(const std::function<double(doubl
   const double mph = units::kInPerSecPerMph;
   CriticalSpeedResult r;
   auto abscissa = [&](double v_mph) {
+    core::CheckDeadline();
     ++r.evaluations;
     return abscissa_at(v_mph * mph);
   };

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <complex>
 
+#include "core/deadline.h"
 #include "core/error.h"
 #include "vehicle/eigen_analysis.h"
 #include "vehicle/modal_response.h"
@@ -101,6 +102,7 @@ void ComputeOutputPsdsDirect(const LateralMatrices& m, const ControlGains& g, co
   Eigen::Matrix<Cx, kDof, 2> rhs, x;
   Eigen::PartialPivLU<CMat15> lu;
   for (size_t i = 0; i < nf; ++i) {
+    core::CheckDeadline();
     const double w = kTwoPi * f_hz[i];
     const Cx jw(0.0, w);
     Cx tf(1.0, 0.0), tfm(1.0, 0.0);
@@ -213,6 +215,7 @@ void ComputeOutputPsdsOfClosedLoop(const LateralMatrices& m, const ClosedLoop& c
   const Eigen::MatrixXcd a = cl.a.cast<Cx>(), b = cl.b.cast<Cx>();
   Eigen::PartialPivLU<Eigen::MatrixXcd> lu;
   for (size_t i = 0; i < nf; ++i) {
+    core::CheckDeadline();
     const double w = kTwoPi * f_hz[i], w2 = w * w;
     const Cx jw(0.0, w);
     lu.compute(jw * Eigen::MatrixXcd::Identity(n, n) - a);

@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -249,6 +251,33 @@ TEST(Recorder, ReadableWhileAStudyWrites) {
   for (int i = 10; i < 20; ++i) recorder->Record(Case(i / 100.0, i));
   recorder->Flush();
   EXPECT_EQ(reader->Count(), 20);
+}
+
+// Evaluation threads record concurrently while a reader polls the database:
+// every case arrives once (the ThreadSanitizer build runs this too).
+TEST(Recorder, ManyThreadsRecordWhileAReaderReads) {
+  TempDir dir;
+  auto recorder = CaseRecorder::Create(dir.path(), Meta(), false);
+  constexpr int kThreads = 4, kEach = 300;
+  std::atomic<bool> done{false};
+  std::int64_t last_seen = 0;
+  std::thread reader_thread([&] {
+    const auto reader = CaseReader::Open(dir.path());
+    while (!done.load()) last_seen = std::max(last_seen, reader->Count());
+  });
+  std::vector<std::thread> writers;
+  for (int t = 0; t < kThreads; ++t) {
+    writers.emplace_back([&, t] {
+      for (int i = 0; i < kEach; ++i) recorder->Record(Case(t + i / 1000.0, i));
+    });
+  }
+  for (auto& w : writers) w.join();
+  recorder->Flush();
+  done = true;
+  reader_thread.join();
+  EXPECT_LE(last_seen, kThreads * kEach);
+  EXPECT_EQ(CaseReader::Open(dir.path())->Count(), kThreads * kEach);
+  EXPECT_EQ(recorder->statistics().duplicates, 0);
 }
 
 const std::string kSweepStudy = railopt::testing::OscillatorGridSweep(40, 40);
