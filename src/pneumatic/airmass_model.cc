@@ -195,7 +195,8 @@ class AirmassModel final : public Model {
     m.Add("power_adiabatic_kw_per_car", hp_adi * kw_per_hp);
     internal::AddIntegratorMetrics(r.integration, &m);
     std::string bad;
-    if (!m.AllFinite(&bad)) return Evaluation::Failure(EvaluationStatus::kNonFinite, bad);
+    if (!m.AllFinite(&bad))
+      return Evaluation::Failure(EvaluationStatus::kNonFinite, "metric " + bad + " is not finite");
     if (eo.record_tables) e.tables.push_back(internal::MakeTable("trace", r.trace));
     return e;
   }

@@ -32,7 +32,7 @@ class RunningStats {
     if (n_ < 2) return 0.0;
     const double n = static_cast<double>(n_);
     const double variance = (sum2_ - sum_ * sum_ / n) / (n - 1.0);
-    return std::sqrt(variance > 0.0 ? variance : 0.0);
+    return std::sqrt(NonNegative(variance));
   }
   // Root of the mean square about zero (differs from Rms() when the mean is not 0).
   double RootMeanSquare() const {
@@ -40,7 +40,7 @@ class RunningStats {
     const double n = static_cast<double>(n_);
     const double mean = Mean();
     const double m2 = sum2_ - sum_ * sum_ / n;
-    return std::sqrt(mean * mean + (m2 > 0.0 ? m2 : 0.0) / n);
+    return std::sqrt(mean * mean + NonNegative(m2) / n);
   }
   double PeakAbs() const { return peak_; }
 
@@ -56,6 +56,11 @@ class RunningStats {
   }
 
  private:
+  // A rounding residue below 0 is 0. NaN stays NaN: sums that overflowed
+  // (inf - inf) are not a zero variance, and the model's finiteness check must
+  // see them.
+  static double NonNegative(double v) { return v > 0.0 ? v : (std::isnan(v) ? v : 0.0); }
+
   long n_ = 0;
   double shift_ = 0.0;
   double sum_ = 0.0;

@@ -86,6 +86,26 @@ TEST(AirmassModelTest, BadInputIsAUserErrorNamingTheKey) {
   }
 }
 
+TEST(AirmassModelTest, NonFiniteMetricIsAFailureNamingIt) {
+  // A fixed RK4 step far past the passive carbody's stability limit
+  // (c_sy dt / M_c ~ 1e7): the states grow to ~1e262 in ten steps, their
+  // squares overflow, and the rms is not finite (it read 0 once, an ok result
+  // of garbage). The failure says which metric, as a sentence.
+  const auto model = MakeAirmassModel();
+  ParameterSet p(&model->schema());
+  const SourceLocation here{"test", 1};
+  p.Set("actuator.mode", std::string("passive"), here);
+  p.Set("sim.integrator", std::string("rk4"), here);
+  p.Set("vehicle.mc", 0.01, here);
+  p.Set("vehicle.csy", 25000.0, here);
+  p.Set("sim.dt", 0.4, here);
+  p.Set("sim.duration", 4.0, here);
+  model->Validate(p);
+  const Evaluation e = model->Evaluate(p, EvaluationOptions());
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.reason.find("is not finite"), std::string::npos) << e.reason;
+}
+
 TEST(AirmassModelTest, OtherModelsEvaluate) {
   for (const std::string& name : PneumaticModelNames()) {
     const auto model = MakePneumaticModel(name);

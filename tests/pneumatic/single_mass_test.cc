@@ -41,6 +41,20 @@ TEST(StatisticsTest, BlockColumnsEqualSeparateRunningStatsExactly) {
   }
 }
 
+TEST(StatisticsTest, OverflowedSumsAreNotFiniteRatherThanZero) {
+  // Samples whose squares overflow (a diverging run): the sum of squares is
+  // inf and sum2 - sum^2/n is inf - inf. That is no zero rms; it must stay not
+  // finite so that the model reports a non-finite metric.
+  RunningStats s;
+  for (double x : {1.0, 1e200, -3e200, 2e200}) s.Add(x);
+  EXPECT_FALSE(std::isfinite(s.Rms()));
+  EXPECT_FALSE(std::isfinite(s.RootMeanSquare()));
+  // A constant series is still exactly 0.
+  RunningStats c;
+  for (int i = 0; i < 10; ++i) c.Add(0.1);
+  EXPECT_EQ(c.Rms(), 0.0);
+}
+
 SingleMassOptions Passive() {
   SingleMassOptions o;
   o.mode = ActuatorMode::kPassive;
