@@ -196,9 +196,11 @@ void AddSolverSchema(ParameterSchema* s) {
   s->Add(ParameterSpec::Flag("solver.compute_critical_speed", true,
                              "search the critical speed (~18 eigenvalue solves, ~1 ms); false: "
                              "critical_speed_mph is 0, meaning not computed"));
+  // The search scans up from 10 mph (CriticalSpeedOptions::v_min_mph): an end
+  // at or below it leaves nothing to search.
   s->Add(ParameterSpec::Real("solver.critical_v_max_mph", "mph", 1000.0, "",
-                             "upper end of the critical-speed search")
-             .Positive());
+                             "upper end of the critical-speed search (from 10 mph)")
+             .OpenAbove(10.0));
   s->Add(ParameterSpec::Real("solver.critical_growth", "", 1.25, "",
                              "bracketing factor of the critical-speed scan (> 1)")
              .OpenAbove(1.0));
@@ -469,8 +471,18 @@ VehicleSpectra ComputeVehicleSpectra(const VehicleDesign& d, const std::vector<d
 
 VehicleSpectra UnstableSpectra(const VehicleDesign& d, double abscissa) {
   VehicleSpectra out;
-  out.status = EvaluationStatus::kUnstable;
   std::ostringstream why;
+  if (!std::isfinite(abscissa)) {
+    // Neither eigensolver gave finite eigenvalues (FastSpectralAbscissa's
+    // infinity): no verdict on stability, a matrix out of floating-point scale.
+    out.status = EvaluationStatus::kNonFinite;
+    why << "the " << (d.local_control ? "closed-loop" : "passive")
+        << " vehicle's eigenvalues could not be computed (state matrix out of floating-point "
+           "scale or the eigensolver did not converge)";
+    out.reason = why.str();
+    return out;
+  }
+  out.status = EvaluationStatus::kUnstable;
   why << "the " << (d.local_control ? "closed-loop" : "passive") << " vehicle is unstable at "
       << d.speed_in_per_s / units::kInPerSecPerMph << " mph (largest eigenvalue real part "
       << abscissa << " 1/s)";

@@ -69,8 +69,9 @@ struct VehicleSpectra {
 };
 VehicleSpectra ComputeVehicleSpectra(const VehicleDesign& design, const std::vector<double>& f_hz,
                                      double* spectral_abscissa = nullptr);
-// The pieces of it: the failure of an unstable design (abscissa >= 0, 1/s),
-// and the spectra of computed output PSDs (kNonFinite when they are not finite).
+// The pieces of it: the failure of an unstable design (abscissa >= 0, 1/s;
+// kNonFinite when the abscissa itself is not finite), and the spectra of
+// computed output PSDs (kNonFinite when they are not finite).
 VehicleSpectra UnstableSpectra(const VehicleDesign& design, double abscissa);
 VehicleSpectra SpectraFromOutputPsds(OutputPsds&& psd, const std::vector<double>& f_hz);
 

@@ -4,6 +4,7 @@
 #include <complex>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <set>
 
 #include "track/track_psd.h"
@@ -120,6 +121,32 @@ TEST(VehicleModelTest, ValidateRejectsInvertedGrid) {
   ps.Set("solver.f_min_hz", 50.0, kHere);
   ps.Set("solver.f_max_hz", 10.0, kHere);
   EXPECT_THROW(model.Validate(ps), UserError);
+}
+
+TEST(VehicleModelTest, CriticalSpeedRangeIsWhatValidateAccepts) {
+  // The search starts at 10 mph: the schema's range says so, so that every
+  // in-range end is accepted by Validate and none below it reaches it.
+  VehicleModel model;
+  ParameterSet ps = Defaults(model);
+  EXPECT_THROW(ps.Set("solver.critical_v_max_mph", 10.0, kHere), UserError);
+  EXPECT_THROW(ps.Set("solver.critical_v_max_mph", 5.0, kHere), UserError);
+  ps.Set("solver.critical_v_max_mph", 10.5, kHere);
+  EXPECT_NO_THROW(model.Validate(ps));
+}
+
+TEST(VehicleModelTest, EigenvaluesNotComputedAreNoInstabilityVerdict) {
+  // FastSpectralAbscissa returns infinity when both eigensolvers fail (a
+  // state matrix out of floating-point scale): a non-finite failure, not
+  // "unstable with eigenvalue real part inf".
+  VehicleDesign d;
+  const VehicleSpectra none = UnstableSpectra(d, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(none.status, EvaluationStatus::kNonFinite);
+  EXPECT_NE(none.reason.find("could not be computed"), std::string::npos) << none.reason;
+  const VehicleSpectra nan = UnstableSpectra(d, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(nan.status, EvaluationStatus::kNonFinite);
+  const VehicleSpectra unstable = UnstableSpectra(d, 0.5);
+  EXPECT_EQ(unstable.status, EvaluationStatus::kUnstable);
+  EXPECT_NE(unstable.reason.find("unstable"), std::string::npos) << unstable.reason;
 }
 
 TEST(VehicleModelTest, DirectSpectraApiOnACallerGrid) {
