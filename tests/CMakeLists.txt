@@ -2,7 +2,7 @@
 # tests src/pneumatic/orifice_flow.*. Labels: "unit" (fast, default CI suite),
 # "reproduction" (thesis tables), "slow".
 railopt_add_domains(core model analytic ode pneumatic track ride vehicle signal
-                    ALWAYS optim identify runner apps)
+                    ALWAYS optim identify runner apps robustness)
 add_test(NAME layering COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering PROPERTIES LABELS "unit")
 if(TARGET railopt_pneumatic)
