@@ -16,6 +16,8 @@ packages=(
   libfftw3-dev             # Welch PSDs
   chromium                 # headless browser check of the HTML reports (tests/report_browser_test.sh)
   python3                  # the main job's results script (scripts/full-car-pneumatic.py)
+  clang libclang-rt-14-dev # libFuzzer targets (scripts/fuzz.sh) and the TSan build
+  libomp-14-dev            # LLVM's OpenMP with Archer: OpenMP under TSan (scripts/test.sh --tsan)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -203,11 +203,12 @@ Eigen::MatrixXd StateMatrixOfSpeed::At(double v) const {
 
 double SpectralAbscissa(const Eigen::MatrixXd& a) { return FastSpectralAbscissa(a); }
 
-std::vector<Mode> OscillatoryModes(const LateralMatrices& m, const ControlGains& g,
-                                   const Actuator& act, double f_max_hz) {
+std::optional<std::vector<Mode>> OscillatoryModes(const LateralMatrices& m, const ControlGains& g,
+                                                  const Actuator& act, double f_max_hz) {
   const Eigen::MatrixXd a = StateMatrix(m, g, act);
+  if (!a.allFinite()) return std::nullopt;
   Eigen::EigenSolver<Eigen::MatrixXd> es(a, true);
-  RAILOPT_CHECK(es.info() == Eigen::Success, "eigen decomposition failed");
+  if (es.info() != Eigen::Success) return std::nullopt;
   std::vector<Mode> modes;
   for (int i = 0; i < a.rows(); ++i) {
     const std::complex<double> lam = es.eigenvalues()(i);

@@ -6,6 +6,7 @@
 #include <array>
 #include <complex>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -80,8 +81,11 @@ struct Mode {
 // Oscillatory modes (complex pairs, one of each) with natural frequency below
 // `f_max_hz`, sorted by natural frequency. Overdamped (real) modes are not
 // listed. Kinetic energy shares are M_ii |x_i|^2 / sum over the 15 DOFs.
-std::vector<Mode> OscillatoryModes(const LateralMatrices& m, const ControlGains& gains,
-                                   const Actuator& actuator, double f_max_hz);
+// nullopt when the eigensolver fails (a state matrix with huge or non-finite
+// entries at an extreme design): the caller reports a failed evaluation.
+std::optional<std::vector<Mode>> OscillatoryModes(const LateralMatrices& m,
+                                                  const ControlGains& gains,
+                                                  const Actuator& actuator, double f_max_hz);
 
 struct CriticalSpeedOptions {
   double v_min_mph = 10.0;      // lowest speed examined, > 0

@@ -859,8 +859,13 @@ Evaluation ModesModel::Evaluate(const ParameterSet& ps, const EvaluationOptions&
   const double f_max = ps.Real("modes.f_max_hz");
   const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
   const ControlGains g = d.actuator.rational() ? d.Gains(m) : ControlGains{};
-  const std::vector<Mode> modes =
+  const std::optional<std::vector<Mode>> found =
       OscillatoryModes(m, g, d.actuator.rational() ? d.actuator : Actuator{}, f_max);
+  if (!found) {
+    return Evaluation::Failure(EvaluationStatus::kNonFinite,
+                               "the eigenvalues of the state matrix could not be computed");
+  }
+  const std::vector<Mode>& modes = *found;
   Evaluation ev;
   double vcrit = 0.0;
   if (d.compute_critical_speed) {

@@ -281,6 +281,17 @@ TEST(ModesModelTest, ModalTableBelowTenHertz) {
   EXPECT_GT(ev.metrics.Get("critical_speed_mph"), 150.0);
 }
 
+// A state matrix the eigensolver cannot take (here a massless wheelset: an
+// infinite entry) gives no modes, for the model to report as a failed
+// evaluation; it used to abort the process.
+TEST(ModesModelTest, AnEigensolverFailureIsNoModesNotAnAbort) {
+  ModesModel model;
+  const VehicleDesign d = DesignFromParameters(Defaults(model));
+  LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
+  m.M(0, 0) = 0.0;
+  EXPECT_FALSE(OscillatoryModes(m, {}, {}, 10.0).has_value());
+}
+
 }  // namespace
 }  // namespace railopt::vehicle
 

@@ -149,7 +149,7 @@ TEST(VehicleReproductionTest, SecondaryModesNearOneHertzAt60And80Mph) {
   // near 1 Hz at 60 and 80 mph. Criterion: a carbody-lateral-dominated mode in
   // 0.8-1.5 Hz ("near 1 Hz", the text gives no more digits).
   for (double mph : {60.0, 80.0}) {
-    const auto modes = OscillatoryModes(AssembleLateral(Table241(), mph * kMph), {}, {}, 10.0);
+    const auto modes = *OscillatoryModes(AssembleLateral(Table241(), mph * kMph), {}, {}, 10.0);
     bool found = false;
     for (const Mode& m : modes)
       if (m.dominant_dof == kYc && m.natural_frequency_hz > 0.8 && m.natural_frequency_hz < 1.5)
@@ -168,7 +168,7 @@ TEST(VehicleReproductionTest, SoftPrimaryKinematicModeNearThreeHertz) {
   q.conicity = 0.1;
   q.kpy = q.kpx = 170000 / 12.0;
   q.cpy = q.cpx = 800 / 12.0;
-  const auto modes = OscillatoryModes(AssembleLateral(q, 80 * kMph), {}, {}, 10.0);
+  const auto modes = *OscillatoryModes(AssembleLateral(q, 80 * kMph), {}, {}, 10.0);
   double f_kin = 0.0;
   for (const Mode& m : modes)
     if (m.dominant_dof != kYc && m.dominant_dof != kPsiC && m.dominant_dof != kPhiC) {
