@@ -14,8 +14,16 @@ if [ "${1:-}" = "--tsan" ]; then
     RAILOPT_BUILD_TARGETS="railopt_runner_test railopt_optim_test" \
     bash scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRAILOPT_TSAN=ON \
     -DRAILOPT_BUILD_BENCH=OFF
-  export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1"
+  # libomp itself is not instrumented: Archer asks TSan to ignore its internals.
+  export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 ignore_noninstrumented_modules=1"
   export OMP_TOOL_LIBRARIES=/usr/lib/llvm-14/lib/libarcher.so
+  # The canary: TSan must see a deliberate OpenMP race with these settings.
+  clang++ -fsanitize=thread -fopenmp -g -O1 tests/sanitizer/tsan_canary.cc -o build-tsan/tsan_canary
+  if build-tsan/tsan_canary > /dev/null 2> build-tsan/tsan_canary.log; then
+    echo "tsan: the canary's deliberate race was not reported: TSan is not working"; exit 1
+  fi
+  grep -q "WARNING: ThreadSanitizer: data race" build-tsan/tsan_canary.log
+  echo "tsan: the canary's deliberate race is reported"
   build-tsan/tests/runner/railopt_runner_test --gtest_filter='Recorder*:Resume*:OptimizeStudy*:SweepStudy*:StoppedStudy*'
   build-tsan/tests/optim/railopt_optim_test --gtest_filter='BatchEvaluator*:Stop*:ModelProblem*:Optimizer*'
 elif [ "${1:-}" = "--sanitize" ]; then
