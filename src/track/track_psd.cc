@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -48,6 +49,58 @@ std::vector<std::string> SplitCsv(const std::string& line) {
   std::string cell;
   while (std::getline(ss, cell, ',')) cells.push_back(Trim(cell));
   return cells;
+}
+
+// The columns a track PSD table's header names (-1: absent).
+struct TableColumns {
+  int omega = -1, lambda = -1, alignment = -1, crosslevel = -1;
+  size_t count = 0;
+};
+
+TableColumns ParseHeader(const std::vector<std::string>& cells, const std::string& path,
+                         int line_no) {
+  TableColumns columns;
+  columns.count = cells.size();
+  for (size_t c = 0; c < cells.size(); ++c) {
+    const int ci = static_cast<int>(c);
+    if (cells[c] == "wavenumber_rad_per_ft")
+      columns.omega = ci;
+    else if (cells[c] == "wavelength_ft")
+      columns.lambda = ci;
+    else if (cells[c] == "alignment_in2_per_rad_per_ft")
+      columns.alignment = ci;
+    else if (cells[c] == "crosslevel_in2_per_rad_per_ft")
+      columns.crosslevel = ci;
+  }
+  if ((columns.omega < 0 && columns.lambda < 0) || columns.alignment < 0 ||
+      columns.crosslevel < 0) {
+    throw UserError(SourceLocation{path, line_no}, "track.file",
+                    "header must name wavenumber_rad_per_ft (or wavelength_ft), "
+                    "alignment_in2_per_rad_per_ft and crosslevel_in2_per_rad_per_ft");
+  }
+  return columns;
+}
+
+// One data row in internal units: rad/in, in^2/(rad/in).
+struct TableRow {
+  double omega, alignment, crosslevel;
+};
+
+TabulatedSpatialPsd FromRows(std::vector<TableRow> rows, const std::string& path) {
+  // Wavelength tables run the other way; accept either monotone order.
+  if (rows.front().omega > rows.back().omega) std::reverse(rows.begin(), rows.end());
+  std::vector<double> o, a, c;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (i > 0 && !(rows[i].omega > rows[i - 1].omega)) {
+      throw UserError(
+          SourceLocation{path, 0}, "track.file",
+          "wavenumbers must be strictly monotone (data row " + std::to_string(i + 1) + ")");
+    }
+    o.push_back(rows[i].omega);
+    a.push_back(rows[i].alignment);
+    c.push_back(rows[i].crosslevel);
+  }
+  return TabulatedSpatialPsd(std::move(o), std::move(a), std::move(c));
 }
 
 }  // namespace
@@ -104,79 +157,69 @@ TabulatedSpatialPsd::TabulatedSpatialPsd(std::vector<double> omega, std::vector<
 }
 
 TabulatedSpatialPsd TabulatedSpatialPsd::FromCsv(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw UserError(SourceLocation{path, 0}, "track.file", "cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseCsv(text.str(), path);
+}
+
+TabulatedSpatialPsd TabulatedSpatialPsd::ParseCsv(std::string_view text, const std::string& path) {
+  std::istringstream in{std::string(text)};
   std::string line;
   int line_no = 0;
-  int col_omega = -1, col_lambda = -1, col_al = -1, col_cr = -1;
-  size_t n_cols = 0;
-  std::vector<std::pair<double, std::pair<double, double>>> rows;
-  bool header_seen = false;
+  std::optional<TableColumns> columns;
+  std::vector<TableRow> rows;
   while (std::getline(in, line)) {
     ++line_no;
     std::string t = Trim(line);
     if (t.empty() || t[0] == '#') continue;
     std::vector<std::string> cells = SplitCsv(t);
-    if (!header_seen) {
-      header_seen = true;
-      n_cols = cells.size();
-      for (size_t c = 0; c < cells.size(); ++c) {
-        const int ci = static_cast<int>(c);
-        if (cells[c] == "wavenumber_rad_per_ft")
-          col_omega = ci;
-        else if (cells[c] == "wavelength_ft")
-          col_lambda = ci;
-        else if (cells[c] == "alignment_in2_per_rad_per_ft")
-          col_al = ci;
-        else if (cells[c] == "crosslevel_in2_per_rad_per_ft")
-          col_cr = ci;
-      }
-      if ((col_omega < 0 && col_lambda < 0) || col_al < 0 || col_cr < 0) {
-        throw UserError(SourceLocation{path, line_no}, "track.file",
-                        "header must name wavenumber_rad_per_ft (or wavelength_ft), "
-                        "alignment_in2_per_rad_per_ft and crosslevel_in2_per_rad_per_ft");
-      }
+    if (!columns) {
+      columns = ParseHeader(cells, path, line_no);
       continue;
     }
-    if (cells.size() != n_cols) {
-      throw UserError(
-          SourceLocation{path, line_no}, "track.file",
-          "expected " + std::to_string(n_cols) + " columns, found " + std::to_string(cells.size()));
+    if (cells.size() != columns->count) {
+      throw UserError(SourceLocation{path, line_no}, "track.file",
+                      "expected " + std::to_string(columns->count) + " columns, found " +
+                          std::to_string(cells.size()));
     }
-    auto cell = [&](int c, const char* name) {
+    // A positive finite cell, in internal units. The table takes logarithms,
+    // so a value that converts to zero or infinity (a subnormal wavenumber, a
+    // PSD near the largest double) is out of range, not a table entry.
+    auto cell = [&](int c, const char* name, auto to_internal) {
       const std::string& s = cells[static_cast<size_t>(c)];
       char* end = nullptr;
       double v = std::strtod(s.c_str(), &end);
+      const auto where = [&] {
+        return std::string("column ") + std::to_string(c + 1) + " (" + name + "): ";
+      };
       if (s.empty() || end == nullptr || *end != '\0' || !std::isfinite(v) || v <= 0.0) {
         throw UserError(SourceLocation{path, line_no}, "track.file",
-                        std::string("column ") + std::to_string(c + 1) + " (" + name +
-                            "): expected a positive finite number, found '" + s + "'");
+                        where() + "expected a positive finite number, found '" + s + "'");
       }
-      return v;
+      const double internal = to_internal(v);
+      if (!std::isfinite(internal) || internal <= 0.0) {
+        throw UserError(SourceLocation{path, line_no}, "track.file",
+                        where() + "'" + s + "' is out of range (it converts to " +
+                            std::to_string(internal) + " in rad/in or in^2/(rad/in))");
+      }
+      return internal;
     };
-    double omega_ft = col_omega >= 0 ? cell(col_omega, "wavenumber_rad_per_ft")
-                                     : 2.0 * kPi / cell(col_lambda, "wavelength_ft");
-    double al = cell(col_al, "alignment_in2_per_rad_per_ft");
-    double cr = cell(col_cr, "crosslevel_in2_per_rad_per_ft");
-    rows.push_back({omega_ft / kInPerFt, {al * kInPerFt, cr * kInPerFt}});
+    const auto psd_internal = [](double per_rad_per_ft) { return per_rad_per_ft * kInPerFt; };
+    const double omega =
+        columns->omega >= 0
+            ? cell(columns->omega, "wavenumber_rad_per_ft", [](double v) { return v / kInPerFt; })
+            : cell(columns->lambda, "wavelength_ft",
+                   [](double v) { return 2.0 * kPi / v / kInPerFt; });
+    const double al = cell(columns->alignment, "alignment_in2_per_rad_per_ft", psd_internal);
+    const double cr = cell(columns->crosslevel, "crosslevel_in2_per_rad_per_ft", psd_internal);
+    rows.push_back({omega, al, cr});
   }
   if (rows.size() < 2) {
     throw UserError(SourceLocation{path, line_no}, "track.file", "needs at least 2 data rows");
   }
-  // Wavelength tables run the other way; accept either monotone order.
-  if (rows.front().first > rows.back().first) std::reverse(rows.begin(), rows.end());
-  std::vector<double> o, a, c;
-  for (size_t i = 0; i < rows.size(); ++i) {
-    if (i > 0 && !(rows[i].first > rows[i - 1].first)) {
-      throw UserError(
-          SourceLocation{path, 0}, "track.file",
-          "wavenumbers must be strictly monotone (data row " + std::to_string(i + 1) + ")");
-    }
-    o.push_back(rows[i].first);
-    a.push_back(rows[i].second.first);
-    c.push_back(rows[i].second.second);
-  }
-  return TabulatedSpatialPsd(std::move(o), std::move(a), std::move(c));
+  return FromRows(std::move(rows), path);
 }
 
 double TabulatedSpatialPsd::Interpolate(const std::vector<double>& lx,

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace railopt::track {
@@ -40,12 +41,15 @@ double CrosslevelPsd(const AnalyticTrackParameters& p, double omega_rad_per_in);
 // between points and extrapolated with the slope of the end segments.
 class TabulatedSpatialPsd {
  public:
-  // Reads a CSV with a header line naming the columns and one row per
+  // Parses CSV text with a header line naming the columns and one row per
   // wavenumber: wavenumber column `wavenumber_rad_per_ft` (or
   // `wavelength_ft`), then `alignment_in2_per_rad_per_ft` and
   // `crosslevel_in2_per_rad_per_ft`. Lines starting with '#' are comments.
-  // Throws UserError naming file, line and column for any bad cell, a
-  // non-increasing wavenumber, a non-positive PSD, a missing column or < 2 rows.
+  // `file` labels the errors. Throws UserError (key track.file) naming file,
+  // line and column for any bad cell, a non-increasing wavenumber, a
+  // non-positive PSD, a missing column or < 2 rows.
+  static TabulatedSpatialPsd ParseCsv(std::string_view text, const std::string& file);
+  // Reads the file at `path` and parses it (UserError if it cannot be opened).
   static TabulatedSpatialPsd FromCsv(const std::string& path);
   // Table in internal units (rad/in, in^2/(rad/in)); wavenumbers strictly increasing, PSD > 0.
   TabulatedSpatialPsd(std::vector<double> omega_rad_per_in, std::vector<double> alignment,

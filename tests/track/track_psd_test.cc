@@ -128,5 +128,44 @@ TEST(TrackPsdTest, TabulatedCsvErrorsNameFileLineAndColumn) {
   EXPECT_THROW(TabulatedSpatialPsd::FromCsv(testing::TempDir() + "missing.csv"), UserError);
 }
 
+TEST(TrackPsdTest, TabulatedTextParsesAsTheFileDoesWithItsLabelInErrors) {
+  const std::string text =
+      "wavenumber_rad_per_ft,alignment_in2_per_rad_per_ft,crosslevel_in2_per_rad_per_ft\n"
+      "0.01,100,10\n0.1,1,0.1\n1.0,0.01,0.001\n";
+  const TabulatedSpatialPsd from_text = TabulatedSpatialPsd::ParseCsv(text, "<memory>");
+  const TabulatedSpatialPsd from_file =
+      TabulatedSpatialPsd::FromCsv(WriteTemp("psd_same.csv", text));
+  EXPECT_EQ(from_text.omega(), from_file.omega());
+  EXPECT_EQ(from_text.Alignment(0.05 / 12), from_file.Alignment(0.05 / 12));
+  try {
+    TabulatedSpatialPsd::ParseCsv(text + "2.0,-1,1\n", "<memory>");
+    FAIL() << "expected UserError";
+  } catch (const UserError& e) {
+    EXPECT_EQ(e.where().file, "<memory>");
+    EXPECT_EQ(e.where().line, 5);
+    EXPECT_EQ(e.key(), "track.file");
+  }
+}
+
+TEST(TrackPsdTest, TabulatedValuesOutOfRangeInInternalUnitsAreUserErrors) {
+  const std::string header =
+      "wavenumber_rad_per_ft,alignment_in2_per_rad_per_ft,crosslevel_in2_per_rad_per_ft\n";
+  // A subnormal wavenumber divides to 0 rad/in; 1e308 in^2/(rad/ft) is inf
+  // per rad/in; a subnormal wavelength gives an infinite wavenumber.
+  const std::string cases[] = {header + "5e-324,1,1\n1,1,1\n", header + "1,1,1e308\n2,1,1\n",
+                               "wavelength_ft,alignment_in2_per_rad_per_ft,"
+                               "crosslevel_in2_per_rad_per_ft\n1,1,1\n1e-310,1,1\n"};
+  for (const std::string& text : cases) {
+    try {
+      TabulatedSpatialPsd::ParseCsv(text, "t.csv");
+      FAIL() << "expected UserError for " << text;
+    } catch (const UserError& e) {
+      EXPECT_EQ(e.where().file, "t.csv");
+      EXPECT_GT(e.where().line, 1) << e.what();
+      EXPECT_NE(std::string(e.what()).find("out of range"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace railopt::track
