@@ -2,8 +2,9 @@
 
 #include <array>
 #include <cctype>
+#include <charconv>
 #include <cmath>
-#include <cstdlib>
+#include <system_error>
 
 #include "core/error.h"
 
@@ -85,6 +86,18 @@ Dimension Add(Dimension a, Dimension b) {
   return {a.length + b.length, a.force + b.force, a.time + b.time, a.temperature + b.temperature};
 }
 
+// Exponents are bounded so that a unit's dimension stays a small int: a
+// written exponent to +-kMaxExponent, each accumulated one to +-kMaxDimension
+// (no physical unit comes near either).
+constexpr int kMaxExponent = 99;
+constexpr int kMaxDimension = 999;
+bool InRange(Dimension d) {
+  for (int power : {d.length, d.force, d.time, d.temperature}) {
+    if (power > kMaxDimension || power < -kMaxDimension) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::string Dimension::ToString() const {
@@ -129,11 +142,21 @@ std::optional<Unit> Parse(std::string_view expression, std::string* error) {
       size_t digits = i;
       if (i < n && expression[i] == '-') ++i;
       while (i < n && std::isdigit(static_cast<unsigned char>(expression[i]))) ++i;
-      if (digits == i) {
+      const std::string_view digits_text = expression.substr(digits, i - digits);
+      const auto parsed =
+          std::from_chars(digits_text.data(), digits_text.data() + digits_text.size(), power);
+      if (digits == i || parsed.ec != std::errc() ||
+          parsed.ptr != digits_text.data() + digits_text.size()) {
         if (error) *error = "bad exponent in unit '" + std::string(expression) + "'";
         return std::nullopt;
       }
-      power = std::atoi(std::string(expression.substr(digits, i - digits)).c_str());
+      if (power > kMaxExponent || power < -kMaxExponent) {
+        if (error) {
+          *error = "exponent out of range (at most " + std::to_string(kMaxExponent) +
+                   " either way) in unit '" + std::string(expression) + "'";
+        }
+        return std::nullopt;
+      }
     }
     const Atom* atom = nullptr;
     for (const Atom& candidate : kAtoms) {
@@ -148,6 +171,10 @@ std::optional<Unit> Parse(std::string_view expression, std::string* error) {
     const int signed_power = denominator ? -power : power;
     result.factor *= std::pow(atom->factor, signed_power);
     result.dimension = Add(result.dimension, Scaled(atom->dimension, signed_power));
+    if (!InRange(result.dimension)) {
+      if (error) *error = "exponents out of range in unit '" + std::string(expression) + "'";
+      return std::nullopt;
+    }
     skip_spaces();
     if (i == n) break;
     const char separator = expression[i++];

@@ -38,6 +38,22 @@ TEST(Units, UnknownUnitIsAnError) {
   EXPECT_FALSE(Parse("psig", &error).has_value()) << "gauge pressure is deliberately refused";
 }
 
+TEST(Units, ExponentsOutOfRangeAreErrorsNotOverflows) {
+  std::string error;
+  ASSERT_TRUE(Parse("in^99", &error).has_value()) << error;
+  EXPECT_EQ(Parse("in^99", &error)->dimension.length, 99);
+  EXPECT_FALSE(Parse("in^100", &error).has_value());
+  EXPECT_NE(error.find("exponent out of range"), std::string::npos) << error;
+  // Once read with atoi (undefined beyond int) and summed into an int.
+  EXPECT_FALSE(Parse("s^20005544646", &error).has_value());
+  EXPECT_FALSE(Parse("in^-", &error).has_value());
+  EXPECT_NE(error.find("bad exponent"), std::string::npos) << error;
+  std::string many = "in^99";
+  for (int i = 0; i < 10; ++i) many += "-in^99";
+  EXPECT_FALSE(Parse(many, &error).has_value());
+  EXPECT_NE(error.find("exponents out of range"), std::string::npos) << error;
+}
+
 TEST(Units, DimensionlessForms) {
   std::string error;
   ASSERT_TRUE(Parse("", &error).has_value());
