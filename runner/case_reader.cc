@@ -47,26 +47,72 @@ std::int64_t CaseReader::Count() const {
   return s.Next() ? sqlite3_column_int64(s.stmt, 0) : 0;
 }
 
+namespace {
+
+[[noreturn]] void BadCondition(const std::string& where, const std::string& message) {
+  throw UserError(SourceLocation{"<command line --where>", 0}, "where",
+                  "invalid condition '" + where + "': " + message);
+}
+
+// Whether `text` holds no statement (blanks and comments only).
+bool OnlyComments(sqlite3* db, const char* text) {
+  sqlite3_stmt* stmt = nullptr;
+  const int rc = sqlite3_prepare_v2(db, text, -1, &stmt, nullptr);
+  const bool empty = rc == SQLITE_OK && stmt == nullptr;
+  sqlite3_finalize(stmt);
+  return empty;
+}
+
+// Checks that `where` is one condition over the view on its own: a text that
+// closes the query's parenthesis and goes on ("0) UNION SELECT ...") would
+// read rows that are not cases, and SQLite compiles only the first of several
+// statements and ignores the rest.
+void CheckCondition(sqlite3* db, const std::string& where) {
+  // SQLite stops reading at a NUL: the rest would be ignored unseen.
+  if (where.find('\0') != std::string::npos) BadCondition(where, "a NUL character");
+  const std::string sql = "SELECT id FROM case_values WHERE " + where;
+  sqlite3_stmt* stmt = nullptr;
+  const char* tail = nullptr;
+  const int rc = sqlite3_prepare_v2(db, sql.c_str(), static_cast<int>(sql.size()), &stmt, &tail);
+  const std::string message = rc == SQLITE_OK ? "" : sqlite3_errmsg(db);
+  const bool compiled = rc == SQLITE_OK && stmt != nullptr;
+  sqlite3_finalize(stmt);
+  if (rc != SQLITE_OK) BadCondition(where, message);
+  if (!compiled || !OnlyComments(db, tail)) BadCondition(where, "not a single condition");
+}
+
+}  // namespace
+
 std::vector<RecordedCase> CaseReader::Cases(const std::string& where) const {
   std::string sql = std::string("SELECT ") + kCaseColumns + " FROM cases";
   if (!where.empty()) {
+    CheckCondition(db_, where);
     // The view has one column per input and metric name, so a condition reads
-    // naturally (`rms_front_accel_g < 0.05`).
-    sql += " WHERE id IN (SELECT id FROM case_values WHERE " + where + ")";
+    // naturally (`rms_front_accel_g < 0.05`). The newline ends a trailing
+    // `--` comment of the condition before the parenthesis.
+    sql += " WHERE id IN (SELECT id FROM case_values WHERE " + where + "\n)";
   }
   sql += " ORDER BY id";
   sqlite3_stmt* stmt = nullptr;
   if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &stmt, nullptr) != SQLITE_OK) {
     const std::string message = sqlite3_errmsg(db_);
     sqlite3_finalize(stmt);
-    throw UserError(SourceLocation{"<command line --where>", 0}, "where",
-                    "invalid condition '" + where + "': " + message);
+    BadCondition(where, message);
   }
   sqlite3_finalize(stmt);
   const NameSets sets = LoadNameSets(db_, path_);
   Statement s(db_, path_, sql);
   std::vector<RecordedCase> cases;
-  while (s.Next()) cases.push_back(CaseFromRow(s, sets));
+  if (where.empty()) {
+    while (s.Next()) cases.push_back(CaseFromRow(s, sets));
+    return cases;
+  }
+  // An error while SQLite evaluates the condition (an integer overflow in
+  // abs(), malformed JSON given to a JSON function) is the condition's; it
+  // must not read as fewer cases, nor as a damaged file.
+  int rc = SQLITE_ROW;
+  while ((rc = sqlite3_step(s.stmt)) == SQLITE_ROW) cases.push_back(CaseFromRow(s, sets));
+  if (rc != SQLITE_DONE) BadCondition(where, sqlite3_errmsg(db_));
   return cases;
 }
 

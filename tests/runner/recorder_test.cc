@@ -67,6 +67,30 @@ TEST(Recorder, RecordsAndReadsBackEveryFieldInOrder) {
   EXPECT_EQ(filtered.size(), 14u);  // i = 81..94
 }
 
+TEST(Recorder, AWhereConditionStaysACondition) {
+  TempDir dir;
+  {
+    auto recorder = CaseRecorder::Create(dir.path(), Meta(), false);
+    for (int i = 0; i < 10; ++i) recorder->Record(Case(i / 10.0, i * 0.5));
+  }
+  const auto reader = CaseReader::Open(dir.path());
+  EXPECT_EQ(reader->Cases("rms_x_in > 3 -- the large ones").size(), 3u);
+  // Closing the query's parenthesis read rows that are not cases (and failed
+  // on their JSON); a second statement was ignored.
+  EXPECT_THROW(reader->Cases("0) UNION SELECT 1,'x',1,'[1]','ok','',1,'[1]',0,'','','',0,0 --"),
+               UserError);
+  EXPECT_THROW(reader->Cases("1); SELECT 1"), UserError);
+  EXPECT_THROW(reader->Cases(std::string("1\0 garbage", 10)), UserError);
+  // An error while the condition is evaluated is an error, not "no cases".
+  try {
+    reader->Cases("abs(-9223372036854775807 - 1) > 0");
+    FAIL() << "expected UserError";
+  } catch (const UserError& e) {
+    EXPECT_EQ(e.key(), "where");
+    EXPECT_NE(std::string(e.what()).find("overflow"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Recorder, ASecondRunIntoTheSameFolderRefusesUnlessOverwrite) {
   TempDir dir;
   { CaseRecorder::Create(dir.path(), Meta(), false)->Record(Case(0.1, 1.0)); }
