@@ -36,6 +36,30 @@ struct SweepSummary {
   }
 };
 
+// The most points a sweep may have. The points are built when the study is
+// parsed, so a mistyped levels or samples (5555555555 for 5) must be refused
+// there, not exhaust the memory; a million evaluations is far beyond any
+// study this engine runs.
+constexpr std::int64_t kMaxSweepPoints = 1'000'000;
+
+// Refuses a grid of more than kMaxSweepPoints points, at the variable whose
+// levels take it there.
+void CheckGridSize(const DesignStudy& study) {
+  RAILOPT_CHECK(study.levels.size() == study.space.size(), "a grid level count per variable");
+  std::int64_t points = 1;
+  for (size_t i = 0; i < study.levels.size(); ++i) {
+    const auto levels = static_cast<std::int64_t>(study.levels[i]);
+    if (levels > kMaxSweepPoints / points) {
+      const optim::Variable& variable = study.space.variables()[i];
+      throw UserError(variable.where, "variables.levels",
+                      "the grid has more than " + std::to_string(kMaxSweepPoints) +
+                          " points from here on (" + variable.key + ": " + std::to_string(levels) +
+                          " levels)");
+    }
+    points *= levels;
+  }
+}
+
 void ParseSampling(const std::string& path, const toml::table& root, SweepSpec* spec) {
   std::int64_t samples = 100;
   std::int64_t seed = 1;
@@ -44,10 +68,14 @@ void ParseSampling(const std::string& path, const toml::table& root, SweepSpec* 
     spec->method = GetString(path, *s, "method", "sweep.", false, spec->method);
     samples = GetInteger(path, *s, "samples", "sweep.", false, samples);
     seed = GetInteger(path, *s, "seed", "sweep.", false, seed);
-    if (samples < 1) throw UserError(Where(path, *s), "sweep.samples", "samples must be >= 1");
+    if (samples < 1 || samples > kMaxSweepPoints) {
+      throw UserError(Where(path, *s), "sweep.samples",
+                      "samples must be in [1, " + std::to_string(kMaxSweepPoints) + "]");
+    }
   }
   spec->seed = static_cast<std::uint64_t>(seed);
   if (spec->method == "grid") {
+    CheckGridSize(spec->study);
     spec->points = optim::Grid(spec->study.levels);
   } else if (spec->method == "lhs") {
     spec->points =

@@ -9,6 +9,7 @@
 
 #include "runner/output.h"
 #include "runner/recorder.h"
+#include "runner/study_kind.h"
 #include "test_files.h"
 
 namespace railopt::runner {
@@ -65,6 +66,49 @@ TEST(OptimizeStudy, UnknownAlgorithmAndUnknownMetricAreUserErrors) {
   text = kOptimizeStudy;
   text.replace(text.find("metric = \"damping_ratio\""), 24, "metric = \"damping_rati\"");
   EXPECT_THROW(RunStudy(dir.Write("b.toml", text), {}), UserError);
+}
+
+TEST(SweepStudy, TooManyPointsAreRefusedWhenParsed) {
+  TempDir dir;
+  const std::string grid = R"([study]
+kind = "sweep"
+model = "osc.toml"
+[[variables]]
+key = "oscillator.damping"
+lower = 10.0
+upper = 400.0
+levels = 1000
+[[variables]]
+key = "oscillator.stiffness"
+lower = 1000.0
+upper = 4000.0
+levels = 2000000000
+)";
+  try {
+    ParseStudy(ReadStudySource(WriteOscillatorStudy(dir, "grid.toml", grid)), {});
+    FAIL() << "expected UserError";
+  } catch (const UserError& e) {
+    EXPECT_EQ(e.key(), "variables.levels");
+    EXPECT_EQ(e.where().line, 10) << e.what();
+    EXPECT_NE(std::string(e.what()).find("oscillator.stiffness"), std::string::npos) << e.what();
+  }
+  const std::string lhs = R"([study]
+kind = "sweep"
+model = "osc.toml"
+[[variables]]
+key = "oscillator.damping"
+lower = 10.0
+upper = 400.0
+[sweep]
+method = "lhs"
+samples = 9000000000000
+)";
+  try {
+    ParseStudy(ReadStudySource(dir.Write("lhs.toml", lhs)), {});
+    FAIL() << "expected UserError";
+  } catch (const UserError& e) {
+    EXPECT_EQ(e.key(), "sweep.samples");
+  }
 }
 
 TEST(SweepStudy, GridAndLatinHypercubeReportEveryCase) {
