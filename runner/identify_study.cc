@@ -526,9 +526,18 @@ nlohmann::json StartsJson(const MultiStartResult& result,
   return list;
 }
 
-}  // namespace
+// A checked identify study: everything the fit needs, read before it starts.
+struct IdentifySetup {
+  std::string name, title;
+  std::unique_ptr<Model> model;  // offers spectra
+  identify::IdentifyOptions fit_options;
+  std::vector<PlannedRun> planned;  // keeps the runs' schemas alive
+  std::vector<identify::FitRun> runs;
+  std::vector<identify::FitParameter> parameters;
+  MultiStart multi;
+};
 
-StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
+IdentifySetup SetUpIdentify(const std::string& path, const RunOptions& options) {
   const toml::table root = ParseTomlFile(path);
   RejectVerify(path, root, "identify");
   CheckKeys(path, root, "", {"study", "data", "parameters", "fit", "welch"});
@@ -537,7 +546,8 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
   CheckKeys(path, *study, "study.", {"kind", "model", "name", "description", "set"});
   const ModelStudy model_study =
       LoadModelStudy(RelativeTo(path, GetString(path, *study, "model", "study.", true)));
-  const std::unique_ptr<Model> model = SpectralModelOf(path, *study, model_study);
+  IdentifySetup setup;
+  setup.model = SpectralModelOf(path, *study, model_study);
   std::vector<Assignment> common;
   if (const toml::node* set = study->get("set"))
     common = InlineAssignments(path, *set, "study.set");
@@ -549,36 +559,46 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
              "relative_step", "bin_correlation", "channel_correlation", "confidence_level",
              "correlation_warning", "condition_warning", "starts", "seed"});
   const Band band = ParseBand(path, *fit);
-  const identify::IdentifyOptions fit_options = ParseFitOptions(path, *fit, options);
+  setup.fit_options = ParseFitOptions(path, *fit, options);
 
   const signal::WelchOptions welch = ParseWelchSection(path, root["welch"].as_table());
-  const DataContext data{path, model_study, *model, common, band, options, welch};
-  const std::vector<PlannedRun> planned = ReadRuns(data, root);
-  // The runs' ParameterSets point to their own resolved model's schema, which
-  // `planned` keeps alive until the fit is over.
-  std::vector<identify::FitRun> runs;
-  for (const auto& p : planned) runs.push_back(p.run);
-  const std::vector<identify::FitParameter> parameters =
-      ReadParameters(path, root, runs.front().base);
+  const DataContext data{path, model_study, *setup.model, common, band, options, welch};
+  setup.planned = ReadRuns(data, root);
+  for (const auto& p : setup.planned) setup.runs.push_back(p.run);
+  setup.parameters = ReadParameters(path, root, setup.runs.front().base);
+  setup.multi = ParseMultiStart(path, *fit);
+  setup.name =
+      GetString(path, *study, "name", "study.", false, std::filesystem::path(path).stem().string());
+  setup.title = GetString(path, *study, "description", "study.", false);
+  return setup;
+}
 
-  const MultiStart multi = ParseMultiStart(path, *fit);
+}  // namespace
+
+void CheckIdentifyStudy(const std::string& path, const RunOptions& options) {
+  (void)SetUpIdentify(path, options);
+}
+
+StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
+  const IdentifySetup setup = SetUpIdentify(path, options);
+  const SpectralModel& spectral = *setup.model->spectral();
   std::optional<MultiStartResult> starts;
-  if (multi.count > 1) {
-    starts = IdentifyMultiStart(*model->spectral(), runs, parameters, fit_options, multi.count,
-                                multi.seed);
+  if (setup.multi.count > 1) {
+    starts = IdentifyMultiStart(spectral, setup.runs, setup.parameters, setup.fit_options,
+                                setup.multi.count, setup.multi.seed);
   }
   const identify::IdentifySummary summary =
-      starts ? starts->best : identify::Identify(*model->spectral(), runs, parameters, fit_options);
+      starts ? starts->best
+             : identify::Identify(spectral, setup.runs, setup.parameters, setup.fit_options);
   if (options.show_progress) std::fprintf(stderr, "%s\n", summary.FullReport().c_str());
 
   StudyResult result;
   result.path = path;
-  result.name =
-      GetString(path, *study, "name", "study.", false, std::filesystem::path(path).stem().string());
-  result.title = GetString(path, *study, "description", "study.", false);
-  result.cases.push_back(FitCase(summary, std::string(model->name())));
-  result.summary = FitSummary(summary, runs, fit_options);
-  if (starts) result.summary["starts"] = StartsJson(*starts, parameters);
+  result.name = setup.name;
+  result.title = setup.title;
+  result.cases.push_back(FitCase(summary, std::string(setup.model->name())));
+  result.summary = FitSummary(summary, setup.runs, setup.fit_options);
+  if (starts) result.summary["starts"] = StartsJson(*starts, setup.parameters);
   result.goal_met = summary.converged;
   return result;
 }

@@ -42,4 +42,9 @@ namespace railopt::runner {
 // bad data, before the fit starts.
 StudyResult RunIdentify(const std::string& path, const RunOptions& options);
 
+// All of RunIdentify's checks of the study file and its data, without the fit
+// (the identify kind's Parse defers them to Run; the study-file fuzz target
+// calls this to read the whole file without running anything).
+void CheckIdentifyStudy(const std::string& path, const RunOptions& options);
+
 }  // namespace railopt::runner
