@@ -19,6 +19,7 @@ option(RAILOPT_TSAN "Build with ThreadSanitizer (Clang; the recorder and batch t
 option(RAILOPT_WERROR "Treat warnings as errors" ON)
 option(RAILOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RAILOPT_BUILD_BENCH "Build the Google Benchmark target" ON)
+option(RAILOPT_FUZZ "Build the libFuzzer targets (Clang only; docs/fuzzing.md)" OFF)
 
 include(cmake/RailoptOptions.cmake)
 
@@ -43,6 +44,9 @@ if(RAILOPT_BUILD_TESTS)
   include(GoogleTest)
   add_subdirectory(tests)
 endif()
+# The libFuzzer targets (RAILOPT_FUZZ) and, with the tests, their replay
+# tests (after enable_testing, so that ctest sees them).
+add_subdirectory(fuzz)
 if(RAILOPT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

@@ -33,6 +33,21 @@ if(RAILOPT_TSAN)
   target_compile_options(railopt_options INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
   target_link_options(railopt_options INTERFACE -fsanitize=thread)
 endif()
+if(RAILOPT_FUZZ)
+  # libFuzzer ships with Clang only (Debian: libclang-rt-14-dev).
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RAILOPT_FUZZ needs Clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  if(RAILOPT_SANITIZE OR RAILOPT_TSAN)
+    message(FATAL_ERROR "RAILOPT_FUZZ has its own sanitizers: turn RAILOPT_SANITIZE and RAILOPT_TSAN off")
+  endif()
+  # Every railopt library gets the fuzzer's coverage instrumentation and the
+  # sanitizers; the fuzz targets alone link libFuzzer (-fsanitize=fuzzer).
+  target_compile_options(railopt_options INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  target_link_options(railopt_options INTERFACE -fsanitize=address,undefined)
+endif()
 
 # railopt_core_library(NAME SOURCES ... DEPS ...)
 # A core-physics library under src/: its include root is src/ only, so it cannot
