@@ -7,7 +7,7 @@ add_test(NAME layering COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PR
 set_tests_properties(layering PROPERTIES LABELS "unit")
 if(TARGET railopt_pneumatic)
   add_test(NAME resume_after_sigkill
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_kill_test.sh $<TARGET_FILE:railopt> ${PROJECT_SOURCE_DIR})
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults/resume_kill_test.sh $<TARGET_FILE:railopt> ${PROJECT_SOURCE_DIR})
   set_tests_properties(resume_after_sigkill PROPERTIES LABELS "slow" TIMEOUT 300)
   # Faults injected into studies: a full disk, a damaged database, inputs changed
   # before resume, hanging evaluations; and 20 SIGKILLs of one Pareto study.

@@ -32,41 +32,17 @@ expect_refusal() {
   echo "ok: $label refused (exit 2): ${message#railopt: error: }"
 }
 
-compare() {  # compare REFERENCE.json RESUMED.json DB
-  python3 - "$@" <<'PY'
-import json, sqlite3, sys
-ref, res = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
-a, b = ref["cases"], res["cases"]
-assert len(a) == len(b), (len(a), len(b))
-for x, y in zip(a, b):
-    assert x["inputs"] == y["inputs"] and x["metrics"] == y["metrics"], x["name"]
-db = sqlite3.connect(sys.argv[3])
-total, distinct = db.execute("select count(*), count(distinct point) from cases").fetchone()
-assert total == distinct == len(a), (total, distinct, len(a))
-print(f"ok: {len(a)} cases identical to the uninterrupted run's, each recorded once")
-PY
-}
+# shellcheck source=tests/faults/common.sh
+source "$(dirname "$0")/common.sh"
 
 cp "$source_dir/studies/airmass.toml" "$work/model.toml"
-cat > "$work/sweep.toml" <<TOML
-[study]
-kind = "sweep"
-model = "model.toml"
-set = { "sim.integrator" = "dysys-rk4", "sim.dt" = 0.001 }
-[[variables]]
-key = "actuator.kf"
-lower = 0.00005
-upper = 0.003
-scale = "log"
-[[variables]]
-key = "valve.max_area"
-lower = 0.05
-upper = 0.3
+{ airmass_study sweep model.toml; cat <<TOML
 [sweep]
 method = "lhs"
 samples = 4000
 seed = 5
 TOML
+} > "$work/sweep.toml"
 "$railopt" run "$work/sweep.toml" --out "$work/reference" --json --quiet > "$work/reference.json"
 
 # 1. Disk full. The limit (bash's ulimit -f: 512-byte blocks here, 1.5 MiB)
@@ -92,7 +68,7 @@ recorded=$(python3 -c "import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).ex
 [ ! -e "$work/full/sweep.json.tmp" ] || fail "disk full: a partial output file was left behind"
 "$railopt" resume "$work/full" --json --quiet > "$work/full-resumed.json" 2>/dev/null
 echo "disk full: $recorded cases recorded before the limit; resumed:"
-compare "$work/reference.json" "$work/full-resumed.json" "$work/full/cases.sqlite"
+compare_resumed "$work/reference.json" "$work/full-resumed.json" "$work/full/cases.sqlite"
 
 # 2. A damaged database: resume refuses; the folder is left as it was.
 damaged() {  # damaged NAME: a copy of the reference folder
@@ -161,8 +137,9 @@ sed -i 's/^0.001,/0.001000001,/' "$work/track.csv"  # the first wavenumber, nudg
 grep -q "^0.001000001," "$work/track.csv" || fail "track.csv was not changed"
 expect_refusal "changed data file" "track.file file changed" "$railopt" resume "$work/vehicle" --quiet
 
-# 4. Hanging evaluations. sim.duration spans 1-1000 s: its upper level costs
-# 1000x the lower; the 0.1 s limit sits 50x above the short evaluations.
+# 4. Hanging evaluations. sim.duration spans 1-20 000 s: its upper level costs
+# 20 000x the lower (2x10^7 steps, 2-6 s on this host); the 0.1 s limit sits
+# 300x above the short evaluations and 20x below the long ones.
 cat > "$work/hang.toml" <<TOML
 [study]
 kind = "sweep"
@@ -172,7 +149,7 @@ evaluation_timeout_s = 0.1
 [[variables]]
 key = "sim.duration"
 lower = 1.0
-upper = 1000.0
+upper = 20000.0
 levels = 2
 [[variables]]
 key = "actuator.kf"
@@ -194,10 +171,10 @@ assert all(c["status"] == "ok" for c in short), short
 print("ok: 3 hanging evaluations recorded as failed 'timeout'; the 3 others evaluated")
 PY
 # --max-time inside long evaluations (no per-evaluation limit): 6 evaluations
-# of 4000-5000 s take several seconds; the study stops at its 0.5 s budget, the
+# of 40 000-50 000 s take 3-15 s each; the study stops at its 0.5 s budget, the
 # evaluations it interrupted not recorded (resume computes them).
-sed -e '/evaluation_timeout_s/d' -e 's/^lower = 1.0$/lower = 4000.0/' \
-    -e 's/^upper = 1000.0$/upper = 5000.0/' "$work/hang.toml" > "$work/budget.toml"
+sed -e '/evaluation_timeout_s/d' -e 's/^lower = 1.0$/lower = 40000.0/' \
+    -e 's/^upper = 20000.0$/upper = 50000.0/' "$work/hang.toml" > "$work/budget.toml"
 start=$(date +%s.%N)
 set +e
 "$railopt" run "$work/budget.toml" --out "$work/budget" --json --quiet --max-time 0.5 \
