@@ -3,7 +3,7 @@
 namespace railopt::core {
 namespace internal {
 
-thread_local DeadlineState t_deadline;
+constinit thread_local DeadlineState t_deadline;
 
 void ThrowEvaluationTimeout() { throw EvaluationTimeout(); }
 

@@ -30,9 +30,12 @@ namespace internal {
 struct DeadlineState {
   bool armed = false;
   int countdown = 0;
-  SteadyTime at;
+  SteadyTime at{};
 };
-extern thread_local DeadlineState t_deadline;
+// constinit: initialized at compile time, so every translation unit reads the
+// variable directly; a dynamically initialized extern thread_local is reached
+// through a TLS wrapper call instead (slower, and UBSan misreads it as null).
+extern constinit thread_local DeadlineState t_deadline;
 [[noreturn]] void ThrowEvaluationTimeout();
 void CheckDeadlineClock();
 }  // namespace internal
@@ -43,8 +46,10 @@ inline constexpr int kDeadlineCheckStride = 64;
 
 // Throws EvaluationTimeout when this thread's armed deadline has passed.
 inline void CheckDeadline() {
-  internal::DeadlineState& d = internal::t_deadline;
-  if (d.armed && --d.countdown <= 0) internal::CheckDeadlineClock();
+  // The variable itself, not a reference to it: GCC's UBSan null check on a
+  // reference to a thread_local misfires inside some inlined loops.
+  if (internal::t_deadline.armed && --internal::t_deadline.countdown <= 0)
+    internal::CheckDeadlineClock();
 }
 
 // Arms this thread's deadline for its lifetime (restoring the previous one
