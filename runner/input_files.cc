@@ -71,11 +71,19 @@ void CheckInputFilesUnchanged(const std::string& recorded_json, const std::vecto
   std::set<std::string> still_read;
   for (const InputFile& f : now) still_read.insert(f.path);
   for (const auto& entry : recorded) {
-    const std::string role = entry.value("role", ""), path = entry.value("path", "");
+    if (!entry.is_object() || !entry.contains("path") || !entry["path"].is_string()) {
+      throw UserError(SourceLocation{directory, 0}, "",
+                      "the recorded list of input files is damaged; resume cannot check them");
+    }
+    const std::string path = entry["path"].get<std::string>();
+    const std::string role = entry.contains("role") && entry["role"].is_string()
+                                 ? entry["role"].get<std::string>()
+                                 : "input";
     const auto match =
         std::find_if(now.begin(), now.end(), [&](const InputFile& f) { return f.path == path; });
     if (match == now.end()) refuse(role, path, fs::exists(path) ? "is no longer read" : "vanished");
-    if (match->hash != entry.value("hash", "")) refuse(role, path, "changed");
+    const auto hash = entry.find("hash");
+    if (hash == entry.end() || *hash != match->hash) refuse(role, path, "changed");
     still_read.erase(path);
   }
   if (!still_read.empty()) {
