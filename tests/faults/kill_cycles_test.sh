@@ -14,11 +14,11 @@ trap 'rm -rf "$work"' EXIT
 kills=${RAILOPT_KILL_CYCLES:-20}
 
 # The single-mass pneumatic Pareto study of studies/pareto-pneumatic-flow.toml,
-# with a budget of 16 000 evaluations (about 20 s) so that 20 kills fit in it.
+# with a budget of 60 000 evaluations (about 20 s on a quiet host) so that 20 kills fit in it.
 sed -e "s|^model = .*|model = \"$source_dir/studies/airmass.toml\"|" \
-    -e "s|^max_evaluations = .*|max_evaluations = 16000|" \
+    -e "s|^max_evaluations = .*|max_evaluations = 60000|" \
     "$source_dir/studies/pareto-pneumatic-flow.toml" > "$work/pareto.toml"
-grep -q "max_evaluations = 16000" "$work/pareto.toml"
+grep -q "max_evaluations = 60000" "$work/pareto.toml"
 
 count() {  # count DB: recorded evaluations (0 before the database exists)
   [ -s "$1" ] || { echo 0; return; }
