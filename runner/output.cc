@@ -1,5 +1,6 @@
 #include "runner/output.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -381,49 +382,66 @@ void WriteOutputs(const StudyResult& result, const std::string& directory,
   }
 }
 
-std::string CasesTable(const std::vector<RecordedCase>& cases, bool csv) {
-  std::vector<std::string> inputs, metrics;
+namespace {
+
+// Column names: the inputs then the metrics, in order of first appearance.
+void CaseColumns(const std::vector<RecordedCase>& cases, std::vector<std::string>* inputs,
+                 std::vector<std::string>* metrics) {
   for (const auto& c : cases) {
     for (const auto& [key, value] : c.inputs) {
-      if (std::find(inputs.begin(), inputs.end(), key) == inputs.end()) inputs.push_back(key);
+      if (std::find(inputs->begin(), inputs->end(), key) == inputs->end()) inputs->push_back(key);
     }
     for (const auto& [key, value] : c.metrics.items()) {
-      if (std::find(metrics.begin(), metrics.end(), key) == metrics.end()) metrics.push_back(key);
+      if (std::find(metrics->begin(), metrics->end(), key) == metrics->end())
+        metrics->push_back(key);
     }
   }
+}
+
+// One case's cells. CSV (machine-read): every number in its shortest exact
+// form, so that it reads back bit for bit; text as it is (CsvField quotes it).
+// The table (human-read): 8 significant digits.
+std::vector<std::string> CaseCells(const RecordedCase& c, const std::vector<std::string>& inputs,
+                                   const std::vector<std::string>& metrics, bool csv) {
+  auto number = [csv](double v) { return csv ? ExactNumber(v) : Format(v, 8); };
+  std::vector<std::string> row = {std::to_string(c.id), ToString(c.status)};
+  for (const auto& key : inputs) {
+    std::string cell;
+    for (const auto& [k, v] : c.inputs) {
+      if (k == key) cell = number(v);
+    }
+    row.push_back(cell);
+  }
+  for (const auto& key : metrics) {
+    const double* v = c.metrics.Find(key);
+    row.push_back(v ? number(*v) : "");
+  }
+  std::string reason = c.reason;
+  if (!csv) std::replace(reason.begin(), reason.end(), '\n', ' ');  // one line per case
+  row.push_back(reason);
+  return row;
+}
+
+}  // namespace
+
+std::string CasesTable(const std::vector<RecordedCase>& cases, bool csv) {
+  std::vector<std::string> inputs, metrics;
+  CaseColumns(cases, &inputs, &metrics);
   std::vector<std::string> header = {"id", "status"};
   header.insert(header.end(), inputs.begin(), inputs.end());
   header.insert(header.end(), metrics.begin(), metrics.end());
   header.push_back("reason");
   std::vector<std::vector<std::string>> rows;
-  for (const auto& c : cases) {
-    std::vector<std::string> row = {std::to_string(c.id), ToString(c.status)};
-    for (const auto& key : inputs) {
-      std::string cell;
-      for (const auto& [k, v] : c.inputs) {
-        if (k == key) cell = Format(v, 8);
-      }
-      row.push_back(cell);
-    }
-    for (const auto& key : metrics) {
-      const double* v = c.metrics.Find(key);
-      row.push_back(v ? Format(*v, 8) : "");
-    }
-    std::string reason = c.reason;
-    for (char& ch : reason) {
-      if (ch == ',' || ch == '\n') ch = ';';
-    }
-    row.push_back(reason);
-    rows.push_back(std::move(row));
-  }
+  for (const auto& c : cases) rows.push_back(CaseCells(c, inputs, metrics, csv));
   std::ostringstream out;
   if (csv) {
-    for (size_t i = 0; i < header.size(); ++i) out << (i ? "," : "") << header[i];
-    out << "\n";
-    for (const auto& row : rows) {
-      for (size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << row[i];
+    // RFC 4180: comma-separated, CRLF-free text quoted when it must be.
+    auto line = [&](const std::vector<std::string>& cells) {
+      for (size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << CsvField(cells[i]);
       out << "\n";
-    }
+    };
+    line(header);
+    for (const auto& row : rows) line(row);
     return out.str();
   }
   std::vector<size_t> width(header.size());

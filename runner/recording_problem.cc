@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "optim/pareto.h"
+
 namespace railopt::runner {
 namespace {
 
@@ -18,9 +20,15 @@ double ElapsedS(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
-// Lowers the monitor's best feasible objective (single-objective studies).
+// Lowers the monitor's best feasible objective (single-objective studies), or
+// adds a feasible point to the progress front (multi-objective ones).
 void UpdateBest(StudyMonitor* monitor, const optim::FitnessResult& f, size_t objectives) {
-  if (objectives != 1 || !f.Feasible(1e-6)) return;
+  if (!f.Feasible(1e-6)) return;
+  if (objectives > 1 && !monitor->progress_front.reference.empty()) {
+    monitor->progress_front.Add(f.objectives);
+    return;
+  }
+  if (objectives != 1) return;
   double best = monitor->best_objective.load();
   while (f.objective < best && !monitor->best_objective.compare_exchange_weak(best, f.objective)) {
   }
@@ -80,12 +88,44 @@ void StudyMonitor::MaybeReport() {
     std::snprintf(text, sizeof text, "%.0f s", remaining);
     eta = text;
   }
-  char best[48] = "n/a";
-  if (best_objective.load() < 1e299)
-    std::snprintf(best, sizeof best, "%.6g", best_objective.load());
-  std::fprintf(
-      stderr, "[railopt] %ld/%ld evaluations (%ld replayed, %ld failed), %.0f/s, best %s, ETA %s\n",
-      done, expected_total, replayed.load(), failed.load(), rate, best, eta.c_str());
+  char best[64] = "best n/a";
+  if (!progress_front.reference.empty()) {
+    std::snprintf(best, sizeof best, "hypervolume %.6g", progress_front.Hypervolume());
+  } else if (best_objective.load() < 1e299) {
+    std::snprintf(best, sizeof best, "best %.6g", best_objective.load());
+  }
+  std::fprintf(stderr,
+               "[railopt] %ld/%ld evaluations (%ld replayed, %ld failed), %.0f/s, %s, ETA %s\n",
+               done, expected_total, replayed.load(), failed.load(), rate, best, eta.c_str());
+}
+
+void ProgressFront::Add(const std::vector<double>& objectives) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  pending_.push_back(objectives);
+}
+
+double ProgressFront::Hypervolume() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  // Keep the non-dominated points only: the archive stays the size of a front,
+  // and folding a point in costs one pass over it.
+  auto dominates = [](const std::vector<double>& a, const std::vector<double>& b) {
+    bool better = false;
+    for (size_t k = 0; k < a.size(); ++k) {
+      if (a[k] > b[k]) return false;
+      better = better || a[k] < b[k];
+    }
+    return better;
+  };
+  for (const auto& point : pending_) {
+    const bool dominated = std::any_of(archive_.begin(), archive_.end(), [&](const auto& kept) {
+      return dominates(kept, point) || kept == point;
+    });
+    if (dominated) continue;
+    std::erase_if(archive_, [&](const auto& kept) { return dominates(point, kept); });
+    archive_.push_back(point);
+  }
+  pending_.clear();
+  return archive_.empty() ? 0.0 : optim::Hypervolume(archive_, reference);
 }
 
 std::string PointKey(const std::vector<double>& x) {

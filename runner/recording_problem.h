@@ -15,6 +15,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,22 @@
 #include "runner/recorder.h"
 
 namespace railopt::runner {
+
+// The non-dominated feasible objective vectors a multi-objective study has
+// evaluated so far, for the hypervolume its progress lines show. Producers add
+// under a lock (one short push per evaluation); the reporting thread folds
+// them into the archive every 2 s.
+class ProgressFront {
+ public:
+  std::vector<double> reference;  // the study's reference point; empty: not tracked
+  void Add(const std::vector<double>& objectives);
+  // The hypervolume of everything added so far (optim::Hypervolume).
+  double Hypervolume();
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::vector<double>> pending_, archive_;
+};
 
 // Shared by all clones of one study's problem.
 struct StudyMonitor {
@@ -40,6 +57,7 @@ struct StudyMonitor {
   std::atomic<double> best_objective{1e300};  // single-objective studies
   std::atomic<long> last_report_ms{0};
   std::atomic<bool> budget_spent{false};
+  ProgressFront progress_front;  // multi-objective studies
 
   // True once the study must stop (signal or wall-time budget); sets
   // budget_spent when the budget is the reason. Thread-safe.

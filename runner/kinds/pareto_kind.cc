@@ -235,6 +235,7 @@ class ParetoKind final : public StudyKind {
         design.constraints, spec.objectives_where);
     StudyRecording recording =
         OpenRecording(spec, options, spec.nsga2.seed, spec.nsga2.max_evaluations);
+    recording.monitor->progress_front.reference = spec.reference;  // hypervolume on progress lines
     RecordingProblem recorded(problem->Clone(), &design.space, recording.monitor.get());
     ParetoStudySummary summary;
     if (spec.method == "nsga2") {

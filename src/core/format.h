@@ -14,4 +14,13 @@ std::string FormatNumber(double value, int digits = 6);
 // not there: "n/a" in text reports, a dash in the HTML report).
 std::string FormatNumber(double value, int digits, std::string_view missing);
 
+// The shortest text that reads back as exactly `value` (std::to_chars):
+// "0.1", "1e+300", "5e-324"; "nan", "inf", "-inf" for the non-finite. For
+// machine-read output (CSV) where a value must round-trip bit for bit.
+std::string ExactNumber(double value);
+
+// One CSV field as RFC 4180 writes it: quoted when it holds a comma, a quote,
+// a CR or an LF, with each quote doubled; as it is otherwise.
+std::string CsvField(std::string_view text);
+
 }  // namespace railopt
