@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(railopt VERSION 0.1.0 LANGUAGES CXX)
+project(railopt VERSION 0.2.0 LANGUAGES CXX)
 
 # railopt: design engine for active lateral rail-vehicle suspensions.
 # Layers (dependencies point down only; tests/layering_test.sh checks it):
@@ -20,7 +20,12 @@ option(RAILOPT_WERROR "Treat warnings as errors" ON)
 option(RAILOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RAILOPT_BUILD_BENCH "Build the Google Benchmark target" ON)
 option(RAILOPT_FUZZ "Build the libFuzzer targets (Clang only; docs/fuzzing.md)" OFF)
+option(RAILOPT_PYTHON "Build the Python package (pybind11; docs/python.md)" ON)
 
+# Static libraries, position independent so that the Python module (a shared
+# object) can link them.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
 include(cmake/RailoptOptions.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -37,6 +42,22 @@ add_subdirectory(optim)
 add_subdirectory(identify)
 add_subdirectory(runner)
 add_subdirectory(apps)
+# The Python package: not in the sanitizer builds, whose runtime a plain
+# python3 cannot load.
+if(RAILOPT_PYTHON AND NOT RAILOPT_SANITIZE AND NOT RAILOPT_TSAN AND NOT RAILOPT_FUZZ)
+  # Debian's interpreter by default, not one found first on PATH (pyenv, conda):
+  # python3-numpy, python3-pytest and pybind11-dev are installed for it
+  # (scripts/install-deps.sh). -DPython3_EXECUTABLE=... chooses another.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python of the railopt package")
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+  add_subdirectory(python)
+endif()
+# cmake --install: the CLI, the libraries and headers, railoptConfig.cmake and
+# railopt.pc (docs/library.md).
+include(cmake/RailoptInstall.cmake)
 
 if(RAILOPT_BUILD_TESTS)
   enable_testing()

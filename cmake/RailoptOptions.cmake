@@ -49,23 +49,46 @@ if(RAILOPT_FUZZ)
   target_link_options(railopt_options INTERFACE -fsanitize=address,undefined)
 endif()
 
-# railopt_core_library(NAME SOURCES ... DEPS ...)
-# A core-physics library under src/: its include root is src/ only, so it cannot
-# include a header of optim/, runner/ or apps/ (those need the project root).
-function(railopt_core_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
-  add_library(${name} STATIC ${ARG_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE railopt_options)
+# Every railopt header is included as <railopt/LIBRARY/x.h>, in the tree and
+# out of it (installed under P/include/railopt/). In the build tree the
+# include roots are folders of symbolic links: build/include/core/railopt/vehicle
+# -> src/vehicle, build/include/upper/railopt/optim -> optim. The core root
+# holds the core-physics folders only, so a library under src/ still cannot
+# include a header of optim/, runner/ or identify/.
+function(railopt_link_include_folder tier)
+  get_filename_component(folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  set(root ${PROJECT_BINARY_DIR}/include/${tier}/railopt)
+  file(MAKE_DIRECTORY ${root})
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${root}/${folder} SYMBOLIC)
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/railopt/${folder}
+          FILES_MATCHING PATTERN "*.h")
 endfunction()
 
-# railopt_upper_library(NAME SOURCES ... DEPS ...)
-# A library of an upper layer (optim/, runner/): included as "optim/x.h".
-function(railopt_upper_library name)
+# railopt_library(NAME TIER SOURCES ... DEPS ...): one static library of the
+# folder it is declared in, exported as railopt::<NAME without railopt_>.
+function(railopt_library name tier)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  railopt_link_include_folder(${tier})
   add_library(${name} STATIC ${ARG_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include/${tier}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE railopt_options)
+  string(REGEX REPLACE "^railopt_" "" export_name ${name})
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${export_name})
+  add_library(railopt::${export_name} ALIAS ${name})
+  set_property(GLOBAL APPEND PROPERTY RAILOPT_LIBRARIES ${name})
+endfunction()
+
+# railopt_core_library(NAME SOURCES ... DEPS ...): a core-physics library under src/.
+function(railopt_core_library name)
+  railopt_library(${name} core ${ARGN})
+endfunction()
+
+# railopt_upper_library(NAME SOURCES ... DEPS ...): a library of an upper layer
+# (optim/, identify/, runner/).
+function(railopt_upper_library name)
+  railopt_library(${name} upper ${ARGN})
 endfunction()
 
 # railopt_test(NAME SOURCES ... DEPS ... [LABELS ...])

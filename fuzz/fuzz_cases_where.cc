@@ -5,9 +5,9 @@
 #include <memory>
 
 #include "harness.h"
-#include "runner/output.h"
-#include "runner/recorder.h"
 #include "temp_dir.h"
+#include <railopt/runner/output.h>
+#include <railopt/runner/recorder.h>
 
 namespace {
 

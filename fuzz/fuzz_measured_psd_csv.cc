@@ -2,7 +2,7 @@
 // identify study reads it both ways: the averages from the file, and from the
 // study with unitless columns allowed.
 #include "harness.h"
-#include "signal/measured_psd.h"
+#include <railopt/signal/measured_psd.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   namespace signal = railopt::signal;

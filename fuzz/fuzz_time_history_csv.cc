@@ -1,6 +1,6 @@
 // Fuzz target: a time-history CSV (signal::ParseTimeHistoryCsv).
 #include "harness.h"
-#include "signal/time_history.h"
+#include <railopt/signal/time_history.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   railopt::fuzz::AcceptUserErrors([&] {

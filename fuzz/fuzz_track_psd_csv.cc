@@ -1,7 +1,7 @@
 // Fuzz target: a measured track PSD table (track::TabulatedSpatialPsd::ParseCsv),
 // and the interpolation over the table it returns.
 #include "harness.h"
-#include "track/track_psd.h"
+#include <railopt/track/track_psd.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   railopt::fuzz::AcceptUserErrors([&] {

@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::fuzz {
 

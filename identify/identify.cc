@@ -1,10 +1,10 @@
 // Identify(): the fit in its steps (identify/identify_internal.h), and the
 // options' names and checks.
-#include "identify/identify.h"
+#include <railopt/identify/identify.h>
 
 #include <chrono>
 
-#include "identify/identify_internal.h"
+#include <railopt/identify/identify_internal.h>
 
 namespace railopt::identify {
 

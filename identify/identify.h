@@ -37,10 +37,10 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "model/model.h"
-#include "model/parameter.h"
-#include "model/spectral.h"
+#include <railopt/core/error.h>
+#include <railopt/model/model.h>
+#include <railopt/model/parameter.h>
+#include <railopt/model/spectral.h>
 
 namespace railopt::identify {
 

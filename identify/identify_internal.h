@@ -22,8 +22,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/format.h"
-#include "identify/identify.h"
+#include <railopt/core/format.h>
+#include <railopt/identify/identify.h>
 
 namespace railopt::identify::internal {
 

@@ -1,4 +1,4 @@
-#include "optim/batch_evaluator.h"
+#include <railopt/optim/batch_evaluator.h>
 
 #include <omp.h>
 

@@ -13,7 +13,7 @@
 #include <memory>
 #include <vector>
 
-#include "optim/problem.h"
+#include <railopt/optim/problem.h>
 
 namespace railopt::optim {
 

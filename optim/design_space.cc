@@ -1,4 +1,4 @@
-#include "optim/design_space.h"
+#include <railopt/optim/design_space.h>
 
 #include <cmath>
 #include <numeric>

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "model/parameter.h"
+#include <railopt/core/error.h>
+#include <railopt/model/parameter.h>
 
 namespace railopt::optim {
 

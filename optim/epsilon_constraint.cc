@@ -1,4 +1,4 @@
-#include "optim/epsilon_constraint.h"
+#include <railopt/optim/epsilon_constraint.h>
 
 #include <omp.h>
 
@@ -9,8 +9,8 @@
 #include <memory>
 #include <sstream>
 
-#include "core/error.h"
-#include "optim/batch_evaluator.h"
+#include <railopt/core/error.h>
+#include <railopt/optim/batch_evaluator.h>
 
 namespace railopt::optim {
 namespace {

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "optim/optimizer.h"
-#include "optim/pareto.h"
-#include "optim/problem.h"
+#include <railopt/optim/optimizer.h>
+#include <railopt/optim/pareto.h>
+#include <railopt/optim/problem.h>
 
 namespace railopt::optim {
 

@@ -1,11 +1,11 @@
-#include "optim/ipopt_run.h"
+#include <railopt/optim/ipopt_run.h>
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 #include <cmath>
 #include <limits>
 
-#include "optim/run_context.h"
+#include <railopt/optim/run_context.h>
 
 namespace railopt::optim {
 namespace {

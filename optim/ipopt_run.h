@@ -4,8 +4,8 @@
 
 #include <vector>
 
-#include "optim/batch_evaluator.h"
-#include "optim/optimizer.h"
+#include <railopt/optim/batch_evaluator.h>
+#include <railopt/optim/optimizer.h>
 
 namespace railopt::optim {
 

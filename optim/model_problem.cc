@@ -1,10 +1,10 @@
-#include "optim/model_problem.h"
+#include <railopt/optim/model_problem.h>
 
 #include <algorithm>
 #include <cmath>
 #include <exception>
 
-#include "core/deadline.h"
+#include <railopt/core/deadline.h>
 
 namespace railopt::optim {
 namespace {

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "model/model.h"
-#include "optim/design_space.h"
-#include "optim/problem.h"
+#include <railopt/model/model.h>
+#include <railopt/optim/design_space.h>
+#include <railopt/optim/problem.h>
 
 namespace railopt::optim {
 

@@ -1,4 +1,4 @@
-#include "optim/nsga2.h"
+#include <railopt/optim/nsga2.h>
 
 #include <algorithm>
 #include <chrono>
@@ -10,9 +10,9 @@
 #include <unordered_map>
 #include <utility>
 
-#include "core/error.h"
-#include "optim/batch_evaluator.h"
-#include "optim/design_space.h"
+#include <railopt/core/error.h>
+#include <railopt/optim/batch_evaluator.h>
+#include <railopt/optim/design_space.h>
 
 namespace railopt::optim {
 namespace {

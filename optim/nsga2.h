@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "optim/pareto.h"
-#include "optim/problem.h"
+#include <railopt/optim/pareto.h>
+#include <railopt/optim/problem.h>
 
 namespace railopt::optim {
 

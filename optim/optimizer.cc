@@ -1,4 +1,4 @@
-#include "optim/optimizer.h"
+#include <railopt/optim/optimizer.h>
 
 #include <omp.h>
 #include <algorithm>
@@ -8,10 +8,10 @@
 #include <nlopt.hpp>
 #include <sstream>
 
-#include "optim/batch_evaluator.h"
-#include "optim/design_space.h"
-#include "optim/ipopt_run.h"
-#include "optim/run_context.h"
+#include <railopt/optim/batch_evaluator.h>
+#include <railopt/optim/design_space.h>
+#include <railopt/optim/ipopt_run.h>
+#include <railopt/optim/run_context.h>
 
 namespace railopt::optim {
 namespace {

@@ -1,4 +1,4 @@
-#include "optim/pareto.h"
+#include <railopt/optim/pareto.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <sstream>
 #include <utility>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::optim {
 namespace {

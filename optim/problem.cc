@@ -1,4 +1,4 @@
-#include "optim/problem.h"
+#include <railopt/optim/problem.h>
 
 #include <algorithm>
 #include <cmath>

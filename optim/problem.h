@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "model/model.h"
+#include <railopt/model/model.h>
 
 namespace railopt::optim {
 

@@ -1,4 +1,4 @@
-#include "optim/run_context.h"
+#include <railopt/optim/run_context.h>
 
 #include <algorithm>
 #include <cmath>

@@ -11,9 +11,9 @@
 #include <functional>
 #include <vector>
 
-#include "optim/batch_evaluator.h"
-#include "optim/optimizer.h"
-#include "optim/problem.h"
+#include <railopt/optim/batch_evaluator.h>
+#include <railopt/optim/optimizer.h>
+#include <railopt/optim/problem.h>
 
 namespace railopt::optim {
 

@@ -3,7 +3,7 @@
 # results. Depends on src/, optim/ and identify/.
 railopt_upper_library(railopt_runner
   SOURCES toml_util.cc study_file.cc model_registry.cc run.cc output.cc design_study.cc
-          recorder.cc recorder_sqlite.cc folder_lock.cc input_files.cc case_reader.cc recording_problem.cc study_kind.cc
+          version.cc json_values.cc listings.cc design_evaluator.cc study_command.cc recorder.cc recorder_sqlite.cc folder_lock.cc input_files.cc case_reader.cc recording_problem.cc study_kind.cc
           verification.cc verify_study.cc
           kinds/evaluate_kind.cc kinds/reproduce_kind.cc kinds/optimize_kind.cc
           kinds/sweep_kind.cc kinds/pareto_kind.cc kinds/ride_test_kind.cc kinds/profile_kind.cc
@@ -34,12 +34,16 @@ if(TARGET railopt_identify)
   target_compile_definitions(railopt_runner PRIVATE HAVE_RAILOPT_IDENTIFY=1)
 endif()
 
-# The code version recorded with every study.
-execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty
-                OUTPUT_VARIABLE RAILOPT_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT RAILOPT_GIT_REVISION)
-  set(RAILOPT_GIT_REVISION "unknown")
-endif()
-configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/runner/version.h @ONLY)
+# The code version recorded with every study and printed by --version: the
+# git revision is read at every build (cmake/GitRevision.cmake rewrites the
+# header only when the revision changed), so a rebuild after a commit reports
+# the new revision without reconfiguring. Only version.cc includes it.
+set(version_header ${PROJECT_BINARY_DIR}/generated/railopt/runner/version.h)
+add_custom_target(railopt_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/version.h.in -DOUTPUT=${version_header}
+          -DPROJECT_VERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/GitRevision.cmake
+  BYPRODUCTS ${version_header}
+  COMMENT "Reading the git revision")
+add_dependencies(railopt_runner railopt_git_revision)
 target_include_directories(railopt_runner PRIVATE ${PROJECT_BINARY_DIR}/generated)

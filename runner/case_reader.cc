@@ -3,9 +3,9 @@
 
 #include <filesystem>
 
-#include "core/error.h"
-#include "runner/recorder.h"
-#include "runner/recorder_sqlite.h"
+#include <railopt/core/error.h>
+#include <railopt/runner/recorder.h>
+#include <railopt/runner/recorder_sqlite.h>
 
 namespace railopt::runner {
 

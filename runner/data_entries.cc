@@ -1,8 +1,8 @@
-#include "runner/data_entries.h"
+#include <railopt/runner/data_entries.h>
 
 #include <filesystem>
 
-#include "runner/toml_util.h"
+#include <railopt/runner/toml_util.h>
 
 namespace railopt::runner {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "runner/study_kind.h"
+#include <railopt/runner/study_kind.h>
 
 namespace railopt::runner {
 

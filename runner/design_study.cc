@@ -1,4 +1,4 @@
-#include "runner/design_study.h"
+#include <railopt/runner/design_study.h>
 
 #include <chrono>
 #include <cmath>
@@ -7,12 +7,12 @@
 #include <fstream>
 #include <sstream>
 
-#include "optim/batch_evaluator.h"
-#include "optim/optimizer.h"
-#include "runner/input_files.h"
-#include "runner/output.h"
-#include "runner/toml_util.h"
-#include "runner/version.h"
+#include <railopt/optim/batch_evaluator.h>
+#include <railopt/optim/optimizer.h>
+#include <railopt/runner/input_files.h>
+#include <railopt/runner/output.h>
+#include <railopt/runner/toml_util.h>
+#include <railopt/runner/version_info.h>
 
 namespace railopt::runner {
 namespace {
@@ -81,7 +81,7 @@ std::unique_ptr<CaseRecorder> CreateRecorder(const StudySpec& spec, const RunOpt
   meta.study_path = std::filesystem::absolute(spec.source.path).lexically_normal().string();
   meta.study_text = spec.source.text;
   meta.study_hash = ContentHash(spec.source.text);
-  meta.code_version = kRailoptVersion;
+  meta.code_version = VersionString();
   meta.kind = std::string(spec.kind->name());
   for (const auto& o : options.override_texts) meta.overrides += o + "\n";
   meta.seed = seed;

@@ -9,13 +9,13 @@
 #include <string>
 #include <vector>
 
-#include "optim/design_space.h"
-#include "optim/model_problem.h"
-#include "runner/recorder.h"
-#include "runner/recording_problem.h"
-#include "runner/run.h"
-#include "runner/study_file.h"
-#include "runner/study_kind.h"
+#include <railopt/optim/design_space.h>
+#include <railopt/optim/model_problem.h>
+#include <railopt/runner/recorder.h>
+#include <railopt/runner/recording_problem.h>
+#include <railopt/runner/run.h>
+#include <railopt/runner/study_file.h>
+#include <railopt/runner/study_kind.h>
 
 namespace railopt::runner {
 

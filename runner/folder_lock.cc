@@ -1,4 +1,4 @@
-#include "runner/folder_lock.h"
+#include <railopt/runner/folder_lock.h>
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -8,7 +8,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::runner {
 

@@ -1,11 +1,11 @@
-#include "runner/identify_multistart.h"
+#include <railopt/runner/identify_multistart.h>
 
 #include <cmath>
 #include <limits>
 #include <optional>
 
-#include "core/error.h"
-#include "optim/design_space.h"
+#include <railopt/core/error.h>
+#include <railopt/optim/design_space.h>
 
 namespace railopt::runner {
 

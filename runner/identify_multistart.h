@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "identify/identify.h"
-#include "model/spectral.h"
+#include <railopt/identify/identify.h>
+#include <railopt/model/spectral.h>
 
 namespace railopt::runner {
 

@@ -1,4 +1,4 @@
-#include "runner/identify_study.h"
+#include <railopt/runner/identify_study.h>
 
 #include <toml++/toml.h>
 #include <cmath>
@@ -8,16 +8,16 @@
 #include <optional>
 #include <set>
 
-#include "identify/identify.h"
-#include "model/spectral.h"
-#include "runner/identify_multistart.h"
-#include "runner/model_registry.h"
-#include "runner/ride_test_study.h"
-#include "runner/toml_util.h"
-#include "runner/verify_study.h"
-#include "runner/welch_section.h"
-#include "signal/csv.h"
-#include "signal/measured_psd.h"
+#include <railopt/identify/identify.h>
+#include <railopt/model/spectral.h>
+#include <railopt/runner/identify_multistart.h>
+#include <railopt/runner/model_registry.h>
+#include <railopt/runner/ride_test_study.h>
+#include <railopt/runner/toml_util.h>
+#include <railopt/runner/verify_study.h>
+#include <railopt/runner/welch_section.h>
+#include <railopt/signal/csv.h>
+#include <railopt/signal/measured_psd.h>
 
 namespace railopt::runner {
 namespace {

@@ -33,7 +33,7 @@
 
 #include <string>
 
-#include "runner/run.h"
+#include <railopt/runner/run.h>
 
 namespace railopt::runner {
 

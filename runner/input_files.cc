@@ -1,4 +1,4 @@
-#include "runner/input_files.h"
+#include <railopt/runner/input_files.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -7,8 +7,8 @@
 #include <set>
 #include <sstream>
 
-#include "core/error.h"
-#include "runner/recorder.h"
+#include <railopt/core/error.h>
+#include <railopt/runner/recorder.h>
 
 namespace railopt::runner {
 namespace {

@@ -1,14 +1,14 @@
-#include "runner/model_registry.h"
+#include <railopt/runner/model_registry.h>
 
 #include <map>
 
-#include "analytic/oscillator_model.h"
+#include <railopt/analytic/oscillator_model.h>
 #if HAVE_RAILOPT_PNEUMATIC
-#include "pneumatic/pneumatic_models.h"
+#include <railopt/pneumatic/pneumatic_models.h>
 #endif
 #if HAVE_RAILOPT_VEHICLE
-#include "vehicle/vehicle_model.h"
-#include "vehicle/vehicle_time_model.h"
+#include <railopt/vehicle/vehicle_model.h>
+#include <railopt/vehicle/vehicle_time_model.h>
 #endif
 
 namespace railopt::runner {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "model/model.h"
+#include <railopt/model/model.h>
 
 namespace railopt::runner {
 

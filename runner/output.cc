@@ -1,4 +1,4 @@
-#include "runner/output.h"
+#include <railopt/runner/output.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,11 @@
 #include <iomanip>
 #include <sstream>
 
-#include "core/format.h"
-#include "runner/recorder.h"
-#include "runner/study_kind.h"
+#include <railopt/core/format.h>
+#include <railopt/runner/json_values.h>
+#include <railopt/runner/recorder.h>
+#include <railopt/runner/study_kind.h>
+#include <railopt/runner/version_info.h>
 
 namespace railopt::runner {
 namespace {
@@ -19,18 +21,6 @@ namespace fs = std::filesystem;
 
 // Tables of more rows are named, not printed, in the human-readable text.
 constexpr size_t kLongestPrintedTable = 60;
-
-nlohmann::json ValueJson(const ParameterValue& value) {
-  if (const auto* real = std::get_if<double>(&value)) return *real;
-  if (const auto* integer = std::get_if<std::int64_t>(&value)) return *integer;
-  if (const auto* flag = std::get_if<bool>(&value)) return *flag;
-  return std::get<std::string>(value);
-}
-
-nlohmann::json NumberJson(double value) {
-  if (std::isfinite(value)) return value;
-  return nullptr;  // JSON has no NaN; a missing number is null
-}
 
 std::string Format(double value, int digits = 4) { return FormatNumber(value, digits, "n/a"); }
 
@@ -146,8 +136,7 @@ nlohmann::json ToJson(const StudyResult& result) {
   for (const auto& c : result.cases) {
     nlohmann::json inputs = nlohmann::json::object();
     for (const auto& [key, value] : c.inputs) inputs[key] = ValueJson(value);
-    nlohmann::json metrics = nlohmann::json::object();
-    for (const auto& [key, value] : c.evaluation.metrics.items()) metrics[key] = NumberJson(value);
+    const nlohmann::json metrics = MetricsJson(c.evaluation.metrics);
     nlohmann::json entry = {{"name", c.name},
                             {"model", c.model_name},
                             {"inputs", inputs},
@@ -157,7 +146,9 @@ nlohmann::json ToJson(const StudyResult& result) {
     if (!c.evaluation.ok()) entry["reason"] = c.evaluation.reason;
     cases.push_back(std::move(entry));
   }
-  nlohmann::json document = {{"cases", cases}};
+  nlohmann::json document = nlohmann::json::object();
+  StampVersion(&document);
+  document["cases"] = cases;
   if (!result.expectations.empty()) {
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& e : result.expectations) {

@@ -5,9 +5,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "runner/recorder.h"
-#include "runner/run.h"
-#include "runner/study_file.h"
+#include <railopt/runner/recorder.h>
+#include <railopt/runner/run.h>
+#include <railopt/runner/study_file.h>
 
 namespace railopt::runner {
 
@@ -49,7 +49,7 @@ void WriteStudyOutputs(StudyResult* result, const std::string& directory,
 
 }  // namespace railopt::runner
 
-#include "runner/recorder.h"
+#include <railopt/runner/recorder.h>
 
 namespace railopt::runner {
 

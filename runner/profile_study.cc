@@ -1,4 +1,4 @@
-#include "runner/profile_study.h"
+#include <railopt/runner/profile_study.h>
 
 #include <toml++/toml.h>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <limits>
 #include <set>
 
-#include "runner/data_entries.h"
-#include "runner/toml_util.h"
-#include "signal/contact_geometry.h"
+#include <railopt/runner/data_entries.h>
+#include <railopt/runner/toml_util.h>
+#include <railopt/signal/contact_geometry.h>
 
 namespace railopt::runner {
 namespace {

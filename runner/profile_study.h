@@ -31,8 +31,8 @@
 #include <string>
 #include <vector>
 
-#include "runner/study_kind.h"
-#include "signal/profile.h"
+#include <railopt/runner/study_kind.h>
+#include <railopt/signal/profile.h>
 
 namespace railopt::runner {
 

@@ -1,4 +1,4 @@
-#include "runner/recorder.h"
+#include <railopt/runner/recorder.h>
 
 #include <sqlite3.h>
 #ifdef __linux__
@@ -19,8 +19,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "core/error.h"
-#include "runner/recorder_sqlite.h"
+#include <railopt/core/error.h>
+#include <railopt/runner/recorder_sqlite.h>
 
 namespace railopt::runner {
 namespace {

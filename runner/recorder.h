@@ -29,8 +29,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "model/model.h"
-#include "runner/folder_lock.h"
+#include <railopt/model/model.h>
+#include <railopt/runner/folder_lock.h>
 
 struct sqlite3;
 

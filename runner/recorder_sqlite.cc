@@ -1,10 +1,10 @@
-#include "runner/recorder_sqlite.h"
+#include <railopt/runner/recorder_sqlite.h>
 
 #include <cstdlib>
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::runner {
 

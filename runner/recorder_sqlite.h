@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "runner/recorder.h"
+#include <railopt/runner/recorder.h>
 
 namespace railopt::runner::recorder_detail {
 

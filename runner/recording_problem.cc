@@ -1,4 +1,4 @@
-#include "runner/recording_problem.h"
+#include <railopt/runner/recording_problem.h>
 
 #include <omp.h>
 
@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "optim/pareto.h"
+#include <railopt/optim/pareto.h>
 
 namespace railopt::runner {
 namespace {

@@ -19,10 +19,10 @@
 #include <string>
 #include <vector>
 
-#include "core/deadline.h"
-#include "optim/design_space.h"
-#include "optim/problem.h"
-#include "runner/recorder.h"
+#include <railopt/core/deadline.h>
+#include <railopt/optim/design_space.h>
+#include <railopt/optim/problem.h>
+#include <railopt/runner/recorder.h>
 
 namespace railopt::runner {
 

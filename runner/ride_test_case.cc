@@ -2,10 +2,10 @@
 // its analysis (runner/ride_test_study.h).
 #include <cmath>
 
-#include "core/units.h"
-#include "ride/iso2631.h"
-#include "runner/ride_test_study.h"
-#include "signal/measured_psd.h"
+#include <railopt/core/units.h>
+#include <railopt/ride/iso2631.h>
+#include <railopt/runner/ride_test_study.h>
+#include <railopt/signal/measured_psd.h>
 
 namespace railopt::runner {
 namespace {

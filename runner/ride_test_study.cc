@@ -1,4 +1,4 @@
-#include "runner/ride_test_study.h"
+#include <railopt/runner/ride_test_study.h>
 
 #include <toml++/toml.h>
 #include <filesystem>
@@ -6,9 +6,9 @@
 
 #include <chrono>
 
-#include "runner/data_entries.h"
-#include "runner/toml_util.h"
-#include "runner/welch_section.h"
+#include <railopt/runner/data_entries.h>
+#include <railopt/runner/toml_util.h>
+#include <railopt/runner/welch_section.h>
 
 namespace railopt::runner {
 namespace {

@@ -33,8 +33,8 @@
 #include <string>
 #include <vector>
 
-#include "runner/study_kind.h"
-#include "signal/ride_test.h"
+#include <railopt/runner/study_kind.h>
+#include <railopt/signal/ride_test.h>
 
 namespace railopt::runner {
 

@@ -1,10 +1,10 @@
-#include "runner/run.h"
+#include <railopt/runner/run.h>
 
 #include <chrono>
 #include <cmath>
 #include <limits>
 
-#include "runner/study_kind.h"
+#include <railopt/runner/study_kind.h>
 
 namespace railopt::runner {
 namespace {

@@ -9,10 +9,10 @@
 #include <utility>
 #include <vector>
 
-#include "model/model.h"
-#include "runner/recorder.h"
-#include "runner/study_file.h"
-#include "runner/verification.h"
+#include <railopt/model/model.h>
+#include <railopt/runner/recorder.h>
+#include <railopt/runner/study_file.h>
+#include <railopt/runner/verification.h>
 
 namespace railopt::runner {
 

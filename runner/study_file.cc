@@ -1,4 +1,4 @@
-#include "runner/study_file.h"
+#include <railopt/runner/study_file.h>
 
 #include <toml++/toml.h>
 #include <cmath>
@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <set>
 
-#include "core/units.h"
-#include "runner/model_registry.h"
-#include "runner/study_kind.h"
-#include "runner/toml_util.h"
+#include <railopt/core/units.h>
+#include <railopt/runner/model_registry.h>
+#include <railopt/runner/study_kind.h>
+#include <railopt/runner/toml_util.h>
 
 namespace railopt::runner {
 namespace {

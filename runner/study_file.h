@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "model/model.h"
-#include "model/parameter.h"
+#include <railopt/model/model.h>
+#include <railopt/model/parameter.h>
 
 namespace railopt::runner {
 

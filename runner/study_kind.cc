@@ -1,4 +1,4 @@
-#include "runner/study_kind.h"
+#include <railopt/runner/study_kind.h>
 
 #include <toml++/toml.h>
 #include <filesystem>
@@ -6,7 +6,7 @@
 #include <map>
 #include <sstream>
 
-#include "runner/toml_util.h"
+#include <railopt/runner/toml_util.h>
 
 namespace railopt::runner {
 

@@ -17,7 +17,7 @@
 #include <string_view>
 #include <vector>
 
-#include "runner/run.h"
+#include <railopt/runner/run.h>
 
 namespace railopt::runner {
 

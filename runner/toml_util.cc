@@ -1,4 +1,4 @@
-#include "runner/toml_util.h"
+#include <railopt/runner/toml_util.h>
 
 #include <cmath>
 #include <filesystem>

@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/error.h"
-#include "runner/study_file.h"
+#include <railopt/core/error.h>
+#include <railopt/runner/study_file.h>
 
 namespace railopt::runner {
 

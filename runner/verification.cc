@@ -1,26 +1,16 @@
-#include "runner/verification.h"
+#include <railopt/runner/verification.h>
 
 #include <cmath>
 #include <limits>
 
-#include "runner/recorder.h"
+#include <railopt/runner/json_values.h>
+#include <railopt/runner/recorder.h>
 
 namespace railopt::runner {
 namespace {
 
-nlohmann::json NumberJson(double value) {
-  if (std::isfinite(value)) return value;
-  return nullptr;  // JSON has no NaN
-}
-
 double NumberOf(const nlohmann::json& value) {
   return value.is_number() ? value.get<double>() : std::numeric_limits<double>::quiet_NaN();
-}
-
-nlohmann::json MetricsJson(const Metrics& metrics) {
-  nlohmann::json json = nlohmann::json::object();
-  for (const auto& [name, value] : metrics.items()) json[name] = NumberJson(value);
-  return json;
 }
 
 Metrics MetricsOf(const nlohmann::json& json) {

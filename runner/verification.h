@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "model/model.h"
+#include <railopt/model/model.h>
 
 namespace railopt::runner {
 

@@ -1,14 +1,14 @@
-#include "runner/verify_study.h"
+#include <railopt/runner/verify_study.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 
-#include "optim/batch_evaluator.h"
-#include "optim/model_problem.h"
-#include "runner/recording_problem.h"
-#include "runner/toml_util.h"
+#include <railopt/optim/batch_evaluator.h>
+#include <railopt/optim/model_problem.h>
+#include <railopt/runner/recording_problem.h>
+#include <railopt/runner/toml_util.h>
 
 namespace railopt::runner {
 namespace {

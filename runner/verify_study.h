@@ -14,11 +14,11 @@
 #include <string_view>
 #include <vector>
 
-#include "optim/pareto.h"
-#include "optim/problem.h"
-#include "runner/design_study.h"
-#include "runner/study_file.h"
-#include "runner/verification.h"
+#include <railopt/optim/pareto.h>
+#include <railopt/optim/problem.h>
+#include <railopt/runner/design_study.h>
+#include <railopt/runner/study_file.h>
+#include <railopt/runner/verification.h>
 
 namespace railopt::runner {
 

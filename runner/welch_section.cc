@@ -1,6 +1,6 @@
-#include "runner/welch_section.h"
+#include <railopt/runner/welch_section.h>
 
-#include "runner/toml_util.h"
+#include <railopt/runner/toml_util.h>
 
 namespace railopt::runner {
 namespace {

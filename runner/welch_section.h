@@ -20,7 +20,7 @@
 #include <toml++/toml.h>
 #include <string>
 
-#include "signal/welch.h"
+#include <railopt/signal/welch.h>
 
 namespace railopt::runner {
 

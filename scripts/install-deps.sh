@@ -18,6 +18,10 @@ packages=(
   python3                  # the main job's results script (scripts/full-car-pneumatic.py)
   clang libclang-rt-14-dev # libFuzzer targets (scripts/fuzz.sh) and the TSan build
   libomp-14-dev            # LLVM's OpenMP with Archer: OpenMP under TSan (scripts/test.sh --tsan)
+  python3-dev pybind11-dev python3-numpy  # the Python package (python/, docs/python.md)
+  python3-pytest           # its test suite (tests/python/)
+  python3-scipy            # examples/python/optuna_or_scipy.py and its test
+  python3-matplotlib       # examples/python/plot_front.py (skipped when absent)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -25,3 +25,11 @@ if(TARGET railopt_pneumatic AND TARGET railopt_vehicle)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.sh $<TARGET_FILE:railopt> ${PROJECT_SOURCE_DIR})
   set_tests_properties(report_browser PROPERTIES LABELS "browser" TIMEOUT 600 SKIP_RETURN_CODE 77)
 endif()
+# The Python package (python/, docs/python.md): pytest against the module of
+# this build and its CLI, and the examples in examples/python/.
+if(TARGET railopt_python)
+  add_test(NAME python_package
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_package PROPERTIES LABELS "python" TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;RAILOPT_CLI=$<TARGET_FILE:railopt>;RAILOPT_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=2")
+endif()

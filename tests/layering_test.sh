@@ -16,7 +16,7 @@ status=0
 check() {  # check DIR FORBIDDEN_PREFIX...
   local dir=$1; shift
   for prefix in "$@"; do
-    hits=$(grep -rnE "#include +\"${prefix}/" "$root/$dir" --include='*.h' --include='*.cc' 2>/dev/null)
+    hits=$(grep -rnE "#include +[<\"](railopt/)?${prefix}/" "$root/$dir" --include='*.h' --include='*.cc' 2>/dev/null)
     if [ -n "$hits" ]; then
       echo "layering violation: $dir/ must not include $prefix/ headers:"; echo "$hits"; status=1
     fi
@@ -41,13 +41,13 @@ for path in "$root"/src/*/; do
   fi
   while IFS= read -r hit; do
     [ -n "$hit" ] || continue
-    dep=$(sed -E 's/.*#include +"([A-Za-z0-9_]+)\/.*/\1/' <<<"$hit")
+    dep=$(sed -E 's/.*#include +<railopt\/([A-Za-z0-9_]+)\/.*/\1/' <<<"$hit")
     [ "$dep" = "$lib" ] && continue
     if ! below "$lib" "$dep"; then
       echo "layering violation: src/$lib/ (tier ${tier[$lib]}) must not include $dep/ headers:"
       echo "$hit"; status=1
     fi
-  done < <(grep -rnE '#include +"[A-Za-z0-9_]+/' "$path" --include='*.h' --include='*.cc')
+  done < <(grep -rnE '#include +<railopt/[A-Za-z0-9_]+/' "$path" --include='*.h' --include='*.cc')
   cmake="$path/CMakeLists.txt"
   [ -f "$cmake" ] || continue
   for dep in $(sed -n 's/.*DEPS\(.*\)/\1/p' "$cmake" | grep -oE 'railopt_[a-z_]+' | sed 's/^railopt_//'); do

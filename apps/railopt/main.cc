@@ -1,21 +1,23 @@
 // railopt command line. Parses arguments and calls the study runner; holds no
 // logic of its own. Exit codes: runner::ExitCode (runner/run.h, docs/cli.md).
 #include <CLI/CLI.hpp>
-#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "runner/model_registry.h"
-#include "runner/output.h"
-#include "runner/recorder.h"
-#include "runner/recording_problem.h"
-#include "runner/report/report.h"
-#include "runner/run.h"
-#include "runner/study_file.h"
-#include "runner/study_kind.h"
+#include <railopt/core/error.h>
+#include <railopt/runner/listings.h>
+#include <railopt/runner/model_registry.h>
+#include <railopt/runner/output.h>
+#include <railopt/runner/recorder.h>
+#include <railopt/runner/recording_problem.h>
+#include <railopt/runner/report/report.h>
+#include <railopt/runner/run.h>
+#include <railopt/runner/study_command.h>
+#include <railopt/runner/study_file.h>
+#include <railopt/runner/study_kind.h>
+#include <railopt/runner/version_info.h>
 
 namespace {
 
@@ -25,31 +27,15 @@ std::vector<railopt::runner::Assignment> Overrides(const std::vector<std::string
   return overrides;
 }
 
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::string line;
-  for (char c : text) {
-    if (c == '\n') {
-      if (!line.empty()) lines.push_back(line);
-      line.clear();
-    } else {
-      line += c;
-    }
-  }
-  if (!line.empty()) lines.push_back(line);
-  return lines;
-}
-
-int Report(railopt::runner::StudyResult& result, const std::string& out_dir,
-           const std::string& command, bool json) {
-  if (!out_dir.empty()) railopt::runner::WriteStudyOutputs(&result, out_dir, command);
+// The result on stdout (--json: the JSON document, the text on stderr).
+int Report(const railopt::runner::StudyOutcome& outcome, bool json) {
   if (json) {
-    std::cout << railopt::runner::ToJson(result).dump(2) << "\n";
-    std::cerr << railopt::runner::HumanReport(result);
+    std::cout << railopt::runner::ToJson(outcome.result).dump(2) << "\n";
+    std::cerr << railopt::runner::HumanReport(outcome.result);
   } else {
-    std::cout << railopt::runner::HumanReport(result);
+    std::cout << railopt::runner::HumanReport(outcome.result);
   }
-  return railopt::runner::StudyExitCode(result, railopt::runner::StopRequested());
+  return outcome.exit_code;
 }
 
 // A number >= 0. (CLI11's NonNegativeNumber names the whole range of a double
@@ -124,12 +110,15 @@ Commands AddCommands(CLI::App& app, Arguments& a) {
   c.cases->add_option("--where", a.where,
                       "SQL condition over id, status, reason and every input and metric by name");
   c.cases->add_flag("--csv", a.csv, "CSV on stdout");
+  c.cases->add_flag("--json", a.json, "One JSON document on stdout")->excludes("--csv");
   c.report = app.add_subcommand("report", "Write DIR/report.html for a study folder");
   c.report->add_option("dir", a.directory, "The study's output folder")->required();
   c.keys = app.add_subcommand("keys", "List every settable key of a model study");
   c.keys->add_option("study", a.study_path, "Model study file (TOML)")->required();
   c.keys->add_option("--set", a.sets, "Override a parameter: KEY=VALUE");
+  c.keys->add_flag("--json", a.json, "One JSON document on stdout");
   c.models = app.add_subcommand("models", "List the models railopt knows");
+  c.models->add_flag("--json", a.json, "One JSON document on stdout");
   return c;
 }
 
@@ -137,53 +126,37 @@ Commands AddCommands(CLI::App& app, Arguments& a) {
 int Inspect(const Commands& c, const Arguments& a) {
   namespace runner = railopt::runner;
   if (c.models->parsed()) {
-    for (const auto& name : runner::ModelNames()) {
-      const auto model = runner::MakeModel(name);
-      std::printf("%-22s %s\n", name.c_str(), std::string(model->description()).c_str());
-    }
+    std::cout << (a.json ? runner::ModelsJson().dump(2) + "\n" : runner::ModelsListing());
   } else if (c.keys->parsed()) {
-    const auto study = runner::LoadModelStudy(a.study_path);
-    std::cout << runner::KeysListing(runner::Resolve(study, Overrides(a.sets)));
+    const auto resolved = runner::Resolve(runner::LoadModelStudy(a.study_path), Overrides(a.sets));
+    std::cout << (a.json ? runner::KeysJson(resolved).dump(2) + "\n"
+                         : runner::KeysListing(resolved));
   } else if (c.report->parsed()) {
     runner::WriteReport(a.directory, runner::ReportOptions{});
     std::cerr << "railopt: wrote " << a.directory << "/report.html\n";
   } else {
-    const auto reader = runner::CaseReader::Open(a.directory);
-    std::cout << runner::CasesTable(reader->Cases(a.where), a.csv);
+    const auto cases = runner::CaseReader::Open(a.directory)->Cases(a.where);
+    std::cout << (a.json ? runner::CasesJson(cases).dump(2) + "\n"
+                         : runner::CasesTable(cases, a.csv));
   }
   return runner::kExitSuccess;
 }
 
 int Resume(const Arguments& a) {
-  namespace runner = railopt::runner;
-  runner::RunOptions options;
-  options.show_progress = !a.quiet;
-  const auto metadata = runner::CaseReader::Open(a.directory)->metadata();
-  options.override_texts = Lines(metadata.overrides);
-  options.overrides = Overrides(options.override_texts);
-  options.threads = a.threads > 0 ? a.threads : metadata.threads;
-  options.out_dir = a.directory;
-  options.resume = true;
-  auto result = runner::RunStudy(metadata.study_path, options);
-  return Report(result, a.directory, "railopt resume " + a.directory, a.json);
+  return Report(railopt::runner::ResumeStudyCommand(a.directory, a.threads, a.quiet), a.json);
 }
 
 int Run(const Arguments& a) {
-  namespace runner = railopt::runner;
-  runner::RunOptions options;
-  options.show_progress = !a.quiet;
-  options.overrides = Overrides(a.sets);
-  options.override_texts = a.sets;
-  options.record_tables =
-      !a.out_dir.empty() && (a.traces || runner::StudyKindOf(a.study_path).is_single_evaluation());
-  options.threads = a.threads;
-  options.out_dir = a.out_dir;
-  options.overwrite = a.overwrite;
-  options.max_wall_time_s = a.max_time;
-  auto result = runner::RunStudy(a.study_path, options);
-  return Report(result, a.out_dir,
-                "railopt run " + a.study_path + (a.out_dir.empty() ? "" : " --out " + a.out_dir),
-                a.json);
+  railopt::runner::RunRequest request;
+  request.study_path = a.study_path;
+  request.sets = a.sets;
+  request.out_dir = a.out_dir;
+  request.threads = a.threads;
+  request.overwrite = a.overwrite;
+  request.max_time_s = a.max_time;
+  request.quiet = a.quiet;
+  request.traces = a.traces;
+  return Report(railopt::runner::RunStudyCommand(request), a.json);
 }
 
 }  // namespace
@@ -191,6 +164,8 @@ int Run(const Arguments& a) {
 int main(int argc, char** argv) {
   CLI::App app{"railopt: design engine for active lateral suspensions of rail vehicles"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", railopt::runner::VersionString(),
+                       "Print the version and git revision, and exit");
   Arguments arguments;
   const Commands commands = AddCommands(app, arguments);
   try {

@@ -5,9 +5,9 @@
 // one core. Data generation is outside the timed loop.
 #include <benchmark/benchmark.h>
 
-#include "identify/identify.h"
 #include "synthetic_ride.h"
-#include "vehicle/vehicle_spectra_adapter.h"
+#include <railopt/identify/identify.h>
+#include <railopt/vehicle/vehicle_spectra_adapter.h>
 
 namespace railopt::identify {
 namespace {

@@ -7,10 +7,10 @@
 #include <random>
 #include <thread>
 
-#include "optim/epsilon_constraint.h"
-#include "optim/nsga2.h"
-#include "optim/pareto.h"
 #include "pareto_problems.h"
+#include <railopt/optim/epsilon_constraint.h>
+#include <railopt/optim/nsga2.h>
+#include <railopt/optim/pareto.h>
 
 namespace railopt::optim {
 namespace {

@@ -1,6 +1,6 @@
 #include <benchmark/benchmark.h>
 
-#include "pneumatic/single_mass.h"
+#include <railopt/pneumatic/single_mass.h>
 
 namespace railopt::pneumatic {
 namespace {

@@ -11,12 +11,12 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "optim/batch_evaluator.h"
-#include "optim/design_space.h"
-#include "optim/model_problem.h"
-#include "runner/recorder.h"
-#include "runner/run.h"
-#include "runner/study_file.h"
+#include <railopt/optim/batch_evaluator.h>
+#include <railopt/optim/design_space.h>
+#include <railopt/optim/model_problem.h>
+#include <railopt/runner/recorder.h>
+#include <railopt/runner/run.h>
+#include <railopt/runner/study_file.h>
 
 namespace railopt {
 namespace {

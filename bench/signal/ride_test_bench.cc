@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <string>
 
-#include "signal/ride_test.h"
-#include "signal/synthesis.h"
+#include <railopt/signal/ride_test.h>
+#include <railopt/signal/synthesis.h>
 
 namespace railopt::signal {
 namespace {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "vehicle/vehicle_model.h"
+#include <railopt/vehicle/vehicle_model.h>
 
 namespace railopt::vehicle {
 namespace {

@@ -3,7 +3,7 @@
 // search <= 2 ms.
 #include <benchmark/benchmark.h>
 
-#include "vehicle/vehicle_model.h"
+#include <railopt/vehicle/vehicle_model.h>
 
 namespace railopt::vehicle {
 namespace {

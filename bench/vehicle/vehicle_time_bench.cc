@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "vehicle/vehicle_time_model.h"
+#include <railopt/vehicle/vehicle_time_model.h>
 
 namespace railopt::vehicle {
 namespace {

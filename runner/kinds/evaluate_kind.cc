@@ -1,8 +1,8 @@
 // Kind "evaluate": one evaluation of a model study (runner/study_file.h).
 #include <filesystem>
 
-#include "runner/report/kind_report.h"
-#include "runner/study_kind.h"
+#include <railopt/runner/report/kind_report.h>
+#include <railopt/runner/study_kind.h>
 
 namespace railopt::runner {
 namespace {

@@ -1,8 +1,8 @@
 // Kind "identify": model parameters fitted to measured output PSDs
 // (runner/identify_study.h, docs/identification.md).
-#include "runner/identify_study.h"
-#include "runner/report/kind_report.h"
-#include "runner/study_kind.h"
+#include <railopt/runner/identify_study.h>
+#include <railopt/runner/report/kind_report.h>
+#include <railopt/runner/study_kind.h>
 
 namespace railopt::runner {
 namespace {

@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "optim/optimizer.h"
-#include "runner/design_study.h"
-#include "runner/report/kind_report.h"
-#include "runner/toml_util.h"
-#include "runner/verify_study.h"
+#include <railopt/optim/optimizer.h>
+#include <railopt/runner/design_study.h>
+#include <railopt/runner/report/kind_report.h>
+#include <railopt/runner/toml_util.h>
+#include <railopt/runner/verify_study.h>
 
 namespace railopt::runner {
 namespace {

@@ -1,8 +1,8 @@
 // Kind "profile": wheel/rail contact data to the effective conicity (eq 2.3.1)
 // and contact-angle constant (eq 2.3.2) (runner/profile_study.h).
-#include "runner/profile_study.h"
-#include "runner/report/kind_report.h"
-#include "runner/study_kind.h"
+#include <railopt/runner/profile_study.h>
+#include <railopt/runner/report/kind_report.h>
+#include <railopt/runner/study_kind.h>
 
 namespace railopt::runner {
 namespace {

@@ -6,10 +6,10 @@
 #include <limits>
 #include <set>
 
-#include "runner/report/kind_report.h"
-#include "runner/study_kind.h"
-#include "runner/toml_util.h"
-#include "runner/verify_study.h"
+#include <railopt/runner/report/kind_report.h>
+#include <railopt/runner/study_kind.h>
+#include <railopt/runner/toml_util.h>
+#include <railopt/runner/verify_study.h>
 
 namespace railopt::runner {
 namespace {

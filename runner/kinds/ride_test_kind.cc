@@ -1,8 +1,8 @@
 // Kind "ride-test": measured time histories to PSDs, rms, 1/3-octave band rms
 // and comfort indices (runner/ride_test_study.h, docs/study-files.md).
-#include "runner/report/kind_report.h"
-#include "runner/ride_test_study.h"
-#include "runner/study_kind.h"
+#include <railopt/runner/report/kind_report.h>
+#include <railopt/runner/ride_test_study.h>
+#include <railopt/runner/study_kind.h>
 
 namespace railopt::runner {
 namespace {

@@ -2,8 +2,8 @@
 // (evaluate_section.cc).
 #pragma once
 
-#include "runner/report/page.h"
-#include "runner/report/study_folder.h"
+#include <railopt/runner/report/page.h>
+#include <railopt/runner/report/study_folder.h>
 
 namespace railopt::runner::report {
 

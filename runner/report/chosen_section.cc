@@ -1,13 +1,13 @@
-#include "runner/report/chosen_section.h"
+#include <railopt/runner/report/chosen_section.h>
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <tuple>
 
-#include "runner/report/design_table.h"
-#include "runner/report/reevaluation.h"
-#include "runner/report/svg_plot.h"
+#include <railopt/runner/report/design_table.h>
+#include <railopt/runner/report/reevaluation.h>
+#include <railopt/runner/report/svg_plot.h>
 
 // Figures are described with C++20 designated initializers that name only the
 // fields differing from svg::Series' defaults; GCC 12 flags every omitted field

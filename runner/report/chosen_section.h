@@ -6,9 +6,9 @@
 
 #include <vector>
 
-#include "runner/report/page.h"
-#include "runner/report/selection.h"
-#include "runner/report/study_folder.h"
+#include <railopt/runner/report/page.h>
+#include <railopt/runner/report/selection.h>
+#include <railopt/runner/report/study_folder.h>
 
 namespace railopt::runner::report {
 

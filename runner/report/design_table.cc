@@ -1,4 +1,4 @@
-#include "runner/report/design_table.h"
+#include <railopt/runner/report/design_table.h>
 
 namespace railopt::runner::report {
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "runner/report/page.h"
-#include "runner/report/study_folder.h"
+#include <railopt/runner/report/page.h>
+#include <railopt/runner/report/study_folder.h>
 
 namespace railopt::runner::report {
 

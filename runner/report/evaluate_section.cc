@@ -3,9 +3,9 @@
 // table CSVs beside the result document.
 #include <algorithm>
 
-#include "runner/report/cases_section.h"
-#include "runner/report/design_table.h"
-#include "runner/report/kind_report.h"
+#include <railopt/runner/report/cases_section.h>
+#include <railopt/runner/report/design_table.h>
+#include <railopt/runner/report/kind_report.h>
 
 namespace railopt::runner::report {
 

@@ -1,5 +1,5 @@
-#include "runner/report/figures.h"
-#include "runner/report/plot_aliases.h"
+#include <railopt/runner/report/figures.h>
+#include <railopt/runner/report/plot_aliases.h>
 
 #include <algorithm>
 #include <cmath>

@@ -10,10 +10,10 @@
 #include <utility>
 #include <vector>
 
-#include "runner/report/page.h"
-#include "runner/report/selection.h"
-#include "runner/report/study_folder.h"
-#include "runner/report/svg_plot.h"
+#include <railopt/runner/report/page.h>
+#include <railopt/runner/report/selection.h>
+#include <railopt/runner/report/study_folder.h>
+#include <railopt/runner/report/svg_plot.h>
 
 namespace railopt::runner::report {
 

@@ -1,8 +1,8 @@
-#include "runner/report/kind_report.h"
+#include <railopt/runner/report/kind_report.h>
 
-#include "runner/report/report.h"
-#include "runner/report/selection.h"
-#include "runner/report/study_folder.h"
+#include <railopt/runner/report/report.h>
+#include <railopt/runner/report/selection.h>
+#include <railopt/runner/report/study_folder.h>
 
 namespace railopt::runner::report {
 

@@ -5,14 +5,14 @@
 #include <cmath>
 #include <limits>
 
-#include "runner/report/design_table.h"
-#include "runner/report/figures.h"
-#include "runner/report/kind_report.h"
-#include "runner/report/page.h"
-#include "runner/report/plot_aliases.h"
-#include "runner/report/report.h"
-#include "runner/report/selection.h"
-#include "runner/report/study_folder.h"
+#include <railopt/runner/report/design_table.h>
+#include <railopt/runner/report/figures.h>
+#include <railopt/runner/report/kind_report.h>
+#include <railopt/runner/report/page.h>
+#include <railopt/runner/report/plot_aliases.h>
+#include <railopt/runner/report/report.h>
+#include <railopt/runner/report/selection.h>
+#include <railopt/runner/report/study_folder.h>
 
 namespace railopt::runner::report {
 namespace {

@@ -7,8 +7,8 @@
 #include <sstream>
 #include <string>
 
-#include "runner/report/study_folder.h"
-#include "runner/report/svg_plot.h"
+#include <railopt/runner/report/study_folder.h>
+#include <railopt/runner/report/svg_plot.h>
 
 namespace railopt::runner::report {
 

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <filesystem>
 
-#include "runner/output.h"
-#include "runner/report/cases_section.h"
-#include "runner/report/kind_report.h"
-#include "runner/report/page.h"
-#include "runner/report/reevaluation.h"
+#include <railopt/runner/output.h>
+#include <railopt/runner/report/cases_section.h>
+#include <railopt/runner/report/kind_report.h>
+#include <railopt/runner/report/page.h>
+#include <railopt/runner/report/reevaluation.h>
 
 namespace railopt::runner::report {
 namespace {

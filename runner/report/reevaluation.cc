@@ -1,4 +1,4 @@
-#include "runner/report/reevaluation.h"
+#include <railopt/runner/report/reevaluation.h>
 
 #include <algorithm>
 #include <cctype>
@@ -7,9 +7,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/error.h"
-#include "runner/output.h"
-#include "runner/run.h"
+#include <railopt/core/error.h>
+#include <railopt/runner/output.h>
+#include <railopt/runner/run.h>
 
 namespace railopt::runner::report {
 namespace {

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "model/model.h"
-#include "runner/report/selection.h"
-#include "runner/report/study_folder.h"
-#include "runner/study_file.h"
+#include <railopt/model/model.h>
+#include <railopt/runner/report/selection.h>
+#include <railopt/runner/report/study_folder.h>
+#include <railopt/runner/study_file.h>
 
 namespace railopt::runner::report {
 

@@ -1,17 +1,17 @@
-#include "runner/report/report.h"
+#include <railopt/runner/report/report.h>
 
 #include <filesystem>
 #include <fstream>
 #include <optional>
 
-#include "core/error.h"
-#include "runner/report/chosen_section.h"
-#include "runner/report/kind_report.h"
-#include "runner/report/page.h"
-#include "runner/report/reevaluation.h"
-#include "runner/report/selection.h"
-#include "runner/report/study_folder.h"
-#include "runner/report/verification_section.h"
+#include <railopt/core/error.h>
+#include <railopt/runner/report/chosen_section.h>
+#include <railopt/runner/report/kind_report.h>
+#include <railopt/runner/report/page.h>
+#include <railopt/runner/report/reevaluation.h>
+#include <railopt/runner/report/selection.h>
+#include <railopt/runner/report/study_folder.h>
+#include <railopt/runner/report/verification_section.h>
 
 namespace railopt::runner {
 

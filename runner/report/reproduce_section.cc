@@ -1,8 +1,8 @@
 // The report of a reproduce study: the cases and their metrics, then the
 // thesis-against-computed table of the result document's expectations.
-#include "runner/report/cases_section.h"
-#include "runner/report/design_table.h"
-#include "runner/report/kind_report.h"
+#include <railopt/runner/report/cases_section.h>
+#include <railopt/runner/report/design_table.h>
+#include <railopt/runner/report/kind_report.h>
 
 namespace railopt::runner::report {
 namespace {

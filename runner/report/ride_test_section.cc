@@ -5,13 +5,13 @@
 #include <cmath>
 #include <filesystem>
 
-#include "core/units.h"
-#include "runner/output.h"
-#include "runner/report/cases_section.h"
-#include "runner/report/kind_report.h"
-#include "runner/report/page.h"
-#include "runner/report/reevaluation.h"
-#include "signal/measured_psd.h"
+#include <railopt/core/units.h>
+#include <railopt/runner/output.h>
+#include <railopt/runner/report/cases_section.h>
+#include <railopt/runner/report/kind_report.h>
+#include <railopt/runner/report/page.h>
+#include <railopt/runner/report/reevaluation.h>
+#include <railopt/signal/measured_psd.h>
 
 namespace railopt::runner::report {
 namespace {

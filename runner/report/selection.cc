@@ -1,4 +1,4 @@
-#include "runner/report/selection.h"
+#include <railopt/runner/report/selection.h>
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <set>
 #include <utility>
 
-#include "optim/pareto.h"
+#include <railopt/optim/pareto.h>
 
 namespace railopt::runner::report {
 namespace {

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "model/model.h"
-#include "runner/report/study_folder.h"
+#include <railopt/model/model.h>
+#include <railopt/runner/report/study_folder.h>
 
 namespace railopt::runner::report {
 

@@ -1,4 +1,4 @@
-#include "runner/report/study_folder.h"
+#include <railopt/runner/report/study_folder.h>
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <set>
 #include <sstream>
 
-#include "core/error.h"
-#include "runner/report/report.h"
-#include "runner/study_kind.h"
+#include <railopt/core/error.h>
+#include <railopt/runner/report/report.h>
+#include <railopt/runner/study_kind.h>
 
 namespace railopt::runner::report {
 namespace {

@@ -12,12 +12,12 @@
 #include <utility>
 #include <vector>
 
-#include "runner/recorder.h"
-#include "runner/report/kind_report.h"
-#include "runner/report/text.h"
-#include "runner/study_file.h"
-#include "runner/study_kind.h"
-#include "runner/verification.h"
+#include <railopt/runner/recorder.h>
+#include <railopt/runner/report/kind_report.h>
+#include <railopt/runner/report/text.h>
+#include <railopt/runner/study_file.h>
+#include <railopt/runner/study_kind.h>
+#include <railopt/runner/verification.h>
 
 namespace railopt::runner {
 struct ReportOptions;

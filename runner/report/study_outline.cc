@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "runner/design_study.h"
-#include "runner/report/study_folder.h"
+#include <railopt/core/error.h>
+#include <railopt/runner/design_study.h>
+#include <railopt/runner/report/study_folder.h>
 
 namespace railopt::runner::report {
 namespace {

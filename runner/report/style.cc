@@ -1,5 +1,5 @@
 // The report page's style: inline CSS, no web font, nothing fetched.
-#include "runner/report/page.h"
+#include <railopt/runner/report/page.h>
 
 namespace railopt::runner::report {
 

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "runner/report/svg_parts.h"
+#include <railopt/runner/report/svg_parts.h>
 
 namespace railopt::runner::svg::detail {
 

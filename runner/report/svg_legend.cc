@@ -2,7 +2,7 @@
 // covers the data (svg_parts.h).
 #include <algorithm>
 
-#include "runner/report/svg_parts.h"
+#include <railopt/runner/report/svg_parts.h>
 
 namespace railopt::runner::svg::detail {
 

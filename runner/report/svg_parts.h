@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "runner/report/svg_plot.h"
+#include <railopt/runner/report/svg_plot.h>
 
 namespace railopt::runner::svg::detail {
 

@@ -1,8 +1,8 @@
-#include "runner/report/svg_plot.h"
+#include <railopt/runner/report/svg_plot.h>
 
 #include <sstream>
 
-#include "runner/report/svg_parts.h"
+#include <railopt/runner/report/svg_parts.h>
 
 namespace railopt::runner::svg {
 

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "runner/report/svg_parts.h"
+#include <railopt/runner/report/svg_parts.h>
 
 namespace railopt::runner::svg::detail {
 

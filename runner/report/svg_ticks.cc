@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "runner/report/svg_parts.h"
-#include "runner/report/svg_plot.h"
+#include <railopt/runner/report/svg_parts.h>
+#include <railopt/runner/report/svg_plot.h>
 
 namespace railopt::runner::svg {
 namespace detail {

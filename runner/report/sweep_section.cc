@@ -4,13 +4,13 @@
 #include <algorithm>
 #include <cmath>
 
-#include "runner/report/design_table.h"
-#include "runner/report/figures.h"
-#include "runner/report/kind_report.h"
-#include "runner/report/page.h"
-#include "runner/report/report.h"
-#include "runner/report/selection.h"
-#include "runner/report/study_folder.h"
+#include <railopt/runner/report/design_table.h>
+#include <railopt/runner/report/figures.h>
+#include <railopt/runner/report/kind_report.h>
+#include <railopt/runner/report/page.h>
+#include <railopt/runner/report/report.h>
+#include <railopt/runner/report/selection.h>
+#include <railopt/runner/report/study_folder.h>
 
 // Figures are described with C++20 designated initializers that name only the
 // fields differing from the defaults; GCC 12 flags every omitted field although

@@ -1,4 +1,4 @@
-#include "runner/report/text.h"
+#include <railopt/runner/report/text.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/format.h"
-#include "runner/report/svg_plot.h"
+#include <railopt/core/format.h>
+#include <railopt/runner/report/svg_plot.h>
 
 namespace railopt::runner::report {
 

@@ -1,8 +1,8 @@
-#include "runner/report/verification_section.h"
+#include <railopt/runner/report/verification_section.h>
 
 #include <algorithm>
 
-#include "runner/report/design_table.h"
+#include <railopt/runner/report/design_table.h>
 
 namespace railopt::runner::report {
 namespace {

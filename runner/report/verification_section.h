@@ -3,8 +3,8 @@
 // relative difference, and the verify model's failure reason where it failed.
 #pragma once
 
-#include "runner/report/page.h"
-#include "runner/report/study_folder.h"
+#include <railopt/runner/report/page.h>
+#include <railopt/runner/report/study_folder.h>
 
 namespace railopt::runner::report {
 

@@ -1,4 +1,4 @@
-#include "analytic/oscillator_model.h"
+#include <railopt/analytic/oscillator_model.h>
 
 #include <cmath>
 #include <numbers>

@@ -6,7 +6,7 @@
 //   rms x = sqrt(G / (4 k c)),  rms x' = sqrt(G / (4 m c))   (Crandall & Mark)
 #pragma once
 
-#include "model/model.h"
+#include <railopt/model/model.h>
 
 namespace railopt::analytic {
 

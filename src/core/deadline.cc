@@ -1,4 +1,4 @@
-#include "core/deadline.h"
+#include <railopt/core/deadline.h>
 
 namespace railopt::core {
 namespace internal {

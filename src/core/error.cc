@@ -1,4 +1,4 @@
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt {
 

@@ -1,4 +1,4 @@
-#include "core/format.h"
+#include <railopt/core/format.h>
 
 #include <algorithm>
 #include <charconv>

@@ -1,4 +1,4 @@
-#include "core/units.h"
+#include <railopt/core/units.h>
 
 #include <array>
 #include <cctype>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <system_error>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::units {
 namespace {

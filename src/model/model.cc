@@ -1,4 +1,4 @@
-#include "model/model.h"
+#include <railopt/model/model.h>
 
 #include <cmath>
 

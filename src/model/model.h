@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "model/parameter.h"
+#include <railopt/model/parameter.h>
 
 namespace railopt {
 

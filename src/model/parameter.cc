@@ -1,10 +1,10 @@
-#include "model/parameter.h"
+#include <railopt/model/parameter.h>
 
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-#include "core/units.h"
+#include <railopt/core/units.h>
 
 namespace railopt {
 

@@ -12,7 +12,7 @@
 #include <variant>
 #include <vector>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt {
 

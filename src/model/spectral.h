@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "model/model.h"
-#include "model/parameter.h"
+#include <railopt/model/model.h>
+#include <railopt/model/parameter.h>
 
 namespace railopt {
 

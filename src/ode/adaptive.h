@@ -22,9 +22,9 @@
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
 
-#include "core/deadline.h"
-#include "ode/integration.h"
-#include "ode/rk4.h"
+#include <railopt/core/deadline.h>
+#include <railopt/ode/integration.h>
+#include <railopt/ode/rk4.h>
 
 namespace railopt::ode {
 

@@ -1,4 +1,4 @@
-#include "ode/integration.h"
+#include <railopt/ode/integration.h>
 
 #include <cmath>
 #include <sstream>

@@ -1,8 +1,8 @@
-#include "ode/linear_part_rk4.h"
+#include <railopt/ode/linear_part_rk4.h>
 
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::ode {
 namespace {

@@ -35,8 +35,8 @@
 
 #include <Eigen/Dense>
 
-#include "core/deadline.h"
-#include "ode/integration.h"
+#include <railopt/core/deadline.h>
+#include <railopt/ode/integration.h>
 
 namespace railopt::ode {
 

@@ -24,8 +24,8 @@
 #include <cmath>
 #include <cstddef>
 
-#include "core/deadline.h"
-#include "ode/integration.h"
+#include <railopt/core/deadline.h>
+#include <railopt/ode/integration.h>
 
 namespace railopt::ode {
 

@@ -3,10 +3,10 @@
 #include <cmath>
 #include <string>
 
-#include "core/error.h"
-#include "pneumatic/model_common.h"
-#include "pneumatic/pneumatic_models.h"
-#include "pneumatic/valve_actuator.h"
+#include <railopt/core/error.h>
+#include <railopt/pneumatic/model_common.h>
+#include <railopt/pneumatic/pneumatic_models.h>
+#include <railopt/pneumatic/valve_actuator.h>
 
 namespace railopt::pneumatic {
 namespace {

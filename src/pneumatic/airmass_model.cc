@@ -5,13 +5,13 @@
 #include <numbers>
 #include <string>
 
-#include "core/error.h"
-#include "core/units.h"
-#include "pneumatic/linear_single_mass.h"
-#include "pneumatic/model_common.h"
-#include "pneumatic/pneumatic_models.h"
-#include "pneumatic/single_mass.h"
-#include "pneumatic/sizing.h"
+#include <railopt/core/error.h>
+#include <railopt/core/units.h>
+#include <railopt/pneumatic/linear_single_mass.h>
+#include <railopt/pneumatic/model_common.h>
+#include <railopt/pneumatic/pneumatic_models.h>
+#include <railopt/pneumatic/single_mass.h>
+#include <railopt/pneumatic/sizing.h>
 
 namespace railopt::pneumatic {
 namespace {

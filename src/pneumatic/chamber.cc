@@ -1,8 +1,8 @@
-#include "pneumatic/chamber.h"
+#include <railopt/pneumatic/chamber.h>
 
 #include <cmath>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::pneumatic {
 

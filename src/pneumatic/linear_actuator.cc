@@ -1,10 +1,10 @@
-#include "pneumatic/linear_actuator.h"
+#include <railopt/pneumatic/linear_actuator.h>
 
 #include <cmath>
 #include <limits>
 
-#include "core/error.h"
-#include "pneumatic/actuator_checks.h"
+#include <railopt/core/error.h>
+#include <railopt/pneumatic/actuator_checks.h>
 
 namespace railopt::pneumatic {
 namespace {

@@ -24,9 +24,9 @@
 
 #include <Eigen/Dense>
 
-#include "pneumatic/chamber.h"
-#include "pneumatic/orifice_flow.h"
-#include "pneumatic/valve.h"
+#include <railopt/pneumatic/chamber.h>
+#include <railopt/pneumatic/orifice_flow.h>
+#include <railopt/pneumatic/valve.h>
 
 namespace railopt::pneumatic {
 

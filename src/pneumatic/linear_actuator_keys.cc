@@ -1,8 +1,8 @@
-#include "pneumatic/linear_actuator_keys.h"
+#include <railopt/pneumatic/linear_actuator_keys.h>
 
-#include "core/error.h"
-#include "pneumatic/linear_single_mass.h"
-#include "pneumatic/model_common.h"
+#include <railopt/core/error.h>
+#include <railopt/pneumatic/linear_single_mass.h>
+#include <railopt/pneumatic/model_common.h>
 
 namespace railopt::pneumatic {
 

@@ -4,9 +4,9 @@
 // (actuator.*, valve.*, supply.*, gas.*, failure), read by the same code.
 #pragma once
 
-#include "model/model.h"
-#include "pneumatic/linear_actuator.h"
-#include "pneumatic/truck_actuator.h"
+#include <railopt/model/model.h>
+#include <railopt/pneumatic/linear_actuator.h>
+#include <railopt/pneumatic/truck_actuator.h>
 
 namespace railopt::pneumatic {
 

@@ -1,14 +1,14 @@
-#include "pneumatic/linear_single_mass.h"
+#include <railopt/pneumatic/linear_single_mass.h>
 
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <iterator>
 
-#include "core/error.h"
-#include "core/units.h"
-#include "ode/adaptive.h"
-#include "ode/rk4.h"
+#include <railopt/core/error.h>
+#include <railopt/core/units.h>
+#include <railopt/ode/adaptive.h>
+#include <railopt/ode/rk4.h>
 
 namespace railopt::pneumatic {
 

@@ -24,8 +24,8 @@
 
 #include <string>
 
-#include "pneumatic/linear_actuator.h"
-#include "pneumatic/single_mass.h"
+#include <railopt/pneumatic/linear_actuator.h>
+#include <railopt/pneumatic/single_mass.h>
 
 namespace railopt::pneumatic {
 

@@ -1,9 +1,9 @@
-#include "pneumatic/model_common.h"
+#include <railopt/pneumatic/model_common.h>
 
 #include <numbers>
 #include <string>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::pneumatic::internal {
 

@@ -5,9 +5,9 @@
 
 #include <string>
 
-#include "model/model.h"
-#include "pneumatic/single_mass.h"
-#include "pneumatic/valve_actuator.h"
+#include <railopt/model/model.h>
+#include <railopt/pneumatic/single_mass.h>
+#include <railopt/pneumatic/valve_actuator.h>
 
 namespace railopt::pneumatic::internal {
 

@@ -1,8 +1,8 @@
-#include "pneumatic/orifice_flow.h"
+#include <railopt/pneumatic/orifice_flow.h>
 
 #include <cmath>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::pneumatic {
 

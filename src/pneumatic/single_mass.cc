@@ -1,15 +1,15 @@
-#include "pneumatic/single_mass.h"
+#include <railopt/pneumatic/single_mass.h>
 
 #include <cmath>
 #include <cstddef>
 #include <iterator>
 #include <optional>
 
-#include "core/error.h"
-#include "core/units.h"
-#include "ode/adaptive.h"
-#include "ode/rk4.h"
-#include "pneumatic/force_loop.h"
+#include <railopt/core/error.h>
+#include <railopt/core/units.h>
+#include <railopt/ode/adaptive.h>
+#include <railopt/ode/rk4.h>
+#include <railopt/pneumatic/force_loop.h>
 
 namespace railopt::pneumatic {
 

@@ -12,12 +12,12 @@
 #include <string>
 #include <vector>
 
-#include "ode/integration.h"
-#include "pneumatic/chamber.h"
-#include "pneumatic/orifice_flow.h"
-#include "pneumatic/statistics.h"
-#include "pneumatic/truck_input.h"
-#include "pneumatic/valve.h"
+#include <railopt/ode/integration.h>
+#include <railopt/pneumatic/chamber.h>
+#include <railopt/pneumatic/orifice_flow.h>
+#include <railopt/pneumatic/statistics.h>
+#include <railopt/pneumatic/truck_input.h>
+#include <railopt/pneumatic/valve.h>
 
 namespace railopt::pneumatic {
 

@@ -1,9 +1,9 @@
-#include "pneumatic/sizing.h"
+#include <railopt/pneumatic/sizing.h>
 
 #include <cmath>
 
-#include "core/error.h"
-#include "core/units.h"
+#include <railopt/core/error.h>
+#include <railopt/core/units.h>
 
 namespace railopt::pneumatic {
 

@@ -2,8 +2,8 @@
 // 5.5). Internal units: in, lbf, s, degR, psia; mass lbf-s^2/in; energy in-lbf.
 #pragma once
 
-#include "pneumatic/orifice_flow.h"
-#include "pneumatic/valve.h"
+#include <railopt/pneumatic/orifice_flow.h>
+#include <railopt/pneumatic/valve.h>
 
 namespace railopt::pneumatic {
 

@@ -2,11 +2,11 @@
 // 4.4c-d, 4.5a and 5.5, computed from their equations.
 #include <cmath>
 
-#include "core/units.h"
-#include "pneumatic/model_common.h"
-#include "pneumatic/orifice_flow.h"
-#include "pneumatic/pneumatic_models.h"
-#include "pneumatic/sizing.h"
+#include <railopt/core/units.h>
+#include <railopt/pneumatic/model_common.h>
+#include <railopt/pneumatic/orifice_flow.h>
+#include <railopt/pneumatic/pneumatic_models.h>
+#include <railopt/pneumatic/sizing.h>
 
 namespace railopt::pneumatic {
 namespace {

@@ -1,10 +1,10 @@
-#include "pneumatic/truck_actuator.h"
+#include <railopt/pneumatic/truck_actuator.h>
 
 #include <variant>
 
-#include "core/error.h"
-#include "pneumatic/actuator_checks.h"
-#include "pneumatic/force_loop.h"
+#include <railopt/core/error.h>
+#include <railopt/pneumatic/actuator_checks.h>
+#include <railopt/pneumatic/force_loop.h>
 
 namespace railopt::pneumatic {
 

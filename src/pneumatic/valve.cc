@@ -1,9 +1,9 @@
-#include "pneumatic/valve.h"
+#include <railopt/pneumatic/valve.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::pneumatic {
 

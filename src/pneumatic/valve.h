@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <string>
 
-#include "pneumatic/orifice_flow.h"
+#include <railopt/pneumatic/orifice_flow.h>
 
 namespace railopt::pneumatic {
 

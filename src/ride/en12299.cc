@@ -1,4 +1,4 @@
-#include "ride/en12299.h"
+#include <railopt/ride/en12299.h>
 
 #include <algorithm>
 #include <array>
@@ -6,9 +6,9 @@
 #include <numbers>
 #include <sstream>
 
-#include "core/error.h"
-#include "core/units.h"
-#include "ride/iso2631.h"
+#include <railopt/core/error.h>
+#include <railopt/core/units.h>
+#include <railopt/ride/iso2631.h>
 
 namespace railopt::ride {
 namespace {

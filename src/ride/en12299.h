@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "ride/spectrum.h"
+#include <railopt/ride/spectrum.h>
 
 namespace railopt::ride {
 

@@ -1,12 +1,12 @@
-#include "ride/iso2631.h"
+#include <railopt/ride/iso2631.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 
-#include "core/error.h"
-#include "core/units.h"
+#include <railopt/core/error.h>
+#include <railopt/core/units.h>
 
 namespace railopt::ride {
 namespace {

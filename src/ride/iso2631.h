@@ -7,7 +7,7 @@
 #include <complex>
 #include <vector>
 
-#include "ride/spectrum.h"
+#include <railopt/ride/spectrum.h>
 
 namespace railopt::ride {
 

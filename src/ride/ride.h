@@ -2,7 +2,7 @@
 // Everything the vehicle model needs, in one include.
 #pragma once
 
-#include "ride/en12299.h"
-#include "ride/iso2631.h"
-#include "ride/spectrum.h"
-#include "ride/sperling.h"
+#include <railopt/ride/en12299.h>
+#include <railopt/ride/iso2631.h>
+#include <railopt/ride/spectrum.h>
+#include <railopt/ride/sperling.h>

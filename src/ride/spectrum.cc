@@ -1,11 +1,11 @@
-#include "ride/spectrum.h"
+#include <railopt/ride/spectrum.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <sstream>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::ride {
 namespace {

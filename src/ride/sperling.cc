@@ -1,9 +1,9 @@
-#include "ride/sperling.h"
+#include <railopt/ride/sperling.h>
 
 #include <cmath>
 
-#include "core/error.h"
-#include "core/units.h"
+#include <railopt/core/error.h>
+#include <railopt/core/units.h>
 
 namespace railopt::ride {
 namespace {

@@ -5,7 +5,7 @@
 // derivation in docs/ride-indices.md.
 #pragma once
 
-#include "ride/spectrum.h"
+#include <railopt/ride/spectrum.h>
 
 namespace railopt::ride {
 

@@ -1,11 +1,11 @@
-#include "signal/contact_geometry.h"
+#include <railopt/signal/contact_geometry.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
-#include "core/format.h"
-#include "signal/csv.h"
+#include <railopt/core/error.h>
+#include <railopt/core/format.h>
+#include <railopt/signal/csv.h>
 
 namespace railopt::signal {
 namespace {

@@ -24,7 +24,7 @@
 #include <string_view>
 #include <vector>
 
-#include "signal/profile.h"
+#include <railopt/signal/profile.h>
 
 namespace railopt::signal {
 

@@ -1,4 +1,4 @@
-#include "signal/csv.h"
+#include <railopt/signal/csv.h>
 
 #include <charconv>
 #include <cmath>

@@ -20,8 +20,8 @@
 #include <string_view>
 #include <vector>
 
-#include "core/error.h"
-#include "core/units.h"
+#include <railopt/core/error.h>
+#include <railopt/core/units.h>
 
 namespace railopt::signal {
 

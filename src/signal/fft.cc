@@ -1,4 +1,4 @@
-#include "signal/fft.h"
+#include <railopt/signal/fft.h>
 
 #include <fftw3.h>
 
@@ -6,7 +6,7 @@
 #include <map>
 #include <mutex>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::signal {
 namespace {

@@ -1,11 +1,11 @@
-#include "signal/measured_psd.h"
+#include <railopt/signal/measured_psd.h>
 
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 
-#include "core/format.h"
+#include <railopt/core/format.h>
 
 namespace railopt::signal {
 namespace {

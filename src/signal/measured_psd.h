@@ -19,9 +19,9 @@
 #include <string_view>
 #include <vector>
 
-#include "ride/spectrum.h"
-#include "signal/time_history.h"
-#include "signal/welch.h"
+#include <railopt/ride/spectrum.h>
+#include <railopt/signal/time_history.h>
+#include <railopt/signal/welch.h>
 
 namespace railopt::signal {
 

@@ -1,11 +1,11 @@
-#include "signal/profile.h"
+#include <railopt/signal/profile.h>
 
 #include <cmath>
 #include <optional>
 
-#include "core/format.h"
-#include "core/units.h"
-#include "signal/csv.h"
+#include <railopt/core/format.h>
+#include <railopt/core/units.h>
+#include <railopt/signal/csv.h>
 
 namespace railopt::signal {
 namespace {

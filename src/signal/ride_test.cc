@@ -1,15 +1,15 @@
-#include "signal/ride_test.h"
+#include <railopt/signal/ride_test.h>
 
 #include <cmath>
 #include <limits>
 #include <memory>
 
-#include "core/error.h"
-#include "core/format.h"
-#include "core/units.h"
-#include "ride/en12299.h"
-#include "ride/sperling.h"
-#include "signal/weighting_filter.h"
+#include <railopt/core/error.h>
+#include <railopt/core/format.h>
+#include <railopt/core/units.h>
+#include <railopt/ride/en12299.h>
+#include <railopt/ride/sperling.h>
+#include <railopt/signal/weighting_filter.h>
 
 namespace railopt::signal {
 namespace {

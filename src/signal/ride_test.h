@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "signal/csv.h"
-#include "signal/time_history.h"
-#include "signal/welch.h"
+#include <railopt/signal/csv.h>
+#include <railopt/signal/time_history.h>
+#include <railopt/signal/welch.h>
 
 namespace railopt::signal {
 

@@ -1,12 +1,12 @@
-#include "signal/synthesis.h"
+#include <railopt/signal/synthesis.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
 
-#include "core/error.h"
-#include "signal/fft.h"
+#include <railopt/core/error.h>
+#include <railopt/signal/fft.h>
 
 namespace railopt::signal {
 

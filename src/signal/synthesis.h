@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "ride/spectrum.h"
+#include <railopt/ride/spectrum.h>
 
 namespace railopt::signal {
 

@@ -1,4 +1,4 @@
-#include "signal/time_history.h"
+#include <railopt/signal/time_history.h>
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/format.h"
-#include "core/units.h"
+#include <railopt/core/format.h>
+#include <railopt/core/units.h>
 
 namespace railopt::signal {
 

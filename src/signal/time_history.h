@@ -18,7 +18,7 @@
 #include <string_view>
 #include <vector>
 
-#include "signal/csv.h"
+#include <railopt/signal/csv.h>
 
 namespace railopt::signal {
 

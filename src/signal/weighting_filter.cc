@@ -1,11 +1,11 @@
-#include "signal/weighting_filter.h"
+#include <railopt/signal/weighting_filter.h>
 
 #include <cmath>
 #include <complex>
 #include <numeric>
 
-#include "core/error.h"
-#include "signal/fft.h"
+#include <railopt/core/error.h>
+#include <railopt/signal/fft.h>
 
 namespace railopt::signal {
 namespace {

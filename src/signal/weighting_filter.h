@@ -18,7 +18,7 @@
 #include <span>
 #include <vector>
 
-#include "ride/iso2631.h"
+#include <railopt/ride/iso2631.h>
 
 namespace railopt::signal {
 

@@ -1,4 +1,4 @@
-#include "signal/welch.h"
+#include <railopt/signal/welch.h>
 
 #include <boost/math/distributions/chi_squared.hpp>
 
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/format.h"
-#include "signal/fft.h"
+#include <railopt/core/format.h>
+#include <railopt/signal/fft.h>
 
 namespace railopt::signal {
 namespace {

@@ -25,8 +25,8 @@
 #include <utility>
 #include <vector>
 
-#include "ride/spectrum.h"
-#include "signal/time_history.h"
+#include <railopt/ride/spectrum.h>
+#include <railopt/signal/time_history.h>
 
 namespace railopt::signal {
 

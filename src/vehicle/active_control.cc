@@ -1,10 +1,10 @@
-#include "vehicle/active_control.h"
+#include <railopt/vehicle/active_control.h>
 
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::vehicle {
 namespace {

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "vehicle/lateral_model.h"
+#include <railopt/vehicle/lateral_model.h>
 
 namespace railopt::vehicle {
 

@@ -1,12 +1,12 @@
-#include "vehicle/eigen_analysis.h"
+#include <railopt/vehicle/eigen_analysis.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/deadline.h"
-#include "core/error.h"
-#include "core/units.h"
-#include "vehicle/real_eigenvalues.h"
+#include <railopt/core/deadline.h>
+#include <railopt/core/error.h>
+#include <railopt/core/units.h>
+#include <railopt/vehicle/real_eigenvalues.h>
 
 namespace railopt::vehicle {
 namespace {

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "vehicle/active_control.h"
-#include "vehicle/lateral_model.h"
+#include <railopt/vehicle/active_control.h>
+#include <railopt/vehicle/lateral_model.h>
 
 namespace railopt::vehicle {
 

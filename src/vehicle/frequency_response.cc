@@ -1,12 +1,12 @@
-#include "vehicle/frequency_response.h"
+#include <railopt/vehicle/frequency_response.h>
 
 #include <cmath>
 #include <complex>
 
-#include "core/deadline.h"
-#include "core/error.h"
-#include "vehicle/eigen_analysis.h"
-#include "vehicle/modal_response.h"
+#include <railopt/core/deadline.h>
+#include <railopt/core/error.h>
+#include <railopt/vehicle/eigen_analysis.h>
+#include <railopt/vehicle/modal_response.h>
 
 namespace railopt::vehicle {
 namespace {

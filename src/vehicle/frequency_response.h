@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "track/track_psd.h"
-#include "vehicle/active_control.h"
-#include "vehicle/lateral_model.h"
+#include <railopt/track/track_psd.h>
+#include <railopt/vehicle/active_control.h>
+#include <railopt/vehicle/lateral_model.h>
 
 namespace railopt::vehicle {
 

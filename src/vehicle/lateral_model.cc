@@ -1,8 +1,8 @@
-#include "vehicle/lateral_model.h"
+#include <railopt/vehicle/lateral_model.h>
 
 #include <cmath>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::vehicle {
 namespace {

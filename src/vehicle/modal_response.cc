@@ -1,11 +1,11 @@
-#include "vehicle/modal_response.h"
+#include <railopt/vehicle/modal_response.h>
 
 #include <cmath>
 #include <complex>
 #include <limits>
 
-#include "core/error.h"
-#include "vehicle/real_eigenvalues.h"
+#include <railopt/core/error.h>
+#include <railopt/vehicle/real_eigenvalues.h>
 
 namespace railopt::vehicle {
 namespace {

@@ -15,10 +15,10 @@
 
 #include <Eigen/Dense>
 
-#include "track/track_psd.h"
-#include "vehicle/eigen_analysis.h"
-#include "vehicle/frequency_response.h"
-#include "vehicle/lateral_model.h"
+#include <railopt/track/track_psd.h>
+#include <railopt/vehicle/eigen_analysis.h>
+#include <railopt/vehicle/frequency_response.h>
+#include <railopt/vehicle/lateral_model.h>
 
 namespace railopt::vehicle {
 

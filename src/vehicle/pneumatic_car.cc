@@ -1,4 +1,4 @@
-#include "vehicle/pneumatic_car.h"
+#include <railopt/vehicle/pneumatic_car.h>
 
 #include <algorithm>
 #include <cmath>
@@ -6,11 +6,11 @@
 
 #include <functional>
 
-#include "core/units.h"
-#include "pneumatic/sizing.h"
-#include "vehicle/eigen_analysis.h"
-#include "vehicle/modal_response.h"
-#include "vehicle/vehicle_model.h"
+#include <railopt/core/units.h>
+#include <railopt/pneumatic/sizing.h>
+#include <railopt/vehicle/eigen_analysis.h>
+#include <railopt/vehicle/modal_response.h>
+#include <railopt/vehicle/vehicle_model.h>
 
 namespace railopt::vehicle {
 

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "model/model.h"
-#include "pneumatic/linear_actuator.h"
-#include "vehicle/active_control.h"
+#include <railopt/model/model.h>
+#include <railopt/pneumatic/linear_actuator.h>
+#include <railopt/vehicle/active_control.h>
 
 namespace railopt::vehicle {
 

@@ -1,4 +1,4 @@
-#include "vehicle/real_eigenvalues.h"
+#include <railopt/vehicle/real_eigenvalues.h>
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <limits>
 #include <utility>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::vehicle {
 namespace {

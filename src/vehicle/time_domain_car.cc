@@ -1,16 +1,16 @@
-#include "vehicle/time_domain_car.h"
+#include <railopt/vehicle/time_domain_car.h>
 
 #include <algorithm>
 #include <cmath>
 #include <complex>
 #include <random>
 
-#include "core/error.h"
-#include "core/units.h"
-#include "ride/iso2631.h"
-#include "signal/fft.h"
-#include "vehicle/eigen_analysis.h"
-#include "vehicle/real_eigenvalues.h"
+#include <railopt/core/error.h>
+#include <railopt/core/units.h>
+#include <railopt/ride/iso2631.h>
+#include <railopt/signal/fft.h>
+#include <railopt/vehicle/eigen_analysis.h>
+#include <railopt/vehicle/real_eigenvalues.h>
 
 namespace railopt::vehicle {
 namespace {

@@ -13,12 +13,12 @@
 #include <string>
 #include <vector>
 
-#include "ode/linear_part_rk4.h"
-#include "pneumatic/single_mass.h"
-#include "pneumatic/statistics.h"
-#include "pneumatic/truck_actuator.h"
-#include "vehicle/track_excitation.h"
-#include "vehicle/vehicle_model.h"
+#include <railopt/ode/linear_part_rk4.h>
+#include <railopt/pneumatic/single_mass.h>
+#include <railopt/pneumatic/statistics.h>
+#include <railopt/pneumatic/truck_actuator.h>
+#include <railopt/vehicle/track_excitation.h>
+#include <railopt/vehicle/vehicle_model.h>
 
 namespace railopt::vehicle {
 

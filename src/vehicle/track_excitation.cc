@@ -1,12 +1,12 @@
-#include "vehicle/track_excitation.h"
+#include <railopt/vehicle/track_excitation.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
 
-#include "core/error.h"
-#include "signal/synthesis.h"
+#include <railopt/core/error.h>
+#include <railopt/signal/synthesis.h>
 
 namespace railopt::vehicle {
 namespace {

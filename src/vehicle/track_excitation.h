@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "track/track_psd.h"
-#include "vehicle/lateral_model.h"
+#include <railopt/track/track_psd.h>
+#include <railopt/vehicle/lateral_model.h>
 
 namespace railopt::vehicle {
 

@@ -1,4 +1,4 @@
-#include "vehicle/vehicle_model.h"
+#include <railopt/vehicle/vehicle_model.h>
 
 #include <algorithm>
 #include <array>
@@ -7,13 +7,13 @@
 #include <sstream>
 #include <utility>
 
-#include "core/error.h"
-#include "core/units.h"
-#include "pneumatic/linear_actuator_keys.h"
-#include "pneumatic/sizing.h"
-#include "ride/ride.h"
-#include "signal/profile.h"
-#include "vehicle/modal_response.h"
+#include <railopt/core/error.h>
+#include <railopt/core/units.h>
+#include <railopt/pneumatic/linear_actuator_keys.h>
+#include <railopt/pneumatic/sizing.h>
+#include <railopt/ride/ride.h>
+#include <railopt/signal/profile.h>
+#include <railopt/vehicle/modal_response.h>
 
 namespace railopt::vehicle {
 namespace {

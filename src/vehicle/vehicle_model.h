@@ -14,14 +14,14 @@
 #include <utility>
 #include <vector>
 
-#include "model/model.h"
-#include "track/track_psd.h"
-#include "vehicle/active_control.h"
-#include "vehicle/eigen_analysis.h"
-#include "vehicle/frequency_response.h"
-#include "vehicle/lateral_model.h"
-#include "vehicle/pneumatic_car.h"
-#include "vehicle/vehicle_spectra_adapter.h"
+#include <railopt/model/model.h>
+#include <railopt/track/track_psd.h>
+#include <railopt/vehicle/active_control.h>
+#include <railopt/vehicle/eigen_analysis.h>
+#include <railopt/vehicle/frequency_response.h>
+#include <railopt/vehicle/lateral_model.h>
+#include <railopt/vehicle/pneumatic_car.h>
+#include <railopt/vehicle/vehicle_spectra_adapter.h>
 
 namespace railopt::vehicle {
 

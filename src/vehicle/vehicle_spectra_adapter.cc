@@ -1,9 +1,9 @@
-#include "vehicle/vehicle_spectra_adapter.h"
+#include <railopt/vehicle/vehicle_spectra_adapter.h>
 
 #include <utility>
 
-#include "core/error.h"
-#include "vehicle/vehicle_model.h"
+#include <railopt/core/error.h>
+#include <railopt/vehicle/vehicle_model.h>
 
 namespace railopt::vehicle {
 namespace {

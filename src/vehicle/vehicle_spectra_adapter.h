@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "model/spectral.h"
+#include <railopt/model/spectral.h>
 
 namespace railopt::vehicle {
 

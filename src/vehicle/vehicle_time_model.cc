@@ -1,4 +1,4 @@
-#include "vehicle/vehicle_time_model.h"
+#include <railopt/vehicle/vehicle_time_model.h>
 
 #include <omp.h>
 
@@ -7,9 +7,9 @@
 #include <functional>
 #include <numbers>
 
-#include "core/error.h"
-#include "pneumatic/linear_actuator_keys.h"
-#include "pneumatic/sizing.h"
+#include <railopt/core/error.h>
+#include <railopt/pneumatic/linear_actuator_keys.h>
+#include <railopt/pneumatic/sizing.h>
 
 namespace railopt::vehicle {
 namespace {

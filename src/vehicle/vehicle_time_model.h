@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "vehicle/time_domain_car.h"
-#include "vehicle/vehicle_model.h"
+#include <railopt/vehicle/time_domain_car.h>
+#include <railopt/vehicle/vehicle_model.h>
 
 namespace railopt::vehicle {
 

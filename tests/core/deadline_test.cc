@@ -1,4 +1,4 @@
-#include "core/deadline.h"
+#include <railopt/core/deadline.h>
 
 #include <gtest/gtest.h>
 

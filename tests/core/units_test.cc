@@ -1,4 +1,4 @@
-#include "core/units.h"
+#include <railopt/core/units.h>
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Tests of identify/identify.h: exact-data recovery, the synthetic ride tests'
 // coverage of the reported 95 % intervals, robust loss, identifiability warnings
 // and input errors.
-#include "identify/identify.h"
+#include <railopt/identify/identify.h>
 
 #include <gtest/gtest.h>
 
@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "synthetic_ride.h"
-#include "vehicle/vehicle_model.h"
-#include "vehicle/vehicle_spectra_adapter.h"
+#include <railopt/vehicle/vehicle_model.h>
+#include <railopt/vehicle/vehicle_spectra_adapter.h>
 
 namespace railopt::identify {
 namespace {

@@ -14,16 +14,16 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "core/units.h"
-#include "signal/csv.h"
-#include "signal/measured_psd.h"
-#include "signal/synthesis.h"
-#include "signal/time_history.h"
-#include "signal/welch.h"
-#include "vehicle/lateral_model.h"
-#include "vehicle/vehicle_model.h"
-#include "vehicle/vehicle_spectra_adapter.h"
+#include <railopt/core/error.h>
+#include <railopt/core/units.h>
+#include <railopt/signal/csv.h>
+#include <railopt/signal/measured_psd.h>
+#include <railopt/signal/synthesis.h>
+#include <railopt/signal/time_history.h>
+#include <railopt/signal/welch.h>
+#include <railopt/vehicle/lateral_model.h>
+#include <railopt/vehicle/vehicle_model.h>
+#include <railopt/vehicle/vehicle_spectra_adapter.h>
 
 namespace railopt::testing {
 

@@ -1,5 +1,5 @@
 // Tests of src/model/model.*: the Metrics container (shared and owned names).
-#include "model/model.h"
+#include <railopt/model/model.h>
 
 #include <gtest/gtest.h>
 

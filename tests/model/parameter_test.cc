@@ -1,6 +1,6 @@
 // Tests of src/model/parameter.*: lookups and the conversion to the internal
 // system that the models' evaluations use.
-#include "model/parameter.h"
+#include <railopt/model/parameter.h>
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/units.h"
+#include <railopt/core/units.h>
 
 namespace railopt {
 namespace {

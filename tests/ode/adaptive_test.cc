@@ -1,4 +1,4 @@
-#include "ode/adaptive.h"
+#include <railopt/ode/adaptive.h>
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "ode/rk4.h"
+#include <railopt/ode/rk4.h>
 
 #include <cmath>
 #include <limits>

@@ -1,11 +1,11 @@
-#include "optim/epsilon_constraint.h"
+#include <railopt/optim/epsilon_constraint.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "optim/nsga2.h"
 #include "pareto_problems.h"
+#include <railopt/optim/nsga2.h>
 
 namespace railopt::optim {
 namespace {

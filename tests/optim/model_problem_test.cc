@@ -1,12 +1,12 @@
-#include "optim/model_problem.h"
+#include <railopt/optim/model_problem.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "analytic/oscillator_model.h"
-#include "optim/batch_evaluator.h"
-#include "optim/optimizer.h"
+#include <railopt/analytic/oscillator_model.h>
+#include <railopt/optim/batch_evaluator.h>
+#include <railopt/optim/optimizer.h>
 
 namespace railopt::optim {
 namespace {

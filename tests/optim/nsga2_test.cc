@@ -1,4 +1,4 @@
-#include "optim/nsga2.h"
+#include <railopt/optim/nsga2.h>
 
 #include <gtest/gtest.h>
 

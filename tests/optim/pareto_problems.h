@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "optim/problem.h"
+#include <railopt/optim/problem.h>
 
 namespace railopt::optim::testing {
 

@@ -1,4 +1,4 @@
-#include "optim/pareto.h"
+#include <railopt/optim/pareto.h>
 
 #include <gtest/gtest.h>
 

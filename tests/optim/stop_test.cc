@@ -7,13 +7,13 @@
 #include <string>
 #include <vector>
 
-#include "optim/batch_evaluator.h"
-#include "optim/design_space.h"
-#include "optim/epsilon_constraint.h"
-#include "optim/optimizer.h"
 #include "pareto_problems.h"
 #include "stop_after.h"
 #include "test_problems.h"
+#include <railopt/optim/batch_evaluator.h>
+#include <railopt/optim/design_space.h>
+#include <railopt/optim/epsilon_constraint.h>
+#include <railopt/optim/optimizer.h>
 
 namespace railopt::optim {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <memory>
 
-#include "optim/problem.h"
+#include <railopt/optim/problem.h>
 
 namespace railopt::optim::testing {
 

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "core/error.h"
-#include "pneumatic/pneumatic_models.h"
+#include <railopt/core/error.h>
+#include <railopt/pneumatic/pneumatic_models.h>
 
 namespace railopt::pneumatic {
 namespace {

@@ -1,10 +1,10 @@
-#include "pneumatic/chamber.h"
+#include <railopt/pneumatic/chamber.h>
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "ode/rk4.h"
+#include <railopt/ode/rk4.h>
 
 namespace railopt::pneumatic {
 namespace {

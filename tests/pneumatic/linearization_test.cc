@@ -16,11 +16,11 @@
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
 
-#include "core/error.h"
-#include "core/units.h"
-#include "pneumatic/linear_actuator.h"
-#include "pneumatic/pneumatic_models.h"
-#include "pneumatic/valve_actuator.h"
+#include <railopt/core/error.h>
+#include <railopt/core/units.h>
+#include <railopt/pneumatic/linear_actuator.h>
+#include <railopt/pneumatic/pneumatic_models.h>
+#include <railopt/pneumatic/valve_actuator.h>
 
 namespace railopt::pneumatic {
 namespace {

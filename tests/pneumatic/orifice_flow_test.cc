@@ -1,4 +1,4 @@
-#include "pneumatic/orifice_flow.h"
+#include <railopt/pneumatic/orifice_flow.h>
 
 #include <cmath>
 

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "pneumatic/pneumatic_models.h"
+#include <railopt/pneumatic/pneumatic_models.h>
 
 namespace railopt::pneumatic {
 namespace {

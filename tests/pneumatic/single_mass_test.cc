@@ -1,5 +1,5 @@
-#include "pneumatic/single_mass.h"
-#include "pneumatic/statistics.h"
+#include <railopt/pneumatic/single_mass.h>
+#include <railopt/pneumatic/statistics.h>
 
 #include <array>
 #include <cmath>

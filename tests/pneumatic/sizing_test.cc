@@ -1,6 +1,6 @@
 // Sizing figures of sections 3.5, 4.5a and 5.5 from their equations. Each
 // tolerance is the rounding of the printed figure unless stated.
-#include "pneumatic/sizing.h"
+#include <railopt/pneumatic/sizing.h>
 
 #include <cmath>
 

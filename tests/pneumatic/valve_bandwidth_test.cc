@@ -10,10 +10,10 @@
 
 #include <gtest/gtest.h>
 
-#include "core/error.h"
-#include "pneumatic/orifice_flow.h"
-#include "pneumatic/pneumatic_models.h"
-#include "pneumatic/valve.h"
+#include <railopt/core/error.h>
+#include <railopt/pneumatic/orifice_flow.h>
+#include <railopt/pneumatic/pneumatic_models.h>
+#include <railopt/pneumatic/valve.h>
 
 namespace railopt::pneumatic {
 namespace {

@@ -1,4 +1,4 @@
-#include "pneumatic/valve.h"
+#include <railopt/pneumatic/valve.h>
 
 #include <gtest/gtest.h>
 

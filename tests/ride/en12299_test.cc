@@ -1,4 +1,4 @@
-#include "ride/en12299.h"
+#include <railopt/ride/en12299.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ride/iso2631.h"
+#include <railopt/ride/iso2631.h>
 
 namespace railopt::ride {
 namespace {

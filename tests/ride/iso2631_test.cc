@@ -1,4 +1,4 @@
-#include "ride/iso2631.h"
+#include <railopt/ride/iso2631.h>
 
 #include <cmath>
 #include <complex>

@@ -1,4 +1,4 @@
-#include "ride/spectrum.h"
+#include <railopt/ride/spectrum.h>
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "ride/sperling.h"
+#include <railopt/ride/sperling.h>
 
 #include <cmath>
 #include <vector>

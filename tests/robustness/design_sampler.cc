@@ -6,7 +6,7 @@
 #include <random>
 #include <sstream>
 
-#include "optim/design_space.h"
+#include <railopt/optim/design_space.h>
 
 namespace railopt::robustness {
 namespace {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "model/parameter.h"
+#include <railopt/model/parameter.h>
 
 namespace railopt::robustness {
 

@@ -21,8 +21,8 @@
 #include <tuple>
 
 #include "design_sampler.h"
-#include "runner/study_file.h"
 #include "sweep_runner.h"
+#include <railopt/runner/study_file.h>
 
 namespace railopt::robustness {
 namespace {

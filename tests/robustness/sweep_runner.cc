@@ -12,7 +12,7 @@
 #include <regex>
 #include <thread>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::robustness {
 namespace {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "design_sampler.h"
-#include "model/model.h"
+#include <railopt/model/model.h>
 
 namespace railopt::robustness {
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "runner/output.h"
-#include "runner/recorder.h"
+#include <railopt/runner/output.h>
+#include <railopt/runner/recorder.h>
 
 namespace railopt::runner {
 namespace {

@@ -153,5 +153,65 @@ TEST(Cli, FailedCaseExitsWithOne) {
   EXPECT_EQ(json["cases"][0]["status"], "unstable");
 }
 
+TEST(Cli, VersionNamesTheVersionAndRevisionAndExitsZero) {
+  TempDir dir;
+  const auto outcome = RunCli("--version", dir);
+  EXPECT_EQ(outcome.exit_code, 0) << outcome.err;
+  EXPECT_EQ(outcome.out.rfind("railopt 0.2.", 0), 0u) << outcome.out;
+  EXPECT_NE(outcome.out.find(" ("), std::string::npos) << outcome.out;
+}
+
+// Every --json document is stamped with the version and the format version.
+void ExpectStamped(const nlohmann::json& document) {
+  EXPECT_EQ(document["railopt_version"].get<std::string>().rfind("0.2.", 0), 0u);
+  EXPECT_EQ(document["format_version"], 1);
+}
+
+TEST(Cli, ModelsAndKeysAsJson) {
+  TempDir dir;
+  const auto models = RunCli("models --json", dir);
+  ASSERT_EQ(models.exit_code, 0) << models.err;
+  const auto listed = nlohmann::json::parse(models.out);
+  ExpectStamped(listed);
+  const auto& entries = listed["models"];
+  EXPECT_TRUE(std::any_of(entries.begin(), entries.end(),
+                          [](const auto& m) { return m["name"] == "vehicle"; }));
+  const auto path = dir.Write("osc.toml", kOscillatorStudy);
+  const auto keys = RunCli("keys " + path + " --json --set oscillator.damping=400", dir);
+  ASSERT_EQ(keys.exit_code, 0) << keys.err;
+  const auto document = nlohmann::json::parse(keys.out);
+  ExpectStamped(document);
+  const auto& all = document["keys"];
+  const auto damping = std::find_if(all.begin(), all.end(),
+                                    [](const auto& k) { return k["key"] == "oscillator.damping"; });
+  ASSERT_NE(damping, all.end());
+  EXPECT_EQ((*damping)["value"], 400.0);
+  EXPECT_EQ((*damping)["unit"], "lb-s/in");
+  EXPECT_EQ((*damping)["source"].get<std::string>().rfind("<command line", 0), 0u);
+  for (const char* field : {"range", "description"}) EXPECT_TRUE((*damping)[field].is_string());
+}
+
+TEST(Cli, RunAndCasesAsJsonAreStampedAndAgree) {
+  TempDir dir;
+  dir.Write("osc.toml", kOscillatorStudy);
+  const auto path = dir.Write("sweep.toml", railopt::testing::OscillatorGridSweep(3, 2));
+  const auto run = RunCli("run " + path + " --json --quiet --out " + dir.path() + "/s", dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;  // a failed design is a failed point, not a failed sweep
+  ExpectStamped(nlohmann::json::parse(run.out));
+  const auto cases = RunCli("cases " + dir.path() + "/s --json", dir);
+  ASSERT_EQ(cases.exit_code, 0) << cases.err;
+  const auto document = nlohmann::json::parse(cases.out);
+  ExpectStamped(document);
+  ASSERT_EQ(document["cases"].size(), 6u);
+  for (const auto& c : document["cases"]) {
+    const bool negative = c["inputs"]["oscillator.damping"].get<double>() < 0.0;
+    EXPECT_EQ(c["status"], negative ? "unstable" : "ok");
+    if (!negative) {
+      EXPECT_GT(c["metrics"]["rms_displacement_in"].get<double>(), 0.0);
+    }
+  }
+  EXPECT_EQ(RunCli("cases " + dir.path() + "/s --json --csv", dir).exit_code, 2);
+}
+
 }  // namespace
 }  // namespace railopt

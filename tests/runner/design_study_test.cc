@@ -1,4 +1,4 @@
-#include "runner/design_study.h"
+#include <railopt/runner/design_study.h>
 
 #include <gtest/gtest.h>
 
@@ -7,10 +7,10 @@
 #include <utility>
 #include <vector>
 
-#include "runner/output.h"
-#include "runner/recorder.h"
-#include "runner/study_kind.h"
 #include "test_files.h"
+#include <railopt/runner/output.h>
+#include <railopt/runner/recorder.h>
+#include <railopt/runner/study_kind.h>
 
 namespace railopt::runner {
 namespace {

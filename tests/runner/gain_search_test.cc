@@ -7,9 +7,9 @@
 #include <cmath>
 #include <fstream>
 
-#include "runner/model_registry.h"
-#include "runner/run.h"
 #include "test_files.h"
+#include <railopt/runner/model_registry.h>
+#include <railopt/runner/run.h>
 
 namespace railopt::runner {
 namespace {

@@ -17,11 +17,11 @@
 #include <vector>
 
 #include "../identify/synthetic_ride.h"
-#include "runner/output.h"
-#include "runner/run.h"
-#include "runner/study_file.h"
-#include "signal/measured_psd.h"
 #include "test_files.h"
+#include <railopt/runner/output.h>
+#include <railopt/runner/run.h>
+#include <railopt/runner/study_file.h>
+#include <railopt/signal/measured_psd.h>
 
 namespace railopt::runner {
 namespace {

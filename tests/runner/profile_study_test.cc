@@ -8,10 +8,10 @@
 #include <sstream>
 #include <string>
 
-#include "runner/output.h"
-#include "runner/report/report.h"
-#include "runner/run.h"
 #include "test_files.h"
+#include <railopt/runner/output.h>
+#include <railopt/runner/report/report.h>
+#include <railopt/runner/run.h>
 
 namespace railopt::runner {
 namespace {

@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include "optim/pareto.h"
-#include "runner/recording_problem.h"
+#include <railopt/optim/pareto.h>
+#include <railopt/runner/recording_problem.h>
 
 namespace railopt::runner {
 namespace {

@@ -1,4 +1,4 @@
-#include "runner/recorder.h"
+#include <railopt/runner/recorder.h>
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -14,9 +14,9 @@
 #include <random>
 #include <thread>
 
-#include "runner/run.h"
-#include "runner/study_file.h"
 #include "test_files.h"
+#include <railopt/runner/run.h>
+#include <railopt/runner/study_file.h>
 
 namespace railopt::runner {
 namespace {

@@ -1,7 +1,7 @@
 // Tests of runner/report/svg_* (tick and scale logic, escaping, the SVG it
 // draws) and runner/report/ (the HTML report of optimize, sweep, pareto and
 // evaluate study folders on the analytic oscillator model).
-#include "runner/report/report.h"
+#include <railopt/runner/report/report.h>
 
 #include <gtest/gtest.h>
 
@@ -15,13 +15,13 @@
 #include <set>
 #include <sstream>
 
-#include "core/error.h"
-#include "runner/output.h"
-#include "runner/recorder.h"
-#include "runner/report/selection.h"
-#include "runner/report/svg_plot.h"
-#include "runner/run.h"
 #include "test_files.h"
+#include <railopt/core/error.h>
+#include <railopt/runner/output.h>
+#include <railopt/runner/recorder.h>
+#include <railopt/runner/report/selection.h>
+#include <railopt/runner/report/svg_plot.h>
+#include <railopt/runner/run.h>
 
 namespace railopt::runner {
 namespace {

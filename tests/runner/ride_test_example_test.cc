@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
-#include "runner/output.h"
-#include "runner/run.h"
-#include "runner/study_file.h"
-#include "signal/time_history.h"
 #include "test_files.h"
+#include <railopt/runner/output.h>
+#include <railopt/runner/run.h>
+#include <railopt/runner/study_file.h>
+#include <railopt/signal/time_history.h>
 
 namespace railopt::runner {
 namespace {

@@ -14,12 +14,12 @@
 #include <string>
 #include <vector>
 
-#include "runner/output.h"
-#include "runner/report/report.h"
-#include "runner/run.h"
-#include "signal/measured_psd.h"
-#include "signal/time_history.h"
 #include "test_files.h"
+#include <railopt/runner/output.h>
+#include <railopt/runner/report/report.h>
+#include <railopt/runner/run.h>
+#include <railopt/signal/measured_psd.h>
+#include <railopt/signal/time_history.h>
 
 namespace railopt::runner {
 namespace {

@@ -1,9 +1,9 @@
 // The exit code of a finished study (runner/run.h), which users' scripts read.
-#include "runner/run.h"
+#include <railopt/runner/run.h>
 
 #include <gtest/gtest.h>
 
-#include "runner/study_kind.h"
+#include <railopt/runner/study_kind.h>
 
 namespace railopt::runner {
 namespace {

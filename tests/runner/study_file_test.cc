@@ -1,12 +1,12 @@
-#include "runner/study_file.h"
+#include <railopt/runner/study_file.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "runner/output.h"
-#include "runner/run.h"
 #include "test_files.h"
+#include <railopt/runner/output.h>
+#include <railopt/runner/run.h>
 
 namespace railopt::runner {
 namespace {

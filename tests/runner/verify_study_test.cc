@@ -7,14 +7,14 @@
 #include <string>
 #include <vector>
 
-#include "analytic/oscillator_model.h"
-#include "runner/model_registry.h"
-#include "runner/output.h"
-#include "runner/recorder.h"
-#include "runner/report/report.h"
-#include "runner/run.h"
-#include "runner/study_file.h"
 #include "test_files.h"
+#include <railopt/analytic/oscillator_model.h>
+#include <railopt/runner/model_registry.h>
+#include <railopt/runner/output.h>
+#include <railopt/runner/recorder.h>
+#include <railopt/runner/report/report.h>
+#include <railopt/runner/run.h>
+#include <railopt/runner/study_file.h>
 
 namespace railopt {
 namespace {

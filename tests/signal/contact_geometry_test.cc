@@ -1,13 +1,13 @@
 // Wheel and rail shapes to the contact table (signal/contact_geometry.h), then
 // eq 2.3.1, against closed forms.
-#include "signal/contact_geometry.h"
+#include <railopt/signal/contact_geometry.h>
 
 #include <cmath>
 #include <sstream>
 #include <string>
 
-#include "core/error.h"
-#include "signal/csv.h"
+#include <railopt/core/error.h>
+#include <railopt/signal/csv.h>
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "signal/fft.h"
+#include <railopt/signal/fft.h>
 
 #include <cmath>
 #include <numbers>

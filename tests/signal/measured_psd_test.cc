@@ -1,4 +1,4 @@
-#include "signal/measured_psd.h"
+#include <railopt/signal/measured_psd.h>
 
 #include <cmath>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "signal/profile.h"
+#include <railopt/signal/profile.h>
 
 #include <cmath>
 #include <numbers>

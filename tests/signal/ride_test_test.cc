@@ -1,4 +1,4 @@
-#include "signal/ride_test.h"
+#include <railopt/signal/ride_test.h>
 
 #include <cmath>
 #include <numbers>
@@ -8,9 +8,9 @@
 
 #include <gtest/gtest.h>
 
-#include "ride/iso2631.h"
-#include "ride/sperling.h"
 #include "test_util.h"
+#include <railopt/ride/iso2631.h>
+#include <railopt/ride/sperling.h>
 
 namespace railopt::signal {
 namespace {

@@ -1,11 +1,11 @@
-#include "signal/synthesis.h"
+#include <railopt/signal/synthesis.h>
 
 #include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "signal/welch.h"
+#include <railopt/signal/welch.h>
 
 namespace railopt::signal {
 namespace {

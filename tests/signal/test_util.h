@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "signal/csv.h"
+#include <railopt/signal/csv.h>
 
 namespace railopt::signal::testing {
 

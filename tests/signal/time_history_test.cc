@@ -1,4 +1,4 @@
-#include "signal/time_history.h"
+#include <railopt/signal/time_history.h>
 
 #include <string>
 

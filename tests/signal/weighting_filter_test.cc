@@ -1,4 +1,4 @@
-#include "signal/weighting_filter.h"
+#include <railopt/signal/weighting_filter.h>
 
 #include <cmath>
 #include <complex>
@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "signal/welch.h"
+#include <railopt/signal/welch.h>
 
 namespace railopt::signal {
 namespace {

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "signal/welch.h"
+#include <railopt/signal/welch.h>
 
 namespace railopt::signal {
 namespace {

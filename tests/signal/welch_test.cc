@@ -1,4 +1,4 @@
-#include "signal/welch.h"
+#include <railopt/signal/welch.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "track/track_psd.h"
+#include <railopt/track/track_psd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/error.h"
+#include <railopt/core/error.h>
 
 namespace railopt::track {
 namespace {

@@ -1,11 +1,11 @@
-#include "vehicle/active_control.h"
+#include <railopt/vehicle/active_control.h>
 
 #include <cmath>
 #include <complex>
 
 #include <gtest/gtest.h>
 
-#include "vehicle/eigen_analysis.h"
+#include <railopt/vehicle/eigen_analysis.h>
 
 namespace railopt::vehicle {
 namespace {

@@ -1,11 +1,11 @@
 // The critical-speed search (bracket + Brent) and the speed-split state matrix.
-#include "vehicle/eigen_analysis.h"
+#include <railopt/vehicle/eigen_analysis.h>
 
 #include <gtest/gtest.h>
 
 #include "table_2_4_1.h"
 
-#include "vehicle/real_eigenvalues.h"
+#include <railopt/vehicle/real_eigenvalues.h>
 
 namespace railopt::vehicle {
 namespace {

@@ -1,10 +1,10 @@
-#include "vehicle/frequency_response.h"
+#include <railopt/vehicle/frequency_response.h>
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "track/track_psd.h"
+#include <railopt/track/track_psd.h>
 
 namespace railopt::vehicle {
 namespace {

@@ -1,10 +1,10 @@
-#include "vehicle/lateral_model.h"
+#include <railopt/vehicle/lateral_model.h>
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "vehicle/eigen_analysis.h"
+#include <railopt/vehicle/eigen_analysis.h>
 
 namespace railopt::vehicle {
 namespace {

@@ -3,7 +3,7 @@
 // passive, ideal actuator, first- and second-order lags, the printed
 // (non-causal) eq 3.4.5 form, high gains, the Table 2.4.1 car, and a measured
 // actuator (which has no state-space form and must take the direct path).
-#include "vehicle/modal_response.h"
+#include <railopt/vehicle/modal_response.h>
 
 #include <cmath>
 #include <string>
@@ -12,9 +12,9 @@
 
 #include "table_2_4_1.h"
 
-#include "track/track_psd.h"
-#include "vehicle/frequency_response.h"
-#include "vehicle/vehicle_model.h"
+#include <railopt/track/track_psd.h>
+#include <railopt/vehicle/frequency_response.h>
+#include <railopt/vehicle/vehicle_model.h>
 
 namespace railopt::vehicle {
 namespace {

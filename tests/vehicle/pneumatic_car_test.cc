@@ -1,15 +1,15 @@
 // The 15-DOF car with linearized pneumatic actuators (vehicle/pneumatic_car.h).
-#include "vehicle/pneumatic_car.h"
+#include <railopt/vehicle/pneumatic_car.h>
 
 #include <cmath>
 #include <string>
 
-#include "core/error.h"
-#include "pneumatic/linear_actuator_keys.h"
-#include "vehicle/eigen_analysis.h"
-#include "vehicle/frequency_response.h"
-#include "vehicle/modal_response.h"
-#include "vehicle/vehicle_model.h"
+#include <railopt/core/error.h>
+#include <railopt/pneumatic/linear_actuator_keys.h>
+#include <railopt/vehicle/eigen_analysis.h>
+#include <railopt/vehicle/frequency_response.h>
+#include <railopt/vehicle/modal_response.h>
+#include <railopt/vehicle/vehicle_model.h>
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "vehicle/real_eigenvalues.h"
+#include <railopt/vehicle/real_eigenvalues.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "vehicle/eigen_analysis.h"
+#include <railopt/vehicle/eigen_analysis.h>
 
 namespace railopt::vehicle {
 namespace {

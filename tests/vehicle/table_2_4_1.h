@@ -4,7 +4,7 @@
 // studies.
 #pragma once
 
-#include "vehicle/lateral_model.h"
+#include <railopt/vehicle/lateral_model.h>
 
 namespace railopt::vehicle {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "vehicle/vehicle_model.h"
+#include <railopt/vehicle/vehicle_model.h>
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "vehicle/vehicle_model.h"
+#include <railopt/vehicle/vehicle_model.h>
 
 #include <cmath>
 #include <complex>
@@ -7,7 +7,7 @@
 #include <limits>
 #include <set>
 
-#include "track/track_psd.h"
+#include <railopt/track/track_psd.h>
 
 #include <gtest/gtest.h>
 

@@ -10,7 +10,7 @@
 
 #include "table_2_4_1.h"
 
-#include "vehicle/vehicle_model.h"
+#include <railopt/vehicle/vehicle_model.h>
 
 namespace railopt::vehicle {
 namespace {

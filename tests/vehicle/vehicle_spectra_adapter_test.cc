@@ -1,16 +1,16 @@
 // Tests of src/vehicle/vehicle_spectra_adapter.*: output spectra as a model
 // capability (Model::spectral()), present for the vehicle and absent for a
 // model without spectra.
-#include "vehicle/vehicle_spectra_adapter.h"
+#include <railopt/vehicle/vehicle_spectra_adapter.h>
 
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
-#include "analytic/oscillator_model.h"
-#include "core/error.h"
-#include "vehicle/vehicle_model.h"
+#include <railopt/analytic/oscillator_model.h>
+#include <railopt/core/error.h>
+#include <railopt/vehicle/vehicle_model.h>
 
 namespace railopt::vehicle {
 namespace {

@@ -1,7 +1,7 @@
 // The time-domain car (vehicle/vehicle_time_model.h) against the
 // frequency-domain car on the same inputs, and its own checks: stroke
 // statistics, failures, bad input, a diverging integration.
-#include "vehicle/vehicle_time_model.h"
+#include <railopt/vehicle/vehicle_time_model.h>
 
 #include <cmath>
 #include <cstdint>
@@ -11,9 +11,9 @@
 #include <utility>
 #include <vector>
 
-#include "core/error.h"
-#include "track/track_psd.h"
-#include "vehicle/vehicle_model.h"
+#include <railopt/core/error.h>
+#include <railopt/track/track_psd.h>
+#include <railopt/vehicle/vehicle_model.h>
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,40 @@
+# Installation and the CMake package. `cmake --install build --prefix P` gives:
+#   P/bin/railopt                                  the command line
+#   P/lib/librailopt_*.a                           the libraries
+#   P/include/railopt/<library>/*.h                their headers
+#   P/lib/cmake/railopt/railoptConfig.cmake         find_package(railopt 0.2)
+#   P/lib/pkgconfig/railopt.pc                      pkg-config railopt
+# Every library is exported as railopt::<name> (railopt::core, railopt::vehicle,
+# railopt::runner, ...); its dependencies are found again by railoptConfig.cmake.
+include(CMakePackageConfigHelpers)
+
+get_property(railopt_libraries GLOBAL PROPERTY RAILOPT_LIBRARIES)
+set_target_properties(railopt_options PROPERTIES EXPORT_NAME options)
+install(TARGETS ${railopt_libraries} railopt_options EXPORT railoptTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS railopt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+set(RAILOPT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/railopt)
+install(EXPORT railoptTargets NAMESPACE railopt:: DESTINATION ${RAILOPT_CMAKE_DIR})
+configure_package_config_file(cmake/railoptConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/railoptConfig.cmake INSTALL_DESTINATION ${RAILOPT_CMAKE_DIR})
+# 0.x: a minor version may change the API, so only the same minor version is
+# compatible (find_package(railopt 0.2) accepts 0.2.*, not 0.3).
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/railoptConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/railoptConfig.cmake
+              ${PROJECT_BINARY_DIR}/railoptConfigVersion.cmake
+        DESTINATION ${RAILOPT_CMAKE_DIR})
+
+# pkg-config: static libraries, so the libraries they need are listed too, in
+# link order.
+set(RAILOPT_PC_LIBS "")
+foreach(library runner identify optim vehicle signal analytic pneumatic track ride ode model core)
+  if(TARGET railopt_${library})
+    string(APPEND RAILOPT_PC_LIBS " -lrailopt_${library}")
+  endif()
+endforeach()
+configure_file(cmake/railopt.pc.in ${PROJECT_BINARY_DIR}/railopt.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/railopt.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -1,0 +1,87 @@
+"""run_study and read_cases: recorded as the CLI records."""
+import railopt
+from conftest import cli, cli_json, study
+
+SWEEP = """[study]
+kind = "sweep"
+model = "{model}"
+set = {{ "control.law" = "local", "solver.compute_critical_speed" = false }}
+
+[[variables]]
+key = "control.cv"
+lower = 0.0
+upper = 30000.0
+levels = 5
+
+[[variables]]
+key = "control.ca"
+lower = 0.0
+upper = 3000.0
+levels = 4
+
+[sweep]
+method = "grid"
+"""
+
+
+def small_sweep(tmp_path):
+    path = tmp_path / "sweep.toml"
+    path.write_text(SWEEP.format(model=study("vehicle.toml")))
+    return str(path)
+
+
+def comparable(summary):
+    """The summary without what differs between two runs (times, the recorder's counters)."""
+    return {k: v for k, v in summary.items()
+            if k not in ("recorder", "exit_code", "railopt_version", "format_version")
+            and not k.endswith("_s")}
+
+
+def by_inputs(cases):
+    return sorted(cases, key=lambda case: sorted(case["inputs"].items()))
+
+
+def test_run_study_records_what_the_cli_records(tmp_path):
+    sweep = small_sweep(tmp_path)
+    summary = railopt.run_study(sweep, out=tmp_path / "py", threads=2)
+    document = cli_json("run", sweep, "--out", str(tmp_path / "cli"), "--threads", "2", "--quiet")
+    assert summary["exit_code"] == 0 and summary["success"]
+    assert summary["railopt_version"] == railopt.__version__
+    assert comparable(summary) == comparable(document["summary"])
+    mine = by_inputs(railopt.read_cases(tmp_path / "py", frame=False))
+    theirs = by_inputs(cli_json("cases", str(tmp_path / "cli"))["cases"])
+    assert len(mine) == len(theirs) == 20
+    for a, b in zip(mine, theirs):
+        assert (a["inputs"], a["status"], a["metrics"]) == (b["inputs"], b["status"], b["metrics"])
+    assert (tmp_path / "py" / "cases.sqlite").exists() and (tmp_path / "py" / "sweep.json").exists()
+
+
+def test_read_cases_takes_the_where_condition_of_the_cli(tmp_path):
+    railopt.run_study(small_sweep(tmp_path), out=tmp_path / "s", threads=2)
+    everything = railopt.read_cases(tmp_path / "s", frame=False)
+    threshold = sorted(c["metrics"]["rms_front_accel_g"] for c in everything)[10]
+    where = f"rms_front_accel_g < {threshold!r}"
+    chosen = railopt.read_cases(tmp_path / "s", where=where, frame=False)
+    assert len(chosen) == 10
+    assert all(c["metrics"]["rms_front_accel_g"] < threshold for c in chosen)
+    _, out = cli("cases", str(tmp_path / "s"), "--where", where, "--csv")
+    assert len(out.strip().splitlines()) == len(chosen) + 1
+
+
+def test_resume_study_completes_a_finished_study_unchanged(tmp_path):
+    railopt.run_study(small_sweep(tmp_path), out=tmp_path / "s", threads=2)
+    before = railopt.read_cases(tmp_path / "s", frame=False)
+    summary = railopt.resume_study(tmp_path / "s")
+    assert summary["exit_code"] == 0
+    assert railopt.read_cases(tmp_path / "s", frame=False) == before
+
+
+def test_a_bad_study_raises_user_error(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(SWEEP.format(model=study("vehicle.toml")).replace("control.ca", "control.nope"))
+    try:
+        railopt.run_study(bad)
+    except railopt.UserError as error:
+        assert "bad.toml" in str(error) and "control.nope" in str(error)
+    else:
+        raise AssertionError("a bad study file must raise railopt.UserError")
