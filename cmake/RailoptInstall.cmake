@@ -29,12 +29,14 @@ install(FILES ${PROJECT_BINARY_DIR}/railoptConfig.cmake
         DESTINATION ${RAILOPT_CMAKE_DIR})
 
 # pkg-config: static libraries, so the libraries they need are listed too, in
-# link order.
+# link order; relocatable (the prefix relative to the .pc file).
 set(RAILOPT_PC_LIBS "")
 foreach(library runner identify optim vehicle signal analytic pneumatic track ride ode model core)
   if(TARGET railopt_${library})
     string(APPEND RAILOPT_PC_LIBS " -lrailopt_${library}")
   endif()
 endforeach()
+file(RELATIVE_PATH RAILOPT_PC_TO_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)  # "../../"
+string(REGEX REPLACE "/$" "" RAILOPT_PC_TO_PREFIX "${RAILOPT_PC_TO_PREFIX}")
 configure_file(cmake/railopt.pc.in ${PROJECT_BINARY_DIR}/railopt.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/railopt.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -74,6 +74,8 @@ function(railopt_library name tier)
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include/${tier}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE railopt_options)
+  # The headers are C++20: a consumer of the installed targets gets it too.
+  target_compile_features(${name} PUBLIC cxx_std_20)
   string(REGEX REPLACE "^railopt_" "" export_name ${name})
   set_target_properties(${name} PROPERTIES EXPORT_NAME ${export_name})
   add_library(railopt::${export_name} ALIAS ${name})

@@ -33,3 +33,10 @@ if(TARGET railopt_python)
   set_tests_properties(python_package PROPERTIES LABELS "python" TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;RAILOPT_CLI=$<TARGET_FILE:railopt>;RAILOPT_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=2")
 endif()
+# The install: cmake --install into a temporary prefix, the installed layout and
+# pkg-config file, then examples/downstream built against it (find_package(railopt 0.2)).
+if(TARGET railopt_vehicle AND TARGET railopt_identify)
+  add_test(NAME install_downstream
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_downstream PROPERTIES LABELS "slow" TIMEOUT 900)
+endif()
