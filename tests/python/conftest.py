@@ -25,6 +25,36 @@ def cli_json(*args):
     return json.loads(cli(*args, "--json")[1])
 
 
+# The local controller's two gains as a design study's variables, over
+# studies/vehicle.toml with the critical-speed search off (a fast evaluation).
+GAIN_STUDY = """[study]
+kind = "{kind}"
+model = "{model}"
+set = {{ "control.law" = "local", "solver.compute_critical_speed" = false }}
+
+[[variables]]
+key = "control.cv"
+lower = 0.0
+upper = 30000.0
+{cv_levels}
+[[variables]]
+key = "control.ca"
+lower = 0.0
+upper = 3000.0
+{ca_levels}
+"""
+
+
+def write_gain_study(directory, kind, rest, levels=None):
+    """A design study of the two gains in DIRECTORY/KIND.toml; `rest` adds its tables."""
+    text = GAIN_STUDY.format(kind=kind, model=study("vehicle.toml"),
+                             cv_levels=f"levels = {levels[0]}" if levels else "",
+                             ca_levels=f"levels = {levels[1]}" if levels else "")
+    path = directory / f"{kind}.toml"
+    path.write_text(text + rest)
+    return str(path)
+
+
 @pytest.fixture(scope="session")
 def vehicle():
     import railopt

@@ -5,26 +5,11 @@ import subprocess
 import sys
 
 import railopt
-from conftest import SOURCE_DIR, study
+from conftest import SOURCE_DIR, write_gain_study
 
 EXAMPLES = os.path.join(SOURCE_DIR, "examples", "python")
 
-PARETO = """[study]
-kind = "pareto"
-model = "{model}"
-set = {{ "control.law" = "local", "solver.compute_critical_speed" = false }}
-
-[[variables]]
-key = "control.cv"
-lower = 0.0
-upper = 30000.0
-
-[[variables]]
-key = "control.ca"
-lower = 0.0
-upper = 3000.0
-
-[objectives]
+PARETO_TABLES = """[objectives]
 metrics = ["rms_front_accel_g", "avg_power_kw"]
 reference_point = [0.08, 12.0]
 
@@ -52,8 +37,7 @@ def test_scipy_reaches_the_optimize_gains_optimum_within_one_percent(tmp_path):
 
 
 def test_plot_front_plots_a_recorded_front(tmp_path):
-    path = tmp_path / "pareto.toml"
-    path.write_text(PARETO.format(model=study("vehicle.toml")))
+    path = write_gain_study(tmp_path, "pareto", PARETO_TABLES)
     railopt.run_study(path, out=tmp_path / "p", threads=2)
     done = run_example("plot_front.py", str(tmp_path / "p"))
     assert done.returncode == 0, done.stdout

@@ -1,33 +1,9 @@
 """run_study and read_cases: recorded as the CLI records."""
 import railopt
-from conftest import cli, cli_json, study
-
-SWEEP = """[study]
-kind = "sweep"
-model = "{model}"
-set = {{ "control.law" = "local", "solver.compute_critical_speed" = false }}
-
-[[variables]]
-key = "control.cv"
-lower = 0.0
-upper = 30000.0
-levels = 5
-
-[[variables]]
-key = "control.ca"
-lower = 0.0
-upper = 3000.0
-levels = 4
-
-[sweep]
-method = "grid"
-"""
-
+from conftest import cli, cli_json, write_gain_study
 
 def small_sweep(tmp_path):
-    path = tmp_path / "sweep.toml"
-    path.write_text(SWEEP.format(model=study("vehicle.toml")))
-    return str(path)
+    return write_gain_study(tmp_path, "sweep", '[sweep]\nmethod = "grid"\n', levels=(5, 4))
 
 
 def comparable(summary):
@@ -78,7 +54,7 @@ def test_resume_study_completes_a_finished_study_unchanged(tmp_path):
 
 def test_a_bad_study_raises_user_error(tmp_path):
     bad = tmp_path / "bad.toml"
-    bad.write_text(SWEEP.format(model=study("vehicle.toml")).replace("control.ca", "control.nope"))
+    bad.write_text(open(small_sweep(tmp_path)).read().replace("control.ca", "control.nope"))
     try:
         railopt.run_study(bad)
     except railopt.UserError as error:
