@@ -88,6 +88,21 @@ if grep -lF -e "$build" -e "$source" "$config_dir"/*.cmake "$libdir"/pkgconfig/r
 fi
 pass "no installed package file names $build or $source"
 
+# --- Python package ------------------------------------------------------------
+# Installed beside the libraries (RAILOPT_PYTHON_INSTALL_DIR) when the build has it.
+if [ -d "$build/python/railopt" ]; then
+  step "checking the installed Python package"
+  python_dir=$(find "$prefix/lib" -path '*-packages/railopt' -type d | head -n 1)
+  [ -n "$python_dir" ] || fail "no railopt Python package under $prefix/lib/*/*-packages"
+  imported=$(cd "$tmp" && PYTHONPATH=$(dirname "$python_dir") /usr/bin/python3 -c \
+    "import railopt; print(railopt.__file__, railopt.__version__)") ||
+    fail "the installed railopt package does not import"
+  case $imported in
+    "$python_dir"/*" $version") pass "import railopt from the install: $imported" ;;
+    *) fail "import railopt gave $imported, not $python_dir/... $version" ;;
+  esac
+fi
+
 # --- pkg-config --------------------------------------------------------------
 step "checking pkg-config"
 [[ -f $libdir/pkgconfig/railopt.pc ]] || fail "${libdir#"$prefix"/}/pkgconfig/railopt.pc not installed"
