@@ -21,6 +21,7 @@ option(RAILOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RAILOPT_BUILD_BENCH "Build the Google Benchmark target" ON)
 option(RAILOPT_FUZZ "Build the libFuzzer targets (Clang only; docs/fuzzing.md)" OFF)
 option(RAILOPT_PYTHON "Build the Python package (pybind11; docs/python.md)" ON)
+option(RAILOPT_MPI "Build the MPI plugin of distributed studies when MPI is found (docs/distributed.md)" ON)
 
 # Static libraries, position independent so that the Python module (a shared
 # object) can link them.
@@ -42,6 +43,14 @@ add_subdirectory(optim)
 add_subdirectory(identify)
 add_subdirectory(runner)
 add_subdirectory(apps)
+# The MPI plugin (mpirun -np N railopt run ...): loaded at run time only, so
+# the executable itself links no MPI. Not in the sanitizer builds.
+if(RAILOPT_MPI AND NOT RAILOPT_SANITIZE AND NOT RAILOPT_TSAN AND NOT RAILOPT_FUZZ)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    add_subdirectory(mpi)
+  endif()
+endif()
 # The Python package: not in the sanitizer builds, whose runtime a plain
 # python3 cannot load.
 if(RAILOPT_PYTHON AND NOT RAILOPT_SANITIZE AND NOT RAILOPT_TSAN AND NOT RAILOPT_FUZZ)

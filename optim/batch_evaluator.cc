@@ -37,6 +37,11 @@ std::vector<FitnessResult> BatchEvaluator::Evaluate(
   // It then uses the instance that belongs to the calling (outer) thread.
   const bool nested = omp_in_parallel() != 0;
   const int outer_thread = omp_get_thread_num();
+  // A problem that evaluates batches itself (in other processes) gets the
+  // whole batch, from the calling thread.
+  if (problem_.has_batch_fitness()) {
+    return problem_.BatchFitness(points, [this] { return problem_.ShouldStop(); });
+  }
   const int threads = nested ? 1 : std::min(threads_, std::max(n, 1));
   // Once one thread has seen the stop request, every point not yet started is
   // skipped (the request is not asked again).

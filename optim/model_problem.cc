@@ -72,6 +72,38 @@ std::unique_ptr<ModelProblem> ModelProblem::MetricsOnly(std::unique_ptr<Model> m
       new ModelProblem(NoGoals{}, std::move(model), base, std::move(space)));
 }
 
+ModelProblem::ModelProblem(Rebuilt, std::unique_ptr<Model> model, const ParameterSet& base,
+                           const ModelProblemDefinition& definition)
+    : model_(std::move(model)),
+      base_(Rebind(base, model_->schema())),
+      space_(DesignSpace(definition.variables)),
+      objective_(definition.objective),
+      constraints_(definition.constraints),
+      objective_metrics_(definition.objective_metrics) {
+  space_.Validate(model_->schema());
+}
+
+ModelProblemDefinition ModelProblem::definition() const {
+  ModelProblemDefinition d;
+  d.model_name = std::string(model_->name());
+  for (const auto& spec : model_->schema().specs())
+    d.base.emplace_back(spec.key, base_.Value(spec.key));
+  d.variables = space_.variables();
+  d.objective = objective_;
+  d.constraints = constraints_;
+  d.objective_metrics = objective_metrics_;
+  return d;
+}
+
+std::unique_ptr<ModelProblem> ModelProblem::FromDefinition(
+    std::unique_ptr<Model> model, const ModelProblemDefinition& definition) {
+  ParameterSet base(&model->schema());
+  const SourceLocation where{"<distributed problem>", 0};
+  for (const auto& [key, value] : definition.base) base.Set(key, value, where);
+  return std::unique_ptr<ModelProblem>(
+      new ModelProblem(Rebuilt{}, std::move(model), base, definition));
+}
+
 ModelProblem::ModelProblem(const ModelProblem& other)
     : Problem(),
       model_(other.model_->Clone()),

@@ -32,6 +32,19 @@ struct MetricConstraint {
   double Value(double metric_value) const;
 };
 
+// What a ModelProblem is made of, so that another process (a worker of a
+// distributed study, runner/cluster.h) can rebuild the same problem: the
+// model's registered name, every parameter's value, the design space and the
+// goals.
+struct ModelProblemDefinition {
+  std::string model_name;
+  std::vector<std::pair<std::string, ParameterValue>> base;  // every key, in schema order
+  std::vector<Variable> variables;
+  std::vector<ObjectiveTerm> objective;
+  std::vector<MetricConstraint> constraints;
+  std::vector<std::string> objective_metrics;  // multi-objective problems only
+};
+
 class ModelProblem final : public Problem {
  public:
   // Checks the design space, and that every metric named exists, before any
@@ -76,8 +89,18 @@ class ModelProblem final : public Problem {
   // The model parameters at unit-box point u.
   ParameterSet ParametersAt(const std::vector<double>& u) const;
 
+  ModelProblemDefinition definition() const;
+  // The problem `definition` describes, over `model` (a fresh instance of the
+  // model it names). Throws UserError when a value does not fit the model's
+  // schema (a definition from a different build).
+  static std::unique_ptr<ModelProblem> FromDefinition(std::unique_ptr<Model> model,
+                                                      const ModelProblemDefinition& definition);
+
  private:
   struct NoGoals {};
+  struct Rebuilt {};
+  ModelProblem(Rebuilt, std::unique_ptr<Model> model, const ParameterSet& base,
+               const ModelProblemDefinition& definition);
   ModelProblem(NoGoals, std::unique_ptr<Model> model, const ParameterSet& base, DesignSpace space);
 
   std::unique_ptr<Model> model_;

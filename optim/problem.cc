@@ -29,6 +29,16 @@ FitnessResult FitnessResult::NotEvaluated() {
   return result;
 }
 
+std::vector<FitnessResult> Problem::BatchFitness(const std::vector<std::vector<double>>& points,
+                                                 const std::function<bool()>& stop) const {
+  std::vector<FitnessResult> results;
+  results.reserve(points.size());
+  for (const auto& x : points) {
+    results.push_back(stop() ? FitnessResult::NotEvaluated() : Fitness(x));
+  }
+  return results;
+}
+
 bool Problem::Gradient(const std::vector<double>&, std::vector<double>*,
                        std::vector<std::vector<double>>*) const {
   return false;

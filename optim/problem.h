@@ -12,6 +12,7 @@
 // FitnessResult::NotEvaluated(), never as a failed design.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,6 +34,10 @@ struct FitnessResult {
   // so that code unaware of stops sees an unusable point). Drivers neither count
   // nor keep such a point.
   bool evaluated = true;
+  // When the evaluation ran elsewhere (a distributed study's worker): its wall
+  // time there and the worker's rank; -1: in the calling thread, which measures.
+  double wall_time_s = -1.0;
+  int worker = -1;
 
   // Largest positive constraint value or |equality| (0 when feasible); +inf for
   // a failed point.
@@ -74,6 +79,16 @@ class Problem {
   // true. Called often and from any thread, so it must be cheap and thread-safe.
   // A decorator forwards it to the problem it wraps. Default: never.
   virtual bool ShouldStop() const { return false; }
+
+  // Optional capability (pagmo2's batch_fitness): a problem that evaluates
+  // many points at once better than one call per point (its evaluations run
+  // in other processes, runner/cluster.h). BatchEvaluator then hands it whole
+  // batches instead of running its own threads. Results are in input order;
+  // once `stop` returns true, points not yet started are
+  // FitnessResult::NotEvaluated(). Must be thread-safe when has_batch_fitness().
+  virtual bool has_batch_fitness() const { return false; }
+  virtual std::vector<FitnessResult> BatchFitness(const std::vector<std::vector<double>>& points,
+                                                  const std::function<bool()>& stop) const;
 };
 
 }  // namespace railopt::optim

@@ -3,7 +3,7 @@
 # results. Depends on src/, optim/ and identify/.
 railopt_upper_library(railopt_runner
   SOURCES toml_util.cc study_file.cc model_registry.cc run.cc output.cc design_study.cc
-          version.cc json_values.cc listings.cc design_evaluator.cc study_command.cc recorder.cc recorder_sqlite.cc folder_lock.cc input_files.cc case_reader.cc recording_problem.cc study_kind.cc
+          version.cc json_values.cc listings.cc design_evaluator.cc study_command.cc cluster.cc cluster_dispatch.cc distributed.cc recorder.cc recorder_sqlite.cc folder_lock.cc input_files.cc case_reader.cc recording_problem.cc study_kind.cc
           verification.cc verify_study.cc
           kinds/evaluate_kind.cc kinds/reproduce_kind.cc kinds/optimize_kind.cc
           kinds/sweep_kind.cc kinds/pareto_kind.cc kinds/ride_test_kind.cc kinds/profile_kind.cc
@@ -18,7 +18,7 @@ railopt_upper_library(railopt_runner
           report/svg_plot.cc report/svg_ticks.cc report/svg_layout.cc report/svg_axes.cc
           report/svg_series.cc report/svg_legend.cc
   DEPS railopt_model railopt_analytic railopt_signal railopt_optim tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-       OpenMP::OpenMP_CXX SQLite::SQLite3 Threads::Threads)
+       OpenMP::OpenMP_CXX SQLite::SQLite3 Threads::Threads ${CMAKE_DL_LIBS})
 foreach(model_library railopt_pneumatic railopt_vehicle)
   if(TARGET ${model_library})
     target_link_libraries(railopt_runner PUBLIC ${model_library})

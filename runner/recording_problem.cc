@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include <railopt/optim/pareto.h>
+#include <railopt/runner/cluster.h>
 
 namespace railopt::runner {
 namespace {
@@ -147,25 +148,43 @@ optim::FitnessResult FromRecord(const RecordedCase& record) {
   return f;
 }
 
+namespace {
+
+// In a distributed run, a model problem's evaluations go to the cluster.
+std::unique_ptr<optim::Problem> Distributed(std::unique_ptr<optim::Problem> inner,
+                                            const StudyMonitor& monitor) {
+  EvaluationCluster* cluster = ActiveCluster();
+  auto* model_problem = dynamic_cast<optim::ModelProblem*>(inner.get());
+  if (cluster == nullptr || model_problem == nullptr) return inner;
+  inner.release();
+  return std::make_unique<RemoteProblem>(std::unique_ptr<optim::ModelProblem>(model_problem),
+                                         cluster, monitor.evaluation_timeout_s);
+}
+
+}  // namespace
+
 RecordingProblem::RecordingProblem(std::unique_ptr<optim::Problem> inner,
                                    const optim::DesignSpace* space, StudyMonitor* monitor)
-    : inner_(std::move(inner)), space_(space), monitor_(monitor) {}
+    : inner_(Distributed(std::move(inner), *monitor)), space_(space), monitor_(monitor) {}
 
 std::unique_ptr<optim::Problem> RecordingProblem::Clone() const {
   return std::make_unique<RecordingProblem>(inner_->Clone(), space_, monitor_);
 }
 
-optim::FitnessResult RecordingProblem::Fitness(const std::vector<double>& x) const {
+bool RecordingProblem::Replayed(const std::vector<double>& x, optim::FitnessResult* f) const {
   const auto hit =
       monitor_->replay.empty() ? monitor_->replay.end() : monitor_->replay.find(PointKey(x));
-  if (hit != monitor_->replay.end()) {
-    ++monitor_->replayed;
-    optim::FitnessResult f = FromRecord(hit->second);
-    UpdateBest(monitor_, f, inner_->objective_count());
-    return f;
-  }
-  const auto start = std::chrono::steady_clock::now();
+  if (hit == monitor_->replay.end()) return false;
+  ++monitor_->replayed;
+  *f = FromRecord(hit->second);
+  UpdateBest(monitor_, *f, inner_->objective_count());
+  return true;
+}
+
+optim::FitnessResult RecordingProblem::Fitness(const std::vector<double>& x) const {
   optim::FitnessResult f;
+  if (Replayed(x, &f)) return f;
+  const auto start = std::chrono::steady_clock::now();
   try {
     const core::ScopedDeadline deadline(monitor_->EvaluationDeadline(start));
     f = inner_->Fitness(x);
@@ -179,7 +198,33 @@ optim::FitnessResult RecordingProblem::Fitness(const std::vector<double>& x) con
     }
     f = optim::FitnessResult::Failed(EvaluationStatus::kTimeout, "timeout");
   }
-  const double wall = ElapsedS(start);
+  if (!f.evaluated) return f;
+  Store(x, f, f.wall_time_s >= 0.0 ? f.wall_time_s : ElapsedS(start),
+        f.worker >= 0 ? f.worker : omp_get_thread_num());
+  return f;
+}
+
+std::vector<optim::FitnessResult> RecordingProblem::BatchFitness(
+    const std::vector<std::vector<double>>& points, const std::function<bool()>& stop) const {
+  std::vector<optim::FitnessResult> results(points.size());
+  std::vector<std::vector<double>> missing;
+  std::vector<size_t> slots;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (Replayed(points[i], &results[i])) continue;
+    missing.push_back(points[i]);
+    slots.push_back(i);
+  }
+  auto computed = inner_->BatchFitness(missing, stop);
+  for (size_t j = 0; j < computed.size(); ++j) {
+    optim::FitnessResult& f = computed[j];
+    if (f.evaluated) Store(missing[j], f, std::max(f.wall_time_s, 0.0), std::max(f.worker, 0));
+    results[slots[j]] = std::move(f);
+  }
+  return results;
+}
+
+void RecordingProblem::Store(const std::vector<double>& x, optim::FitnessResult& f, double wall,
+                             int thread) const {
   ++monitor_->evaluated;
   if (!f.ok) ++monitor_->failed;
   UpdateBest(monitor_, f, inner_->objective_count());
@@ -203,11 +248,10 @@ optim::FitnessResult RecordingProblem::Fitness(const std::vector<double>& x) con
     record.constraints.assign(f.constraints.begin(), f.constraints.end());
     record.equalities.assign(f.equalities.begin(), f.equalities.end());
     record.wall_time_s = wall;
-    record.thread = omp_get_thread_num();
+    record.thread = thread;
     monitor_->recorder->Record(record, &f.metrics);  // rendered here, in parallel
   }
   monitor_->MaybeReport();
-  return f;
 }
 
 }  // namespace railopt::runner

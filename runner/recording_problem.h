@@ -92,8 +92,17 @@ class RecordingProblem final : public optim::Problem {
   ThreadSafety thread_safety() const override { return inner_->thread_safety(); }
   std::unique_ptr<optim::Problem> Clone() const override;
   bool ShouldStop() const override { return monitor_->ShouldStop(); }
+  // A distributed study's problem evaluates whole batches on the cluster; the
+  // points already recorded are replayed here and never sent.
+  bool has_batch_fitness() const override { return inner_->has_batch_fitness(); }
+  std::vector<optim::FitnessResult> BatchFitness(const std::vector<std::vector<double>>& points,
+                                                 const std::function<bool()>& stop) const override;
 
  private:
+  // The recorded result of x (a resumed study), counted as replayed.
+  bool Replayed(const std::vector<double>& x, optim::FitnessResult* f) const;
+  // Counts, records and reports one computed evaluation.
+  void Store(const std::vector<double>& x, optim::FitnessResult& f, double wall, int thread) const;
   std::unique_ptr<optim::Problem> inner_;
   const optim::DesignSpace* space_;
   StudyMonitor* monitor_;

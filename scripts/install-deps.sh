@@ -22,6 +22,7 @@ packages=(
   python3-pytest           # its test suite (tests/python/)
   python3-scipy            # examples/python/optuna_or_scipy.py and its test
   python3-matplotlib       # examples/python/plot_front.py (skipped when absent)
+  libopenmpi-dev openmpi-bin  # distributed studies: the MPI plugin and mpirun (docs/distributed.md)
 )
 missing=()
 for p in "${packages[@]}"; do

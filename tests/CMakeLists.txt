@@ -40,3 +40,11 @@ if(TARGET railopt_vehicle AND TARGET railopt_identify)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(install_downstream PROPERTIES LABELS "slow" TIMEOUT 900)
 endif()
+# Distributed studies under mpirun (3 ranks on loopback): the same results on
+# any number of ranks, a killed worker or rank 0 completed by resume, one
+# message for bad input (docs/distributed.md). Skipped (77) without mpirun.
+if(TARGET railopt_mpi AND TARGET railopt_vehicle)
+  add_test(NAME mpi_studies
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_test.sh $<TARGET_FILE:railopt> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(mpi_studies PROPERTIES LABELS "mpi" TIMEOUT 900 SKIP_RETURN_CODE 77)
+endif()

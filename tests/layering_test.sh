@@ -22,10 +22,10 @@ check() {  # check DIR FORBIDDEN_PREFIX...
     fi
   done
 }
-check src optim identify runner apps
-check optim identify runner apps
-check identify optim runner apps
-check runner apps
+check src optim identify runner apps python mpi
+check optim identify runner apps python mpi
+check identify optim runner apps python mpi
+check runner apps python mpi
 
 declare -A tier=([core]=0 [model]=1 [ode]=1 [ride]=1 [track]=1
                  [analytic]=2 [pneumatic]=2 [signal]=2 [vehicle]=3)

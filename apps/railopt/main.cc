@@ -3,10 +3,12 @@
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <railopt/core/error.h>
+#include <railopt/runner/distributed.h>
 #include <railopt/runner/listings.h>
 #include <railopt/runner/model_registry.h>
 #include <railopt/runner/output.h>
@@ -159,25 +161,12 @@ int Run(const Arguments& a) {
   return Report(railopt::runner::RunStudyCommand(request), a.json);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"railopt: design engine for active lateral suspensions of rail vehicles"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", railopt::runner::VersionString(),
-                       "Print the version and git revision, and exit");
-  Arguments arguments;
-  const Commands commands = AddCommands(app, arguments);
+// Runs the parsed command (rank 0 of a distributed run: with the workers
+// serving its studies' evaluations).
+int Execute(const Commands& commands, const Arguments& arguments,
+            railopt::runner::DistributedRun* distributed) {
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& error) {
-    // --help is a "parse error" of code 0: the help text, exit 0.
-    if (error.get_exit_code() == 0) return app.exit(error);
-    // Bad input like any other (exit 2, one line), not CLI11's own codes.
-    std::cerr << "railopt: error: " << error.what() << " (railopt --help)\n";
-    return railopt::runner::kExitBadInput;
-  }
-  try {
+    if (distributed != nullptr) distributed->Activate();
     if (commands.run->parsed() || commands.resume->parsed()) {
       railopt::runner::InstallStopHandlers();
       return commands.run->parsed() ? Run(arguments) : Resume(arguments);
@@ -190,4 +179,38 @@ int main(int argc, char** argv) {
     std::cerr << "railopt: unexpected error: " << error.what() << "\n";
     return railopt::runner::kExitUnexpected;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Under an MPI launcher: MPI starts first (it may rewrite argv).
+  std::unique_ptr<railopt::runner::DistributedRun> distributed;
+  try {
+    distributed = railopt::runner::DistributedRun::Start(&argc, &argv);
+  } catch (const railopt::UserError& error) {
+    std::cerr << "railopt: error: " << error.what() << "\n";
+    return railopt::runner::kExitBadInput;
+  }
+  // Every rank parses the same command line; rank 0 alone speaks.
+  const bool speaks = distributed == nullptr || !distributed->is_worker();
+  CLI::App app{"railopt: design engine for active lateral suspensions of rail vehicles"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", railopt::runner::VersionString(),
+                       "Print the version and git revision, and exit");
+  Arguments arguments;
+  const Commands commands = AddCommands(app, arguments);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    // --help is a "parse error" of code 0: the help text, exit 0.
+    if (error.get_exit_code() == 0) return speaks ? app.exit(error) : 0;
+    // Bad input like any other (exit 2, one line), not CLI11's own codes.
+    if (speaks) std::cerr << "railopt: error: " << error.what() << " (railopt --help)\n";
+    return railopt::runner::kExitBadInput;
+  }
+  if (!speaks) return distributed->Serve(arguments.threads);
+  const int code = Execute(commands, arguments, distributed.get());
+  if (distributed != nullptr) distributed->Finish(code);
+  return code;
 }

@@ -1,9 +1,25 @@
 #include <railopt/analytic/oscillator_model.h>
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 
+#include <railopt/core/deadline.h>
+
 namespace railopt::analytic {
+namespace {
+
+// Occupies the core as a real model would (no sleep), within the runner's
+// per-evaluation deadline.
+void SpinFor(double seconds) {
+  if (seconds <= 0.0) return;
+  const auto until = std::chrono::steady_clock::now() +
+                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                         std::chrono::duration<double>(seconds));
+  while (std::chrono::steady_clock::now() < until) core::CheckDeadline();
+}
+
+}  // namespace
 
 OscillatorModel::OscillatorModel() {
   schema_.Add(ParameterSpec::Real("oscillator.mass", "slug", 1200.0, "m", "mass").Positive());
@@ -15,6 +31,11 @@ OscillatorModel::OscillatorModel() {
   schema_.Add(ParameterSpec::Real("excitation.force_psd", "lb^2/Hz", 1.0e4, "G",
                                   "one-sided PSD of the white force")
                   .NonNegative());
+  schema_.Add(ParameterSpec::Real("solver.busy_s", "s", 0.0, "",
+                                  "CPU time each evaluation spends before its closed form: a model "
+                                  "of a chosen cost, for measuring the engine's own overhead "
+                                  "(docs/distributed.md)")
+                  .Range(0.0, 60.0));
 }
 
 std::vector<std::string> OscillatorModel::metric_names() const {
@@ -26,6 +47,7 @@ Evaluation OscillatorModel::Evaluate(const ParameterSet& p, const EvaluationOpti
   const double k = p.Real("oscillator.stiffness");
   const double c = p.Real("oscillator.damping");
   const double g = p.Real("excitation.force_psd");
+  SpinFor(p.Real("solver.busy_s"));
   if (c <= 0.0) {
     return Evaluation::Failure(
         EvaluationStatus::kUnstable,
