@@ -5,7 +5,8 @@
 #     on 1, 2 and 3 ranks, with 1 or 2 threads per rank;
 #   - a worker killed with SIGKILL aborts the job (OpenMPI's default), and
 #     `railopt resume` completes it: the plain run's cases, none twice;
-#   - rank 0 killed: the same;
+#   - rank 0 killed: the same; a study stopped by --max-time is resumed under
+#     mpirun to the same result;
 #   - a study file that does not exist: exit 2 and one message, not three.
 # Usage: mpi_test.sh RAILOPT_BINARY SOURCE_DIR. Skipped (77) without mpirun.
 set -uo pipefail
@@ -75,6 +76,8 @@ algorithm = "nlopt:LN_COBYLA"
 starts = 4
 seed = 1
 max_evaluations = 600' > "$work/cobyla.toml"
+sed 's/algorithm = "nlopt:LN_COBYLA"/algorithm = "ipopt"/; s/starts = 4/starts = 2/' \
+  "$work/cobyla.toml" > "$work/ipopt.toml"
 
 # same_study PLAIN_DIR PLAIN.json OTHER_DIR OTHER.json: the same summary (no
 # times, no recorder counters) and the same set of recorded cases.
@@ -102,7 +105,7 @@ print(f"    same summary and {len(ca)} recorded cases")
 PY
 }
 
-for study in grid lhs nsga2 epsilon cobyla; do
+for study in grid lhs nsga2 epsilon cobyla ipopt; do
   "$railopt" run "$work/$study.toml" --out "$work/$study-plain" --json --quiet \
     > "$work/$study-plain.json" 2> /dev/null || fail "$study: the plain run failed"
   for setup in "1 1" "2 1" "3 1" "3 2"; do
@@ -164,6 +167,15 @@ PY
 }
 kill_rank 1
 kill_rank 0
+
+# A study stopped by its time budget under mpirun, resumed under mpirun.
+mpi 3 run "$work/cobyla.toml" --out "$work/budget" --json --quiet --threads 1 --max-time 0.3 \
+  > "$work/budget-first.json" 2> /dev/null || fail "the budgeted run failed"
+mpi 3 resume "$work/budget" --json --quiet > "$work/budget.json" 2> /dev/null \
+  || fail "resume under mpirun failed"
+echo "cobyla stopped by --max-time 0.3, resumed under mpirun"
+same_study "$work/cobyla-plain" "$work/cobyla-plain.json" "$work/budget" "$work/budget.json" \
+  || fail "the study resumed under mpirun differs from the plain run"
 
 # A study that does not exist: exit 2 on every rank, one message.
 mpi 3 run "$work/no-such-study.toml" > "$work/missing.out" 2> "$work/missing.err"
