@@ -2,7 +2,7 @@
 # (and, for optimizer studies, optim/; for identify studies, identify/), writes
 # results. Depends on src/, optim/ and identify/.
 railopt_upper_library(railopt_runner
-  SOURCES toml_util.cc study_file.cc model_registry.cc run.cc output.cc design_study.cc
+  SOURCES toml_util.cc study_file.cc model_registry.cc run.cc output.cc figure_tally.cc reproduction_markdown.cc step_check.cc design_study.cc
           version.cc json_values.cc listings.cc design_evaluator.cc study_command.cc cluster.cc cluster_dispatch.cc distributed.cc recorder.cc recorder_sqlite.cc folder_lock.cc input_files.cc case_reader.cc recording_problem.cc study_kind.cc
           verification.cc verify_study.cc
           kinds/evaluate_kind.cc kinds/reproduce_kind.cc kinds/optimize_kind.cc

@@ -9,8 +9,10 @@
 #include <sstream>
 
 #include <railopt/core/format.h>
+#include <railopt/runner/figure_tally.h>
 #include <railopt/runner/json_values.h>
 #include <railopt/runner/recorder.h>
+#include <railopt/runner/reproduction_markdown.h>
 #include <railopt/runner/study_kind.h>
 #include <railopt/runner/version_info.h>
 
@@ -131,6 +133,47 @@ static nlohmann::json KindSummary(const StudyResult& result) {
   return summary;
 }
 
+namespace {
+
+// A reproduce study's rows, the figures not attempted and the headline tally.
+nlohmann::json ExpectationsJson(const StudyResult& result) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& e : result.expectations) {
+    nlohmann::json row = {{"case", e.case_name},
+                          {"metric", e.metric},
+                          {"compared", ComparedQuantity(e)},
+                          {"thesis", e.thesis},
+                          {"computed", NumberJson(e.computed)},
+                          {"difference_pct", NumberJson(e.difference_pct())},
+                          {"tolerance_pct", e.tolerance_pct},
+                          {"asserted", e.asserted},
+                          {"within", e.within()},
+                          {"source", e.source},
+                          {"reason", e.reason},
+                          {"figure", FigureId(e)},
+                          {"class", FigureClassName(e.figure_class)}};
+    if (!e.reference_case.empty()) row["reference_case"] = e.reference_case;
+    rows.push_back(std::move(row));
+  }
+  nlohmann::json skipped = nlohmann::json::array();
+  for (const auto& n : result.not_attempted) {
+    skipped.push_back({{"source", n.source}, {"figure", n.figure}, {"reason", n.reason}});
+  }
+  const FigureTally t = TallyFigures(result.expectations, result.not_attempted.size());
+  nlohmann::json figures = {{"distinct", t.figures},
+                            {"reproduced", t.reproduced},
+                            {"not_reproduced", t.not_reproduced},
+                            {"outside", t.outside},
+                            {"not_attempted", t.not_attempted},
+                            {"identity_rows", t.identity_rows},
+                            {"derived_rows", t.derived_rows},
+                            {"diagnostic_rows", t.diagnostic_rows},
+                            {"headline", HeadlineText(t)}};
+  return {{"expectations", rows}, {"not_attempted", skipped}, {"figures", figures}};
+}
+
+}  // namespace
+
 nlohmann::json ToJson(const StudyResult& result) {
   nlohmann::json cases = nlohmann::json::array();
   for (const auto& c : result.cases) {
@@ -149,22 +192,7 @@ nlohmann::json ToJson(const StudyResult& result) {
   nlohmann::json document = nlohmann::json::object();
   StampVersion(&document);
   document["cases"] = cases;
-  if (!result.expectations.empty()) {
-    nlohmann::json rows = nlohmann::json::array();
-    for (const auto& e : result.expectations) {
-      rows.push_back({{"case", e.case_name},
-                      {"metric", e.metric},
-                      {"thesis", e.thesis},
-                      {"computed", NumberJson(e.computed)},
-                      {"difference_pct", NumberJson(e.difference_pct())},
-                      {"tolerance_pct", e.tolerance_pct},
-                      {"asserted", e.asserted},
-                      {"within", e.within()},
-                      {"source", e.source},
-                      {"reason", e.reason}});
-    }
-    document["expectations"] = rows;
-  }
+  if (!result.expectations.empty()) document.update(ExpectationsJson(result));
   nlohmann::json summary = {{"study", result.name},
                             {"kind", result.kind_name()},
                             {"cases", result.cases.size()},
@@ -235,70 +263,17 @@ std::string HumanReport(const StudyResult& result) {
           << c.evaluation.reason << "\n";
     }
   }
-  size_t asserted = 0, within = 0, reported = 0;
   for (const auto& e : result.expectations) {
-    if (!e.asserted) {
-      ++reported;
-      continue;
-    }
-    ++asserted;
-    if (e.within()) {
-      ++within;
-    } else {
-      out << "outside tolerance: " << e.case_name << " / " << e.metric << ": thesis "
+    if (e.asserted && !e.within()) {
+      out << "outside tolerance: " << e.case_name << " / " << ComparedQuantity(e) << ": thesis "
           << Format(e.thesis) << ", computed " << Format(e.computed) << " ("
           << Format(e.difference_pct(), 3) << " %, tolerance " << Format(e.tolerance_pct, 3)
           << " %)\n";
     }
   }
-  out << result.cases.size() << " cases (" << failed << " failed); " << within << " of " << asserted
-      << " thesis figures within tolerance; " << reported << " reported as not reproduced; "
+  out << result.cases.size() << " cases (" << failed << " failed); "
+      << HeadlineText(TallyFigures(result.expectations, result.not_attempted.size())) << "; "
       << Format(result.wall_time_s, 3) << " s\n";
-  return out.str();
-}
-
-std::string ReproductionMarkdown(const StudyResult& result, const std::string& command) {
-  std::ostringstream out;
-  out << "# " << (result.title.empty() ? result.name : result.title) << "\n\n";
-  out << "Generated by `" << command << "` from `" << result.path
-      << "`; do not edit by hand. Each row compares what railopt computes with the figure "
-         "printed in the thesis. *Difference* is (computed - thesis) / thesis. Rows marked "
-         "**not reproduced** are figures the physics does not give; the reason column holds "
-         "the evidence.\n\n";
-  size_t asserted = 0, within = 0, reported = 0;
-  for (const auto& e : result.expectations) {
-    if (!e.asserted) ++reported;
-    if (e.asserted) ++asserted;
-    if (e.asserted && e.within()) ++within;
-  }
-  out << "**" << within << " of " << asserted << "** asserted figures within tolerance; "
-      << reported << " figures reported as not reproduced; " << result.cases.size()
-      << " cases.\n\n";
-  out << "| case | metric | thesis | computed | difference | tolerance | status | source | "
-         "reason |\n|---|---|---:|---:|---:|---:|---|---|---|\n";
-  for (const auto& e : result.expectations) {
-    std::string status;
-    if (!e.asserted) {
-      status = "not reproduced";
-    } else {
-      status = e.within() ? "ok" : "**OUTSIDE**";
-    }
-    out << "| " << e.case_name << " | `" << e.metric << "` | " << Format(e.thesis) << " | "
-        << Format(e.computed) << " | " << Format(e.difference_pct(), 3) << " % | "
-        << Format(e.tolerance_pct, 3) << " % | " << status << " | " << e.source << " | " << e.reason
-        << " |\n";
-  }
-  bool any_failed = false;
-  for (const auto& c : result.cases) any_failed = any_failed || !c.evaluation.ok();
-  if (any_failed) {
-    out << "\n## Failed cases\n\n";
-    for (const auto& c : result.cases) {
-      if (!c.evaluation.ok()) {
-        out << "- " << c.name << ": " << ToString(c.evaluation.status) << ": "
-            << c.evaluation.reason << "\n";
-      }
-    }
-  }
   return out.str();
 }
 

@@ -21,9 +21,6 @@ nlohmann::json RecordJson(const CaseRecorder::Statistics& statistics);
 // Metrics of each case and, for a reproduce study, the comparison table.
 std::string HumanReport(const StudyResult& result);
 
-// The markdown report of a reproduce study (thesis, computed, difference, tolerance).
-std::string ReproductionMarkdown(const StudyResult& result, const std::string& command);
-
 // Every settable key of a resolved model: key, value, unit, valid range, where
 // the value came from, description.
 std::string KeysListing(const ResolvedModel& resolved);

@@ -40,6 +40,17 @@ struct CaseResult {
   double wall_time_s = 0.0;
 };
 
+// What a row of a reproduce study counts as (study-file key `class`): only
+// thesis rows count in the headline; identities (0.9 in^2 = kf x 3000 lb),
+// railopt's own derivations from a thesis percentage, and diagnostics (a
+// hypothesis tested with another option or definition) are listed apart.
+enum class FigureClass { kThesis, kIdentity, kDerived, kDiagnostic };
+
+// How a row's computed value is formed from its case's metric: the value
+// itself, its ratio to another case's (`ratio_to`), or the percent reduction
+// from another case's (`reduction_from`).
+enum class Comparison { kValue, kRatio, kReductionPct };
+
 // One thesis figure against the computed value (kind "reproduce").
 struct Expectation {
   std::string case_name;
@@ -50,8 +61,21 @@ struct Expectation {
   std::string source;          // "Table 4.5.4"
   std::string reason;          // why this tolerance / why not reproduced
   bool asserted = true;        // false: `reproduced = false`, reported only
+  // The distinct printed figure this row compares: rows that compare the same
+  // number of the same thesis run share it, and the headline counts it once.
+  std::string figure;
+  FigureClass figure_class = FigureClass::kThesis;
+  Comparison comparison = Comparison::kValue;
+  std::string reference_case;  // ratio_to / reduction_from
   double difference_pct() const;
   bool within() const;
+};
+
+// A figure the thesis gives that no row compares (`[[not_attempted]]`).
+struct NotAttempted {
+  std::string source;
+  std::string figure;
+  std::string reason;
 };
 
 struct StudyResult {
@@ -61,6 +85,7 @@ struct StudyResult {
   std::string title;
   std::vector<CaseResult> cases;
   std::vector<Expectation> expectations;
+  std::vector<NotAttempted> not_attempted;
   std::string report_file;  // reproduce: file name of the markdown report in --out
   double wall_time_s = 0.0;
   // Kind-specific entries of the JSON "summary" (optimize: evaluations,

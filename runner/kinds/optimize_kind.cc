@@ -8,6 +8,7 @@
 #include <railopt/optim/optimizer.h>
 #include <railopt/runner/design_study.h>
 #include <railopt/runner/report/kind_report.h>
+#include <railopt/runner/step_check.h>
 #include <railopt/runner/toml_util.h>
 #include <railopt/runner/verify_study.h>
 
@@ -17,6 +18,7 @@ namespace {
 struct OptimizeSpec final : DesignStudySpec {
   optim::OptimizerOptions optimizer;
   std::optional<VerifySpec> verify;
+  std::optional<StepCheckSpec> step_check;
 };
 
 optim::OptimizerOptions ParseOptimizer(const std::string& path, const toml::table& root) {
@@ -77,8 +79,9 @@ class OptimizeKind final : public StudyKind {
     const toml::table root = ParseTomlText(source.text, path);
     auto spec = std::make_unique<OptimizeSpec>();
     spec->study = LoadDesignStudy(source, root, options.overrides);
-    CheckKeys(path, root, "",
-              {"study", "variables", "objective", "constraints", "optimizer", "verify"});
+    CheckKeys(
+        path, root, "",
+        {"study", "variables", "objective", "constraints", "optimizer", "verify", "step_check"});
     const auto* objective = root["objective"].as_table();
     if (objective == nullptr)
       throw UserError(SourceLocation{path, 0}, "objective", "missing [objective]");
@@ -94,6 +97,7 @@ class OptimizeKind final : public StudyKind {
     }
     spec->study.constraint_tolerance = spec->optimizer.constraint_tolerance;
     spec->verify = ParseVerify(path, root, spec->study, false);
+    spec->step_check = ParseStepCheck(path, root, spec->study);
     spec->name = GetString(path, *root["study"].as_table(), "name", "study.", false,
                            std::filesystem::path(path).stem().string());
     return spec;
@@ -105,6 +109,7 @@ class OptimizeKind final : public StudyKind {
     ResolvedModel resolved = Resolve(design.model_study, design.set);
     const std::string model_name(resolved.model->name());
     const ParameterSet parameters = resolved.parameters;
+    const nlohmann::json step_check = CheckStudyStep(spec.step_check, design, options.threads);
     optim::ModelProblem problem(std::move(resolved.model), parameters, design.space, design.terms,
                                 design.constraints);
     StudyRecording recording =
@@ -126,6 +131,7 @@ class OptimizeKind final : public StudyKind {
     summary.replayed_evaluations = recording.monitor->replayed.load();
     summary.termination = StopReason(*recording.monitor, optim::ToString(run.termination));
     result.summary = summary.ToJson();
+    if (!step_check.is_null()) result.summary["step_check"] = step_check;
     if (spec.verify) {
       // An optimize study has one answer: "best" and "front" both verify it.
       std::vector<DesignToVerify> designs;

@@ -11,6 +11,7 @@
 #include <railopt/optim/optimizer.h>
 #include <railopt/runner/design_study.h>
 #include <railopt/runner/report/kind_report.h>
+#include <railopt/runner/step_check.h>
 #include <railopt/runner/toml_util.h>
 #include <railopt/runner/verify_study.h>
 
@@ -24,6 +25,7 @@ struct ParetoSpec final : DesignStudySpec {
   std::vector<double> reference;
   SourceLocation objectives_where;
   std::optional<VerifySpec> verify;
+  std::optional<StepCheckSpec> step_check;
 };
 
 // The typed summary of a pareto study, serialized here only.
@@ -208,9 +210,9 @@ class ParetoKind final : public StudyKind {
                                    const RunOptions& options) const override {
     const std::string& path = source.path;
     const toml::table root = ParseTomlText(source.text, path);
-    CheckKeys(
-        path, root, "",
-        {"study", "variables", "objectives", "constraints", "optimizer", "objective", "verify"});
+    CheckKeys(path, root, "",
+              {"study", "variables", "objectives", "constraints", "optimizer", "objective",
+               "verify", "step_check"});
     auto spec = std::make_unique<ParetoSpec>();
     spec->study = LoadDesignStudy(source, root, options.overrides);
     ParseObjectives(path, root, spec.get());
@@ -220,6 +222,7 @@ class ParetoKind final : public StudyKind {
       spec->study.terms = ParseObjectiveTerms(path, *weighted);
     }
     spec->verify = ParseVerify(path, root, spec->study, true);
+    spec->step_check = ParseStepCheck(path, root, spec->study);
     spec->name = GetString(path, *root["study"].as_table(), "name", "study.", false,
                            std::filesystem::path(path).stem().string());
     return spec;
@@ -230,6 +233,7 @@ class ParetoKind final : public StudyKind {
     const DesignStudy& design = spec.study;
     ResolvedModel resolved = Resolve(design.model_study, design.set);
     const std::string model_name(resolved.model->name());
+    const nlohmann::json step_check = CheckStudyStep(spec.step_check, design, options.threads);
     const auto problem = optim::ModelProblem::MultiObjective(
         resolved.model->Clone(), resolved.parameters, design.space, design.objectives,
         design.constraints, spec.objectives_where);
@@ -258,6 +262,7 @@ class ParetoKind final : public StudyKind {
     summary.replayed_evaluations = recording.monitor->replayed.load();
     summary.termination = StopReason(*recording.monitor, optim::ToString(summary.run.termination));
     result.summary = summary.ToJson();
+    if (!step_check.is_null()) result.summary["step_check"] = step_check;
     if (spec.verify) {
       VerifyDesigns(
           *spec.verify, design,

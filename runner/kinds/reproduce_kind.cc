@@ -4,8 +4,10 @@
 #include <toml++/toml.h>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <set>
 
+#include <railopt/runner/figure_tally.h>
 #include <railopt/runner/report/kind_report.h>
 #include <railopt/runner/study_kind.h>
 #include <railopt/runner/toml_util.h>
@@ -23,6 +25,7 @@ struct ReproduceSpec final : StudySpec {
   std::string report_file;
   std::vector<PlannedCase> cases;
   std::vector<Expectation> expectations;
+  std::vector<NotAttempted> not_attempted;
 };
 
 bool HasMetric(const Model& model, const std::string& metric) {
@@ -32,12 +35,40 @@ bool HasMetric(const Model& model, const std::string& metric) {
   return false;
 }
 
+// `class`, and `ratio_to` or `reduction_from` (at most one); the reference
+// case is checked once every case is known.
+void ParseComparison(const std::string& path, const toml::table& row, const std::string& context,
+                     Expectation* e) {
+  if (const toml::node* node = row.get("class")) {
+    const auto parsed = ParseFigureClass(node->value<std::string>().value_or(""));
+    if (!parsed) {
+      throw UserError(Where(path, *node), context + "class",
+                      "expected \"thesis\", \"identity\", \"derived\" or \"diagnostic\"");
+    }
+    e->figure_class = *parsed;
+  }
+  const std::string ratio_to = GetString(path, row, "ratio_to", context, false);
+  const std::string reduction_from = GetString(path, row, "reduction_from", context, false);
+  if (!ratio_to.empty() && !reduction_from.empty()) {
+    throw UserError(Where(path, row), context + "ratio_to",
+                    "give ratio_to or reduction_from, not both");
+  }
+  if (!ratio_to.empty()) {
+    e->comparison = Comparison::kRatio;
+    e->reference_case = ratio_to;
+  } else if (!reduction_from.empty()) {
+    e->comparison = Comparison::kReductionPct;
+    e->reference_case = reduction_from;
+  }
+}
+
 Expectation ParseExpectation(const std::string& path, const toml::node& node,
                              const std::string& context, const PlannedCase& plan) {
   const auto* row = node.as_table();
   if (row == nullptr) throw UserError(Where(path, node), context, "expected a table");
   CheckKeys(path, *row, context,
-            {"metric", "thesis", "tolerance_pct", "source", "reason", "reproduced"});
+            {"metric", "thesis", "tolerance_pct", "source", "reason", "reproduced", "figure",
+             "class", "ratio_to", "reduction_from"});
   Expectation e;
   e.case_name = plan.name;
   e.metric = GetString(path, *row, "metric", context, true);
@@ -56,6 +87,8 @@ Expectation ParseExpectation(const std::string& path, const toml::node& node,
       throw UserError(Where(path, *reproduced), context + "reproduced", "expected true or false");
     e.asserted = *flag;
   }
+  e.figure = GetString(path, *row, "figure", context, false);
+  ParseComparison(path, *row, context, &e);
   return e;
 }
 
@@ -90,6 +123,69 @@ void ParseCase(const std::string& path, const toml::node& node, size_t index,
   spec->cases.push_back(std::move(plan));
 }
 
+// Every ratio_to / reduction_from names a case that reports the row's metric.
+void CheckReferences(const std::string& path, const ReproduceSpec& spec) {
+  for (const auto& e : spec.expectations) {
+    if (e.reference_case.empty()) continue;
+    const PlannedCase* reference = nullptr;
+    for (const auto& plan : spec.cases) {
+      if (plan.name == e.reference_case) reference = &plan;
+    }
+    const std::string key = "cases '" + e.case_name + "' expect " + e.metric;
+    if (reference == nullptr) {
+      throw UserError(SourceLocation{path, 0}, key,
+                      "reference case '" + e.reference_case + "' is not a case of this study");
+    }
+    if (!HasMetric(*reference->resolved.model, e.metric)) {
+      throw UserError(SourceLocation{path, 0}, key,
+                      "reference case '" + e.reference_case + "' has no metric '" + e.metric + "'");
+    }
+  }
+}
+
+// A thesis figure is either reproduced (its rows asserted) or not (every row
+// `reproduced = false`): an alternative that does not reproduce it is a
+// diagnostic row.
+void CheckFigures(const std::string& path, const std::vector<Expectation>& rows) {
+  std::map<std::string, std::pair<bool, bool>> asserted_and_not;
+  for (const auto& e : rows) {
+    if (e.figure_class != FigureClass::kThesis) continue;
+    auto& [yes, no] = asserted_and_not[FigureId(e)];
+    (e.asserted ? yes : no) = true;
+    if (yes && no) {
+      throw UserError(SourceLocation{path, 0}, "figure '" + FigureId(e) + "'",
+                      "has rows both asserted and `reproduced = false`; mark the alternative "
+                      "rows class = \"diagnostic\"");
+    }
+  }
+}
+
+std::vector<NotAttempted> ParseNotAttempted(const std::string& path, const toml::node& node) {
+  const auto* list = node.as_array();
+  if (list == nullptr) throw UserError(Where(path, node), "not_attempted", "expected an array");
+  std::vector<NotAttempted> entries;
+  for (size_t i = 0; i < list->size(); ++i) {
+    const std::string context = "not_attempted[" + std::to_string(i) + "].";
+    const auto* entry = (*list)[i].as_table();
+    if (entry == nullptr) throw UserError(Where(path, (*list)[i]), context, "expected a table");
+    CheckKeys(path, *entry, context, {"source", "figure", "reason"});
+    entries.push_back({GetString(path, *entry, "source", context, true),
+                       GetString(path, *entry, "figure", context, true),
+                       GetString(path, *entry, "reason", context, true)});
+  }
+  return entries;
+}
+
+// The metric of the named case; NaN when it failed or lacks it.
+double CaseMetric(const std::vector<CaseResult>& cases, const std::string& name,
+                  const std::string& metric) {
+  for (const auto& c : cases) {
+    if (c.name != name || !c.evaluation.ok()) continue;
+    if (const double* value = c.evaluation.metrics.Find(metric)) return *value;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 class ReproduceKind final : public StudyKind {
  public:
   std::string_view name() const override { return "reproduce"; }
@@ -103,7 +199,7 @@ class ReproduceKind final : public StudyKind {
     const std::string& path = source.path;
     const toml::table root = ParseTomlText(source.text, path);
     RejectVerify(path, root, name());
-    CheckKeys(path, root, "", {"study", "cases"});
+    CheckKeys(path, root, "", {"study", "cases", "not_attempted"});
     const toml::table& study = *root["study"].as_table();
     CheckKeys(path, study, "study.", {"kind", "title", "output", "name", "description"});
     auto spec = std::make_unique<ReproduceSpec>();
@@ -120,6 +216,11 @@ class ReproduceKind final : public StudyKind {
     std::set<std::string> names;
     for (size_t i = 0; i < cases->size(); ++i) {
       ParseCase(path, (*cases)[i], i, options, &names, spec.get());
+    }
+    CheckReferences(path, *spec);
+    CheckFigures(path, spec->expectations);
+    if (const toml::node* skipped = root.get("not_attempted")) {
+      spec->not_attempted = ParseNotAttempted(path, *skipped);
     }
     return spec;
   }
@@ -145,12 +246,12 @@ class ReproduceKind final : public StudyKind {
       result.cases[static_cast<size_t>(i)] = EvaluateCase(plan.name, plan.resolved, options);
     }
     for (auto& e : result.expectations) {
-      e.computed = std::numeric_limits<double>::quiet_NaN();
-      for (const auto& c : result.cases) {
-        if (c.name != e.case_name || !c.evaluation.ok()) continue;
-        if (const double* value = c.evaluation.metrics.Find(e.metric)) e.computed = *value;
-      }
+      const double reference =
+          e.reference_case.empty() ? 0.0 : CaseMetric(result.cases, e.reference_case, e.metric);
+      e.computed =
+          CombinedValue(e.comparison, CaseMetric(result.cases, e.case_name, e.metric), reference);
     }
+    result.not_attempted = spec.not_attempted;
     return result;
   }
 

@@ -12,33 +12,32 @@ void ExpectationsSection(Page* page, const StudyFolder& f) {
     return;
   std::ostream& out = page->body();
   const auto& rows = f.doc["expectations"];
-  size_t asserted = 0, within = 0;
-  for (const auto& e : rows) {
-    if (e.value("asserted", true)) {
-      ++asserted;
-      within += e.value("within", false) ? 1 : 0;
-    }
+  std::string headline;
+  if (f.doc.contains("figures") && f.doc["figures"].is_object()) {
+    headline = f.doc["figures"].value("headline", std::string());
   }
-  out << "<h2 id=\"thesis\">Thesis against computed</h2>\n<p><b>" << within << " of " << asserted
-      << "</b> asserted figures within tolerance; " << rows.size() - asserted
-      << " reported as not reproduced. Difference = (computed − thesis) / thesis.</p>\n"
+  out << "<h2 id=\"thesis\">Thesis against computed</h2>\n<p><b>" << Esc(headline)
+      << "</b>. Difference = (computed − thesis) / thesis. Rows sharing a figure id compare "
+         "one printed figure; identities, derived figures and diagnostics are not counted.</p>\n"
       << "<div "
-         "class=\"scroll\"><table><tr><th>case</th><th>metric</th><th>thesis</th><th>computed</th>"
-         "<th>difference</th><th>tolerance</th><th>status</th><th>source</th><th>reason</th></"
-         "tr>\n";
+         "class=\"scroll\"><table><tr><th>case</th><th>compared</th><th>thesis</th>"
+         "<th>computed</th><th>difference</th><th>tolerance</th><th>status</th><th>class</th>"
+         "<th>source</th><th>reason</th></tr>\n";
   for (const auto& e : rows) {
     const bool is_asserted = e.value("asserted", true), ok = e.value("within", false);
     const std::string status = !is_asserted ? "not reproduced" : (ok ? "ok" : "OUTSIDE");
     auto number = [&](const char* key) {
       return e.contains(key) && e[key].is_number() ? e[key].get<double>() : kNaN;
     };
-    out << "<tr><td>" << Esc(e.value("case", std::string())) << "</td><td><code>"
-        << Esc(e.value("metric", std::string())) << "</code></td>" << Cell(number("thesis"))
-        << Cell(number("computed")) << "<td class=\"num\">" << Esc(Fmt(number("difference_pct"), 3))
-        << " %</td><td class=\"num\">" << Esc(Fmt(number("tolerance_pct"), 3))
-        << " %</td><td class=\"" << (!is_asserted ? "dim" : (ok ? "good" : "bad")) << "\">"
-        << status << "</td><td>" << Esc(e.value("source", std::string()))
-        << "</td><td class=\"reason\">" << Esc(e.value("reason", std::string())) << "</td></tr>\n";
+    out << "<tr><td>" << Esc(e.value("case", std::string())) << "</td><td>"
+        << Esc(e.value("compared", e.value("metric", std::string()))) << "</td>"
+        << Cell(number("thesis")) << Cell(number("computed")) << "<td class=\"num\">"
+        << Esc(Fmt(number("difference_pct"), 3)) << " %</td><td class=\"num\">"
+        << Esc(Fmt(number("tolerance_pct"), 3)) << " %</td><td class=\""
+        << (!is_asserted ? "dim" : (ok ? "good" : "bad")) << "\">" << status << "</td><td>"
+        << Esc(e.value("class", std::string("thesis"))) << "</td><td>"
+        << Esc(e.value("source", std::string())) << "</td><td class=\"reason\">"
+        << Esc(e.value("reason", std::string())) << "</td></tr>\n";
   }
   out << "</table></div>\n";
 }

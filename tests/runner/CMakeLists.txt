@@ -1,4 +1,4 @@
-railopt_test(railopt_runner_test SOURCES study_file_test.cc cli_test.cc cluster_test.cc cases_csv_test.cc progress_front_test.cc design_study_test.cc recorder_test.cc
+railopt_test(railopt_runner_test SOURCES study_file_test.cc step_check_test.cc cli_test.cc cluster_test.cc cases_csv_test.cc progress_front_test.cc design_study_test.cc recorder_test.cc
              run_test.cc ride_test_study_test.cc profile_study_test.cc verify_study_test.cc
              DEPS railopt_runner)
 target_compile_definitions(railopt_runner_test PRIVATE RAILOPT_BINARY="$<TARGET_FILE:railopt>")

@@ -6,6 +6,7 @@
 
 #include "test_files.h"
 #include <railopt/runner/output.h>
+#include <railopt/runner/reproduction_markdown.h>
 #include <railopt/runner/run.h>
 
 namespace railopt::runner {
@@ -172,9 +173,88 @@ expect = [
   EXPECT_FALSE(result.expectations[2].asserted);
   EXPECT_FALSE(result.success()) << "the failing asserted row must fail the study";
   const std::string markdown = ReproductionMarkdown(result, "test");
-  EXPECT_NE(markdown.find("**1 of 2** asserted figures within tolerance"), std::string::npos)
+  EXPECT_NE(markdown.find("**3 distinct thesis figures: 1 reproduced within tolerance, 1 not "
+                          "reproduced (each with a tested explanation), 0 not attempted, 1 "
+                          "OUTSIDE tolerance"),
+            std::string::npos)
       << markdown;
   EXPECT_NE(markdown.find("not reproduced"), std::string::npos);
+}
+
+// rms x = sqrt(G / (4 k c)): four times the damping halves it, so the ratio is
+// 0.5 and the reduction 50 %.
+constexpr const char* kFigureStudy = R"([study]
+kind = "reproduce"
+[[cases]]
+name = "base"
+model = "osc.toml"
+set = { "oscillator.damping" = 200.0 }
+expect = [
+  { metric = "rms_displacement_in", thesis = 0.070711, tolerance_pct = 0.01, source = "T1", reason = "exact", figure = "x200" },
+]
+[[cases]]
+name = "damped"
+model = "osc.toml"
+set = { "oscillator.damping" = 800.0 }
+expect = [
+  { metric = "rms_displacement_in", thesis = 0.5, tolerance_pct = 0.01, source = "T1", reason = "exact", ratio_to = "base" },
+  { metric = "rms_displacement_in", thesis = 50.0, tolerance_pct = 0.01, source = "T1", reason = "exact", reduction_from = "base", class = "derived" },
+  { metric = "rms_displacement_in", thesis = 0.0354, tolerance_pct = 0.5, source = "T2", reason = "3 digits", class = "identity" },
+  { metric = "damping_ratio", thesis = 9.0, tolerance_pct = 1.0, source = "T3", reason = "tested", class = "diagnostic", reproduced = false },
+]
+[[cases]]
+name = "again"
+model = "osc.toml"
+set = { "oscillator.damping" = 200.0 }
+expect = [
+  { metric = "rms_displacement_in", thesis = 0.0707, tolerance_pct = 0.1, source = "T5", reason = "same run printed again", figure = "x200" },
+]
+[[not_attempted]]
+source = "Fig 9"
+figure = "a curve"
+reason = "not digitized"
+)";
+
+TEST(Run, ReproduceCountsEachFigureOnceAndComparesAcrossCases) {
+  TempDir dir;
+  const auto path = WriteOscillatorStudy(dir, "repro.toml", kFigureStudy);
+  const auto result = RunStudy(path, {});
+  ASSERT_EQ(result.expectations.size(), 6u);
+  EXPECT_NEAR(result.expectations[1].computed, 0.5, 1e-12);
+  EXPECT_NEAR(result.expectations[2].computed, 50.0, 1e-10);
+  EXPECT_TRUE(result.success());
+  const std::string markdown = ReproductionMarkdown(result, "test");
+  // x200 (two rows) and the ratio are the thesis figures; the others apart.
+  EXPECT_NE(markdown.find("**2 distinct thesis figures: 2 reproduced within tolerance, 0 not "
+                          "reproduced (each with a tested explanation), 1 not attempted; listed "
+                          "apart: 1 identities, 1 derived figures, 1 diagnostic rows**"),
+            std::string::npos)
+      << markdown;
+  EXPECT_NE(markdown.find("## Diagnostics: hypotheses tested"), std::string::npos);
+  EXPECT_NE(markdown.find("| Fig 9 | a curve | not digitized |"), std::string::npos);
+  const auto json = ToJson(result);
+  EXPECT_EQ(json["figures"]["distinct"], 2);
+  EXPECT_EQ(json["expectations"][2]["class"], "derived");
+  EXPECT_EQ(json["expectations"][1]["reference_case"], "base");
+}
+
+std::string Replaced(std::string text, const std::string& from, const std::string& to) {
+  return text.replace(text.find(from), from.size(), to);
+}
+
+TEST(Run, ReproduceRejectsABadReferenceAndAMixedFigure) {
+  TempDir dir;
+  auto error_of = [&](const std::string& name, const std::string& from, const std::string& to) {
+    const std::string study = Replaced(kFigureStudy, from, to);
+    return ErrorOf([&] { RunStudy(WriteOscillatorStudy(dir, name, study.c_str()), {}); });
+  };
+  std::string error = error_of("a.toml", "ratio_to = \"base\"", "ratio_to = \"nope\"");
+  EXPECT_NE(error.find("reference case 'nope' is not a case of this study"), std::string::npos)
+      << error;
+  error = error_of("b.toml", "again\", figure", "again\", reproduced = false, figure");
+  EXPECT_NE(error.find("figure 'x200'"), std::string::npos) << error;
+  error = error_of("c.toml", "class = \"derived\"", "class = \"guess\"");
+  EXPECT_NE(error.find("cases[1].expect[1].class"), std::string::npos) << error;
 }
 
 TEST(Run, ReproduceRejectsAnUnknownMetricBeforeEvaluating) {
