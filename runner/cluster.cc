@@ -184,12 +184,20 @@ WorkerProblem::WorkerProblem(const std::vector<std::uint8_t>& definition) {
   metric_names_ = problem_->model().metric_names();
 }
 
+const optim::BatchEvaluator& WorkerProblem::EvaluatorFor(int threads) const {
+  if (evaluator_ == nullptr || evaluator_threads_ != threads) {
+    evaluator_ = std::make_unique<optim::BatchEvaluator>(*problem_, threads);
+    evaluator_threads_ = threads;
+  }
+  return *evaluator_;
+}
+
 std::vector<std::uint8_t> WorkerProblem::EvaluateChunk(
     const std::vector<std::vector<double>>& points, double evaluation_timeout_s,
     int threads) const {
   std::vector<optim::FitnessResult> results(points.size());
   std::vector<double> wall(points.size(), 0.0);
-  const optim::BatchEvaluator evaluator(*problem_, threads);
+  const optim::BatchEvaluator& evaluator = EvaluatorFor(threads);
   const auto count = static_cast<int>(points.size());
 #pragma omp parallel for schedule(dynamic, 1) \
     num_threads(std::min(evaluator.threads(), std::max(count, 1)))

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include <railopt/optim/batch_evaluator.h>
 #include <railopt/optim/model_problem.h>
 #include <railopt/optim/problem.h>
 
@@ -90,12 +91,18 @@ std::vector<optim::FitnessResult> ResultsFromBytes(
 class WorkerProblem {
  public:
   explicit WorkerProblem(const std::vector<std::uint8_t>& definition);
+  // Not thread safe: one serving loop per worker calls it. The per-thread
+  // clones of the problem are made once, at the first chunk, and kept.
   std::vector<std::uint8_t> EvaluateChunk(const std::vector<std::vector<double>>& points,
                                           double evaluation_timeout_s, int threads) const;
 
  private:
+  const optim::BatchEvaluator& EvaluatorFor(int threads) const;
+
   std::unique_ptr<optim::ModelProblem> problem_;
   Metrics::NameList metric_names_;
+  mutable std::unique_ptr<optim::BatchEvaluator> evaluator_;
+  mutable int evaluator_threads_ = 0;
 };
 
 }  // namespace railopt::runner

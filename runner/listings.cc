@@ -1,5 +1,7 @@
 #include <railopt/runner/listings.h>
 
+#include <algorithm>
+#include <iomanip>
 #include <sstream>
 
 #include <railopt/runner/json_values.h>
@@ -33,10 +35,11 @@ nlohmann::json KeyJson(const ParameterSpec& spec, const ParameterSet& parameters
 
 std::string ModelsListing() {
   std::ostringstream out;
+  size_t width = 0;
+  for (const auto& name : ModelNames()) width = std::max(width, name.size());
   for (const auto& name : ModelNames()) {
-    const auto model = MakeModel(name);
-    out << name << std::string(name.size() < 22 ? 23 - name.size() : 1, ' ') << model->description()
-        << "\n";
+    out << std::left << std::setw(static_cast<int>(width + 2)) << name
+        << MakeModel(name)->description() << "\n";
   }
   return out.str();
 }
