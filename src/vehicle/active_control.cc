@@ -48,6 +48,8 @@ bool Actuator::IsValid(std::string* error) const {
         pneumatic.c_area.size() != n || !pneumatic.a.allFinite())
       return fail("pneumatic actuator realization has inconsistent sizes");
   }
+  if (conjugated && kind == Kind::kPneumatic)
+    return fail("model.conjugated_lag needs a lag (or measured) actuator, not a pneumatic one");
   if (kind == Kind::kMeasured) {
     if (table_hz.size() < 2 || table_magnitude.size() != table_hz.size() ||
         table_phase_rad.size() != table_hz.size())
@@ -63,12 +65,20 @@ bool Actuator::IsValid(std::string* error) const {
 }
 
 std::complex<double> Actuator::Response(double w) const {
+  const std::complex<double> causal = CausalResponse(w);
+  return conjugated ? std::conj(causal) : causal;
+}
+
+std::complex<double> Actuator::CausalResponse(double w) const {
   using C = std::complex<double>;
   switch (kind) {
     case Kind::kIdeal:
       return C(1.0, 0.0);
-    case Kind::kPneumatic:
-      return Laplace(C(0.0, w));
+    case Kind::kPneumatic: {
+      Actuator causal = *this;
+      causal.conjugated = false;
+      return causal.Laplace(C(0.0, w));
+    }
     case Kind::kLag1: {
       const double wb = kTwoPi * bandwidth_hz;  // 1/tau (section 3.3)
       return 1.0 / C(1.0, w / wb);

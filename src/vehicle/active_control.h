@@ -77,13 +77,20 @@ struct Actuator {
   std::vector<double> table_hz, table_magnitude, table_phase_rad;
   // false: the printed eq 3.4.5 form (see the file comment). Diagnostic only.
   bool lag_acceleration_feedback = true;
+  // true: Response(w) is the complex conjugate of the causal response (a
+  // phase lead of the same magnitude, i.e. j w -> -j w in the lag). Not
+  // causal: it has no state-space form, so rational() is false and the
+  // frequency response takes the direct solve. Diagnostic only.
+  bool conjugated = false;
   // kPneumatic only.
   StrokeCoupledRealization pneumatic;
   bool stroke_coupled() const { return kind == Kind::kPneumatic; }
 
   bool IsValid(std::string* error) const;
-  bool rational() const { return kind != Kind::kMeasured; }
+  bool rational() const { return kind != Kind::kMeasured && !conjugated; }
   std::complex<double> Response(double omega_rad_s) const;
+  // The causal response, whatever `conjugated` says.
+  std::complex<double> CausalResponse(double omega_rad_s) const;
   // Transfer function of a rational actuator at a complex Laplace variable s
   // (Response(w) == Laplace(jw)); checked rational. For kPneumatic: f0 / f_i
   // with the stroke held.

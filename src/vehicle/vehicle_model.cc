@@ -287,6 +287,10 @@ void AddCommonSchema(ParameterSchema* s) {
   s->Add(ParameterSpec::Flag("model.printed_truck_hts_sign", false,
                              "printed sign of the h_ts terms in the truck lateral rows "
                              "(violates action-reaction; diagnostic)"));
+  s->Add(ParameterSpec::Flag("model.conjugated_lag", false,
+                             "actuator response conjugated (j w -> -j w: a phase lead of the "
+                             "lag's magnitude; not causal, direct solve, the passive car's "
+                             "stability verdict; lag1, lag2 or measured only; diagnostic)"));
 }
 
 // The file a path key names, or a UserError at the key that selected it.
@@ -392,6 +396,7 @@ VehicleDesign DesignFromParameters(const ParameterSet& ps, PneumaticForm form) {
   d.critical.tolerance_mph = ps.Real("solver.critical_tolerance_mph");
   d.model.roll_rate_creep_on_states = ps.Flag("model.roll_rate_creep_on_states");
   d.model.printed_truck_hts_sign = ps.Flag("model.printed_truck_hts_sign");
+  d.actuator.conjugated = ps.Flag("model.conjugated_lag");
   return d;
 }
 
@@ -410,6 +415,13 @@ void ValidateVehicleParameters(const ParameterSet& ps, PneumaticForm form) {
     std::string why;
     if (!pneumatic::ReadLinearActuator(ps).IsValid(&why))
       throw UserError(ps.Source("actuator.dynamics"), "actuator.dynamics", why);
+  }
+  if (ps.Flag("model.conjugated_lag")) {
+    const std::string& dyn = ps.Choice("actuator.dynamics");
+    if (dyn != "lag1" && dyn != "lag2" && dyn != "measured")
+      throw UserError(
+          ps.Source("model.conjugated_lag"), "model.conjugated_lag",
+          "conjugates a lag: needs actuator.dynamics lag1, lag2 or measured, not '" + dyn + "'");
   }
   if (!(ps.Real("solver.f_max_hz") > ps.Real("solver.f_min_hz"))) {
     throw UserError(ps.Source("solver.f_max_hz"), "solver.f_max_hz",
@@ -844,8 +856,36 @@ std::string_view ModesModel::description() const {
   return text;
 }
 
+namespace {
+
+bool CarbodyDof(int dof) { return dof == kYc || dof == kPsiC || dof == kPhiC; }
+
+// The lowest listed mode whose dominant DOF satisfies `pick`: its natural
+// frequency and damping ratio, or 0, 0 when there is none.
+template <typename Pick>
+void AddFirstModeOf(const std::vector<Mode>& modes, Pick pick, const std::string& prefix,
+                    Evaluation* ev) {
+  const Mode* found = nullptr;
+  for (const Mode& m : modes) {
+    if (pick(m.dominant_dof)) {
+      found = &m;
+      break;
+    }
+  }
+  ev->metrics.Add(prefix + "_frequency_hz", found ? found->natural_frequency_hz : 0.0);
+  ev->metrics.Add(prefix + "_damping_ratio", found ? found->damping_ratio : 0.0);
+}
+
+}  // namespace
+
 std::vector<std::string> ModesModel::metric_names() const {
-  std::vector<std::string> names = {"critical_speed_mph", "spectral_abscissa_1_s", "num_modes"};
+  std::vector<std::string> names = {"critical_speed_mph",
+                                    "spectral_abscissa_1_s",
+                                    "num_modes",
+                                    "kinematic_frequency_hz",
+                                    "kinematic_damping_ratio",
+                                    "secondary_lateral_frequency_hz",
+                                    "secondary_lateral_damping_ratio"};
   for (int i = 1; i <= kMaxModes; ++i) {
     names.push_back("mode_" + std::to_string(i) + "_frequency_hz");
     names.push_back("mode_" + std::to_string(i) + "_damping_ratio");
@@ -875,6 +915,12 @@ Evaluation ModesModel::Evaluate(const ParameterSet& ps, const EvaluationOptions&
   ev.metrics.Add("critical_speed_mph", vcrit);
   ev.metrics.Add("spectral_abscissa_1_s", DesignSpectralAbscissa(d));
   ev.metrics.Add("num_modes", static_cast<double>(modes.size()));
+  // Figure 2.4.2's two families: kinematic (truck/wheelset-dominated) modes
+  // and the secondary suspension's carbody-lateral mode.
+  AddFirstModeOf(
+      modes, [](int dof) { return !CarbodyDof(dof); }, "kinematic", &ev);
+  AddFirstModeOf(
+      modes, [](int dof) { return dof == kYc; }, "secondary_lateral", &ev);
   Table t;
   t.name = "modes";
   t.columns = {"mode",          "natural_frequency_hz", "damped_frequency_hz",

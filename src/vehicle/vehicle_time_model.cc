@@ -147,6 +147,9 @@ void VehicleTimeModel::Validate(const ParameterSet& p) const {
     throw UserError(p.Source("actuator.dynamics"), "actuator.dynamics",
                     "a measured frequency response has no time-domain form; use ideal, lag1, "
                     "lag2 or pneumatic");
+  if (p.Flag("model.conjugated_lag"))
+    throw UserError(p.Source("model.conjugated_lag"), "model.conjugated_lag",
+                    "a conjugated (non-causal) lag has no time-domain form");
   CheckWarmup(p);
   const double after_warmup = p.Internal("sim.duration") - p.Internal("sim.warmup");
   if (p.Internal("sim.dt") * 4.0 > after_warmup)

@@ -52,6 +52,34 @@ TEST(ActuatorTest, StateSpaceMatchesTransferFunction) {
   }
 }
 
+TEST(ActuatorTest, ConjugatedLagIsTheComplexConjugateOfTheCausalLag) {
+  // model.conjugated_lag: the sign slip j w -> -j w, a phase lead of the lag's
+  // magnitude, with no state-space form (not causal).
+  for (auto kind : {Actuator::Kind::kLag1, Actuator::Kind::kLag2}) {
+    Actuator causal;
+    causal.kind = kind;
+    causal.bandwidth_hz = 3.0;
+    Actuator lead = causal;
+    lead.conjugated = true;
+    for (double w : {0.5, kTwoPi * 3.0, 80.0}) {
+      EXPECT_EQ(lead.Response(w), std::conj(causal.Response(w))) << w;
+      EXPECT_EQ(lead.CausalResponse(w), causal.Response(w)) << w;
+    }
+    // At the 3 Hz break: +45 deg (lag1), +90 deg (lag2).
+    EXPECT_NEAR(std::arg(lead.Response(kTwoPi * 3.0)),
+                kind == Actuator::Kind::kLag1 ? kTwoPi / 8 : kTwoPi / 4, 1e-12);
+    EXPECT_TRUE(causal.rational());
+    EXPECT_FALSE(lead.rational());
+    std::string why;
+    EXPECT_TRUE(lead.IsValid(&why)) << why;
+  }
+  Actuator pneumatic;
+  pneumatic.kind = Actuator::Kind::kPneumatic;
+  pneumatic.conjugated = true;
+  std::string why;
+  EXPECT_FALSE(pneumatic.IsValid(&why));
+}
+
 TEST(ActuatorTest, MeasuredResponseInterpolatesAndValidates) {
   Actuator a;
   a.kind = Actuator::Kind::kMeasured;

@@ -123,6 +123,26 @@ TEST(VehicleModelTest, ValidateRejectsInvertedGrid) {
   EXPECT_THROW(model.Validate(ps), UserError);
 }
 
+TEST(VehicleModelTest, ConjugatedLagNeedsALagAndTakesTheDirectSolve) {
+  // model.conjugated_lag conjugates the actuator response: rejected where
+  // there is no lag to conjugate; accepted with lag1, whose metrics then differ
+  // from the causal lag's (a lead lowers the front acceleration here).
+  VehicleModel model;
+  ParameterSet ps = Defaults(model);
+  ps.Set("model.conjugated_lag", true, kHere);
+  EXPECT_THROW(model.Validate(ps), UserError);  // actuator.dynamics = ideal
+  ps.Set("control.law", std::string("local"), kHere);
+  ps.Set("actuator.dynamics", std::string("lag1"), kHere);
+  ps.Set("actuator.bandwidth_hz", 5.0, kHere);
+  ps.Set("solver.compute_critical_speed", false, kHere);
+  EXPECT_NO_THROW(model.Validate(ps));
+  const Evaluation lead = model.Evaluate(ps, {});
+  ps.Set("model.conjugated_lag", false, kHere);
+  const Evaluation lag = model.Evaluate(ps, {});
+  ASSERT_TRUE(lead.ok() && lag.ok()) << lead.reason;
+  EXPECT_LT(lead.metrics.Get("rms_front_accel_g"), lag.metrics.Get("rms_front_accel_g"));
+}
+
 TEST(VehicleModelTest, CriticalSpeedRangeIsWhatValidateAccepts) {
   // The search starts at 10 mph: the schema's range says so, so that every
   // in-range end is accepted by Validate and none below it reaches it.
