@@ -144,6 +144,40 @@ TEST(VehicleReproductionTest, BandLimitedRowsGoTheCausalWayNotTheTablesWay) {
   }
 }
 
+TEST(VehicleReproductionTest, ConjugatedLagFollowsTable344sAccelerationTrend) {
+  // Hypothesis (model.conjugated_lag): a sign slip j w -> -j w in the thesis'
+  // lag, i.e. a phase lead. Its accelerations lie BELOW the ideal value at
+  // 5-20 Hz, as Table 3.4.4's do, and within 7 % of every printed one
+  // (observed 1.4-6.4 %); its stroke rises as the bandwidth falls, as the
+  // table's does. Diagnostic: the causal lag stays the model's default.
+  const double ideal =
+      RunCase(100, true, Actuator::Kind::kIdeal, 0).metrics.Get("rms_front_accel_g");
+  const struct {
+    double bw, accel_g;
+  } rows[] = {{20, 0.0331}, {10, 0.0323}, {5, 0.0320}, {3, 0.0333}, {2, 0.0357}, {1, 0.0424}};
+  double last_stroke = 0.0;
+  for (const auto& row : rows) {
+    VehicleDesign d;
+    d.speed_in_per_s = 100 * kMph;
+    d.local_control = true;
+    d.cv = 9000 / 12.0;
+    d.ca = 400 / 12.0;
+    d.actuator.kind = Actuator::Kind::kLag1;
+    d.actuator.bandwidth_hz = row.bw;
+    d.actuator.conjugated = true;
+    d.compute_critical_speed = false;
+    const Evaluation e = VehicleModel::EvaluateDesign(d, {});
+    ASSERT_TRUE(e.ok()) << e.reason;
+    const double accel = e.metrics.Get("rms_front_accel_g");
+    ExpectPct(accel, row.accel_g, 7.0, "conjugated-lag accel");
+    if (row.bw >= 5) {
+      EXPECT_LT(accel, ideal) << row.bw;
+    }
+    EXPECT_GT(e.metrics.Get("rms_rear_stroke_in"), last_stroke) << row.bw;
+    last_stroke = e.metrics.Get("rms_rear_stroke_in");
+  }
+}
+
 TEST(VehicleReproductionTest, SecondaryModesNearOneHertzAt60And80Mph) {
   // Section 2.4 / Figure 2.4.2: the secondary lateral modes of the test car
   // near 1 Hz at 60 and 80 mph. Criterion: a carbody-lateral-dominated mode in
