@@ -264,7 +264,7 @@ std::string HumanReport(const StudyResult& result) {
     }
   }
   for (const auto& e : result.expectations) {
-    if (e.asserted && !e.within()) {
+    if (e.decides_success() && !e.within()) {
       out << "outside tolerance: " << e.case_name << " / " << ComparedQuantity(e) << ": thesis "
           << Format(e.thesis) << ", computed " << Format(e.computed) << " ("
           << Format(e.difference_pct(), 3) << " %, tolerance " << Format(e.tolerance_pct, 3)

@@ -10,6 +10,7 @@ namespace {
 std::string Format(double value, int digits = 4) { return FormatNumber(value, digits, "n/a"); }
 
 std::string RowStatus(const Expectation& e) {
+  if (e.figure_class == FigureClass::kDiagnostic) return e.within() ? "matches" : "does not match";
   if (!e.asserted) return "not reproduced";
   return e.within() ? "ok" : "**OUTSIDE**";
 }
@@ -87,7 +88,8 @@ std::string ReproductionMarkdown(const StudyResult& result, const std::string& c
             "Figures railopt derives from a thesis percentage or statement; not counted.", out);
   RowsTable(result.expectations, FigureClass::kDiagnostic, "Diagnostics: hypotheses tested",
             "Rows computed with another option or definition, to test an explanation of a "
-            "row above; not counted.",
+            "row above: *matches* when within the row's tolerance of the thesis figure. Not "
+            "counted, and never failing the study.",
             out);
   NotAttemptedList(result.not_attempted, out);
   FailedCases(result, out);

@@ -53,7 +53,7 @@ bool StudyResult::success() const {
     if (!c.evaluation.ok()) return false;
   }
   for (const auto& e : expectations) {
-    if (e.asserted && !e.within()) return false;
+    if (e.decides_success() && !e.within()) return false;
   }
   return true;
 }

@@ -69,6 +69,9 @@ struct Expectation {
   std::string reference_case;  // ratio_to / reduction_from
   double difference_pct() const;
   bool within() const;
+  // Whether the row decides the study's success: an asserted row that is not a
+  // diagnostic (a hypothesis test reports whether it matches, either way).
+  bool decides_success() const { return asserted && figure_class != FigureClass::kDiagnostic; }
 };
 
 // A figure the thesis gives that no row compares (`[[not_attempted]]`).

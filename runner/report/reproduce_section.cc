@@ -24,8 +24,11 @@ void ExpectationsSection(Page* page, const StudyFolder& f) {
          "<th>computed</th><th>difference</th><th>tolerance</th><th>status</th><th>class</th>"
          "<th>source</th><th>reason</th></tr>\n";
   for (const auto& e : rows) {
-    const bool is_asserted = e.value("asserted", true), ok = e.value("within", false);
-    const std::string status = !is_asserted ? "not reproduced" : (ok ? "ok" : "OUTSIDE");
+    const bool diagnostic = e.value("class", std::string("thesis")) == "diagnostic";
+    const bool is_asserted = e.value("asserted", true) && !diagnostic;
+    const bool ok = e.value("within", false);
+    std::string status = !is_asserted ? "not reproduced" : (ok ? "ok" : "OUTSIDE");
+    if (diagnostic) status = ok ? "matches" : "does not match";
     auto number = [&](const char* key) {
       return e.contains(key) && e[key].is_number() ? e[key].get<double>() : kNaN;
     };
