@@ -58,6 +58,8 @@ class SizingModel final : public Model {
     s.Add(Spec::Real("sizing.hydraulic.bulk_modulus", "psi", 60.0, "beta",
                      "section 3.5 bulk modulus (as printed, ~60 psi)")
               .Positive());
+    s.Add(Spec::Choice("sizing.hydraulic_power_pressure", {"drop", "supply"}, "drop",
+                       "hydraulic power per unit flow: P_s - P_i (eq 5.5.5) or P_s absolute"));
   }
   std::string_view name() const override { return "pneumatic-sizing"; }
   std::string_view description() const override {
@@ -80,6 +82,8 @@ class SizingModel final : public Model {
             "power_coefficient_isothermal_psi",
             "power_coefficient_adiabatic_psi",
             "power_coefficient_hydraulic_psi",
+            "hydraulic_power_ratio_isothermal",
+            "hydraulic_power_ratio_adiabatic",
             "hydraulic_piston_area_in2",
             "hydraulic_cylinder_volume_in3",
             "hydraulic_peak_flow_in3_s",
@@ -120,10 +124,7 @@ class SizingModel final : public Model {
     m.Add("power_isothermal_hp_per_car", trucks * CompressorPowerHp(flow_lbm, w_iso));
     m.Add("power_adiabatic_hp_per_car", trucks * CompressorPowerHp(flow_lbm, w_adi));
     m.Add("flow_cfm_per_car", trucks * FreeAirFlowCfm(flow_lbm, gas.R, sup.temperature, pe));
-    // eq 5.5.6 with P_n = nominal chamber pressure, T_n = T_i.
-    m.Add("power_coefficient_isothermal_psi", PowerCoefficientIsothermal(pv, pe, ps));
-    m.Add("power_coefficient_adiabatic_psi", PowerCoefficientAdiabatic(gas.k, pv, pe, ps));
-    m.Add("power_coefficient_hydraulic_psi", ps - pe);  // eq 5.5.5, Q (P_s - P_i)
+    AddPowerCoefficients(p, gas.k, pv, pe, ps, &m);
     // Section 3.5.
     const double area =
         p.Internal("sizing.hydraulic.peak_force") / p.Internal("sizing.hydraulic.supply_pressure");
@@ -139,6 +140,20 @@ class SizingModel final : public Model {
   std::unique_ptr<Model> Clone() const override { return std::make_unique<SizingModel>(); }
 
  private:
+  // Eqs 5.5.5-5.5.6 with P_n = nominal chamber pressure, T_n = T_i, and the ratios
+  // of the pneumatic to the hydraulic coefficient (section 5.5's "1.85 to 2.61").
+  static void AddPowerCoefficients(const ParameterSet& p, double k, double pv, double pe, double ps,
+                                   Metrics* m) {
+    const double iso = PowerCoefficientIsothermal(pv, pe, ps);
+    const double adi = PowerCoefficientAdiabatic(k, pv, pe, ps);
+    const double hyd = p.Choice("sizing.hydraulic_power_pressure") == "supply" ? ps : ps - pe;
+    m->Add("power_coefficient_isothermal_psi", iso);
+    m->Add("power_coefficient_adiabatic_psi", adi);
+    m->Add("power_coefficient_hydraulic_psi", hyd);
+    m->Add("hydraulic_power_ratio_isothermal", iso / hyd);
+    m->Add("hydraulic_power_ratio_adiabatic", adi / hyd);
+  }
+
   ParameterSchema schema_;
 };
 

@@ -3,8 +3,12 @@
 #include <railopt/pneumatic/sizing.h>
 
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
+
+#include <railopt/core/error.h>
+#include <railopt/pneumatic/pneumatic_models.h>
 
 namespace railopt::pneumatic {
 namespace {
@@ -40,6 +44,44 @@ TEST(SizingTest, CompressorWorkAndPower) {
   // Eq 5.5.6: 268 and 378 psi.
   EXPECT_NEAR(PowerCoefficientIsothermal(117.2, 14.7, 144.7), 268.0, 0.5);
   EXPECT_NEAR(PowerCoefficientAdiabatic(1.4, 117.2, 14.7, 144.7), 378.0, 0.5);
+}
+
+// Section 5.5's "1.85 to 2.61 times": the pneumatic coefficients over the hydraulic
+// one, which is P_s - P_i (eq 5.5.5, 130 psi) by default and P_s absolute (the printed
+// 145 psi) with sizing.hydraulic_power_pressure = "supply".
+Metrics SizingMetrics(const std::string& hydraulic_pressure) {
+  const auto model = MakePneumaticModel("pneumatic-sizing");
+  ParameterSet p(&model->schema());
+  p.Set("sizing.hydraulic_power_pressure", hydraulic_pressure, SourceLocation{});
+  model->Validate(p);
+  const Evaluation e = model->Evaluate(p, EvaluationOptions());
+  EXPECT_TRUE(e.ok()) << e.reason;
+  return e.metrics;
+}
+
+TEST(SizingTest, HydraulicPowerRatioFollowsTheChosenPressure) {
+  const Metrics drop = SizingMetrics("drop");
+  const Metrics supply = SizingMetrics("supply");
+  EXPECT_DOUBLE_EQ(*drop.Find("power_coefficient_hydraulic_psi"), 130.0);
+  EXPECT_DOUBLE_EQ(*supply.Find("power_coefficient_hydraulic_psi"), 144.7);
+  for (const Metrics* m : {&drop, &supply}) {
+    EXPECT_DOUBLE_EQ(
+        *m->Find("hydraulic_power_ratio_isothermal"),
+        *m->Find("power_coefficient_isothermal_psi") / *m->Find("power_coefficient_hydraulic_psi"));
+    EXPECT_DOUBLE_EQ(
+        *m->Find("hydraulic_power_ratio_adiabatic"),
+        *m->Find("power_coefficient_adiabatic_psi") / *m->Find("power_coefficient_hydraulic_psi"));
+  }
+  EXPECT_NEAR(*supply.Find("hydraulic_power_ratio_isothermal"), 1.85, 0.01);
+  EXPECT_NEAR(*supply.Find("hydraulic_power_ratio_adiabatic"), 2.61, 0.01);
+  EXPECT_NEAR(*drop.Find("hydraulic_power_ratio_isothermal"), 2.06, 0.01);
+}
+
+TEST(SizingTest, UnknownHydraulicPowerPressureIsAUserError) {
+  const auto model = MakePneumaticModel("pneumatic-sizing");
+  ParameterSet p(&model->schema());
+  EXPECT_THROW(p.Set("sizing.hydraulic_power_pressure", std::string("gauge"), SourceLocation{}),
+               UserError);
 }
 
 }  // namespace
