@@ -201,11 +201,12 @@ TEST(ReproductionTest, Chapter5Studies) {
                               {"valve.max_area", 0.14},
                               {"valve.switch_time", 0.01}}),
          {{"rms_accel_g", 0.0337, 2}, {"avg_flow_lbm_s", 0.33, 3}}, "bang-bang 0.01 s");
-  // 0.03 s: "0.0463 g"; clocked valve gives 0.0450 (3 %): tolerance 4 %, see docs.
+  // 0.03 s: the flow reproduces; the "0.0463 g" lies between the clocked valve's
+  // 0.0450 g and a minimum-dwell valve's 0.0502 g and is reported as not reproduced.
   Expect(RunModel("airmass", {{"valve.kind", std::string("bang-bang")},
                               {"valve.max_area", 0.14},
                               {"valve.switch_time", 0.03}}),
-         {{"rms_accel_g", 0.0463, 4}}, "bang-bang 0.03 s");
+         {{"avg_flow_lbm_s", 0.33, 3}}, "bang-bang 0.03 s");
   // 5.4 pressure feedback: 0.0351 g (2 %).
   Expect(RunModel("airmass", {{"actuator.force_feedback", std::string("pressure")}}),
          {{"rms_accel_g", 0.0351, 2}}, "5.4");
