@@ -5,6 +5,11 @@ railopt_add_domains(core model analytic ode pneumatic track ride vehicle signal
                     ALWAYS optim identify runner apps robustness)
 add_test(NAME layering COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering PROPERTIES LABELS "unit")
+if(TARGET railopt_pneumatic AND TARGET railopt_vehicle)
+  add_test(NAME reproduction_reports
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproduction_reports_test.sh $<TARGET_FILE:railopt> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(reproduction_reports PROPERTIES LABELS "reproduction" TIMEOUT 300)
+endif()
 if(TARGET railopt_pneumatic)
   add_test(NAME resume_after_sigkill
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults/resume_kill_test.sh $<TARGET_FILE:railopt> ${PROJECT_SOURCE_DIR})

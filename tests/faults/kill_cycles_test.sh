@@ -15,10 +15,17 @@ kills=${RAILOPT_KILL_CYCLES:-20}
 
 # The single-mass pneumatic Pareto study of studies/pareto-pneumatic-flow.toml,
 # with a budget of 60 000 evaluations (about 20 s on a quiet host) so that 20 kills fit in it.
+# The test is of exact resume, not of the physics: DYSYS' fixed-step RK4 (about
+# 8x cheaper than the study's error-controlled integrator) without the study's
+# step check, which that step would fail.
 sed -e "s|^model = .*|model = \"$source_dir/studies/airmass.toml\"|" \
     -e "s|^max_evaluations = .*|max_evaluations = 60000|" \
+    -e "s|\"sim.integrator\" = \"adaptive\"|\"sim.integrator\" = \"dysys-rk4\"|" \
+    -e "/^\[step_check\]/,/^$/d" \
     "$source_dir/studies/pareto-pneumatic-flow.toml" > "$work/pareto.toml"
 grep -q "max_evaluations = 60000" "$work/pareto.toml"
+grep -q '"sim.integrator" = "dysys-rk4"' "$work/pareto.toml"
+! grep -q "step_check" "$work/pareto.toml"
 
 count() {  # count DB: recorded evaluations (0 before the database exists)
   [ -s "$1" ] || { echo 0; return; }
