@@ -26,6 +26,8 @@ for study in pareto-ride-power pareto-ride-power-stroke pareto-pneumatic-flow; d
   ./build/railopt run "studies/$study.toml" --out "results/$study" --overwrite || status=$?
   ./build/railopt report "results/$study" || status=$?
 done
+echo "== python3 scripts/stroke-excess.py"
+PYTHONPATH=build/python /usr/bin/python3 scripts/stroke-excess.py > /dev/null || status=$?
 echo "== python3 scripts/full-car-pneumatic.py"
 python3 scripts/full-car-pneumatic.py || status=$?
 echo "== python3 scripts/vehicle-time-check.py"
