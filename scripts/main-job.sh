@@ -10,6 +10,8 @@
 #    power; airspring and cylinder, 20 000 evaluations each, ~10 s each) and
 #    results/full-car-pneumatic.md, reports in results/full-car-pneumatic/*/,
 #    each study's knee verified on the time-domain car;
+#  - where the ideal-actuator stroke and force excess sits
+#    (results/stroke-excess.md);
 #  - the time-domain car against the frequency-domain car
 #    (results/vehicle-time.md).
 set -euo pipefail
