@@ -10,23 +10,7 @@ namespace railopt::optim {
 int ResolveThreads(int requested) { return requested > 0 ? requested : omp_get_num_procs(); }
 
 BatchEvaluator::BatchEvaluator(const Problem& problem, int threads)
-    : problem_(problem), threads_(ResolveThreads(threads)) {
-  switch (problem.thread_safety()) {
-    case ThreadSafety::kNone:
-      threads_ = 1;
-      break;
-    case ThreadSafety::kBasic:
-      for (int t = 0; t < threads_; ++t) clones_.push_back(problem.Clone());
-      break;
-    case ThreadSafety::kConstant:
-      break;
-  }
-}
-
-const Problem& BatchEvaluator::ForThread(int thread) const {
-  if (clones_.empty()) return problem_;
-  return *clones_[static_cast<size_t>(thread) % clones_.size()];
-}
+    : problem_(problem), instances_(problem, ResolveThreads(threads)) {}
 
 std::vector<FitnessResult> BatchEvaluator::Evaluate(
     const std::vector<std::vector<double>>& points) const {
@@ -42,7 +26,7 @@ std::vector<FitnessResult> BatchEvaluator::Evaluate(
   if (problem_.has_batch_fitness()) {
     return problem_.BatchFitness(points, [this] { return problem_.ShouldStop(); });
   }
-  const int threads = nested ? 1 : std::min(threads_, std::max(n, 1));
+  const int threads = nested ? 1 : std::min(instances_.threads(), std::max(n, 1));
   // Once one thread has seen the stop request, every point not yet started is
   // skipped (the request is not asked again).
   std::atomic<bool> stopped{false};

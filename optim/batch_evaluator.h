@@ -13,6 +13,7 @@
 #include <memory>
 #include <vector>
 
+#include <railopt/model/thread_instances.h>
 #include <railopt/optim/problem.h>
 
 namespace railopt::optim {
@@ -26,14 +27,13 @@ class BatchEvaluator {
   // True when `results` holds a point skipped on a stop request.
   static bool AnySkipped(const std::vector<FitnessResult>& results);
 
-  int threads() const { return threads_; }
+  int threads() const { return instances_.threads(); }
   // The instance a given thread should use (the shared problem or its clone).
-  const Problem& ForThread(int thread) const;
+  const Problem& ForThread(int thread) const { return instances_.ForThread(thread); }
 
  private:
   const Problem& problem_;
-  int threads_;
-  std::vector<std::unique_ptr<Problem>> clones_;  // kBasic only
+  ThreadInstances<Problem> instances_;
 };
 
 // Threads to use for `requested` (<= 0: all cores).

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include <railopt/core/error.h>
+#include <railopt/model/thread_instances.h>
 #include <railopt/optim/batch_evaluator.h>
 #include <railopt/runner/model_registry.h>
 
@@ -128,21 +129,14 @@ BatchResult DesignEvaluator::EvaluateBatch(const std::vector<std::string>& keys,
   result.reasons.assign(rows, "");
   std::vector<const ParameterSpec*> specs;
   for (const auto& key : keys) specs.push_back(base_.model->schema().Find(key));
-  const Model& shared = *base_.model;
-  const ThreadSafety safety = shared.thread_safety();
-  const int team = safety == ThreadSafety::kNone ? 1 : optim::ResolveThreads(threads);
+  const ThreadInstances<Model> instances(*base_.model, optim::ResolveThreads(threads));
   const auto count = static_cast<std::int64_t>(rows);
-#pragma omp parallel num_threads(team)
-  {
-    // kBasic: one instance per thread; kConstant: the shared one.
-    std::unique_ptr<Model> clone = safety == ThreadSafety::kBasic ? shared.Clone() : nullptr;
-    const Model& model = clone ? *clone : shared;
-#pragma omp for schedule(dynamic)
-    for (std::int64_t row = 0; row < count; ++row) {
-      const auto index = static_cast<size_t>(row);
-      StoreRow(EvaluateRow(model, base_.parameters, specs, values + index * keys.size(), index),
-               index, &result);
-    }
+#pragma omp parallel for schedule(dynamic) num_threads(instances.threads())
+  for (std::int64_t row = 0; row < count; ++row) {
+    const auto index = static_cast<size_t>(row);
+    const Model& model = instances.ForThread(omp_get_thread_num());
+    StoreRow(EvaluateRow(model, base_.parameters, specs, values + index * keys.size(), index),
+             index, &result);
   }
   return result;
 }
