@@ -74,11 +74,8 @@ std::complex<double> Actuator::CausalResponse(double w) const {
   switch (kind) {
     case Kind::kIdeal:
       return C(1.0, 0.0);
-    case Kind::kPneumatic: {
-      Actuator causal = *this;
-      causal.conjugated = false;
-      return causal.Laplace(C(0.0, w));
-    }
+    case Kind::kPneumatic:  // never conjugated (IsValid refuses it)
+      return Laplace(C(0.0, w));
     case Kind::kLag1: {
       const double wb = kTwoPi * bandwidth_hz;  // 1/tau (section 3.3)
       return 1.0 / C(1.0, w / wb);
