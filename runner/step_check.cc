@@ -100,8 +100,8 @@ std::vector<std::vector<double>> StepCheckDesigns(size_t n) {
   return points;
 }
 
-StepCheckResult RunStepCheck(const StepCheckSpec& spec, const DesignStudy& design, int threads) {
-  ResolvedModel resolved = Resolve(design.model_study, design.set);
+StepCheckResult RunStepCheck(const StepCheckSpec& spec, const DesignStudy& design,
+                             const ResolvedModel& resolved, int threads) {
   StepCheckResult result;
   result.key = spec.key;
   result.step = resolved.parameters.Real(spec.key);
@@ -184,9 +184,9 @@ nlohmann::json ToJson(const StepCheckResult& result) {
 }
 
 nlohmann::json CheckStudyStep(const std::optional<StepCheckSpec>& spec, const DesignStudy& design,
-                              int threads) {
+                              const ResolvedModel& resolved, int threads) {
   if (!spec) return nullptr;
-  const StepCheckResult result = RunStepCheck(*spec, design, threads);
+  const StepCheckResult result = RunStepCheck(*spec, design, resolved, threads);
   RequirePassed(design.path, result);
   return ToJson(result);
 }

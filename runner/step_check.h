@@ -55,7 +55,10 @@ struct StepCheckResult {
 // axis) and its centre, as unit-box points.
 std::vector<std::vector<double>> StepCheckDesigns(size_t variables);
 
-StepCheckResult RunStepCheck(const StepCheckSpec& spec, const DesignStudy& design, int threads);
+// `resolved`: the design study's model with its [study] set and --set applied
+// (the one the search uses); it is cloned, not changed.
+StepCheckResult RunStepCheck(const StepCheckSpec& spec, const DesignStudy& design,
+                             const ResolvedModel& resolved, int threads);
 
 // Throws UserError at [step_check] when the check failed, naming the worst
 // design, metric and error.
@@ -66,6 +69,6 @@ nlohmann::json ToJson(const StepCheckResult& result);
 // The check of a study that has one, before its search: the result's JSON for
 // the summary (null without [step_check]); UserError when it failed.
 nlohmann::json CheckStudyStep(const std::optional<StepCheckSpec>& spec, const DesignStudy& design,
-                              int threads);
+                              const ResolvedModel& resolved, int threads);
 
 }  // namespace railopt::runner

@@ -109,7 +109,8 @@ class OptimizeKind final : public StudyKind {
     ResolvedModel resolved = Resolve(design.model_study, design.set);
     const std::string model_name(resolved.model->name());
     const ParameterSet parameters = resolved.parameters;
-    const nlohmann::json step_check = CheckStudyStep(spec.step_check, design, options.threads);
+    const nlohmann::json step_check =
+        CheckStudyStep(spec.step_check, design, resolved, options.threads);
     optim::ModelProblem problem(std::move(resolved.model), parameters, design.space, design.terms,
                                 design.constraints);
     StudyRecording recording =

@@ -233,7 +233,8 @@ class ParetoKind final : public StudyKind {
     const DesignStudy& design = spec.study;
     ResolvedModel resolved = Resolve(design.model_study, design.set);
     const std::string model_name(resolved.model->name());
-    const nlohmann::json step_check = CheckStudyStep(spec.step_check, design, options.threads);
+    const nlohmann::json step_check =
+        CheckStudyStep(spec.step_check, design, resolved, options.threads);
     const auto problem = optim::ModelProblem::MultiObjective(
         resolved.model->Clone(), resolved.parameters, design.space, design.objectives,
         design.constraints, spec.objectives_where);
