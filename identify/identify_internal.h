@@ -31,9 +31,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // A number for messages and reports: `digits` significant digits, "n/a" when
 // not finite.
-inline std::string Number(double value, int digits = 4) {
-  return FormatNumber(value, digits, "n/a");
-}
+inline std::string Number(double value, int digits = 4) { return ReportNumber(value, digits); }
 
 // ------------------------------------------------------------ setup
 

@@ -37,6 +37,14 @@ double CombinedValue(Comparison comparison, double value, double reference) {
   return 100.0 * (reference - value) / reference;
 }
 
+std::string_view RowStatus(const Expectation& row) {
+  if (row.figure_class == FigureClass::kDiagnostic) {
+    return row.within() ? "matches" : "does not match";
+  }
+  if (!row.asserted) return "not reproduced";
+  return row.within() ? "ok" : "OUTSIDE";
+}
+
 std::string FigureId(const Expectation& row) {
   if (!row.figure.empty()) return row.figure;
   return row.source + " | " + row.case_name + " | " + row.metric;

@@ -40,6 +40,10 @@ FigureTally TallyFigures(const std::vector<Expectation>& rows, size_t not_attemp
 // (each with a tested explanation), c not attempted; ..." in one sentence.
 std::string HeadlineText(const FigureTally& tally);
 
+// A row's status: "ok" or "OUTSIDE" (asserted), "not reproduced", and for a
+// diagnostic row "matches" or "does not match". The JSON rows carry it.
+std::string_view RowStatus(const Expectation& row);
+
 // The row's figure id: `figure` when given, else source, case and metric.
 std::string FigureId(const Expectation& row);
 

@@ -24,8 +24,6 @@ namespace fs = std::filesystem;
 // Tables of more rows are named, not printed, in the human-readable text.
 constexpr size_t kLongestPrintedTable = 60;
 
-std::string Format(double value, int digits = 4) { return FormatNumber(value, digits, "n/a"); }
-
 void WriteAtomically(const fs::path& path, const std::string& content) {
   const fs::path temporary = path.string() + ".tmp";
   {
@@ -61,7 +59,7 @@ std::string TableCsv(const Table& table) {
 // model's first, then those only the verify model reports.
 void VerifiedDesignText(const VerifiedDesign& d, std::ostream& out) {
   out << "design " << d.role << ":";
-  for (const auto& [key, value] : d.inputs) out << " " << key << " = " << Format(value, 6);
+  for (const auto& [key, value] : d.inputs) out << " " << key << " = " << ReportNumber(value, 6);
   out << "\n";
   if (!d.verify.ok()) {
     out << "  verify model " << (d.evaluated ? "failed: " : "did not evaluate it: ")
@@ -82,9 +80,10 @@ void VerifiedDesignText(const VerifiedDesign& d, std::ostream& out) {
     const double* search = d.search.Find(name);
     const double* verify = d.verify.metrics.Find(name);
     out << "  " << std::setw(w) << name << "  " << std::setw(14)
-        << (search ? Format(*search, 6) : "-") << std::setw(14)
-        << (verify ? Format(*verify, 6) : "-");
-    if (search && verify) out << Format(100.0 * RelativeDifference(*search, *verify), 3) << " %";
+        << (search ? ReportNumber(*search, 6) : "-") << std::setw(14)
+        << (verify ? ReportNumber(*verify, 6) : "-");
+    if (search && verify)
+      out << ReportNumber(100.0 * RelativeDifference(*search, *verify), 3) << " %";
     out << "\n";
   }
 }
@@ -148,6 +147,7 @@ nlohmann::json ExpectationsJson(const StudyResult& result) {
                           {"tolerance_pct", e.tolerance_pct},
                           {"asserted", e.asserted},
                           {"within", e.within()},
+                          {"status", RowStatus(e)},
                           {"source", e.source},
                           {"reason", e.reason},
                           {"figure", FigureId(e)},
@@ -234,7 +234,7 @@ std::string HumanReport(const StudyResult& result) {
         width = std::max(width, key.size());
       for (const auto& [key, value] : c.evaluation.metrics.items()) {
         out << "  " << std::left << std::setw(static_cast<int>(width)) << key << "  "
-            << Format(value, 6) << "\n";
+            << ReportNumber(value, 6) << "\n";
       }
       for (const auto& table : c.evaluation.tables) {
         if (table.name == "trace") continue;        // long; written to --out only
@@ -248,7 +248,7 @@ std::string HumanReport(const StudyResult& result) {
         out << "\n";
         for (size_t r = 0; r < table.rows(); ++r) {
           out << "  ";
-          for (const auto& column : table.data) out << std::setw(16) << Format(column[r], 5);
+          for (const auto& column : table.data) out << std::setw(16) << ReportNumber(column[r], 5);
           out << "\n";
         }
       }
@@ -266,14 +266,14 @@ std::string HumanReport(const StudyResult& result) {
   for (const auto& e : result.expectations) {
     if (e.decides_success() && !e.within()) {
       out << "outside tolerance: " << e.case_name << " / " << ComparedQuantity(e) << ": thesis "
-          << Format(e.thesis) << ", computed " << Format(e.computed) << " ("
-          << Format(e.difference_pct(), 3) << " %, tolerance " << Format(e.tolerance_pct, 3)
-          << " %)\n";
+          << ReportNumber(e.thesis) << ", computed " << ReportNumber(e.computed) << " ("
+          << ReportNumber(e.difference_pct(), 3) << " %, tolerance "
+          << ReportNumber(e.tolerance_pct, 3) << " %)\n";
     }
   }
   out << result.cases.size() << " cases (" << failed << " failed); "
       << HeadlineText(TallyFigures(result.expectations, result.not_attempted.size())) << "; "
-      << Format(result.wall_time_s, 3) << " s\n";
+      << ReportNumber(result.wall_time_s, 3) << " s\n";
   return out.str();
 }
 
@@ -369,7 +369,7 @@ void CaseColumns(const std::vector<RecordedCase>& cases, std::vector<std::string
 // The table (human-read): 8 significant digits.
 std::vector<std::string> CaseCells(const RecordedCase& c, const std::vector<std::string>& inputs,
                                    const std::vector<std::string>& metrics, bool csv) {
-  auto number = [csv](double v) { return csv ? ExactNumber(v) : Format(v, 8); };
+  auto number = [csv](double v) { return csv ? ExactNumber(v) : ReportNumber(v, 8); };
   std::vector<std::string> row = {std::to_string(c.id), ToString(c.status)};
   for (const auto& key : inputs) {
     std::string cell;

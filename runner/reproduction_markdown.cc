@@ -7,12 +7,9 @@
 namespace railopt::runner {
 namespace {
 
-std::string Format(double value, int digits = 4) { return FormatNumber(value, digits, "n/a"); }
-
-std::string RowStatus(const Expectation& e) {
-  if (e.figure_class == FigureClass::kDiagnostic) return e.within() ? "matches" : "does not match";
-  if (!e.asserted) return "not reproduced";
-  return e.within() ? "ok" : "**OUTSIDE**";
+std::string MarkedStatus(const Expectation& e) {
+  const std::string_view status = RowStatus(e);
+  return status == "OUTSIDE" ? "**OUTSIDE**" : std::string(status);
 }
 
 // The rows of one class as a markdown table; nothing when there are none.
@@ -26,10 +23,10 @@ void RowsTable(const std::vector<Expectation>& rows, FigureClass figure_class,
          "figure | reason |\n|---|---|---:|---:|---:|---:|---|---|---|---|\n";
   for (const auto& e : rows) {
     if (e.figure_class != figure_class) continue;
-    out << "| " << e.case_name << " | " << ComparedQuantity(e) << " | " << Format(e.thesis) << " | "
-        << Format(e.computed) << " | " << Format(e.difference_pct(), 3) << " % | "
-        << Format(e.tolerance_pct, 3) << " % | " << RowStatus(e) << " | " << e.source << " | "
-        << e.figure << " | " << e.reason << " |\n";
+    out << "| " << e.case_name << " | " << ComparedQuantity(e) << " | " << ReportNumber(e.thesis)
+        << " | " << ReportNumber(e.computed) << " | " << ReportNumber(e.difference_pct(), 3)
+        << " % | " << ReportNumber(e.tolerance_pct, 3) << " % | " << MarkedStatus(e) << " | "
+        << e.source << " | " << e.figure << " | " << e.reason << " |\n";
   }
 }
 

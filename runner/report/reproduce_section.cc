@@ -24,11 +24,13 @@ void ExpectationsSection(Page* page, const StudyFolder& f) {
          "<th>computed</th><th>difference</th><th>tolerance</th><th>status</th><th>class</th>"
          "<th>source</th><th>reason</th></tr>\n";
   for (const auto& e : rows) {
-    const bool diagnostic = e.value("class", std::string("thesis")) == "diagnostic";
-    const bool is_asserted = e.value("asserted", true) && !diagnostic;
-    const bool ok = e.value("within", false);
-    std::string status = !is_asserted ? "not reproduced" : (ok ? "ok" : "OUTSIDE");
-    if (diagnostic) status = ok ? "matches" : "does not match";
+    // runner::RowStatus, as the result document records it; a document
+    // written before rows had a status or a class has asserted and within.
+    std::string status = e.value("status", std::string());
+    if (status.empty()) {
+      status = !e.value("asserted", true) ? "not reproduced"
+                                          : (e.value("within", false) ? "ok" : "OUTSIDE");
+    }
     auto number = [&](const char* key) {
       return e.contains(key) && e[key].is_number() ? e[key].get<double>() : kNaN;
     };
@@ -37,8 +39,8 @@ void ExpectationsSection(Page* page, const StudyFolder& f) {
         << Cell(number("thesis")) << Cell(number("computed")) << "<td class=\"num\">"
         << Esc(Fmt(number("difference_pct"), 3)) << " %</td><td class=\"num\">"
         << Esc(Fmt(number("tolerance_pct"), 3)) << " %</td><td class=\""
-        << (!is_asserted ? "dim" : (ok ? "good" : "bad")) << "\">" << status << "</td><td>"
-        << Esc(e.value("class", std::string("thesis"))) << "</td><td>"
+        << (status == "ok" ? "good" : (status == "OUTSIDE" ? "bad" : "dim")) << "\">" << Esc(status)
+        << "</td><td>" << Esc(e.value("class", std::string("thesis"))) << "</td><td>"
         << Esc(e.value("source", std::string())) << "</td><td class=\"reason\">"
         << Esc(e.value("reason", std::string())) << "</td></tr>\n";
   }

@@ -17,6 +17,8 @@ std::string FormatNumber(double value, int digits, std::string_view missing) {
   return std::isfinite(value) ? FormatNumber(value, digits) : std::string(missing);
 }
 
+std::string ReportNumber(double value, int digits) { return FormatNumber(value, digits, "n/a"); }
+
 std::string ExactNumber(double value) {
   if (std::isnan(value)) return "nan";
   char buffer[32];  // the longest shortest form, "-2.2250738585072014e-308", is 24

@@ -13,6 +13,8 @@ std::string FormatNumber(double value, int digits = 6);
 // The same, with `missing` in place of a NaN or an infinity (a value that is
 // not there: "n/a" in text reports, a dash in the HTML report).
 std::string FormatNumber(double value, int digits, std::string_view missing);
+// A number in a text report: `digits` significant digits, "n/a" when not finite.
+std::string ReportNumber(double value, int digits = 4);
 
 // The shortest text that reads back as exactly `value` (std::to_chars):
 // "0.1", "1e+300", "5e-324"; "nan", "inf", "-inf" for the non-finite. For

@@ -235,6 +235,8 @@ TEST(Run, ReproduceCountsEachFigureOnceAndComparesAcrossCases) {
   const auto json = ToJson(result);
   EXPECT_EQ(json["figures"]["distinct"], 2);
   EXPECT_EQ(json["expectations"][2]["class"], "derived");
+  EXPECT_EQ(json["expectations"][0]["status"], "ok");
+  EXPECT_EQ(json["expectations"][4]["status"], "does not match");
   EXPECT_EQ(json["expectations"][1]["reference_case"], "base");
 }
 
