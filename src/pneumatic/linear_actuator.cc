@@ -113,7 +113,14 @@ namespace {
 // c (jw I - a)^-1 (b_in) + direct, for a realization's force output.
 Cx ForceResponse(const ActuatorStateSpace& ss, double w, const Eigen::VectorXcd& b_in, Cx direct) {
   const int n = ss.num_states();
-  const Eigen::MatrixXcd z = Cx(0.0, w) * Eigen::MatrixXcd::Identity(n, n) - ss.a.cast<Cx>();
+  const Cx jw(0.0, w);
+  if (n == 1) return ss.c(0) * b_in(0) / (jw - ss.a(0, 0)) + direct;
+  if (n == 2) {  // (jw I - A)^-1 by its adjugate: the bandwidth search calls this ~100 times
+    const Cx z00 = jw - ss.a(0, 0), z11 = jw - ss.a(1, 1), z01 = -ss.a(0, 1), z10 = -ss.a(1, 0);
+    const Cx x0 = z11 * b_in(0) - z01 * b_in(1), x1 = z00 * b_in(1) - z10 * b_in(0);
+    return (ss.c(0) * x0 + ss.c(1) * x1) / (z00 * z11 - z01 * z10) + direct;
+  }
+  const Eigen::MatrixXcd z = jw * Eigen::MatrixXcd::Identity(n, n) - ss.a.cast<Cx>();
   const Eigen::VectorXcd x = z.partialPivLu().solve(b_in);
   return (ss.c.cast<Cx>() * x)(0) + direct;
 }
@@ -158,7 +165,15 @@ double LinearActuator::BandwidthHz(double n_gain) const {
 }
 
 double LinearActuator::LoopDampingRatio(double n_gain) const {
-  const Eigen::VectorXcd poles = Realize(n_gain).a.eigenvalues();
+  const Eigen::MatrixXd a = Realize(n_gain).a;
+  Eigen::VectorXcd poles;
+  if (a.rows() == 2) {  // the spool-lagged loop: lambda = m +- sqrt(m^2 - det)
+    const double m = 0.5 * a.trace(), det = a.determinant();
+    const Cx root = std::sqrt(Cx(m * m - det, 0.0));
+    poles = Eigen::Vector2cd(m + root, m - root);
+  } else {
+    poles = a.eigenvalues();
+  }
   double zeta = 1.0;
   for (const Cx& p : poles)
     if (std::abs(p) > 0.0) zeta = std::min(zeta, -p.real() / std::abs(p));

@@ -1,5 +1,6 @@
 #include <railopt/vehicle/modal_response.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <limits>
@@ -75,12 +76,18 @@ void ModalResponse::BuildInputs(const LateralMatrices& m, const ClosedLoop& cl,
                                 const Eigen::VectorXd& scale) {
   // Modal input columns; all-zero columns (e.g. BM of the alignment) dropped.
   // A stroke-coupled actuator adds its direct track input (orders 0 and 1).
-  const Eigen::MatrixXd w = lu.solve(scale.cwiseInverse().asDiagonal() * cl.b);  // (SP)^-1 b
-  Eigen::MatrixXd wu[2];
-  if (coupled_) {
-    for (int order = 0; order < 2; ++order)
-      wu[order] = lu.solve(scale.cwiseInverse().asDiagonal() * cl.input_u[order]);
-    injection_ = lu.solve(scale.cwiseInverse().asDiagonal() * cl.gain_b);
+  Eigen::MatrixXd w, wu[2];  // (SP)^-1 times b and the direct track inputs
+  if (coupled_) {            // one solve for every right-hand side
+    const Eigen::Index nb = cl.b.cols(), nu = cl.input_u[0].cols(), ng = cl.gain_b.cols();
+    Eigen::MatrixXd rhs(n_, nb + 2 * nu + ng);
+    rhs << cl.b, cl.input_u[0], cl.input_u[1], cl.gain_b;
+    const Eigen::MatrixXd x = lu.solve(scale.cwiseInverse().asDiagonal() * rhs);
+    w = x.leftCols(nb);
+    wu[0] = x.middleCols(nb, nu);
+    wu[1] = x.middleCols(nb + nu, nu);
+    injection_ = x.rightCols(ng);
+  } else {
+    w = lu.solve(scale.cwiseInverse().asDiagonal() * cl.b);
   }
   for (int kind = 0; kind < 2; ++kind) {
     std::vector<Eigen::VectorXd> cols;
@@ -137,6 +144,10 @@ void ModalResponse::BuildOutputs(const Eigen::MatrixXd& rows, const Eigen::Vecto
   const Eigen::Index rank = qr.rank();
   Eigen::MatrixXd basis = rows;
   combine_ = Eigen::MatrixXd::Identity(num_rows_, num_rows_);
+  basis_rows_.resize(static_cast<size_t>(num_rows_));
+  for (int r = 0; r < num_rows_; ++r) basis_rows_[static_cast<size_t>(r)] = r;
+  dependent_rows_.clear();
+  combine_dependent_.resize(0, num_rows_);
   // (Without valve rows, only a subset of at most 8 rows is taken.)
   if (coupled_ ? rank < num_rows_ : rank <= 8) {
     Eigen::MatrixXd sub(rank, n_);
@@ -147,11 +158,29 @@ void ModalResponse::BuildOutputs(const Eigen::MatrixXd& rows, const Eigen::Vecto
     if ((coef * sub - rows).norm() <= 1e-12 * std::max(1.0, rows.norm())) {
       basis = sub;
       combine_ = coef;
+      // A basis row is its own value; only the others are combined.
+      basis_rows_.assign(qr.colsPermutation().indices().data(),
+                         qr.colsPermutation().indices().data() + rank);
+      std::vector<bool> in_basis(static_cast<size_t>(num_rows_), false);
+      for (int r : basis_rows_) in_basis[static_cast<size_t>(r)] = true;
+      for (int r = 0; r < num_rows_; ++r)
+        if (!in_basis[static_cast<size_t>(r)]) dependent_rows_.push_back(r);
+      combine_dependent_.resize(static_cast<Eigen::Index>(dependent_rows_.size()), rank);
+      for (size_t j = 0; j < dependent_rows_.size(); ++j)
+        combine_dependent_.row(static_cast<Eigen::Index>(j)) = coef.row(dependent_rows_[j]);
     }
   }
   num_basis_ = static_cast<int>(basis.rows());
-  out_.setZero((num_basis_ + 3) / 4 * 4, n_);                 // padded to a multiple of 4
+  out_.setZero((num_basis_ + 1) / 2 * 2, n_);                 // padded to pairs (SSE2)
   out_.topRows(num_basis_) = basis * scale.asDiagonal() * p;  // rows S P
+  if (coupled_) {
+    command_rows_.resize(4, n_);
+    for (int e = 0; e < 2; ++e) {
+      const int r = kOutRows + kFrontValveCommand + e, ra = r + kNumValveOutputs;
+      command_rows_.row(e) = combine_.row(r) * out_.topRows(num_basis_);
+      command_rows_.row(2 + e) = combine_.row(ra) * out_.topRows(num_basis_);
+    }
+  }
   ok_ = out_.allFinite() && input_[0].allFinite() && input_[1].allFinite();
 }
 
@@ -194,16 +223,24 @@ void ModalResponse::FixedAxpy(const Eigen::VectorXd& eta_re, const Eigen::Vector
 void ModalResponse::Axpy(const Eigen::VectorXd& eta_re, const Eigen::VectorXd& eta_im,
                          Eigen::VectorXd* y_re, Eigen::VectorXd* y_im) const {
   switch (out_.rows()) {
+    case 2:
+      return FixedAxpy<2>(eta_re, eta_im, y_re, y_im);
     case 4:
       return FixedAxpy<4>(eta_re, eta_im, y_re, y_im);
+    case 6:
+      return FixedAxpy<6>(eta_re, eta_im, y_re, y_im);
     case 8:
       return FixedAxpy<8>(eta_re, eta_im, y_re, y_im);
     case 10:
       return FixedAxpy<10>(eta_re, eta_im, y_re, y_im);
     case 12:
       return FixedAxpy<12>(eta_re, eta_im, y_re, y_im);
+    case 14:
+      return FixedAxpy<14>(eta_re, eta_im, y_re, y_im);
     case 16:
       return FixedAxpy<16>(eta_re, eta_im, y_re, y_im);
+    case 18:
+      return FixedAxpy<18>(eta_re, eta_im, y_re, y_im);
     case 20:
       return FixedAxpy<20>(eta_re, eta_im, y_re, y_im);
     default:
@@ -269,74 +306,104 @@ void ModalResponse::Outputs(double w, const Cx* ph, int kind, const Eigen::Vecto
   }
 }
 
+ModalResponse::Workspace::Workspace(const ModalResponse& r)
+    : q_re(r.n_),
+      q_im(r.n_),
+      eta_re(r.n_),
+      eta_im(r.n_),
+      y_re(r.out_.rows()),
+      y_im(r.out_.rows()),
+      z_re(r.num_rows_),
+      z_im(r.num_rows_),
+      dependent_re(r.combine_dependent_.rows()),
+      dependent_im(r.combine_dependent_.rows()) {}
+
 template <class Visit>
 void ModalResponse::Sweep(const track::TrackInput* track, const std::vector<double>& f_hz,
                           Visit&& visit) const {
   RAILOPT_CHECK(ok_, "modal response used without a valid decomposition");
-  // Work space, sized once.
-  Eigen::VectorXd q_re(n_), q_im(n_), eta_re(n_), eta_im(n_);
-  Eigen::VectorXd y_re(out_.rows()), y_im(out_.rows());
-  Eigen::VectorXd z_re(num_rows_), z_im(num_rows_);
-  auto rows = [&](double w) {
-    ModesOf(w, q_re, q_im, &eta_re, &eta_im);
-    // Outputs: axpy over the modes on fixed-size columns.
-    Axpy(eta_re, eta_im, &y_re, &y_im);
-    z_re.noalias() = combine_ * y_re.head(num_basis_);
-    z_im.noalias() = combine_ * y_im.head(num_basis_);
-  };
-  ResponseSweep::Row y[2], injected[2];
   for (size_t i = 0; i < f_hz.size(); ++i) {
     const double w = kTwoPi * f_hz[i];
-    const Cx jw(0.0, w);
     Cx ph[4];
     for (int j = 0; j < 4; ++j) ph[j] = std::polar(1.0, -w * delay_s_[static_cast<size_t>(j)]);
     double s[2] = {0.0, 0.0};
     if (track) track->TemporalPsd(f_hz[i], speed_, &s[0], &s[1]);
-    for (int kind = 0; track && kind < 2; ++kind) {
-      // q = sum over the modal input columns of (u, jw u or -w^2 u) with the
-      // wheelset's delay: axpy on contiguous columns.
-      const std::vector<InputColumn>& cols = columns_[kind];
-      q_re.setZero();
-      q_im.setZero();
-      for (size_t c = 0; c < cols.size(); ++c) {
-        const Cx pj = ph[cols[c].wheelset];
-        const Cx cf = cols[c].order == 0 ? pj : (cols[c].order == 1 ? jw * pj : -(w * w) * pj);
-        const auto col = input_[kind].col(static_cast<Eigen::Index>(c));
-        q_re += cf.real() * col;
-        q_im += cf.imag() * col;
-      }
-      rows(w);
-      Outputs(w, ph, kind, z_re, z_im, y[kind].data());
-    }
-    for (int k = 0; coupled_ && !track && k < 2; ++k) {  // unit command injected at truck k
-      q_re = injection_.col(k);
-      q_im.setZero();
-      rows(w);
-      Outputs(w, nullptr, 0, z_re, z_im, injected[k].data());
-    }
-    visit(i, s, y, injected);
+    visit(i, w, ph, s);
   }
 }
 
-void ModalResponse::Compute(const track::TrackInput& track, const std::vector<double>& f_hz,
-                            OutputPsds* out) const {
+void ModalResponse::TrackColumn(double w, const Cx* ph, int kind, Workspace* ws) const {
+  // q = sum over the modal input columns of (u, jw u or -w^2 u) with the
+  // wheelset's delay: axpy on contiguous columns.
+  const Cx jw(0.0, w);
+  const std::vector<InputColumn>& cols = columns_[kind];
+  ws->q_re.setZero();
+  ws->q_im.setZero();
+  for (size_t c = 0; c < cols.size(); ++c) {
+    const Cx pj = ph[cols[c].wheelset];
+    const Cx cf = cols[c].order == 0 ? pj : (cols[c].order == 1 ? jw * pj : -(w * w) * pj);
+    const auto col = input_[kind].col(static_cast<Eigen::Index>(c));
+    ws->q_re += cf.real() * col;
+    ws->q_im += cf.imag() * col;
+  }
+}
+
+void ModalResponse::AddOutputs(size_t i, double w, const Cx* ph, int kind, double s, Workspace* ws,
+                               OutputPsds* out) const {
+  Axpy(ws->eta_re, ws->eta_im, &ws->y_re, &ws->y_im);
+  for (int k = 0; k < num_basis_; ++k) {
+    ws->z_re(basis_rows_[static_cast<size_t>(k)]) = ws->y_re(k);
+    ws->z_im(basis_rows_[static_cast<size_t>(k)]) = ws->y_im(k);
+  }
+  if (!dependent_rows_.empty()) {
+    ws->dependent_re.noalias() = combine_dependent_ * ws->y_re.head(num_basis_);
+    ws->dependent_im.noalias() = combine_dependent_ * ws->y_im.head(num_basis_);
+    for (size_t j = 0; j < dependent_rows_.size(); ++j) {
+      ws->z_re(dependent_rows_[j]) = ws->dependent_re(static_cast<Eigen::Index>(j));
+      ws->z_im(dependent_rows_[j]) = ws->dependent_im(static_cast<Eigen::Index>(j));
+    }
+  }
+  OutputRow y;
+  Outputs(w, ph, kind, ws->z_re, ws->z_im, y.data());
+  for (int o = 0; o < kNumOutputs; ++o) out->psd[static_cast<size_t>(o)][i] += std::norm(y[o]) * s;
+  for (int e = 0; coupled_ && e < kNumValveOutputs; ++e)
+    out->valve_psd[static_cast<size_t>(e)][i] += std::norm(y[kNumOutputs + e]) * s;
+}
+
+ResponseSweep::Commands ModalResponse::CommandsOf(double w, const Cx* ph, int kind,
+                                                  Workspace* ws) const {
+  // The two command rows alone: what Outputs gives for them, without the
+  // other rows.
+  const Eigen::Vector4d re = command_rows_ * ws->eta_re, im = command_rows_ * ws->eta_im;
+  ResponseSweep::Commands c;
+  for (int e = 0; e < 2; ++e) {
+    c[static_cast<size_t>(e)] = Cx(re(e), im(e)) - w * w * Cx(re(2 + e), im(2 + e));
+    if (ph) c[static_cast<size_t>(e)] += TrackFeed(valve_u_.row(kFrontValveCommand + e), ph, kind);
+  }
+  return c;
+}
+
+void ModalResponse::StartPsds(const std::vector<double>& f_hz, OutputPsds* out) const {
   const size_t nf = f_hz.size();
   out->frequency_hz = f_hz;
   for (auto& v : out->psd) v.assign(nf, 0.0);
   for (auto& v : out->valve_psd) v.assign(coupled_ ? nf : 0, 0.0);
   out->finite = true;
-  Sweep(&track, f_hz,
-        [&](size_t i, const double* s, const ResponseSweep::Row* y, const ResponseSweep::Row*) {
-          for (int kind = 0; kind < 2; ++kind) {
-            for (int o = 0; o < kNumOutputs; ++o)
-              out->psd[static_cast<size_t>(o)][i] += std::norm(y[kind][o]) * s[kind];
-            for (int e = 0; coupled_ && e < kNumValveOutputs; ++e)
-              out->valve_psd[static_cast<size_t>(e)][i] +=
-                  std::norm(y[kind][kNumOutputs + e]) * s[kind];
-          }
-          if (!std::isfinite(out->psd[kFrontAccel][i]) || !std::isfinite(out->psd[kFrontStroke][i]))
-            out->finite = false;
-        });
+}
+
+void ModalResponse::Compute(const track::TrackInput& track, const std::vector<double>& f_hz,
+                            OutputPsds* out) const {
+  StartPsds(f_hz, out);
+  Workspace ws(*this);
+  Sweep(&track, f_hz, [&](size_t i, double w, const Cx* ph, const double* s) {
+    for (int kind = 0; kind < 2; ++kind) {
+      TrackColumn(w, ph, kind, &ws);
+      ModesOf(w, ws.q_re, ws.q_im, &ws.eta_re, &ws.eta_im);
+      AddOutputs(i, w, ph, kind, s[kind], &ws, out);
+    }
+    if (!std::isfinite(out->psd[kFrontAccel][i]) || !std::isfinite(out->psd[kFrontStroke][i]))
+      out->finite = false;
+  });
 }
 
 void ModalResponse::Record(const track::TrackInput& track, const std::vector<double>& f_hz,
@@ -344,88 +411,118 @@ void ModalResponse::Record(const track::TrackInput& track, const std::vector<dou
   RAILOPT_CHECK(coupled_, "a response sweep needs a stroke-coupled actuator");
   sweep->frequency_hz = f_hz;
   sweep->input_psd.resize(f_hz.size());
-  sweep->track.resize(f_hz.size());
-  sweep->injected.clear();
-  Sweep(&track, f_hz,
-        [&](size_t i, const double* s, const ResponseSweep::Row* y, const ResponseSweep::Row*) {
-          sweep->input_psd[i] = {s[0], s[1]};
-          sweep->track[i] = {y[0], y[1]};
-        });
+  // MeanSquareLogTrapezoid as sum_i weight_i psd_i: weight_i = f_i (l_i+1 - l_i-1) / 2,
+  // l = ln f, the ends taking one interval each.
+  sweep->mean_square_weight.assign(f_hz.size(), 0.0);
+  for (size_t i = 1; i < f_hz.size(); ++i) {
+    const double half = 0.5 * std::log(f_hz[i] / f_hz[i - 1]);
+    sweep->mean_square_weight[i] += half * f_hz[i];
+    sweep->mean_square_weight[i - 1] += half * f_hz[i - 1];
+  }
+  sweep->command.resize(f_hz.size());
+  sweep->phase.resize(f_hz.size());
+  sweep->transfer.clear();
+  const auto columns = static_cast<Eigen::Index>(2 * f_hz.size());
+  sweep->track_modes[0].resize(n_, columns);
+  sweep->track_modes[1].resize(n_, columns);
+  Workspace ws(*this);
+  Sweep(&track, f_hz, [&](size_t i, double w, const Cx* ph, const double* s) {
+    sweep->input_psd[i] = {s[0], s[1]};
+    std::copy(ph, ph + 4, sweep->phase[i].begin());
+    for (int kind = 0; kind < 2; ++kind) {
+      TrackColumn(w, ph, kind, &ws);
+      ModesOf(w, ws.q_re, ws.q_im, &ws.eta_re, &ws.eta_im);
+      const auto column = static_cast<Eigen::Index>(2 * i) + kind;
+      sweep->track_modes[0].col(column) = ws.eta_re;
+      sweep->track_modes[1].col(column) = ws.eta_im;
+      sweep->command[i][static_cast<size_t>(kind)] = CommandsOf(w, ph, kind, &ws);
+    }
+  });
 }
 
 void ModalResponse::RecordInjections(ResponseSweep* sweep) const {
   RAILOPT_CHECK(coupled_, "a response sweep needs a stroke-coupled actuator");
-  sweep->injected.resize(sweep->frequency_hz.size());
-  Sweep(
-      nullptr, sweep->frequency_hz,
-      [&](size_t i, const double*, const ResponseSweep::Row*, const ResponseSweep::Row* injected) {
-        sweep->injected[i] = {injected[0], injected[1]};
-      });
+  const size_t nf = sweep->frequency_hz.size();
+  sweep->transfer.resize(nf);
+  sweep->injected_modes[0].resize(n_, static_cast<Eigen::Index>(2 * nf));
+  sweep->injected_modes[1].resize(n_, static_cast<Eigen::Index>(2 * nf));
+  Workspace ws(*this);
+  ws.q_im.setZero();
+  for (size_t i = 0; i < nf; ++i) {
+    const double w = kTwoPi * sweep->frequency_hz[i];
+    for (int k = 0; k < 2; ++k) {  // unit command injected at truck k
+      ws.q_re = injection_.col(k);
+      ModesOf(w, ws.q_re, ws.q_im, &ws.eta_re, &ws.eta_im);
+      const auto column = static_cast<Eigen::Index>(2 * i) + k;
+      sweep->injected_modes[0].col(column) = ws.eta_re;
+      sweep->injected_modes[1].col(column) = ws.eta_im;
+      sweep->transfer[i][static_cast<size_t>(k)] = CommandsOf(w, nullptr, 0, &ws);
+    }
+  }
 }
 
 namespace {
 // The valve commands at gain N_ref + delta: c = (I - delta T)^-1 c_ref, with
 // T(r, k) the command r per unit command injected at truck k.
-void CommandsAt(const ResponseSweep& sw, size_t i, int kind, double delta, Cx* c) {
-  const ResponseSweep::Row& y = sw.track[i][static_cast<size_t>(kind)];
-  const int r0 = int{kNumOutputs} + int{kFrontValveCommand};
-  if (delta == 0.0) {  // the swept loop itself (no injections needed)
-    c[0] = y[r0];
-    c[1] = y[r0 + 1];
-    return;
-  }
-  RAILOPT_CHECK(!sw.injected.empty(), "another valve gain needs RecordInjections()");
-  const auto& inj = sw.injected[i];
-  const Cx t00 = inj[0][r0], t01 = inj[1][r0], t10 = inj[0][r0 + 1], t11 = inj[1][r0 + 1];
-  const Cx a = 1.0 - delta * t00, b = -delta * t01, cc = -delta * t10, d = 1.0 - delta * t11;
+ResponseSweep::Commands CommandsAt(const ResponseSweep& sw, size_t i, int kind, double delta) {
+  const ResponseSweep::Commands& y = sw.command[i][static_cast<size_t>(kind)];
+  if (delta == 0.0) return y;  // the swept loop itself (no injections needed)
+  RAILOPT_CHECK(!sw.transfer.empty(), "another valve gain needs RecordInjections()");
+  const auto& t = sw.transfer[i];
+  const Cx a = 1.0 - delta * t[0][0], b = -delta * t[1][0], cc = -delta * t[0][1],
+           d = 1.0 - delta * t[1][1];
   const Cx det = a * d - b * cc;
-  c[0] = (d * y[r0] - b * y[r0 + 1]) / det;
-  c[1] = (a * y[r0 + 1] - cc * y[r0]) / det;
+  const Cx inverse = std::conj(det) / std::norm(det);  // one real division
+  return {(d * y[0] - b * y[1]) * inverse, (a * y[1] - cc * y[0]) * inverse};
 }
 }  // namespace
 
 std::array<double, 2> ValveCommandMeanSquares(const ResponseSweep& sw, double delta) {
-  const size_t nf = sw.frequency_hz.size();
-  std::vector<double> psd[2] = {std::vector<double>(nf, 0.0), std::vector<double>(nf, 0.0)};
-  for (size_t i = 0; i < nf; ++i)
+  // MeanSquareLogTrapezoid with its weights recorded (no logarithm here: the
+  // equivalent linearization calls this once per iteration).
+  std::array<double, 2> mean_square = {0.0, 0.0};
+  for (size_t i = 0; i < sw.frequency_hz.size(); ++i)
     for (int kind = 0; kind < 2; ++kind) {
-      Cx c[2];
-      CommandsAt(sw, i, kind, delta, c);
-      for (int k = 0; k < 2; ++k) psd[k][i] += std::norm(c[k]) * sw.input_psd[i][kind];
+      const ResponseSweep::Commands c = CommandsAt(sw, i, kind, delta);
+      const double weight = sw.mean_square_weight[i] * sw.input_psd[i][static_cast<size_t>(kind)];
+      for (size_t k = 0; k < 2; ++k) mean_square[k] += std::norm(c[k]) * weight;
     }
-  return {MeanSquareLogTrapezoid(sw.frequency_hz, psd[0]),
-          MeanSquareLogTrapezoid(sw.frequency_hz, psd[1])};
+  return mean_square;
 }
 
-void FormPsds(const ResponseSweep& sw, double delta, OutputPsds* out) {
-  const size_t nf = sw.frequency_hz.size();
-  out->frequency_hz = sw.frequency_hz;
-  out->modal = true;
-  out->finite = true;
-  for (auto& v : out->psd) v.assign(nf, 0.0);
-  for (auto& v : out->valve_psd) v.assign(nf, 0.0);
+void ModalResponse::FormPsds(const ResponseSweep& sweep, double delta, OutputPsds* out) const {
+  const size_t nf = sweep.frequency_hz.size();
+  RAILOPT_CHECK(coupled_ && sweep.command.size() == nf && sweep.phase.size() == nf &&
+                    sweep.track_modes[0].cols() == static_cast<Eigen::Index>(2 * nf) &&
+                    (delta == 0.0 || sweep.transfer.size() == nf),
+                "forming PSDs needs this response's recorded sweep (and injections)");
+  StartPsds(sweep.frequency_hz, out);
+  Workspace ws(*this);
   for (size_t i = 0; i < nf; ++i) {
+    const double w = kTwoPi * sweep.frequency_hz[i];
+    const Cx* ph = sweep.phase[i].data();
     for (int kind = 0; kind < 2; ++kind) {
-      // The outputs gain what the extra command delta c injects.
-      Cx c[2];
-      CommandsAt(sw, i, kind, delta, c);
-      const ResponseSweep::Row& y = sw.track[i][static_cast<size_t>(kind)];
-      for (int o = 0; o < ResponseSweep::kRows; ++o) {
-        const Cx v =
-            delta == 0.0
-                ? y[o]
-                : y[o] + delta * (sw.injected[i][0][o] * c[0] + sw.injected[i][1][o] * c[1]);
-        const double p = std::norm(v) * sw.input_psd[i][kind];
-        if (o < kNumOutputs) {
-          out->psd[static_cast<size_t>(o)][i] += p;
-        } else {
-          out->valve_psd[static_cast<size_t>(o - kNumOutputs)][i] += p;
+      const auto column = static_cast<Eigen::Index>(2 * i) + kind;
+      ws.eta_re = sweep.track_modes[0].col(column);
+      ws.eta_im = sweep.track_modes[1].col(column);
+      if (delta != 0.0) {
+        // The loop at N_ref + delta is the recorded one with the extra
+        // command delta c injected through gain_b.
+        const ResponseSweep::Commands c = CommandsAt(sweep, i, kind, delta);
+        for (int k = 0; k < 2; ++k) {
+          const Cx dc = delta * c[static_cast<size_t>(k)];
+          const auto inj_re = sweep.injected_modes[0].col(static_cast<Eigen::Index>(2 * i) + k);
+          const auto inj_im = sweep.injected_modes[1].col(static_cast<Eigen::Index>(2 * i) + k);
+          ws.eta_re += dc.real() * inj_re - dc.imag() * inj_im;
+          ws.eta_im += dc.real() * inj_im + dc.imag() * inj_re;
         }
       }
+      AddOutputs(i, w, ph, kind, sweep.input_psd[i][static_cast<size_t>(kind)], &ws, out);
     }
     if (!std::isfinite(out->psd[kFrontAccel][i]) || !std::isfinite(out->psd[kFrontStroke][i]))
       out->finite = false;
   }
+  out->modal = true;
 }
 
 }  // namespace railopt::vehicle

@@ -22,24 +22,30 @@
 
 namespace railopt::vehicle {
 
-// The complex responses of a closed loop with a stroke-coupled actuator at
-// every frequency, to each track input kind and to a unit valve command
-// injected at each truck (ClosedLoop::gain_b): with them the outputs at
-// another valve gain follow without a new decomposition (the gain enters the
-// loop only as the command's feedback through gain_b, so per frequency it is
-// a 2x2 solve).
+// What the equivalent linearization needs of a closed loop with a
+// stroke-coupled actuator at every frequency: the valve commands' responses
+// to each track input kind, and to a unit command injected at each truck
+// (ClosedLoop::gain_b). With them the commands at another valve gain follow
+// without a new decomposition: the gain enters the loop only as the command's
+// feedback through gain_b, so per frequency it is a 2x2 solve.
 struct ResponseSweep {
-  static constexpr int kRows =
-      int{kNumOutputs} + int{kNumValveOutputs};  // Output, then ValveOutput
-  using Row = std::array<std::complex<double>, kRows>;
+  using Commands = std::array<std::complex<double>, 2>;  // front, rear valve command
   std::vector<double> frequency_hz;
   std::vector<std::array<double, 2>> input_psd;  // alignment, crosslevel temporal PSDs
-  std::vector<std::array<Row, 2>> track;         // per input kind
-  std::vector<std::array<Row, 2>> injected;      // per truck; empty until recorded
+  // A PSD's mean square is sum_i mean_square_weight[i] psd[i] (Hz), as
+  // MeanSquareLogTrapezoid.
+  std::vector<double> mean_square_weight;
+  std::vector<std::array<Commands, 2>> command;  // per input kind, at the swept gain
+  // The wheelsets' delays as phases e^{-jw tau_j}.
+  std::vector<std::array<std::complex<double>, 4>> phase;
+  // transfer[i][k]: the commands per unit command injected at truck k; empty
+  // until recorded.
+  std::vector<std::array<Commands, 2>> transfer;
+  // The responses' modal coordinates (real, imaginary parts; column 2 i + kind
+  // or 2 i + truck), for FormPsds of the ModalResponse that recorded them.
+  std::array<Eigen::MatrixXd, 2> track_modes, injected_modes;
 };
 
-// PSDs at the sweep's valve gain plus `delta` (delta = 0: the loop swept).
-void FormPsds(const ResponseSweep& sweep, double delta, OutputPsds* out);
 // Mean squares (in^4) of the front and rear valve commands at gain + delta.
 std::array<double, 2> ValveCommandMeanSquares(const ResponseSweep& sweep, double delta);
 
@@ -62,11 +68,17 @@ class ModalResponse {
   // Requires ok(). No allocation inside the frequency loop.
   void Compute(const track::TrackInput& track, const std::vector<double>& f_hz,
                OutputPsds* out) const;
-  // The complex responses behind Compute, kept (stroke-coupled actuator
-  // only); the injected responses, needed for another gain, are added apart.
+  // The valve commands' responses (stroke-coupled actuator only): two rows
+  // per frequency, not the outputs. The injected responses, needed for
+  // another gain, are added apart.
   void Record(const track::TrackInput& track, const std::vector<double>& f_hz,
               ResponseSweep* sweep) const;
   void RecordInjections(ResponseSweep* sweep) const;
+  // The PSDs of every output of the loop at the sweep's valve gain plus
+  // `delta` (delta = 0: the loop decomposed), from this response's recorded
+  // sweep: the recorded modal coordinates plus those of the extra command
+  // delta c (c from the 2x2 solve), then the output rows.
+  void FormPsds(const ResponseSweep& sweep, double delta, OutputPsds* out) const;
   // An upper bound of sup_w ||T(jw)||_2, T the valve commands' response to the
   // injected commands (2x2; stroke-coupled actuator only): by the small-gain
   // theorem the loop at valve gain N + delta is stable when |delta| times it
@@ -90,17 +102,36 @@ class ModalResponse {
   // what each column multiplies.
   Eigen::MatrixXd input_[2];
   std::vector<InputColumn> columns_[2];
-  // Output rows times P (rows x n, padded to a multiple of 4 for
+  // Output rows times P (rows x n, padded to an even count for SSE2
   // vectorization): accel 0-4, stroke 5-6, force state part 7-8, force
   // acceleration part 9-10; with a stroke-coupled actuator the valve outputs'
   // state parts 11-14 and acceleration parts 15-18. Only an independent subset
   // of the rows is multiplied per frequency (num_basis_ of them); combine_
   // (num_rows_ x num_basis_) maps it back to every row.
   static constexpr int kOutRows = 11, kValveRows = 2 * kNumValveOutputs;
-  // One frequency loop: visit(i, psd[2], track rows[2], injected rows[2]);
-  // the track rows with a track, else the injected rows.
+  // Every output at one frequency: Output, then ValveOutput.
+  using OutputRow = std::array<std::complex<double>, int{kNumOutputs} + int{kNumValveOutputs}>;
+  // Work space of one frequency loop, sized once.
+  struct Workspace {
+    explicit Workspace(const ModalResponse& r);
+    Eigen::VectorXd q_re, q_im, eta_re, eta_im, y_re, y_im, z_re, z_im, dependent_re, dependent_im;
+  };
+  // One frequency loop: visit(i, w, phases[4], track psd[2]), the phases of
+  // the wheelsets' delays.
   template <class Visit>
   void Sweep(const track::TrackInput* track, const std::vector<double>& f_hz, Visit&& visit) const;
+  // Output PSDs sized to f_hz and zeroed.
+  void StartPsds(const std::vector<double>& f_hz, OutputPsds* out) const;
+  // Adds the outputs of the modal coordinates eta at w (frequency i, input
+  // kind `kind`, its temporal PSD s) to out.
+  void AddOutputs(size_t i, double w, const std::complex<double>* phase, int kind, double s,
+                  Workspace* ws, OutputPsds* out) const;
+  // The modal input q of track input kind `kind` at w.
+  void TrackColumn(double w, const std::complex<double>* phase, int kind, Workspace* ws) const;
+  // The valve commands of the modal coordinates eta at w; `phase` adds the direct
+  // track feed of kind `kind`, none when null (an injected command).
+  ResponseSweep::Commands CommandsOf(double w, const std::complex<double>* phase, int kind,
+                                     Workspace* ws) const;
   // The construction's steps: the modal blocks, the modal input columns, the
   // output rows in z = [x; x'; xi] space and their independent basis in modal
   // coordinates.
@@ -123,6 +154,10 @@ class ModalResponse {
             Eigen::VectorXd* y_im) const;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic> out_;
   Eigen::MatrixXd combine_;
+  // The row of each basis element, the rows that are not in the basis and
+  // their coefficients on it (rows of combine_).
+  std::vector<int> basis_rows_, dependent_rows_;
+  Eigen::MatrixXd combine_dependent_;
   int num_rows_ = kOutRows;
   int num_basis_ = 0;
   bool has_force_ = false;
@@ -130,6 +165,9 @@ class ModalResponse {
   std::array<Vec8, 2> stroke_u_;
   Eigen::MatrixXd force_u_, valve_u_;  // direct track parts (stroke-coupled actuator)
   Eigen::MatrixXd injection_;          // modal columns of ClosedLoop::gain_b
+  // The valve commands' rows times S P: state parts (rows 0-1) and
+  // acceleration parts (rows 2-3).
+  Eigen::Matrix<double, 4, Eigen::Dynamic> command_rows_;
   double injection_gain_bound_ = 0.0;
   std::array<double, 4> delay_s_{};
   double speed_ = 0.0;

@@ -104,8 +104,10 @@ PneumaticCarSolution SolvePneumaticCar(const VehicleDesign& design,
     sol.reason = s.reason;
     return sol;
   };
-  // One decomposition at the small-signal gain N = 1; any other gain follows
-  // from the recorded responses (ResponseSweep) by a 2x2 solve per frequency.
+  // One decomposition at the small-signal gain N = 1; the valve commands at
+  // any other gain follow from the recorded responses (ResponseSweep) by a
+  // 2x2 solve per frequency, and the outputs from one pass at the converged
+  // gain.
   VehicleDesign d = design;
   d.actuator = VehicleActuatorOf(actuator, 1.0);
   const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
@@ -116,8 +118,7 @@ PneumaticCarSolution SolvePneumaticCar(const VehicleDesign& design,
   if (!std::isfinite(*abscissa)) *abscissa = DesignSpectralAbscissa(d);
   if (!(*abscissa < 0.0)) return fail(UnstableSpectra(d, *abscissa));
   const bool recorded = modal.ok();
-  // Per thread and kept: the sweep's ~150 kB would be mapped and unmapped by
-  // every evaluation (page faults) if allocated anew.
+  // Per thread and kept: its vectors are reused by the next evaluation.
   thread_local ResponseSweep sweep;
   if (recorded) modal.Record(track, f_hz, &sweep);
   // Ill-conditioned modal basis: the state-space solve at every gain instead.
@@ -129,7 +130,7 @@ PneumaticCarSolution SolvePneumaticCar(const VehicleDesign& design,
                 MeanSquareLogTrapezoid(f_hz, psd.valve_psd[kRearValveCommand])});
   };
   auto phi = [&](double n) {
-    if (recorded && n != 1.0 && sweep.injected.empty()) modal.RecordInjections(&sweep);
+    if (recorded && n != 1.0 && sweep.transfer.empty()) modal.RecordInjections(&sweep);
     const std::array<double, 2> rms =
         recorded ? Rms(ValveCommandMeanSquares(sweep, n - 1.0)) : solve_at(n);
     sol.rms_command_in2 = rms;
@@ -151,7 +152,7 @@ PneumaticCarSolution SolvePneumaticCar(const VehicleDesign& design,
     if (!(at_n < 0.0)) return fail(UnstableSpectra(d, at_n));
   }
   if (recorded) {
-    FormPsds(sweep, n - 1.0, &psd);
+    modal.FormPsds(sweep, n - 1.0, &psd);
     // An instantaneous valve's area is N cmd: the recorded rows hold 1 x cmd.
     if (actuator.instantaneous_valve())
       for (int k = 0; k < 2; ++k)

@@ -154,8 +154,17 @@ kill_rank() {
   wait "$job"
   local code=$?
   [ "$code" -ne 0 ] || fail "the job went on after rank $rank was killed (exit 0)"
-  echo "rank $rank killed: the job ended with exit $code"
-  "$railopt" resume "$out" --json --quiet > "$out-resumed.json" 2> "$out-resumed.err" || fail "resume after rank $rank was killed failed"
+  echo "rank $rank killed after ${recorded:-0} recorded cases: the job ended with exit $code"
+  # mpirun has ended; a rank it signalled may still be exiting and hold the
+  # folder's lock (resume would rightly refuse): wait for the job's processes.
+  for _ in $(seq 1 300); do
+    pgrep -f "$railopt run $work/long.toml --out $out " > /dev/null || break
+    sleep 0.1
+  done
+  if pgrep -af "$railopt run $work/long.toml --out $out "; then fail "ranks outlived mpirun by 30 s"; fi
+  "$railopt" resume "$out" --json --quiet > "$out-resumed.json" 2> "$out-resumed.err"
+  code=$?
+  [ "$code" -eq 0 ] || { cat "$out-resumed.err"; fail "resume after rank $rank was killed failed (exit $code)"; }
   same_study "$work/long-plain" "$work/long-plain.json" "$out" "$out-resumed.json" \
     || fail "the resumed study differs from the plain run (rank $rank killed)"
   python3 - "$out/cases.sqlite" <<'PY' || fail "a case was recorded twice"

@@ -327,6 +327,34 @@ TEST(LinearizationTest, PneumaticLinearModeIntegratorsTraceAndChecks) {
   EXPECT_EQ(zero.metrics.Get("rms_desired_force_lb"), 0.0);
 }
 
+TEST(LinearizationTest, ResponsesEqualTheStateSpaceSolve) {
+  // The command response and the stroke impedance are evaluated in closed form
+  // for the one- and two-state realizations: against (jw I - A)^-1 by LU.
+  for (const double bandwidth_hz : {0.0, 20.0})
+    for (const double n_gain : {1.0, 0.3}) {
+      const LinearActuator linear(ThesisActuator(3e-3, bandwidth_hz));
+      const ActuatorStateSpace ss = linear.Realize(n_gain);
+      ASSERT_EQ(ss.num_states(), bandwidth_hz > 0.0 ? 2 : 1);
+      for (const double f : {0.01, 1.0, 30.0, 1000.0}) {
+        const double w = kTwoPi * f;
+        const Eigen::MatrixXcd z =
+            Cx(0.0, w) * Eigen::MatrixXcd::Identity(ss.num_states(), ss.num_states()) -
+            ss.a.cast<Cx>();
+        const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(z);
+        const Cx command = (ss.c.cast<Cx>() * lu.solve(ss.b_cmd.cast<Cx>()))(0);
+        const Eigen::VectorXcd b_stroke = ss.b_y.cast<Cx>() + Cx(0.0, w) * ss.b_v.cast<Cx>();
+        const Cx through_states = (ss.c.cast<Cx>() * lu.solve(b_stroke))(0);
+        const Cx stroke = through_states + ss.d_y;
+        // At low frequency the two parts nearly cancel: rounding is relative to them.
+        const double stroke_scale = std::abs(through_states) + std::abs(ss.d_y);
+        EXPECT_LT(std::abs(linear.CommandResponse(w, n_gain) - command), 1e-12 * std::abs(command))
+            << f << " Hz, bandwidth " << bandwidth_hz;
+        EXPECT_LT(std::abs(linear.StrokeImpedance(w, n_gain) - stroke), 1e-12 * stroke_scale)
+            << f << " Hz, bandwidth " << bandwidth_hz;
+      }
+    }
+}
+
 TEST(LinearizationTest, RealizationDcLimits) {
   for (const double bandwidth_hz : {0.0, 20.0}) {
     for (const ForceFeedback feedback : {ForceFeedback::kLoadCell, ForceFeedback::kPressure}) {

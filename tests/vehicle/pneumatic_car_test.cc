@@ -107,7 +107,7 @@ TEST(PneumaticCarTest, AnotherValveGainFromTheRecordedSweepEqualsAFreshDecomposi
       ASSERT_TRUE(at_n.ok());
       OutputPsds fresh, formed;
       at_n.Compute(d.MakeTrack(), f, &fresh);
-      FormPsds(sweep, n - 1.0, &formed);
+      at_one.FormPsds(sweep, n - 1.0, &formed);
       for (int o = 0; o < kNumOutputs; ++o)
         EXPECT_NEAR(
             MeanSquareLogTrapezoid(f, formed.psd[o]) / MeanSquareLogTrapezoid(f, fresh.psd[o]), 1.0,
@@ -120,11 +120,10 @@ TEST(PneumaticCarTest, AnotherValveGainFromTheRecordedSweepEqualsAFreshDecomposi
       const std::array<double, 2> ms = ValveCommandMeanSquares(sweep, n - 1.0);
       // The small-gain bound holds: ||T(jw)||_2 <= InjectionGainBound() on the grid.
       if (n == 0.6) {
-        const int r = int{kNumOutputs} + int{kFrontValveCommand};
         double peak = 0.0;
-        for (const auto& inj : sweep.injected) {
+        for (const auto& inj : sweep.transfer) {
           Eigen::Matrix2cd t;
-          t << inj[0][r], inj[1][r], inj[0][r + 1], inj[1][r + 1];
+          t << inj[0][0], inj[1][0], inj[0][1], inj[1][1];
           peak = std::max(peak, Eigen::JacobiSVD<Eigen::Matrix2cd>(t).singularValues()(0));
         }
         EXPECT_GT(peak, 0.0);
