@@ -249,33 +249,54 @@ void ModalResponse::Axpy(const Eigen::VectorXd& eta_re, const Eigen::VectorXd& e
   }
 }
 
-// Modal coordinates: (jw I - D)^-1 q, block by block (divisions written out:
-// std::complex division guards inf/nan at a high price).
-void ModalResponse::ModesOf(double w, const Eigen::VectorXd& q_re, const Eigen::VectorXd& q_im,
-                            Eigen::VectorXd* eta_re, Eigen::VectorXd* eta_im) const {
-  const int nblocks = static_cast<int>(block_start_.size());
-  for (int b = 0; b < nblocks; ++b) {
-    const int k = block_start_[static_cast<size_t>(b)];
-    const double sr = -block_re_[static_cast<size_t>(b)];  // jw - re = sr + j w
-    if (block_size_[static_cast<size_t>(b)] == 1) {
+// Per block, the reciprocal that (jw I - D_b)^-1 needs: 1 / (jw - re) for a real
+// eigenvalue, 1 / det(jw I - D_b) for a pair. The same at w for every input,
+// so formed once per frequency (divisions written out: std::complex division
+// guards inf/nan at a high price).
+void ModalResponse::Resolvents(double w, Workspace* ws) const {
+  for (size_t b = 0; b < block_start_.size(); ++b) {
+    const double sr = -block_re_[b];  // jw - re = sr + j w
+    const auto bi = static_cast<Eigen::Index>(b);
+    if (block_size_[b] == 1) {
       const double inv = 1.0 / (sr * sr + w * w);
-      const double qr = q_re(k), qi = q_im(k);
-      (*eta_re)(k) = (qr * sr + qi * w) * inv;
-      (*eta_im)(k) = (qi * sr - qr * w) * inv;
+      ws->res_re(bi) = sr * inv;
+      ws->res_im(bi) = -w * inv;
     } else {
-      // (sI - [re im; -im re])^-1 = [sa im; -im sa] / (sa^2 + im^2).
-      const double im = block_im_[static_cast<size_t>(b)];
+      const double im = block_im_[b];
       const double det_r = sr * sr - w * w + im * im, det_i = 2.0 * sr * w;
       const double inv_abs2 = 1.0 / (det_r * det_r + det_i * det_i);
-      const double ir = det_r * inv_abs2, ii = -det_i * inv_abs2;  // 1/det
-      const double q0r = q_re(k), q0i = q_im(k), q1r = q_re(k + 1), q1i = q_im(k + 1);
+      ws->res_re(bi) = det_r * inv_abs2;
+      ws->res_im(bi) = -det_i * inv_abs2;
+    }
+  }
+}
+
+// Modal coordinates: (jw I - D)^-1 q, block by block, with the resolvents of w;
+// kRealInput: q_im is zero (an injected command).
+template <bool kRealInput>
+void ModalResponse::ModesOf(double w, Workspace* ws) const {
+  const Eigen::VectorXd &q_re = ws->q_re, &q_im = ws->q_im;
+  Eigen::VectorXd &eta_re = ws->eta_re, &eta_im = ws->eta_im;
+  for (size_t b = 0; b < block_start_.size(); ++b) {
+    const int k = block_start_[b];
+    const double ir = ws->res_re(static_cast<Eigen::Index>(b));
+    const double ii = ws->res_im(static_cast<Eigen::Index>(b));
+    if (block_size_[b] == 1) {
+      const double qr = q_re(k), qi = kRealInput ? 0.0 : q_im(k);
+      eta_re(k) = qr * ir - qi * ii;
+      eta_im(k) = qr * ii + qi * ir;
+    } else {
+      // (sI - [re im; -im re])^-1 = [sa im; -im sa] / (sa^2 + im^2).
+      const double sr = -block_re_[b], im = block_im_[b];
+      const double q0r = q_re(k), q1r = q_re(k + 1);
+      const double q0i = kRealInput ? 0.0 : q_im(k), q1i = kRealInput ? 0.0 : q_im(k + 1);
       // n0 = sa q0 + im q1, n1 = sa q1 - im q0 (sa = sr + j w)
       const double n0r = sr * q0r - w * q0i + im * q1r, n0i = sr * q0i + w * q0r + im * q1i;
       const double n1r = sr * q1r - w * q1i - im * q0r, n1i = sr * q1i + w * q1r - im * q0i;
-      (*eta_re)(k) = ir * n0r - ii * n0i;
-      (*eta_im)(k) = ir * n0i + ii * n0r;
-      (*eta_re)(k + 1) = ir * n1r - ii * n1i;
-      (*eta_im)(k + 1) = ir * n1i + ii * n1r;
+      eta_re(k) = ir * n0r - ii * n0i;
+      eta_im(k) = ir * n0i + ii * n0r;
+      eta_re(k + 1) = ir * n1r - ii * n1i;
+      eta_im(k + 1) = ir * n1i + ii * n1r;
     }
   }
 }
@@ -316,7 +337,9 @@ ModalResponse::Workspace::Workspace(const ModalResponse& r)
       z_re(r.num_rows_),
       z_im(r.num_rows_),
       dependent_re(r.combine_dependent_.rows()),
-      dependent_im(r.combine_dependent_.rows()) {}
+      dependent_im(r.combine_dependent_.rows()),
+      res_re(static_cast<Eigen::Index>(r.block_start_.size())),
+      res_im(static_cast<Eigen::Index>(r.block_start_.size())) {}
 
 template <class Visit>
 void ModalResponse::Sweep(const track::TrackInput* track, const std::vector<double>& f_hz,
@@ -396,9 +419,10 @@ void ModalResponse::Compute(const track::TrackInput& track, const std::vector<do
   StartPsds(f_hz, out);
   Workspace ws(*this);
   Sweep(&track, f_hz, [&](size_t i, double w, const Cx* ph, const double* s) {
+    Resolvents(w, &ws);
     for (int kind = 0; kind < 2; ++kind) {
       TrackColumn(w, ph, kind, &ws);
-      ModesOf(w, ws.q_re, ws.q_im, &ws.eta_re, &ws.eta_im);
+      ModesOf<false>(w, &ws);
       AddOutputs(i, w, ph, kind, s[kind], &ws, out);
     }
     if (!std::isfinite(out->psd[kFrontAccel][i]) || !std::isfinite(out->psd[kFrontStroke][i]))
@@ -425,13 +449,19 @@ void ModalResponse::Record(const track::TrackInput& track, const std::vector<dou
   const auto columns = static_cast<Eigen::Index>(2 * f_hz.size());
   sweep->track_modes[0].resize(n_, columns);
   sweep->track_modes[1].resize(n_, columns);
+  const auto nblocks = static_cast<Eigen::Index>(block_start_.size());
+  sweep->resolvents[0].resize(nblocks, static_cast<Eigen::Index>(f_hz.size()));
+  sweep->resolvents[1].resize(nblocks, static_cast<Eigen::Index>(f_hz.size()));
   Workspace ws(*this);
   Sweep(&track, f_hz, [&](size_t i, double w, const Cx* ph, const double* s) {
     sweep->input_psd[i] = {s[0], s[1]};
     std::copy(ph, ph + 4, sweep->phase[i].begin());
+    Resolvents(w, &ws);
+    sweep->resolvents[0].col(static_cast<Eigen::Index>(i)) = ws.res_re;
+    sweep->resolvents[1].col(static_cast<Eigen::Index>(i)) = ws.res_im;
     for (int kind = 0; kind < 2; ++kind) {
       TrackColumn(w, ph, kind, &ws);
-      ModesOf(w, ws.q_re, ws.q_im, &ws.eta_re, &ws.eta_im);
+      ModesOf<false>(w, &ws);
       const auto column = static_cast<Eigen::Index>(2 * i) + kind;
       sweep->track_modes[0].col(column) = ws.eta_re;
       sweep->track_modes[1].col(column) = ws.eta_im;
@@ -447,12 +477,13 @@ void ModalResponse::RecordInjections(ResponseSweep* sweep) const {
   sweep->injected_modes[0].resize(n_, static_cast<Eigen::Index>(2 * nf));
   sweep->injected_modes[1].resize(n_, static_cast<Eigen::Index>(2 * nf));
   Workspace ws(*this);
-  ws.q_im.setZero();
   for (size_t i = 0; i < nf; ++i) {
     const double w = kTwoPi * sweep->frequency_hz[i];
+    ws.res_re = sweep->resolvents[0].col(static_cast<Eigen::Index>(i));
+    ws.res_im = sweep->resolvents[1].col(static_cast<Eigen::Index>(i));
     for (int k = 0; k < 2; ++k) {  // unit command injected at truck k
       ws.q_re = injection_.col(k);
-      ModesOf(w, ws.q_re, ws.q_im, &ws.eta_re, &ws.eta_im);
+      ModesOf<true>(w, &ws);
       const auto column = static_cast<Eigen::Index>(2 * i) + k;
       sweep->injected_modes[0].col(column) = ws.eta_re;
       sweep->injected_modes[1].col(column) = ws.eta_im;

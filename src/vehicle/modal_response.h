@@ -44,6 +44,8 @@ struct ResponseSweep {
   // The responses' modal coordinates (real, imaginary parts; column 2 i + kind
   // or 2 i + truck), for FormPsds of the ModalResponse that recorded them.
   std::array<Eigen::MatrixXd, 2> track_modes, injected_modes;
+  // The modal blocks' resolvents (real, imaginary parts; block x frequency).
+  std::array<Eigen::MatrixXd, 2> resolvents;
 };
 
 // Mean squares (in^4) of the front and rear valve commands at gain + delta.
@@ -115,6 +117,7 @@ class ModalResponse {
   struct Workspace {
     explicit Workspace(const ModalResponse& r);
     Eigen::VectorXd q_re, q_im, eta_re, eta_im, y_re, y_im, z_re, z_im, dependent_re, dependent_im;
+    Eigen::VectorXd res_re, res_im;  // Resolvents at the current frequency
   };
   // One frequency loop: visit(i, w, phases[4], track psd[2]), the phases of
   // the wheelsets' delays.
@@ -143,8 +146,9 @@ class ModalResponse {
                     const Eigen::MatrixXd& p);
   void BoundInjectionGain(const ClosedLoop& cl, const Eigen::VectorXd& scale,
                           const Eigen::MatrixXd& p);
-  void ModesOf(double w, const Eigen::VectorXd& q_re, const Eigen::VectorXd& q_im,
-               Eigen::VectorXd* eta_re, Eigen::VectorXd* eta_im) const;
+  void Resolvents(double w, Workspace* ws) const;
+  template <bool kRealInput>
+  void ModesOf(double w, Workspace* ws) const;
   void Outputs(double w, const std::complex<double>* phase, int kind, const Eigen::VectorXd& z_re,
                const Eigen::VectorXd& z_im, std::complex<double>* y) const;
   template <int kRows>
