@@ -101,5 +101,9 @@ void ComputeOutputPsdsWithGainDerivatives(const LateralMatrices& m, const Contro
 // (f psd is smooth in ln f; on a uniform log grid the rule converges
 // exponentially away from unresolved peaks). unit^2.
 double MeanSquareLogTrapezoid(const std::vector<double>& f_hz, const std::vector<double>& psd);
+// The same rule as weights: MeanSquareLogTrapezoid(f_hz, psd) = sum_i w_i psd_i
+// (to rounding), w_i = f_i (l_i+1 - l_i-1) / 2 with l = ln f, the ends
+// taking one interval each. For many mean squares on one grid.
+std::vector<double> LogTrapezoidWeights(const std::vector<double>& f_hz);
 
 }  // namespace railopt::vehicle

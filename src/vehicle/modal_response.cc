@@ -51,7 +51,10 @@ ModalResponse::ModalResponse(const LateralMatrices& m, const ClosedLoop& cl, dou
   coupled_ = cl.stroke_coupled;
   BuildInputs(m, cl, lu, scale);
   BuildOutputs(OutputRows(m, cl), scale, p);
-  if (coupled_) BoundInjectionGain(cl, scale, p);
+  if (coupled_) {
+    BuildCommandRows(cl, scale, p);
+    BoundInjectionGain(cl, scale, p);
+  }
 }
 
 // The real (1x1) and complex-pair (2x2) blocks of the real Jordan form d.
@@ -110,8 +113,15 @@ void ModalResponse::BuildInputs(const LateralMatrices& m, const ClosedLoop& cl,
 }
 
 Eigen::MatrixXd ModalResponse::OutputRows(const LateralMatrices& m, const ClosedLoop& cl) {
-  // Output rows in z = [x; x'; xi] space.
-  num_rows_ = kOutRows + (coupled_ ? kValveRows : 0);
+  // Output rows in z = [x; x'; xi] space. The valve commands are formed apart
+  // (command_rows_); the valve areas need rows of their own only behind a
+  // spool lag: an instantaneous valve's area rows are its command rows.
+  const auto area = [](const Eigen::MatrixXd& r) { return r.middleRows(kFrontValveArea, 2); };
+  const auto command = [](const Eigen::MatrixXd& r) { return r.middleRows(kFrontValveCommand, 2); };
+  area_rows_ = coupled_ && !(area(cl.extra) == command(cl.extra) &&
+                             area(cl.extra_acc) == command(cl.extra_acc) &&
+                             area(cl.extra_u) == command(cl.extra_u));
+  num_rows_ = kOutRows + (area_rows_ ? kAreaRows : 0);
   Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(num_rows_, n_);
   rows.block(kFrontAccel, 0, 1, kDof) = m.passenger[0].transpose();
   rows.block(kRearAccel, 0, 1, kDof) = m.passenger[1].transpose();
@@ -125,9 +135,11 @@ Eigen::MatrixXd ModalResponse::OutputRows(const LateralMatrices& m, const Closed
     rows.block(9 + k, 0, 1, kDof) = cl.force_acc.row(k);
   }
   has_force_ = !rows.block(7, 0, 4, n_).isZero(0.0);
+  if (area_rows_) {
+    rows.middleRows(kOutRows, 2) = area(cl.extra);
+    rows.block(kOutRows + 2, 0, 2, kDof) = area(cl.extra_acc);
+  }
   if (coupled_) {
-    rows.middleRows(kOutRows, kNumValveOutputs) = cl.extra;
-    rows.block(kOutRows + kNumValveOutputs, 0, kNumValveOutputs, kDof) = cl.extra_acc;
     force_u_ = cl.force_u;
     valve_u_ = cl.extra_u;
   }
@@ -139,49 +151,47 @@ void ModalResponse::BuildOutputs(const Eigen::MatrixXd& rows, const Eigen::Vecto
   // Many rows are combinations of a few (the passenger points and, for the
   // local controller, the acceleration feedback are combinations of y_c,
   // psi_c, phi_c): keep an independent subset and the coefficients expressing
-  // every row in it, checked to rounding.
+  // the other rows in it, checked to rounding. With the pivoted QR
+  // rows^T Pi = Q [R11 R12], the dependent rows are (R11^-1 R12)^T times the
+  // basis rows.
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(rows.transpose());
   const Eigen::Index rank = qr.rank();
-  Eigen::MatrixXd basis = rows;
-  combine_ = Eigen::MatrixXd::Identity(num_rows_, num_rows_);
+  const auto& order = qr.colsPermutation().indices();
   basis_rows_.resize(static_cast<size_t>(num_rows_));
   for (int r = 0; r < num_rows_; ++r) basis_rows_[static_cast<size_t>(r)] = r;
   dependent_rows_.clear();
   combine_dependent_.resize(0, num_rows_);
   // (Without valve rows, only a subset of at most 8 rows is taken.)
-  if (coupled_ ? rank < num_rows_ : rank <= 8) {
-    Eigen::MatrixXd sub(rank, n_);
-    for (Eigen::Index r = 0; r < rank; ++r)
-      sub.row(r) = rows.row(qr.colsPermutation().indices()(r));
-    const Eigen::MatrixXd coef =
-        sub.transpose().colPivHouseholderQr().solve(rows.transpose()).transpose();
-    if ((coef * sub - rows).norm() <= 1e-12 * std::max(1.0, rows.norm())) {
-      basis = sub;
-      combine_ = coef;
-      // A basis row is its own value; only the others are combined.
-      basis_rows_.assign(qr.colsPermutation().indices().data(),
-                         qr.colsPermutation().indices().data() + rank);
-      std::vector<bool> in_basis(static_cast<size_t>(num_rows_), false);
-      for (int r : basis_rows_) in_basis[static_cast<size_t>(r)] = true;
-      for (int r = 0; r < num_rows_; ++r)
-        if (!in_basis[static_cast<size_t>(r)]) dependent_rows_.push_back(r);
-      combine_dependent_.resize(static_cast<Eigen::Index>(dependent_rows_.size()), rank);
-      for (size_t j = 0; j < dependent_rows_.size(); ++j)
-        combine_dependent_.row(static_cast<Eigen::Index>(j)) = coef.row(dependent_rows_[j]);
+  if (rank < num_rows_ && (coupled_ || rank <= 8)) {
+    const Eigen::MatrixXd r = qr.matrixR().topRows(rank);
+    const Eigen::MatrixXd coef = r.leftCols(rank)
+                                     .triangularView<Eigen::Upper>()
+                                     .solve(r.rightCols(num_rows_ - rank))
+                                     .transpose();
+    Eigen::MatrixXd sub(rank, n_), dependent(num_rows_ - rank, n_);
+    for (Eigen::Index k = 0; k < num_rows_; ++k)
+      (k < rank ? sub.row(k) : dependent.row(k - rank)) = rows.row(order(k));
+    if ((coef * sub - dependent).norm() <= 1e-12 * std::max(1.0, rows.norm())) {
+      basis_rows_.assign(order.data(), order.data() + rank);
+      dependent_rows_.assign(order.data() + rank, order.data() + num_rows_);
+      combine_dependent_ = coef;
     }
   }
-  num_basis_ = static_cast<int>(basis.rows());
+  num_basis_ = static_cast<int>(basis_rows_.size());
+  Eigen::MatrixXd basis(num_basis_, n_);
+  for (int k = 0; k < num_basis_; ++k) basis.row(k) = rows.row(basis_rows_[static_cast<size_t>(k)]);
   out_.setZero((num_basis_ + 1) / 2 * 2, n_);                 // padded to pairs (SSE2)
   out_.topRows(num_basis_) = basis * scale.asDiagonal() * p;  // rows S P
-  if (coupled_) {
-    command_rows_.resize(4, n_);
-    for (int e = 0; e < 2; ++e) {
-      const int r = kOutRows + kFrontValveCommand + e, ra = r + kNumValveOutputs;
-      command_rows_.row(e) = combine_.row(r) * out_.topRows(num_basis_);
-      command_rows_.row(2 + e) = combine_.row(ra) * out_.topRows(num_basis_);
-    }
-  }
   ok_ = out_.allFinite() && input_[0].allFinite() && input_[1].allFinite();
+}
+
+void ModalResponse::BuildCommandRows(const ClosedLoop& cl, const Eigen::VectorXd& scale,
+                                     const Eigen::MatrixXd& p) {
+  const Eigen::MatrixXd sp = scale.asDiagonal() * p;
+  command_rows_.resize(4, n_);
+  command_rows_.topRows(2) = cl.extra.middleRows(kFrontValveCommand, 2) * sp;
+  command_rows_.bottomRows(2) = cl.extra_acc.middleRows(kFrontValveCommand, 2) * sp.topRows(kDof);
+  ok_ = ok_ && command_rows_.allFinite();
 }
 
 void ModalResponse::BoundInjectionGain(const ClosedLoop& cl, const Eigen::VectorXd& scale,
@@ -301,29 +311,36 @@ void ModalResponse::ModesOf(double w, Workspace* ws) const {
   }
 }
 
-// The outputs (kNumOutputs, then the valve outputs) of the row values z at w;
-// `ph` (the wheelset delays' phases) adds the track input's direct feed of
-// input kind `kind`, none when null (an injected command).
+// The outputs (kNumOutputs, then the valve outputs) of the row values z and
+// the valve commands at w; `ph` (the wheelset delays' phases) adds the track
+// input's direct feed of input kind `kind`.
 void ModalResponse::Outputs(double w, const Cx* ph, int kind, const Eigen::VectorXd& z_re,
-                            const Eigen::VectorXd& z_im, Cx* y) const {
+                            const Eigen::VectorXd& z_im, const ResponseSweep::Commands& commands,
+                            Cx* y) const {
   const Cx jw(0.0, w);
   const double w2 = w * w;
   for (int o = 0; o < 5; ++o) y[o] = -w2 * Cx(z_re(o), z_im(o));
   for (int k = 0; k < 2; ++k) {
     Cx feed = 0.0;
-    if (ph)
-      for (int j = 0; j < 4; ++j) feed += ph[j] * stroke_u_[static_cast<size_t>(k)](4 * kind + j);
+    for (int j = 0; j < 4; ++j) feed += ph[j] * stroke_u_[static_cast<size_t>(k)](4 * kind + j);
     const Cx st = Cx(z_re(5 + k), z_im(5 + k)) + feed;
     y[kFrontStroke + k] = st;
     y[kFrontStrokeRate + k] = jw * st;
     y[kFrontForce + k] =
         has_force_ ? Cx(z_re(7 + k), z_im(7 + k)) - w2 * Cx(z_re(9 + k), z_im(9 + k)) : 0.0;
-    if (coupled_ && ph) y[kFrontForce + k] += TrackFeed(force_u_.row(k), ph, kind);
+    if (coupled_) y[kFrontForce + k] += TrackFeed(force_u_.row(k), ph, kind);
   }
-  for (int e = 0; coupled_ && e < kNumValveOutputs; ++e) {
-    const int r = kOutRows + e, ra = r + kNumValveOutputs;
-    y[kNumOutputs + e] = Cx(z_re(r), z_im(r)) - w2 * Cx(z_re(ra), z_im(ra));
-    if (ph) y[kNumOutputs + e] += TrackFeed(valve_u_.row(e), ph, kind);
+  for (int e = 0; coupled_ && e < 2; ++e) {
+    const size_t ee = static_cast<size_t>(e);
+    y[int{kNumOutputs} + int{kFrontValveCommand} + e] = commands[ee];
+    Cx& area = y[int{kNumOutputs} + int{kFrontValveArea} + e];
+    if (!area_rows_) {
+      area = commands[ee];
+      continue;
+    }
+    const int r = kOutRows + e, ra = r + 2;
+    area = Cx(z_re(r), z_im(r)) - w2 * Cx(z_re(ra), z_im(ra)) +
+           TrackFeed(valve_u_.row(kFrontValveArea + e), ph, kind);
   }
 }
 
@@ -371,7 +388,8 @@ void ModalResponse::TrackColumn(double w, const Cx* ph, int kind, Workspace* ws)
   }
 }
 
-void ModalResponse::AddOutputs(size_t i, double w, const Cx* ph, int kind, double s, Workspace* ws,
+void ModalResponse::AddOutputs(size_t i, double w, const Cx* ph, int kind, double s,
+                               const ResponseSweep::Commands& commands, Workspace* ws,
                                OutputPsds* out) const {
   Axpy(ws->eta_re, ws->eta_im, &ws->y_re, &ws->y_im);
   for (int k = 0; k < num_basis_; ++k) {
@@ -387,7 +405,7 @@ void ModalResponse::AddOutputs(size_t i, double w, const Cx* ph, int kind, doubl
     }
   }
   OutputRow y;
-  Outputs(w, ph, kind, ws->z_re, ws->z_im, y.data());
+  Outputs(w, ph, kind, ws->z_re, ws->z_im, commands, y.data());
   for (int o = 0; o < kNumOutputs; ++o) out->psd[static_cast<size_t>(o)][i] += std::norm(y[o]) * s;
   for (int e = 0; coupled_ && e < kNumValveOutputs; ++e)
     out->valve_psd[static_cast<size_t>(e)][i] += std::norm(y[kNumOutputs + e]) * s;
@@ -395,12 +413,19 @@ void ModalResponse::AddOutputs(size_t i, double w, const Cx* ph, int kind, doubl
 
 ResponseSweep::Commands ModalResponse::CommandsOf(double w, const Cx* ph, int kind,
                                                   Workspace* ws) const {
-  // The two command rows alone: what Outputs gives for them, without the
-  // other rows.
-  const Eigen::Vector4d re = command_rows_ * ws->eta_re, im = command_rows_ * ws->eta_im;
+  // The two command rows alone, state part - w^2 acceleration part formed
+  // column by column (what Outputs gives for them, without the other rows).
+  const double w2 = w * w;
+  Eigen::Vector2d re = Eigen::Vector2d::Zero(), im = re;
+  for (int k = 0; k < n_; ++k) {
+    const auto col = command_rows_.col(k);
+    const Eigen::Vector2d row = col.head<2>() - w2 * col.tail<2>();
+    re += ws->eta_re(k) * row;
+    im += ws->eta_im(k) * row;
+  }
   ResponseSweep::Commands c;
   for (int e = 0; e < 2; ++e) {
-    c[static_cast<size_t>(e)] = Cx(re(e), im(e)) - w * w * Cx(re(2 + e), im(2 + e));
+    c[static_cast<size_t>(e)] = Cx(re(e), im(e));
     if (ph) c[static_cast<size_t>(e)] += TrackFeed(valve_u_.row(kFrontValveCommand + e), ph, kind);
   }
   return c;
@@ -423,7 +448,9 @@ void ModalResponse::Compute(const track::TrackInput& track, const std::vector<do
     for (int kind = 0; kind < 2; ++kind) {
       TrackColumn(w, ph, kind, &ws);
       ModesOf<false>(w, &ws);
-      AddOutputs(i, w, ph, kind, s[kind], &ws, out);
+      const ResponseSweep::Commands c =
+          coupled_ ? CommandsOf(w, ph, kind, &ws) : ResponseSweep::Commands{};
+      AddOutputs(i, w, ph, kind, s[kind], c, &ws, out);
     }
     if (!std::isfinite(out->psd[kFrontAccel][i]) || !std::isfinite(out->psd[kFrontStroke][i]))
       out->finite = false;
@@ -435,14 +462,7 @@ void ModalResponse::Record(const track::TrackInput& track, const std::vector<dou
   RAILOPT_CHECK(coupled_, "a response sweep needs a stroke-coupled actuator");
   sweep->frequency_hz = f_hz;
   sweep->input_psd.resize(f_hz.size());
-  // MeanSquareLogTrapezoid as sum_i weight_i psd_i: weight_i = f_i (l_i+1 - l_i-1) / 2,
-  // l = ln f, the ends taking one interval each.
-  sweep->mean_square_weight.assign(f_hz.size(), 0.0);
-  for (size_t i = 1; i < f_hz.size(); ++i) {
-    const double half = 0.5 * std::log(f_hz[i] / f_hz[i - 1]);
-    sweep->mean_square_weight[i] += half * f_hz[i];
-    sweep->mean_square_weight[i - 1] += half * f_hz[i - 1];
-  }
+  sweep->mean_square_weight = LogTrapezoidWeights(f_hz);
   sweep->command.resize(f_hz.size());
   sweep->phase.resize(f_hz.size());
   sweep->transfer.clear();
@@ -493,10 +513,11 @@ void ModalResponse::RecordInjections(ResponseSweep* sweep) const {
 }
 
 namespace {
-// The valve commands at gain N_ref + delta: c = (I - delta T)^-1 c_ref, with
-// T(r, k) the command r per unit command injected at truck k.
-ResponseSweep::Commands CommandsAt(const ResponseSweep& sw, size_t i, int kind, double delta) {
-  const ResponseSweep::Commands& y = sw.command[i][static_cast<size_t>(kind)];
+// The valve commands of both input kinds at gain N_ref + delta:
+// c = (I - delta T)^-1 c_ref, with T(r, k) the command r per unit command
+// injected at truck k (one inverse per frequency, both kinds).
+std::array<ResponseSweep::Commands, 2> CommandsAt(const ResponseSweep& sw, size_t i, double delta) {
+  const std::array<ResponseSweep::Commands, 2>& y = sw.command[i];
   if (delta == 0.0) return y;  // the swept loop itself (no injections needed)
   RAILOPT_CHECK(!sw.transfer.empty(), "another valve gain needs RecordInjections()");
   const auto& t = sw.transfer[i];
@@ -504,7 +525,11 @@ ResponseSweep::Commands CommandsAt(const ResponseSweep& sw, size_t i, int kind, 
            d = 1.0 - delta * t[1][1];
   const Cx det = a * d - b * cc;
   const Cx inverse = std::conj(det) / std::norm(det);  // one real division
-  return {(d * y[0] - b * y[1]) * inverse, (a * y[1] - cc * y[0]) * inverse};
+  const Cx ai = a * inverse, bi = b * inverse, ci = cc * inverse, di = d * inverse;
+  std::array<ResponseSweep::Commands, 2> c;
+  for (size_t kind = 0; kind < 2; ++kind)
+    c[kind] = {di * y[kind][0] - bi * y[kind][1], ai * y[kind][1] - ci * y[kind][0]};
+  return c;
 }
 }  // namespace
 
@@ -512,12 +537,13 @@ std::array<double, 2> ValveCommandMeanSquares(const ResponseSweep& sw, double de
   // MeanSquareLogTrapezoid with its weights recorded (no logarithm here: the
   // equivalent linearization calls this once per iteration).
   std::array<double, 2> mean_square = {0.0, 0.0};
-  for (size_t i = 0; i < sw.frequency_hz.size(); ++i)
-    for (int kind = 0; kind < 2; ++kind) {
-      const ResponseSweep::Commands c = CommandsAt(sw, i, kind, delta);
-      const double weight = sw.mean_square_weight[i] * sw.input_psd[i][static_cast<size_t>(kind)];
-      for (size_t k = 0; k < 2; ++k) mean_square[k] += std::norm(c[k]) * weight;
+  for (size_t i = 0; i < sw.frequency_hz.size(); ++i) {
+    const std::array<ResponseSweep::Commands, 2> c = CommandsAt(sw, i, delta);
+    for (size_t kind = 0; kind < 2; ++kind) {
+      const double weight = sw.mean_square_weight[i] * sw.input_psd[i][kind];
+      for (size_t k = 0; k < 2; ++k) mean_square[k] += std::norm(c[kind][k]) * weight;
     }
+  }
   return mean_square;
 }
 
@@ -532,6 +558,7 @@ void ModalResponse::FormPsds(const ResponseSweep& sweep, double delta, OutputPsd
   for (size_t i = 0; i < nf; ++i) {
     const double w = kTwoPi * sweep.frequency_hz[i];
     const Cx* ph = sweep.phase[i].data();
+    const std::array<ResponseSweep::Commands, 2> c = CommandsAt(sweep, i, delta);
     for (int kind = 0; kind < 2; ++kind) {
       const auto column = static_cast<Eigen::Index>(2 * i) + kind;
       ws.eta_re = sweep.track_modes[0].col(column);
@@ -539,16 +566,16 @@ void ModalResponse::FormPsds(const ResponseSweep& sweep, double delta, OutputPsd
       if (delta != 0.0) {
         // The loop at N_ref + delta is the recorded one with the extra
         // command delta c injected through gain_b.
-        const ResponseSweep::Commands c = CommandsAt(sweep, i, kind, delta);
         for (int k = 0; k < 2; ++k) {
-          const Cx dc = delta * c[static_cast<size_t>(k)];
+          const Cx dc = delta * c[static_cast<size_t>(kind)][static_cast<size_t>(k)];
           const auto inj_re = sweep.injected_modes[0].col(static_cast<Eigen::Index>(2 * i) + k);
           const auto inj_im = sweep.injected_modes[1].col(static_cast<Eigen::Index>(2 * i) + k);
           ws.eta_re += dc.real() * inj_re - dc.imag() * inj_im;
           ws.eta_im += dc.real() * inj_im + dc.imag() * inj_re;
         }
       }
-      AddOutputs(i, w, ph, kind, sweep.input_psd[i][static_cast<size_t>(kind)], &ws, out);
+      const size_t kk = static_cast<size_t>(kind);
+      AddOutputs(i, w, ph, kind, sweep.input_psd[i][kk], c[kk], &ws, out);
     }
     if (!std::isfinite(out->psd[kFrontAccel][i]) || !std::isfinite(out->psd[kFrontStroke][i]))
       out->finite = false;

@@ -32,8 +32,8 @@ struct ResponseSweep {
   using Commands = std::array<std::complex<double>, 2>;  // front, rear valve command
   std::vector<double> frequency_hz;
   std::vector<std::array<double, 2>> input_psd;  // alignment, crosslevel temporal PSDs
-  // A PSD's mean square is sum_i mean_square_weight[i] psd[i] (Hz), as
-  // MeanSquareLogTrapezoid.
+  // A PSD's mean square is sum_i mean_square_weight[i] psd[i] (Hz):
+  // LogTrapezoidWeights.
   std::vector<double> mean_square_weight;
   std::vector<std::array<Commands, 2>> command;  // per input kind, at the swept gain
   // The wheelsets' delays as phases e^{-jw tau_j}.
@@ -104,13 +104,13 @@ class ModalResponse {
   // what each column multiplies.
   Eigen::MatrixXd input_[2];
   std::vector<InputColumn> columns_[2];
-  // Output rows times P (rows x n, padded to an even count for SSE2
-  // vectorization): accel 0-4, stroke 5-6, force state part 7-8, force
-  // acceleration part 9-10; with a stroke-coupled actuator the valve outputs'
-  // state parts 11-14 and acceleration parts 15-18. Only an independent subset
-  // of the rows is multiplied per frequency (num_basis_ of them); combine_
-  // (num_rows_ x num_basis_) maps it back to every row.
-  static constexpr int kOutRows = 11, kValveRows = 2 * kNumValveOutputs;
+  // Output rows (num_rows_ x n): accel 0-4, stroke 5-6, force state part
+  // 7-8, force acceleration part 9-10; behind a spool lag the valve areas'
+  // state parts 11-12 and acceleration parts 13-14 (the valve commands are
+  // command_rows_). Only an independent subset of them is multiplied per
+  // frequency: out_ holds its rows times S P (padded to an even count for
+  // SSE2 vectorization), combine_dependent_ gives the other rows from it.
+  static constexpr int kOutRows = 11, kAreaRows = 4;
   // Every output at one frequency: Output, then ValveOutput.
   using OutputRow = std::array<std::complex<double>, int{kNumOutputs} + int{kNumValveOutputs}>;
   // Work space of one frequency loop, sized once.
@@ -128,7 +128,7 @@ class ModalResponse {
   // Adds the outputs of the modal coordinates eta at w (frequency i, input
   // kind `kind`, its temporal PSD s) to out.
   void AddOutputs(size_t i, double w, const std::complex<double>* phase, int kind, double s,
-                  Workspace* ws, OutputPsds* out) const;
+                  const ResponseSweep::Commands& commands, Workspace* ws, OutputPsds* out) const;
   // The modal input q of track input kind `kind` at w.
   void TrackColumn(double w, const std::complex<double>* phase, int kind, Workspace* ws) const;
   // The valve commands of the modal coordinates eta at w; `phase` adds the direct
@@ -144,28 +144,31 @@ class ModalResponse {
   Eigen::MatrixXd OutputRows(const LateralMatrices& m, const ClosedLoop& cl);
   void BuildOutputs(const Eigen::MatrixXd& rows, const Eigen::VectorXd& scale,
                     const Eigen::MatrixXd& p);
+  void BuildCommandRows(const ClosedLoop& cl, const Eigen::VectorXd& scale,
+                        const Eigen::MatrixXd& p);
   void BoundInjectionGain(const ClosedLoop& cl, const Eigen::VectorXd& scale,
                           const Eigen::MatrixXd& p);
   void Resolvents(double w, Workspace* ws) const;
   template <bool kRealInput>
   void ModesOf(double w, Workspace* ws) const;
   void Outputs(double w, const std::complex<double>* phase, int kind, const Eigen::VectorXd& z_re,
-               const Eigen::VectorXd& z_im, std::complex<double>* y) const;
+               const Eigen::VectorXd& z_im, const ResponseSweep::Commands& commands,
+               std::complex<double>* y) const;
   template <int kRows>
   void FixedAxpy(const Eigen::VectorXd& eta_re, const Eigen::VectorXd& eta_im,
                  Eigen::VectorXd* y_re, Eigen::VectorXd* y_im) const;
   void Axpy(const Eigen::VectorXd& eta_re, const Eigen::VectorXd& eta_im, Eigen::VectorXd* y_re,
             Eigen::VectorXd* y_im) const;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic> out_;
-  Eigen::MatrixXd combine_;
   // The row of each basis element, the rows that are not in the basis and
-  // their coefficients on it (rows of combine_).
+  // their coefficients on it.
   std::vector<int> basis_rows_, dependent_rows_;
   Eigen::MatrixXd combine_dependent_;
   int num_rows_ = kOutRows;
   int num_basis_ = 0;
   bool has_force_ = false;
   bool coupled_ = false;
+  bool area_rows_ = false;  // the valve areas have rows of their own
   std::array<Vec8, 2> stroke_u_;
   Eigen::MatrixXd force_u_, valve_u_;  // direct track parts (stroke-coupled actuator)
   Eigen::MatrixXd injection_;          // modal columns of ClosedLoop::gain_b

@@ -35,6 +35,18 @@ TEST(FrequencyResponseTest, LogTrapezoidOfAWhiteBand) {
   EXPECT_NEAR(MeanSquareLogTrapezoid(f, psd) / 18.0, 1.0, 3e-4);
 }
 
+TEST(FrequencyResponseTest, LogTrapezoidWeightsAreTheSameRule) {
+  // On the default split grid, with a PSD that is not smooth.
+  const std::vector<double> f = FrequencyGrid{}.Build();
+  std::vector<double> psd(f.size());
+  for (size_t i = 0; i < f.size(); ++i) psd[i] = 1.0 / (1e-3 + f[i]) + (i % 7 == 0 ? 5.0 : 0.0);
+  const std::vector<double> w = LogTrapezoidWeights(f);
+  ASSERT_EQ(w.size(), f.size());
+  double sum = 0.0;
+  for (size_t i = 0; i < f.size(); ++i) sum += w[i] * psd[i];
+  EXPECT_NEAR(sum / MeanSquareLogTrapezoid(f, psd), 1.0, 1e-13);
+}
+
 TEST(FrequencyResponseTest, GridConvergedToPointOnePercentAtDefaults) {
   // The contract asks rms converged to 0.1 %: default grid (40 per decade,
   // 0.001-200 Hz) against a 4x denser, wider grid, passive and active lag1.

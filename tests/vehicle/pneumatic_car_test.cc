@@ -113,10 +113,14 @@ TEST(PneumaticCarTest, AnotherValveGainFromTheRecordedSweepEqualsAFreshDecomposi
             MeanSquareLogTrapezoid(f, formed.psd[o]) / MeanSquareLogTrapezoid(f, fresh.psd[o]), 1.0,
             1e-7)
             << OutputName(static_cast<Output>(o)) << " N " << n;
-      for (int e : {int{kFrontValveCommand}, int{kRearValveCommand}})
+      // Behind a spool lag the area is a state of its own: its rows too.
+      std::vector<int> valve = {kFrontValveCommand, kRearValveCommand};
+      if (bandwidth > 0.0) valve.insert(valve.end(), {kFrontValveArea, kRearValveArea});
+      for (int e : valve)
         EXPECT_NEAR(MeanSquareLogTrapezoid(f, formed.valve_psd[e]) /
                         MeanSquareLogTrapezoid(f, fresh.valve_psd[e]),
-                    1.0, 1e-7);
+                    1.0, 1e-7)
+            << "valve output " << e << " N " << n;
       const std::array<double, 2> ms = ValveCommandMeanSquares(sweep, n - 1.0);
       // The small-gain bound holds: ||T(jw)||_2 <= InjectionGainBound() on the grid.
       if (n == 0.6) {
