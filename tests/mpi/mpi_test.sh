@@ -155,13 +155,17 @@ kill_rank() {
   local code=$?
   [ "$code" -ne 0 ] || fail "the job went on after rank $rank was killed (exit 0)"
   echo "rank $rank killed after ${recorded:-0} recorded cases: the job ended with exit $code"
-  # mpirun has ended; a rank it signalled may still be exiting and hold the
-  # folder's lock (resume would rightly refuse): wait for the job's processes.
-  for _ in $(seq 1 300); do
-    pgrep -f "$railopt run $work/long.toml --out $out " > /dev/null || break
-    sleep 0.1
-  done
-  if pgrep -af "$railopt run $work/long.toml --out $out "; then fail "ranks outlived mpirun by 30 s"; fi
+  # mpirun has ended, but a rank it signalled may still be exiting and hold the
+  # folder's lock: resume would rightly refuse. Its command line is gone once
+  # its main thread has exited while other threads still hold the files, so
+  # wait for the lock itself to be free (util-linux flock).
+  if ! flock -w 60 "$out/.railopt.lock" true; then
+    local holder
+    holder=$(cat "$out/.railopt.lock" 2> /dev/null)
+    ps -o pid,stat,wchan:32,etime,args -p "$holder" || true
+    grep -E "^(State|Threads)" "/proc/$holder/status" 2> /dev/null || true
+    fail "the killed job's folder was still locked 60 s after mpirun ended (pid $holder)"
+  fi
   "$railopt" resume "$out" --json --quiet > "$out-resumed.json" 2> "$out-resumed.err"
   code=$?
   [ "$code" -eq 0 ] || { cat "$out-resumed.err"; fail "resume after rank $rank was killed failed (exit $code)"; }
