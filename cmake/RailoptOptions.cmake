@@ -1,3 +1,17 @@
+# Compiling through ccache when it is installed (Debian's ccache). Its cache is
+# ccache's own folder (~/.cache/ccache, or $CCACHE_DIR), outside the tree, so
+# later builds and fresh clones on the same machine reuse it. Depend mode takes
+# the include list from the compiler's -MD output instead of a second
+# preprocessor pass, so a miss costs no more than a plain compile.
+option(RAILOPT_CCACHE "Compile through ccache when it is installed" ON)
+if(RAILOPT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(RAILOPT_CCACHE_EXECUTABLE ccache)
+  if(RAILOPT_CCACHE_EXECUTABLE)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_DEPEND=true
+        CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=true ${RAILOPT_CCACHE_EXECUTABLE})
+  endif()
+endif()
+
 # Compiler options shared by every railopt target.
 add_library(railopt_options INTERFACE)
 target_compile_options(railopt_options INTERFACE
@@ -11,13 +25,22 @@ target_compile_options(railopt_options INTERFACE
 if(RAILOPT_WERROR)
   target_compile_options(railopt_options INTERFACE -Werror)
 endif()
+# The sanitizer builds (ASan+UBSan, TSan, libFuzzer) compile at -O1 with line
+# tables only: the reports keep file:line and inlined frames, the build costs
+# about a third of -O2 -g, and the tests run at nearly -O2's speed.
+if(RAILOPT_SANITIZE OR RAILOPT_TSAN OR RAILOPT_FUZZ)
+  target_compile_options(railopt_options INTERFACE -O1 -fno-omit-frame-pointer
+    $<IF:$<CXX_COMPILER_ID:Clang>,-gline-tables-only,-g1>)
+endif()
 if(RAILOPT_SANITIZE)
-  # GCC's -Wmaybe-uninitialized gives false positives under the sanitizers' extra
-  # code (seen in libstdc++'s std::regex and std::function); it stays on elsewhere.
   target_compile_options(railopt_options INTERFACE
-    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
-    -Wno-maybe-uninitialized)
+    -fsanitize=address,undefined -fno-sanitize-recover=all)
   target_link_options(railopt_options INTERFACE -fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC's -Wmaybe-uninitialized gives false positives under the sanitizers' extra
+    # code (seen in libstdc++'s std::regex and std::function); it stays on elsewhere.
+    target_compile_options(railopt_options INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 if(RAILOPT_TSAN)
   # ThreadSanitizer sees a data race only in code it instrumented; GCC's libgomp
@@ -27,25 +50,24 @@ if(RAILOPT_TSAN)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "RAILOPT_TSAN needs Clang (LLVM's libomp with Archer): CXX=clang++")
   endif()
-  if(RAILOPT_SANITIZE)
-    message(FATAL_ERROR "RAILOPT_TSAN and RAILOPT_SANITIZE cannot be combined")
+  if(RAILOPT_SANITIZE OR RAILOPT_FUZZ)
+    message(FATAL_ERROR "RAILOPT_TSAN cannot be combined with RAILOPT_SANITIZE or RAILOPT_FUZZ")
   endif()
-  target_compile_options(railopt_options INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_compile_options(railopt_options INTERFACE -fsanitize=thread)
   target_link_options(railopt_options INTERFACE -fsanitize=thread)
 endif()
 if(RAILOPT_FUZZ)
-  # libFuzzer ships with Clang only (Debian: libclang-rt-14-dev).
+  # libFuzzer ships with Clang only (Debian: libclang-rt-14-dev). Every railopt
+  # library gets the fuzzer's coverage instrumentation and ASan+UBSan; the fuzz
+  # targets alone link libFuzzer's driver (-fsanitize=fuzzer, fuzz/CMakeLists.txt).
+  # With RAILOPT_SANITIZE and the tests, the same build serves the unit tests
+  # under ASan+UBSan: the coverage callbacks have default definitions in the
+  # sanitizer runtime, so a test executable links without the driver.
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "RAILOPT_FUZZ needs Clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
   endif()
-  if(RAILOPT_SANITIZE OR RAILOPT_TSAN)
-    message(FATAL_ERROR "RAILOPT_FUZZ has its own sanitizers: turn RAILOPT_SANITIZE and RAILOPT_TSAN off")
-  endif()
-  # Every railopt library gets the fuzzer's coverage instrumentation and the
-  # sanitizers; the fuzz targets alone link libFuzzer (-fsanitize=fuzzer).
   target_compile_options(railopt_options INTERFACE
-    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
-    -fno-omit-frame-pointer)
+    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
   target_link_options(railopt_options INTERFACE -fsanitize=address,undefined)
 endif()
 
@@ -93,34 +115,33 @@ function(railopt_upper_library name)
   railopt_library(${name} upper ${ARGN})
 endfunction()
 
-# railopt_test(NAME SOURCES ... DEPS ... [LABELS ...])
+# railopt_test(NAME SOURCES ... DEPS ... [LABELS label] [PROPERTIES ...]
+#              [FILTER gtest-filter FILTER_LABELS label [FILTER_PROPERTIES ...]])
+# One test executable of a library's tests (one per library: fewer links);
+# each of its GoogleTest tests is a ctest test of the same name, labelled
+# LABELS ("unit" when not given), except those FILTER matches, which are
+# labelled FILTER_LABELS (a library's reproduction or slow suites beside its
+# unit tests). PROPERTIES are further ctest properties of the tests LABELS
+# labels, FILTER_PROPERTIES of those FILTER matches.
 function(railopt_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABELS;FILTER;FILTER_LABELS"
+                        "SOURCES;DEPS;PROPERTIES;FILTER_PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest_main railopt_options)
   target_compile_definitions(${name} PRIVATE RAILOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set(labels unit)
   if(ARG_LABELS)
-    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-      PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
-  else()
-    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-      PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
+    set(labels ${ARG_LABELS})
   endif()
-endfunction()
-
-# railopt_domain_tests(DOMAIN SOURCE ... [LABELS ...])
-# One test executable per source of a core domain's tests, linked to
-# railopt_<DOMAIN>: x_test.cc builds <DOMAIN>_x_test (a source already named
-# <DOMAIN>_..., under its own name). Label "unit" unless LABELS is given.
-function(railopt_domain_tests domain)
-  cmake_parse_arguments(ARG "" "" "LABELS" ${ARGN})
-  foreach(source ${ARG_UNPARSED_ARGUMENTS})
-    get_filename_component(name ${source} NAME_WE)
-    if(NOT name MATCHES "^${domain}_")
-      set(name ${domain}_${name})
-    endif()
-    railopt_test(${name} SOURCES ${source} DEPS railopt_${domain} LABELS ${ARG_LABELS})
-  endforeach()
+  set(common WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  if(ARG_FILTER)
+    gtest_discover_tests(${name} ${common} TEST_FILTER "-${ARG_FILTER}"
+      PROPERTIES LABELS "${labels}" ${ARG_PROPERTIES})
+    gtest_discover_tests(${name} ${common} TEST_FILTER "${ARG_FILTER}"
+      PROPERTIES LABELS "${ARG_FILTER_LABELS}" ${ARG_FILTER_PROPERTIES})
+  else()
+    gtest_discover_tests(${name} ${common} PROPERTIES LABELS "${labels}" ${ARG_PROPERTIES})
+  endif()
 endfunction()
 
 # railopt_add_domains(DOMAIN ... [ALWAYS FOLDER ...])

@@ -6,8 +6,15 @@
 set(RAILOPT_FUZZ_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 # railopt_fuzz_target(NAME DEPS ...)
+# A target whose libraries are not part of this build (RAILOPT_ONLY_DOMAINS) is
+# left out.
 function(railopt_fuzz_target name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  foreach(dep ${ARG_DEPS})
+    if(NOT TARGET ${dep})
+      return()
+    endif()
+  endforeach()
   set(defines RAILOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(RAILOPT_FUZZ)
     add_executable(${name} ${name}.cc)

@@ -1,10 +1,19 @@
 #!/usr/bin/env bash
 # Configures and builds railopt (Release) into build/ (or $RAILOPT_BUILD_DIR);
-# $RAILOPT_BUILD_TARGETS (space-separated) builds only those targets.
+# $RAILOPT_BUILD_TARGETS (space-separated) builds only those targets. Ninja,
+# unity batches and ccache (when installed) keep a full build short on two
+# cores (CONTRIBUTING.md, "Building"); RAILOPT_UNITY=0 compiles file by file.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${RAILOPT_BUILD_DIR:-build}
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release "$@" > "$build_dir.configure.log" 2>&1 \
-  || { cat "$build_dir.configure.log"; exit 1; }
+generator=()
+# A folder configured before keeps its generator.
+if [ ! -f "$build_dir/CMakeCache.txt" ] && command -v ninja > /dev/null; then
+  generator=(-G Ninja)
+fi
+mkdir -p "$build_dir"
+cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_UNITY_BUILD="$([ "${RAILOPT_UNITY:-1}" = 0 ] && echo OFF || echo ON)" \
+  "$@" > "$build_dir.configure.log" 2>&1 || { cat "$build_dir.configure.log"; exit 1; }
 # shellcheck disable=SC2086  # the target list is split on purpose
 cmake --build "$build_dir" -j"$(nproc)" ${RAILOPT_BUILD_TARGETS:+--target $RAILOPT_BUILD_TARGETS}

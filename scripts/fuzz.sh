@@ -1,35 +1,33 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (Clang, ASan + UBSan; docs/fuzzing.md) into
-# build-fuzz/ and runs each for a bounded time.
+# Builds the libFuzzer targets (Clang, ASan + UBSan; docs/fuzzing.md) in the
+# sanitizer build build-asan/ (scripts/sanitizer-build.sh, shared with
+# scripts/test.sh --sanitize) and runs each for a bounded time.
 #   scripts/fuzz.sh                      every target, 60 s each
 #   scripts/fuzz.sh fuzz_set_value       the targets named
 #   RAILOPT_FUZZ_SECONDS=600 scripts/fuzz.sh
 #   RAILOPT_FUZZ_JOBS=1                  targets run at once (default: 2)
 # Each target fuzzes a scratch copy of its seed corpus and regression inputs
-# (build-fuzz/run/<target>/corpus), so the repository is never written. Prints
-# one line per target and exits 1 if any found a crash, a leak, a sanitizer
-# report, an unexpected exception, a timeout or an out-of-memory; the input
-# that did it is kept in build-fuzz/crashes/, the log in build-fuzz/run/.
+# (build-asan/fuzz-run/<target>/corpus), so the repository is never written.
+# Prints one line per target and exits 1 if any found a crash, a leak, a
+# sanitizer report, an unexpected exception, a timeout or an out-of-memory; the
+# input that did it is kept in build-asan/fuzz-crashes/, the log in
+# build-asan/fuzz-run/. Its last line, "tests: N run", counts the targets.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${RAILOPT_FUZZ_SECONDS:-60}
 jobs=${RAILOPT_FUZZ_JOBS:-2}
-build_dir=build-fuzz
+build_dir=build-asan
 all_targets=(fuzz_study_file fuzz_time_history_csv fuzz_measured_psd_csv fuzz_track_psd_csv
              fuzz_set_value fuzz_cases_where)
 targets=("${all_targets[@]}")
 [ $# -gt 0 ] && targets=("$@")
 start=$(date +%s)
 
-mkdir -p "$build_dir"
-CC=clang CXX=clang++ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DRAILOPT_FUZZ=ON -DRAILOPT_BUILD_TESTS=OFF -DRAILOPT_BUILD_BENCH=OFF \
-  > "$build_dir.configure.log" 2>&1 || { cat "$build_dir.configure.log"; exit 1; }
-cmake --build "$build_dir" --target "${targets[@]}" -j"$(nproc)"
+bash scripts/sanitizer-build.sh "${targets[@]}"
 built=$(date +%s)
 
-work=$build_dir/run
-crashes=$build_dir/crashes
+work=$build_dir/fuzz-run
+crashes=$build_dir/fuzz-crashes
 rm -rf "$work"
 mkdir -p "$work" "$crashes"
 
@@ -82,4 +80,5 @@ for target in "${targets[@]}"; do
 done
 echo "fuzz: built in $((built - start)) s, fuzzed in $(($(date +%s) - built)) s" \
   "($seconds s per target, $jobs at once)"
+echo "tests: ${#targets[@]} run"
 exit "$failed"

@@ -4,6 +4,8 @@
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
+  ninja-build ccache       # the build: Ninja, and ccache's cache outside the tree (CONTRIBUTING.md)
+  clang-format             # the format check of .ci/run
   libeigen3-dev            # linear algebra (core physics)
   libboost-dev             # Boost.Odeint (adaptive integrator, header-only)
   libtomlplusplus-dev      # study files

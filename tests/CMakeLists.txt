@@ -1,6 +1,11 @@
 # Tests live beside their subject by name: tests/pneumatic/orifice_flow_test.cc
 # tests src/pneumatic/orifice_flow.*. Labels: "unit" (fast, default CI suite),
-# "reproduction" (thesis tables), "slow".
+# "reproduction" (thesis tables), "slow", "coverage", "browser", "python",
+# "mpi" (CONTRIBUTING.md lists their costs).
+#
+# A test that runs studies on 2 threads (or MPI ranks) declares PROCESSORS 2,
+# so that `ctest -j2` on a 2-core host runs nothing beside it; COST starts the
+# long tests first. ctest schedules by both.
 railopt_add_domains(core model analytic ode pneumatic track ride vehicle signal
                     ALWAYS optim identify runner apps robustness)
 add_test(NAME layering COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})
@@ -13,14 +18,17 @@ endif()
 if(TARGET railopt_pneumatic)
   add_test(NAME resume_after_sigkill
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults/resume_kill_test.sh $<TARGET_FILE:railopt> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(resume_after_sigkill PROPERTIES LABELS "slow" TIMEOUT 300)
+  set_tests_properties(resume_after_sigkill PROPERTIES LABELS "slow" TIMEOUT 300 PROCESSORS 2)
   # Faults injected into studies: a full disk, a damaged database, inputs changed
   # before resume, hanging evaluations; and 20 SIGKILLs of one Pareto study.
   add_test(NAME faults_injected
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults/faults_test.sh $<TARGET_FILE:railopt> ${PROJECT_SOURCE_DIR})
   add_test(NAME kill_cycles
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults/kill_cycles_test.sh $<TARGET_FILE:railopt> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(faults_injected kill_cycles PROPERTIES LABELS "slow" TIMEOUT 600)
+  set_tests_properties(faults_injected kill_cycles PROPERTIES LABELS "slow" TIMEOUT 600
+                       PROCESSORS 2)
+  set_tests_properties(faults_injected PROPERTIES COST 30)
+  set_tests_properties(kill_cycles PROPERTIES COST 100)
 endif()
 # The HTML report in a real browser: two small Pareto studies, `railopt report`,
 # then Debian's headless Chromium loads each page (no errors, no network, a
@@ -35,7 +43,7 @@ endif()
 if(TARGET railopt_python)
   add_test(NAME python_package
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python_package PROPERTIES LABELS "python" TIMEOUT 600
+  set_tests_properties(python_package PROPERTIES LABELS "python" TIMEOUT 600 PROCESSORS 2
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;RAILOPT_CLI=$<TARGET_FILE:railopt>;RAILOPT_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=2")
 endif()
 # The install: cmake --install into a temporary prefix, the installed layout and
@@ -43,7 +51,7 @@ endif()
 if(TARGET railopt_vehicle AND TARGET railopt_identify)
   add_test(NAME install_downstream
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(install_downstream PROPERTIES LABELS "slow" TIMEOUT 900)
+  set_tests_properties(install_downstream PROPERTIES LABELS "slow" TIMEOUT 900 PROCESSORS 2)
 endif()
 # Distributed studies under mpirun (3 ranks on loopback): the same results on
 # any number of ranks, a killed worker or rank 0 completed by resume, one
@@ -51,5 +59,7 @@ endif()
 if(TARGET railopt_mpi AND TARGET railopt_vehicle)
   add_test(NAME mpi_studies
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_test.sh $<TARGET_FILE:railopt> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(mpi_studies PROPERTIES LABELS "mpi" TIMEOUT 900 SKIP_RETURN_CODE 77)
+  # Three ranks on a 2-core host: nothing else runs beside them.
+  set_tests_properties(mpi_studies PROPERTIES LABELS "mpi" TIMEOUT 900 SKIP_RETURN_CODE 77
+                       PROCESSORS 2 COST 70)
 endif()

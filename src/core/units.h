@@ -5,6 +5,7 @@
 // and when a metric is reported (the unit is part of every metric's name).
 #pragma once
 
+#include <numbers>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -44,10 +45,13 @@ double ToInternal(double value, std::string_view unit);
 double FromInternal(double value_internal, std::string_view unit);
 
 // Constants of the internal system.
+inline constexpr double kPi = std::numbers::pi;
+inline constexpr double kTwoPi = 2.0 * std::numbers::pi;      // rad per cycle: w = kTwoPi f
 inline constexpr double kStandardGravity = 9.80665 / 0.0254;  // in/s^2 (exactly 9.80665 m/s^2)
 inline constexpr double kInchesPerFoot = 12.0;
-inline constexpr double kInPerSecPerMph = 17.6;         // 1 mph = 17.6 in/s
-inline constexpr double kInLbfPerSecPerHp = 6600.0;     // 550 ft-lbf/s
-inline constexpr double kInLbfPerSecPerKw = 8850.7458;  // 1 kW = 737.56 ft-lbf/s
+inline constexpr double kInchesPerMeter = 1.0 / 0.0254;  // 1 in = 0.0254 m exactly
+inline constexpr double kInPerSecPerMph = 17.6;          // 1 mph = 17.6 in/s
+inline constexpr double kInLbfPerSecPerHp = 6600.0;      // 550 ft-lbf/s
+inline constexpr double kInLbfPerSecPerKw = 8850.7458;   // 1 kW = 737.56 ft-lbf/s
 
 }  // namespace railopt::units

@@ -4,12 +4,13 @@
 #include <limits>
 
 #include <railopt/core/error.h>
+#include <railopt/core/units.h>
 #include <railopt/pneumatic/actuator_checks.h>
 
 namespace railopt::pneumatic {
 namespace {
-constexpr double kTwoPi = 6.283185307179586;
-constexpr double kPi = 3.14159265358979323846;
+using units::kPi;
+using units::kTwoPi;
 using Cx = std::complex<double>;
 
 // Weight flow into chamber a per unit of signed area, both chambers at p: the

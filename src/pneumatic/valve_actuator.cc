@@ -38,10 +38,10 @@ namespace {
 
 // States: y_ac, P_a, P_b (N = 3), and with the spool's first-order response
 // (ValveOptions::SpoolLagged, valve.bandwidth_hz > 0) the spool area s (N = 4,
-// index kSpool). The instantaneous valve keeps the 3-state system and its numerics.
-constexpr std::size_t kSpool = internal::ForceLoop<1, true>::kSpool;
+// index kValveSpool). The instantaneous valve keeps the 3-state system and its numerics.
+constexpr std::size_t kValveSpool = internal::ForceLoop<1, true>::kSpool;
 
-struct Held {
+struct ValveHeld {
   double vac = 0, desired = 0, force = 0;
   ActuatorState geo{};
   ValveFlows flows;
@@ -61,7 +61,7 @@ class ValveActuator {
     ws_ = 2.0 * pi * o.stroke_frequency;
   }
 
-  void Compute(double t, const State& y, bool update_valve, Held* h) {
+  void Compute(double t, const State& y, bool update_valve, ValveHeld* h) {
     h->vac = o_.stroke_velocity * std::cos(ws_ * t);
     h->desired = o_.failure == Failure::kZeroCommand ? 0.0 : o_.desired_force * std::cos(wd_ * t);
     h->geo = loop_.actuator().At(y[0]);
@@ -69,7 +69,7 @@ class ValveActuator {
     h->flows = loop_.Flows(t, y, h->desired, h->force, update_valve, &h->command);
   }
 
-  void Derivative(const Held& h, const State& y, State& dydt) const {
+  void Derivative(const ValveHeld& h, const State& y, State& dydt) const {
     const double n = o_.polytropic_n;
     const double head = loop_.head();
     const double avo = loop_.actuator().avo();
@@ -77,7 +77,7 @@ class ValveActuator {
     dydt[1] = ChamberPressureRate(n, head, y[1], h.geo.volume_a, h.flows.w_a, avo * h.vac);
     dydt[2] = ChamberPressureRate(n, head, y[2], h.geo.volume_b, h.flows.w_b, -avo * h.vac);
     // The spool's response to the held command, at the stage's s.
-    if constexpr (kLagged) dydt[kSpool] = loop_.SpoolRate(h.command, y);
+    if constexpr (kLagged) dydt[kValveSpool] = loop_.SpoolRate(h.command, y);
   }
   const Actuator& actuator() const { return loop_.actuator(); }
 
@@ -88,17 +88,17 @@ class ValveActuator {
 };
 
 template <std::size_t N>
-class SampledAdapter {
+class ValveSampledAdapter {
  public:
   using State = ode::State<N>;
-  explicit SampledAdapter(ValveActuator<N>* model) : model_(model) {}
+  explicit ValveSampledAdapter(ValveActuator<N>* model) : model_(model) {}
   void Sample(double t, const State& y) { model_->Compute(t, y, true, &held_); }
   void Derivative(double, const State& y, State& dydt) const { model_->Derivative(held_, y, dydt); }
-  const Held& held() const { return held_; }
+  const ValveHeld& held() const { return held_; }
 
  private:
   ValveActuator<N>* model_;
-  Held held_;
+  ValveHeld held_;
 };
 
 // The run with N states (3, or 4 with the spool's first-order response).
@@ -116,7 +116,7 @@ ValveActuatorResult Simulate(const ValveActuatorOptions& options) {
                             "force_lb", "desired_force_lb", "aeff_in2",        "supply_flow_lbm_s"};
     result.trace.data.assign(result.trace.columns.size(), {});
   }
-  auto record = [&](double t, const State& y, const Held& h) -> bool {
+  auto record = [&](double t, const State& y, const ValveHeld& h) -> bool {
     if (std::abs(y[0]) >= model.actuator().StrokeLimit()) {
       result.ok = false;
       result.infeasible = true;
@@ -153,18 +153,18 @@ ValveActuatorResult Simulate(const ValveActuatorOptions& options) {
   State y{};  // y_ac = 0 (and the spool area s(0) = 0)
   y[1] = y[2] = options.initial_pressure;
   if (options.integrator == IntegratorKind::kDysysRk4) {
-    SampledAdapter<N> adapter(&model);
+    ValveSampledAdapter<N> adapter(&model);
     result.integration = ode::IntegrateSampledRk4<N>(
         adapter, y, 0.0, options.dt, steps,
         [&](long, double t, const State& x) { return record(t, x, adapter.held()); });
   } else {
-    Held stage;
+    ValveHeld stage;
     auto rhs = [&](double t, const State& x, State& dxdt) {
       model.Compute(t, x, false, &stage);
       model.Derivative(stage, x, dxdt);
     };
     auto observe = [&](long, double t, const State& x) {
-      Held h;
+      ValveHeld h;
       model.Compute(t, x, true, &h);
       return record(t, x, h);
     };

@@ -9,11 +9,12 @@
 #include <utility>
 
 #include <railopt/core/error.h>
+#include <railopt/core/units.h>
 
 namespace railopt::track {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using units::kPi;
 constexpr double kInPerFt = 12.0;
 
 // The FRA class parameters in the units they are usually quoted in (rad/ft,

@@ -5,10 +5,11 @@
 #include <sstream>
 
 #include <railopt/core/error.h>
+#include <railopt/core/units.h>
 
 namespace railopt::vehicle {
 namespace {
-constexpr double kTwoPi = 6.283185307179586;
+using units::kTwoPi;
 
 std::string Trim(const std::string& s) {
   size_t b = s.find_first_not_of(" \t\r");

@@ -10,7 +10,7 @@
 
 namespace railopt::vehicle {
 namespace {
-constexpr double kTwoPi = 6.283185307179586;
+using units::kTwoPi;
 }
 
 namespace {
@@ -74,7 +74,11 @@ Loop MakeLoop(const LateralMatrices& m, const ControlGains& g, const Actuator& a
   l.dy = l.coupled ? act.pneumatic.d_y : 0.0;
   l.nxi = nu * l.ns;
   l.cxi = Eigen::MatrixXd::Zero(nu, l.nxi);
-  for (int i = 0; i < nu; ++i) l.cxi.block(i, i * l.ns, 1, l.ns) = l.cc;
+  // An actuator without states (ideal) has an empty cxi: a block of it would offset a null
+  // data pointer.
+  if (l.ns > 0) {
+    for (int i = 0; i < nu; ++i) l.cxi.block(i, i * l.ns, 1, l.ns) = l.cc;
+  }
   l.meff_lu.compute(m.M - l.dm * l.ds * l.km);
   return l;
 }

@@ -5,12 +5,13 @@
 
 #include <railopt/core/deadline.h>
 #include <railopt/core/error.h>
+#include <railopt/core/units.h>
 #include <railopt/vehicle/eigen_analysis.h>
 #include <railopt/vehicle/modal_response.h>
 
 namespace railopt::vehicle {
 namespace {
-constexpr double kTwoPi = 6.283185307179586;
+using units::kTwoPi;
 using Cx = std::complex<double>;
 using CMat15 = Eigen::Matrix<Cx, kDof, kDof>;
 using CVec15 = Eigen::Matrix<Cx, kDof, 1>;

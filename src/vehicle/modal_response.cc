@@ -6,11 +6,12 @@
 #include <limits>
 
 #include <railopt/core/error.h>
+#include <railopt/core/units.h>
 #include <railopt/vehicle/real_eigenvalues.h>
 
 namespace railopt::vehicle {
 namespace {
-constexpr double kTwoPi = 6.283185307179586;
+using units::kTwoPi;
 using Cx = std::complex<double>;
 
 // sum_j e^{-jw tau_j} row(4 kind + j): a row on the track inputs of one kind.

@@ -6,13 +6,14 @@
 #include <complex>
 
 #include <railopt/core/error.h>
+#include <railopt/core/units.h>
 #include <railopt/signal/synthesis.h>
 
 namespace railopt::vehicle {
 namespace {
 
 using Complex = std::complex<double>;
-constexpr double kTwoPi = 6.283185307179586;
+using units::kTwoPi;
 
 // The temporal PSD (in^2/Hz) of alignment (0) or cross-level (1) on the record's
 // bins k / T, k = 1..n/2 up to f_max (the synthesis takes it as zero beyond):

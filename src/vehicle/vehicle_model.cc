@@ -18,7 +18,7 @@
 namespace railopt::vehicle {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using units::kPi;
 constexpr double kBumpstopRmsLimitIn = 0.5;  // 1.5 in bump-stop clearance / 3 sigma (3.4b)
 
 // One Table 3.4.1 parameter: key vehicle.<symbol>, table unit, default.

@@ -34,8 +34,8 @@ ParameterSet Base(double speed_mph, const std::vector<std::pair<std::string, dou
 }
 
 // A run whose measured PSDs are the model's own (no noise), for recovery tests.
-[[maybe_unused]] FitRun ExactRun(const std::string& name, const ParameterSet& truth,
-                                 const std::vector<std::string>& outputs, double edof) {
+FitRun ExactRun(const std::string& name, const ParameterSet& truth,
+                const std::vector<std::string>& outputs, double edof) {
   FitRun run{.name = name,
              .base = truth,
              .frequency_hz = {},
@@ -97,7 +97,6 @@ FitRun SyntheticRun(const std::string& name, const ParameterSet& truth, std::uin
   return run;
 }
 
-#ifndef RAILOPT_IDENTIFY_SLOW_TESTS
 TEST(IdentifyTest, SyntheticTransferMatchesVehicleSpectra) {
   // The test's own transfer functions (synthetic_ride.h) must give the model's PSDs:
   // otherwise the synthetic data would not come from the model.
@@ -123,15 +122,12 @@ TEST(IdentifyTest, SyntheticTransferMatchesVehicleSpectra) {
   }
 }
 
-#endif  // RAILOPT_IDENTIFY_SLOW_TESTS
-
 std::vector<FitParameter> ConicityKpyScale() {
   return {{"vehicle.conicity", 0.02, 0.4, 0.05, true, {}},
           {"vehicle.kpy", 5e4, 2e6, 3e5, true, {}},
           {"track.scale", 0.1, 10.0, 1.5, true, {}}};
 }
 
-#ifndef RAILOPT_IDENTIFY_SLOW_TESTS
 TEST(IdentifyTest, ExactDataRecoversTruthJointlyAtTwoSpeeds) {
   const std::vector<std::pair<std::string, double>> truth = {
       {"vehicle.conicity", 0.1}, {"vehicle.kpy", 170000.0}, {"track.scale", 1.0}};
@@ -156,8 +152,6 @@ TEST(IdentifyTest, ExactDataRecoversTruthJointlyAtTwoSpeeds) {
     EXPECT_EQ(s.channels.size(), 4u);
   }
 }
-
-#endif  // RAILOPT_IDENTIFY_SLOW_TESTS
 
 // Coverage of the reported 95 % intervals over seeded synthetic ride tests.
 struct Coverage {
@@ -222,7 +216,7 @@ Coverage RunCoverage(int trials, std::uint64_t first_seed) {
 
 // Acceptance range of a coverage count for n trials of a correct 95 % interval:
 // [lo, hi] with P(X < lo) <= alpha and P(X > hi) <= alpha, X ~ Binomial(n, 0.95).
-[[maybe_unused]] std::pair<int, int> CoverageAcceptance(int n, double alpha) {
+std::pair<int, int> CoverageAcceptance(int n, double alpha) {
   const boost::math::binomial_distribution<double> binomial(n, 0.95);
   int lo = 0;
   while (lo < n && boost::math::cdf(binomial, lo) <= alpha) ++lo;  // P(X <= lo - 1) <= alpha
@@ -231,7 +225,6 @@ Coverage RunCoverage(int trials, std::uint64_t first_seed) {
   return {lo, hi};
 }
 
-#ifndef RAILOPT_IDENTIFY_SLOW_TESTS
 TEST(IdentifyTest, CoverageOfIntervalsShort) {
   // 20 seeded trials: each parameter's interval must hold the truth in >= 16 of 20.
   // For a correct 95 % interval P(X <= 15) = 0.26 %, and for an interval that is
@@ -245,7 +238,6 @@ TEST(IdentifyTest, CoverageOfIntervalsShort) {
   EXPECT_NEAR(c.mean_reduced_chi_square, 1.0, 0.1);
 }
 
-#else
 TEST(IdentifyTest, SlowCoverageOfIntervals) {
   // 1000 seeded trials (seeds 5000-5999; the first 100 are the former 100-trial
   // test). Each count must lie in [lo, hi] with P(X < lo) and P(X > hi) <= 0.1 % for
@@ -272,9 +264,6 @@ TEST(IdentifyTest, SlowCoverageOfIntervals) {
   EXPECT_NEAR(c.mean_reduced_chi_square, 1.0, 0.02);
 }
 
-#endif  // RAILOPT_IDENTIFY_SLOW_TESTS
-
-#ifndef RAILOPT_IDENTIFY_SLOW_TESTS
 TEST(IdentifyTest, HuberLossResistsAnOutlierBin) {
   const std::vector<std::pair<std::string, double>> truth = {{"vehicle.conicity", 0.1},
                                                              {"track.scale", 1.0}};
@@ -300,7 +289,6 @@ TEST(IdentifyTest, HuberLossResistsAnOutlierBin) {
   std::printf("spike shift of ln(track.scale): plain %.4f, huber %.4f\n", shift_plain, shift_huber);
   EXPECT_LT(shift_huber, 0.5 * shift_plain);
 }
-#endif  // RAILOPT_IDENTIFY_SLOW_TESTS
 
 }  // namespace
 }  // namespace railopt::identify

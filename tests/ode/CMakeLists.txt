@@ -1,1 +1,1 @@
-railopt_domain_tests(ode rk4_test.cc adaptive_test.cc)
+railopt_test(railopt_ode_test SOURCES rk4_test.cc adaptive_test.cc DEPS railopt_ode)

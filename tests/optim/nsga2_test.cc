@@ -16,7 +16,7 @@ namespace {
 using testing::Srn;
 using testing::Zdt1;
 
-void ExpectNonDominated(const ParetoFront& front) {
+void ExpectFeasibleAndNonDominated(const ParetoFront& front) {
   for (size_t i = 0; i < front.size(); ++i) {
     EXPECT_TRUE(front.results[i].Feasible(1e-6)) << "design " << i;
     for (size_t j = 0; j < front.size(); ++j) {
@@ -58,7 +58,7 @@ TEST(Nsga2, Zdt1ReachesNinetyNinePercentOfTheTrueHypervolume) {
   EXPECT_EQ(problem.evaluations() + summary.repeated_evaluations, 25000);  // repeats not computed
   EXPECT_EQ(summary.failed_evaluations, 0);
   EXPECT_LE(summary.front.size(), 100u);
-  ExpectNonDominated(summary.front);
+  ExpectFeasibleAndNonDominated(summary.front);
   EXPECT_GE(summary.hypervolume, 0.99 * truth) << summary.BriefReport();
   EXPECT_LE(summary.hypervolume, truth);  // nobody beats the true front
   EXPECT_NEAR(summary.hypervolume, Hypervolume(summary.front.objectives, {1.1, 1.1}), 0.0);
@@ -73,7 +73,7 @@ TEST(Nsga2, ArchiveFrontIsNeverWorseThanThePopulationFront) {
   const auto population = MinimizeNsga2(problem, options);
   options.archive = true;
   const auto archive = MinimizeNsga2(problem, options);
-  ExpectNonDominated(archive.front);
+  ExpectFeasibleAndNonDominated(archive.front);
   EXPECT_GE(archive.hypervolume, population.hypervolume);
 }
 
@@ -136,7 +136,7 @@ TEST(Nsga2, ConstrainedSrnReachesNinetyNinePercentOfTheTrueHypervolume) {
   const auto summary = MinimizeNsga2(problem, options);
   const double truth = DenseHypervolume(SrnTrueFront(), options.reference_point);
   ASSERT_TRUE(summary.front.feasible) << summary.BriefReport();
-  ExpectNonDominated(summary.front);
+  ExpectFeasibleAndNonDominated(summary.front);
   for (const auto& r : summary.front.results) {
     for (double g : r.constraints) EXPECT_LE(g, options.constraint_tolerance);
   }
@@ -162,7 +162,7 @@ TEST(Nsga2, ThreeObjectiveDtlz2) {
   options.reference_point = {1.1, 1.1, 1.1};
   const double truth = 1.331 - M_PI / 6.0;
   const auto summary = MinimizeNsga2(problem, options);
-  ExpectNonDominated(summary.front);
+  ExpectFeasibleAndNonDominated(summary.front);
   // Near the sphere: the median design has (1 + g)^2 < 1.03, g the distance
   // function (measured 1.021 after 200 generations, 1.009 after 1,000: in 3
   // objectives most of the population is non-dominated early, so selection
@@ -193,7 +193,7 @@ TEST(Nsga2, FailedEvaluationsAreWorstPointsNotCrashes) {
   const auto summary = MinimizeNsga2(problem, options);
   EXPECT_GT(summary.failed_evaluations, 100) << "the test must hit the failure region";
   ASSERT_TRUE(summary.front.feasible);
-  ExpectNonDominated(summary.front);
+  ExpectFeasibleAndNonDominated(summary.front);
   for (size_t i = 0; i < summary.front.size(); ++i) {
     EXPECT_TRUE(summary.front.results[i].ok);
     const double x1 = summary.front.points[i][0];
@@ -324,7 +324,7 @@ TEST(Nsga2, ProblemStopRequestEndsTheRunWithoutFurtherEvaluations) {
     EXPECT_EQ(summary.failed_evaluations, 0);
     EXPECT_EQ(summary.generations, 2) << "the third generation did not complete";
     EXPECT_FALSE(summary.front.empty());
-    ExpectNonDominated(summary.front);
+    ExpectFeasibleAndNonDominated(summary.front);
   }
   // On two threads at most the evaluation in flight on the other thread ends.
   Nsga2Options options = SmallRunOptions(3);

@@ -9,12 +9,13 @@
 
 #include <gtest/gtest.h>
 
+#include <railopt/core/units.h>
 #include <railopt/ride/iso2631.h>
 
 namespace railopt::ride {
 namespace {
 
-constexpr double kInPerM = 1.0 / 0.0254;
+using units::kInchesPerMeter;
 
 TEST(ChiSquareTest, QuantilesMatchTheTables) {
   // Standard chi-square table values (Abramowitz & Stegun Table 26.8), printed
@@ -56,7 +57,9 @@ TEST(ChiSquareTest, QuantilesAreExactWhereTheCdfHasAClosedForm) {
 // A narrow band of white noise of level s0 ((m/s^2)^2/Hz) on [f0, f0 + b] Hz,
 // in internal units ((in/s^2)^2/Hz).
 Spectrum Band(double f0, double b, double s0_si) {
-  return Spectrum{{f0, f0 + b}, {s0_si * kInPerM * kInPerM, s0_si * kInPerM * kInPerM}};
+  return Spectrum{
+      {f0, f0 + b},
+      {s0_si * kInchesPerMeter * kInchesPerMeter, s0_si * kInchesPerMeter * kInchesPerMeter}};
 }
 
 TEST(En12299Test, BandLimitedWhiteNoiseUsesTwoBTDegreesOfFreedom) {
@@ -76,7 +79,9 @@ TEST(En12299Test, NmvFromTheLongTermRmsIsSixTimesTheWeightedRootSumSquare) {
   const Spectrum az = Band(6.0, 1.0, 0.05);
   En12299Options o;
   o.p95 = P95Estimate::kLongTermRms;
-  auto weighted_si = [](const Spectrum& s, Weighting w) { return WeightedRms(s, w) / kInPerM; };
+  auto weighted_si = [](const Spectrum& s, Weighting w) {
+    return WeightedRms(s, w) / kInchesPerMeter;
+  };
   const double expected = 6.0 * std::sqrt(std::pow(weighted_si(ax, Weighting::kWd), 2) +
                                           std::pow(weighted_si(ay, Weighting::kWd), 2) +
                                           std::pow(weighted_si(az, Weighting::kWb), 2));

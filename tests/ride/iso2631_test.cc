@@ -8,11 +8,13 @@
 
 #include <gtest/gtest.h>
 
+#include <railopt/core/units.h>
+
 namespace railopt::ride {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kInPerM = 1.0 / 0.0254;
+using units::kInchesPerMeter;
 
 double Centre(int n) { return std::pow(10.0, n / 10.0); }
 
@@ -171,7 +173,7 @@ TEST(Iso1974Test, EightHourFdpColumnAtNominalAndExactCentres) {
   constexpr double kExactTolerance = 1.5e-2;
   int n = 0;
   for (auto [f_nominal, a_m_s2] : kFdp8h) {
-    const double expected = a_m_s2 * kInPerM;
+    const double expected = a_m_s2 * kInchesPerMeter;
     EXPECT_NEAR(
         Iso2631_1974HorizontalLimit(f_nominal, 8.0, Iso1974Boundary::kFatigueDecreasedProficiency),
         expected, kNominalTolerance * expected)
@@ -190,7 +192,7 @@ TEST(Iso1974Test, OneHourColumnAndTheOtherBoundaries) {
                                                          {4.0, 1.70}, {10.0, 4.25}, {20.0, 8.50}};
   for (auto [f, a] : fdp_1h) {
     EXPECT_NEAR(Iso2631_1974HorizontalLimit(f, 1.0, Iso1974Boundary::kFatigueDecreasedProficiency),
-                a * kInPerM, 1e-9 * a * kInPerM)
+                a * kInchesPerMeter, 1e-9 * a * kInchesPerMeter)
         << f;
   }
   // Reduced comfort = FDP / 3.15, exposure limit = FDP x 2 (the standard's -10 dB
@@ -211,7 +213,7 @@ TEST(Iso1974Test, ExposureTimeInterpolationIsMonotonicAndHitsTheTable) {
       {4.0, 0.355},      {8.0, 0.224},       {16.0, 0.15},        {24.0, 0.1}};
   for (auto [t, a] : plateau) {
     EXPECT_NEAR(Iso2631_1974HorizontalLimit(1.0, t, Iso1974Boundary::kFatigueDecreasedProficiency),
-                a * kInPerM, 1e-9 * a * kInPerM)
+                a * kInchesPerMeter, 1e-9 * a * kInchesPerMeter)
         << t;
   }
   double previous = 1e300;
@@ -223,7 +225,7 @@ TEST(Iso1974Test, ExposureTimeInterpolationIsMonotonicAndHitsTheTable) {
   // Log-log: halfway (geometric) between 8 h and 16 h lies sqrt(0.224 * 0.15).
   EXPECT_NEAR(Iso2631_1974HorizontalLimit(1.0, std::sqrt(8.0 * 16.0),
                                           Iso1974Boundary::kFatigueDecreasedProficiency),
-              std::sqrt(0.224 * 0.15) * kInPerM, 1e-9);
+              std::sqrt(0.224 * 0.15) * kInchesPerMeter, 1e-9);
 }
 
 TEST(Iso1974Test, MaxBandRatioFindsTheWorstBandInsideTheRange) {

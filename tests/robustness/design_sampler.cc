@@ -53,7 +53,7 @@ std::string ValueText(const ParameterValue& value) {
     out << *real;
     return out.str();
   }
-  return ToString(value);
+  return railopt::ToString(value);
 }
 
 }  // namespace

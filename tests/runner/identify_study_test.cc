@@ -182,17 +182,6 @@ TEST(IdentifyStudy, SectionTwoFourStudyFitsConicityAndPrimaryStiffnessAtBothSpee
 
 // ------------------------------------------------------------ errors
 
-std::string ErrorOf(const std::string& path) {
-  try {
-    RunOptions options;
-    options.show_progress = false;
-    RunStudy(path, options);
-  } catch (const UserError& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
 std::string StudyText(
     const std::string& data_file, const std::string& extra_fit = "",
     const std::string& channels = "{ front_accel_g = \"front_accel_g\" }",
@@ -209,47 +198,48 @@ const std::string kGoodData = kDataDir + "/ride-test-80mph.csv";
 
 TEST(IdentifyStudy, BadStudyFilesNameFileLineAndKey) {
   testing::TempDir dir;
-  std::string e = ErrorOf(dir.Write("a.toml", StudyText(kGoodData, "cost = \"l2\"\n")));
+  std::string e =
+      testing::StudyErrorOf(dir.Write("a.toml", StudyText(kGoodData, "cost = \"l2\"\n")));
   EXPECT_NE(e.find("a.toml:19"), std::string::npos) << e;
   EXPECT_NE(e.find("fit.cost"), std::string::npos) << e;
-  e = ErrorOf(dir.Write("b.toml", StudyText(kGoodData, "colour = 3\n")));
+  e = testing::StudyErrorOf(dir.Write("b.toml", StudyText(kGoodData, "colour = 3\n")));
   EXPECT_NE(e.find("fit.colour"), std::string::npos) << e;
-  e = ErrorOf(
+  e = testing::StudyErrorOf(
       dir.Write("c.toml", StudyText(kGoodData, "", "{ left_accel_g = \"front_accel_g\" }")));
   EXPECT_NE(e.find("c.toml:8"), std::string::npos) << e;
   EXPECT_NE(e.find("left_accel_g"), std::string::npos) << e;
-  e = ErrorOf(
+  e = testing::StudyErrorOf(
       dir.Write("d.toml", StudyText(kGoodData, "", "{ front_accel_g = \"front_jerk_g\" }")));
   EXPECT_NE(e.find("front_jerk_g"), std::string::npos) << e;
-  e = ErrorOf(
+  e = testing::StudyErrorOf(
       dir.Write("e.toml", StudyText(kGoodData, "", "{ front_accel_g = \"front_stroke_in\" }")));
   EXPECT_NE(e.find("wrong units"), std::string::npos) << e;
-  e = ErrorOf(dir.Write(
+  e = testing::StudyErrorOf(dir.Write(
       "f.toml",
       StudyText(kGoodData, "", "{ front_accel_g = \"front_accel_g\" }",
                 "key = \"vehicle.conicity\"\nlower = 0.05\nupper = 0.5\ninitial = 0.9\n")));
   EXPECT_NE(e.find("f.toml:15"), std::string::npos) << e;
   EXPECT_NE(e.find("parameters[0].initial"), std::string::npos) << e;
-  e = ErrorOf(
+  e = testing::StudyErrorOf(
       dir.Write("g.toml", StudyText(kGoodData, "", "{ front_accel_g = \"front_accel_g\" }",
                                     "key = \"vehicle.colour\"\nlower = 0.05\nupper = 0.5\n")));
   EXPECT_NE(e.find("g.toml:12"), std::string::npos) << e;
   EXPECT_NE(e.find("vehicle.colour"), std::string::npos) << e;
-  e = ErrorOf(dir.Write(
+  e = testing::StudyErrorOf(dir.Write(
       "h.toml",
       StudyText(kGoodData, "", "{ front_accel_g = \"front_accel_g\" }",
                 "key = \"vehicle.conicity\"\nlower = -0.1\nupper = 0.5\nscale = \"linear\"\n")));
   EXPECT_NE(e.find("parameters[0].lower"), std::string::npos) << e;
-  e = ErrorOf(dir.Write("i.toml", StudyText(dir.path() + "/missing.csv")));
+  e = testing::StudyErrorOf(dir.Write("i.toml", StudyText(dir.path() + "/missing.csv")));
   EXPECT_NE(e.find("data[0].file"), std::string::npos) << e;
   // The data file says 20 averages; a study claiming 10 must be refused.
   std::string text = StudyText(kGoodData);
   text.replace(text.find("averages = 20"), 13, "averages = 10");
-  e = ErrorOf(dir.Write("j.toml", text));
+  e = testing::StudyErrorOf(dir.Write("j.toml", text));
   EXPECT_NE(e.find("averages"), std::string::npos) << e;
   text = StudyText(kGoodData);
   text.replace(text.find("band_hz = [0.3, 10.0]"), 21, "band_hz = [30.0, 40.0]");
-  e = ErrorOf(dir.Write("k.toml", text));
+  e = testing::StudyErrorOf(dir.Write("k.toml", text));
   EXPECT_NE(e.find("fit.band_hz"), std::string::npos) << e;
 }
 
@@ -279,17 +269,17 @@ TEST(IdentifyStudy, BadDataNamesFileLineAndColumn) {
   const std::string header = "# averages = 20\nfrequency_hz,front_accel_g\n";
   // NaN on line 4, column 2.
   std::string data = dir.Write("nan.csv", header + "0.4,1e-6\n0.6,nan\n0.8,1e-6\n");
-  std::string e = ErrorOf(dir.Write("a.toml", StudyText(data)));
+  std::string e = testing::StudyErrorOf(dir.Write("a.toml", StudyText(data)));
   EXPECT_NE(e.find("nan.csv:4"), std::string::npos) << e;
   EXPECT_NE(e.find("column 2"), std::string::npos) << e;
   // A zero PSD inside the band (line 5) has no logarithm.
   data = dir.Write("zero.csv", header + "0.4,1e-6\n0.6,2e-6\n0.8,0\n1.0,1e-6\n");
-  e = ErrorOf(dir.Write("b.toml", StudyText(data)));
+  e = testing::StudyErrorOf(dir.Write("b.toml", StudyText(data)));
   EXPECT_NE(e.find("zero.csv:5"), std::string::npos) << e;
   EXPECT_NE(e.find("column 2"), std::string::npos) << e;
   // Frequencies not increasing.
   data = dir.Write("order.csv", header + "0.4,1e-6\n0.8,2e-6\n0.6,1e-6\n");
-  e = ErrorOf(dir.Write("c.toml", StudyText(data)));
+  e = testing::StudyErrorOf(dir.Write("c.toml", StudyText(data)));
   EXPECT_NE(e.find("order.csv:5"), std::string::npos) << e;
 }
 
@@ -329,14 +319,14 @@ TEST(IdentifyStudy, UnitlessPsdColumnsAreInTheMappedOutputsUnit) {
       reference, 1e-6 * reference);
   // A unitless column mapped to no output has no unit at all: an error naming it.
   const std::string both = RenamedFront(dir, "both.csv", "front", "rear", 1.0);
-  const std::string e =
-      ErrorOf(dir.Write("c.toml", StudyText(both, "", "{ front = \"front_accel_g\" }")));
+  const std::string e = testing::StudyErrorOf(
+      dir.Write("c.toml", StudyText(both, "", "{ front = \"front_accel_g\" }")));
   EXPECT_NE(e.find("both.csv:"), std::string::npos) << e;
   EXPECT_NE(e.find("column 3 'rear'"), std::string::npos) << e;
   EXPECT_NE(e.find("mapped to no model output"), std::string::npos) << e;
   // A misspelt unit is never taken for none.
   const std::string typo = RenamedFront(dir, "typo.csv", "front_accel_gg", "rear_accel_g", 1.0);
-  EXPECT_NE(ErrorOf(dir.Write("d.toml", StudyText(typo))).find("unknown unit 'gg'"),
+  EXPECT_NE(testing::StudyErrorOf(dir.Write("d.toml", StudyText(typo))).find("unknown unit 'gg'"),
             std::string::npos);
 }
 
@@ -344,12 +334,12 @@ TEST(IdentifyStudy, TimeHistoryDataErrorsNameTheFileAndKey) {
   testing::TempDir dir;
   const std::string history = kSource + "/studies/ride-test-example/amcoach-80mph.csv";
   // Its PSDs take their segments from [welch]: an averages key is refused.
-  std::string e = ErrorOf(dir.Write("a.toml", StudyText(history)));
+  std::string e = testing::StudyErrorOf(dir.Write("a.toml", StudyText(history)));
   EXPECT_NE(e.find("a.toml:9: key 'data[0].averages'"), std::string::npos) << e;
   // A channel the file lacks: the channels it has, at its header line.
   std::string text = StudyText(history, "", "{ cg_accel_g = \"cg_accel_g\" }");
   text.replace(text.find("averages = 20\n"), 14, "");
-  e = ErrorOf(dir.Write("b.toml", text));
+  e = testing::StudyErrorOf(dir.Write("b.toml", text));
   EXPECT_NE(e.find("amcoach-80mph.csv:5:"), std::string::npos) << e;
   EXPECT_NE(e.find("no channel 'cg_accel_g' in the file; it has 'front_accel_g' 'rear_accel_g'"),
             std::string::npos)

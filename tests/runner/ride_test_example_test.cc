@@ -36,7 +36,8 @@ struct ExampleRun {
   double speed_mph;
   std::uint64_t seed;
 };
-const ExampleRun kRuns[] = {{"amcoach-60mph.csv", 60.0, 160}, {"amcoach-80mph.csv", 80.0, 180}};
+const ExampleRun kExampleRuns[] = {{"amcoach-60mph.csv", 60.0, 160},
+                                   {"amcoach-80mph.csv", 80.0, 180}};
 
 // White accelerometer noise of 1e-9 g^2/Hz at 40 Hz: sqrt(psd fs / 2) rms.
 constexpr double kSampleRateHz = 40.0, kNoisePsd = 1e-9;
@@ -104,7 +105,7 @@ std::vector<std::string> Comments(const ExampleRun& run) {
 
 TEST(RideTestExample, ExampleDataIsReproducible) {
   const bool regenerate = std::getenv("RAILOPT_REGENERATE_RIDE_TEST_EXAMPLE") != nullptr;
-  for (const ExampleRun& run : kRuns) {
+  for (const ExampleRun& run : kExampleRuns) {
     const signal::TimeHistory generated = Generate(run);
     const std::string path = kExample + "/" + run.file;
     if (regenerate) signal::WriteTimeHistoryCsv(path, generated, Comments(run));

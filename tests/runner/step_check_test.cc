@@ -49,15 +49,6 @@ key = "sim.dt"
 max_error_pct = 2.0
 )";
 
-std::string ErrorOf(const std::string& path) {
-  try {
-    RunStudy(path, {});
-  } catch (const UserError& error) {
-    return error.what();
-  }
-  return "";
-}
-
 TEST(StepCheck, DesignsAreTheCornersAndTheCentre) {
   EXPECT_EQ(StepCheckDesigns(1).size(), 3u);
   EXPECT_EQ(StepCheckDesigns(3).size(), 9u);
@@ -69,7 +60,7 @@ TEST(StepCheck, DesignsAreTheCornersAndTheCentre) {
 TEST(StepCheck, ACoarseStepInAStiffCornerStopsTheStudyNamingTheDesign) {
   TempDir dir;
   const auto path = dir.Write("coarse.toml", PneumaticStudy(0.001, 0.003, kCheck));
-  const std::string error = ErrorOf(path);
+  const std::string error = testing::StudyErrorOf(path);
   EXPECT_NE(error.find("step_check"), std::string::npos) << error;
   EXPECT_NE(error.find(" changes by "), std::string::npos) << error;
   EXPECT_NE(error.find("actuator.kf = 0.003"), std::string::npos) << error;
@@ -90,7 +81,7 @@ TEST(StepCheck, TheSameStepPassesOnABenignBoxAndIsReported) {
 TEST(StepCheck, BadInputNamesTheKey) {
   TempDir dir;
   auto error_of = [&](const std::string& name, const std::string& check) {
-    return ErrorOf(dir.Write(name, PneumaticStudy(0.001, 0.0001, check)));
+    return testing::StudyErrorOf(dir.Write(name, PneumaticStudy(0.001, 0.0001, check)));
   };
   EXPECT_NE(error_of("a.toml", "[step_check]\nkey = \"sim.steps\"\nmax_error_pct = 1\n")
                 .find("step_check.key"),

@@ -9,7 +9,23 @@
 #include <sstream>
 #include <string>
 
+#include <railopt/core/error.h>
+#include <railopt/runner/run.h>
+
 namespace railopt::testing {
+
+// The message of the UserError that running the study file at `path` throws
+// ("" when it runs).
+inline std::string StudyErrorOf(const std::string& path) {
+  try {
+    runner::RunOptions options;
+    options.show_progress = false;
+    runner::RunStudy(path, options);
+  } catch (const UserError& error) {
+    return error.what();
+  }
+  return "";
+}
 
 class TempDir {
  public:

@@ -13,7 +13,7 @@ namespace {
 
 using testing::ExpectCsvError;
 
-constexpr char kGood[] =
+constexpr char kGoodPsdCsv[] =
     "# HP analyzer, 80 mph\n"
     "# averages = 20\n"
     "frequency_hz,front_accel_g,string_pot_in\n"
@@ -22,7 +22,7 @@ constexpr char kGood[] =
     "0.6,1e-4,0.00\n";
 
 TEST(MeasuredPsdTest, ReadsColumnsAndAverages) {
-  const MeasuredPsd psd = ParseMeasuredPsdCsv(kGood, "psd.csv");
+  const MeasuredPsd psd = ParseMeasuredPsdCsv(kGoodPsdCsv, "psd.csv");
   EXPECT_EQ(psd.averages, 20.0);
   EXPECT_EQ(psd.edof, 40.0);  // 20 independent averages of chi-square(2)
   ASSERT_EQ(psd.frequency_hz.size(), 3u);
@@ -32,7 +32,7 @@ TEST(MeasuredPsdTest, ReadsColumnsAndAverages) {
   EXPECT_DOUBLE_EQ(psd.channels[0].values[1], 2e-4);
   EXPECT_NE(psd.Find("string_pot"), nullptr);
   // The caller may give the averages too; equal is fine.
-  EXPECT_EQ(ParseMeasuredPsdCsv(kGood, "psd.csv", {.averages = 20.0}).averages, 20.0);
+  EXPECT_EQ(ParseMeasuredPsdCsv(kGoodPsdCsv, "psd.csv", {.averages = 20.0}).averages, 20.0);
   // Without the comment, the caller's number is used.
   const MeasuredPsd plain =
       ParseMeasuredPsdCsv("frequency_hz,a_g\n1,1\n2,1\n", "plain.csv", {.averages = 8.0});
@@ -44,7 +44,7 @@ TEST(MeasuredPsdTest, ReadsColumnsAndAverages) {
 }
 
 TEST(MeasuredPsdTest, ConvertsThePsdWithTheSquaredFactor) {
-  const MeasuredPsd psd = ParseMeasuredPsdCsv(kGood, "psd.csv");
+  const MeasuredPsd psd = ParseMeasuredPsdCsv(kGoodPsdCsv, "psd.csv");
   const ride::Spectrum accel = PsdSpectrum(psd, "front_accel_in/s^2");
   EXPECT_NEAR(accel.psd[1], 2e-4 * 386.08858 * 386.08858, 1e-4);
   const ride::Spectrum pot = PsdSpectrum(psd, "string_pot_mm");

@@ -9,13 +9,14 @@
 #include <gtest/gtest.h>
 
 #include "test_util.h"
+#include <railopt/core/units.h>
 #include <railopt/ride/iso2631.h>
 #include <railopt/ride/sperling.h>
 
 namespace railopt::signal {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using units::kPi;
 constexpr double kG = 9.80665;  // m/s^2
 
 // A record at fs of the given channels ("name_unit" -> samples), lines from 2.

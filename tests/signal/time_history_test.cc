@@ -11,7 +11,7 @@ namespace {
 
 using testing::ExpectCsvError;
 
-constexpr char kGood[] =
+constexpr char kGoodHistoryCsv[] =
     "# Amcoach, 80 mph\n"
     "time_s,front_accel_g,rear_accel_g,string_pot_in\n"
     "0.000,0.010,-0.020,0.10\n"
@@ -20,7 +20,7 @@ constexpr char kGood[] =
     "0.015,0.013,-0.023,0.13\n";
 
 TEST(TimeHistoryTest, ReadsChannelsInTheirUnitsAndTheSampleRate) {
-  const TimeHistory history = ParseTimeHistoryCsv(kGood, "run.csv");
+  const TimeHistory history = ParseTimeHistoryCsv(kGoodHistoryCsv, "run.csv");
   EXPECT_EQ(history.source, "run.csv");
   ASSERT_EQ(history.size(), 4u);
   EXPECT_NEAR(history.sample_rate_hz, 200.0, 1e-9);
@@ -87,7 +87,7 @@ TEST(TimeHistoryTest, EveryBadTimeOrHeaderIsNamed) {
 
 TEST(TimeHistoryTest, WritesAndReadsBackAFile) {
   const testing::TempDir dir;
-  TimeHistory history = ParseTimeHistoryCsv(kGood, "run.csv");
+  TimeHistory history = ParseTimeHistoryCsv(kGoodHistoryCsv, "run.csv");
   const std::string path = dir.File("out.csv");
   WriteTimeHistoryCsv(path, history, {"synthetic"});
   const TimeHistory back = ReadTimeHistoryCsv(path);

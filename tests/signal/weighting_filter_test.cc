@@ -8,12 +8,13 @@
 
 #include <gtest/gtest.h>
 
+#include <railopt/core/units.h>
 #include <railopt/signal/welch.h>
 
 namespace railopt::signal {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using units::kPi;
 
 // The phasor a + i b of the tone at f_hz in y[first..], y ~ a sin(wt) + b cos(wt)
 // = Im((a + i b) e^{iwt}), by least squares (exact for a pure tone whatever the

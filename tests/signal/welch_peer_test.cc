@@ -15,13 +15,13 @@ namespace {
 // integer sequence and a slow ramp (integer arithmetic, so both sides build
 // the same samples).
 std::vector<double> PeerSignal() {
-  constexpr double kPi = 3.14159265358979323846;
+  constexpr double pi = 3.14159265358979323846;  // the peer script's literal
   constexpr double fs = 200.0;
   constexpr int n = 2000;
   std::vector<double> x(n);
   for (int t = 0; t < n; ++t) {
     x[static_cast<size_t>(t)] =
-        std::sin(2 * kPi * 3.1 * t / fs) + 0.5 * std::cos(2 * kPi * 17.3 * t / fs + 0.3) +
+        std::sin(2 * pi * 3.1 * t / fs) + 0.5 * std::cos(2 * pi * 17.3 * t / fs + 0.3) +
         0.1 * static_cast<double>((static_cast<long>(t) * 7919) % 101) / 101.0 + 0.02 * t / n;
   }
   return x;

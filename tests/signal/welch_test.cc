@@ -11,11 +11,12 @@
 #include <gtest/gtest.h>
 
 #include "test_util.h"
+#include <railopt/core/units.h>
 
 namespace railopt::signal {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using units::kPi;
 
 std::vector<double> WhiteNoise(size_t n, double sigma, std::uint64_t seed) {
   std::mt19937_64 rng(seed);

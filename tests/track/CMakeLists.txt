@@ -1,1 +1,1 @@
-railopt_domain_tests(track track_psd_test.cc)
+railopt_test(railopt_track_test SOURCES track_psd_test.cc DEPS railopt_track)

@@ -1,9 +1,13 @@
-railopt_domain_tests(vehicle
+# The thesis tables of chapters 2-3 (VehicleReproductionTest) carry the label
+# "reproduction".
+set(sources
   lateral_model_test.cc active_control_test.cc frequency_response_test.cc vehicle_model_test.cc
   modal_response_test.cc real_eigenvalues_test.cc eigen_analysis_test.cc vehicle_gradient_test.cc
-  pneumatic_car_test.cc vehicle_time_test.cc)
-railopt_domain_tests(vehicle vehicle_reproduction_test.cc LABELS reproduction)
+  pneumatic_car_test.cc vehicle_time_test.cc vehicle_reproduction_test.cc)
+set(deps railopt_vehicle)
 if(TARGET railopt_analytic)
-  railopt_test(vehicle_spectra_adapter_test SOURCES vehicle_spectra_adapter_test.cc
-               DEPS railopt_vehicle railopt_analytic LABELS unit)
+  list(APPEND sources vehicle_spectra_adapter_test.cc)
+  list(APPEND deps railopt_analytic)
 endif()
+railopt_test(railopt_vehicle_test SOURCES ${sources} DEPS ${deps}
+             FILTER "VehicleReproductionTest.*" FILTER_LABELS reproduction)

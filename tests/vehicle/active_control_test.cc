@@ -5,13 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include "test_constants.h"
 #include <railopt/vehicle/eigen_analysis.h>
 
 namespace railopt::vehicle {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586;
-constexpr double kMph = 17.6;
 
 TEST(ActuatorTest, LagResponsesAtTheirBandwidth) {
   Actuator a;
@@ -135,7 +135,8 @@ TEST(ActiveControlTest, ClosedLoopPolesAreZerosOfTheFrequencyDomainMatrix) {
           s * (m.C.cast<std::complex<double>>() - tf * (m.D * g.kc).cast<std::complex<double>>()) +
           s * s *
               (m.M.cast<std::complex<double>>() - tf * (m.D * g.km).cast<std::complex<double>>());
-      Eigen::JacobiSVD<CM> svd(z);
+      // Dynamic size: GCC 12 reads the fixed-size SVD's storage as maybe-uninitialized.
+      Eigen::JacobiSVD<Eigen::MatrixXcd> svd(z);
       const double ratio = svd.singularValues()(kDof - 1) / svd.singularValues()(0);
       EXPECT_LT(ratio, 1e-7) << "kind " << static_cast<int>(kind) << " s = " << s;
       ++checked;

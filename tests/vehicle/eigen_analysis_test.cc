@@ -5,12 +5,11 @@
 
 #include "table_2_4_1.h"
 
+#include "test_constants.h"
 #include <railopt/vehicle/real_eigenvalues.h>
 
 namespace railopt::vehicle {
 namespace {
-
-constexpr double kMph = 17.6;
 
 TEST(EigenAnalysisTest, StateMatrixOfSpeedEqualsTheAssembledOne) {
   Actuator act;

@@ -4,12 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include "test_constants.h"
 #include <railopt/track/track_psd.h>
 
 namespace railopt::vehicle {
 namespace {
-
-constexpr double kMph = 17.6;
 
 std::array<double, kNumOutputs> AllRms(const LateralMatrices& m, const ControlGains& g,
                                        const Actuator& act, const FrequencyGrid& grid) {

@@ -4,12 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include "test_constants.h"
 #include <railopt/vehicle/eigen_analysis.h>
 
 namespace railopt::vehicle {
 namespace {
-
-constexpr double kMph = 17.6;
 
 // Relative agreement at round-off level (the assembly adds a handful of terms).
 void ExpectRel(double actual, double expected, const char* what) {

@@ -12,14 +12,13 @@
 
 #include "table_2_4_1.h"
 
+#include "test_constants.h"
 #include <railopt/track/track_psd.h>
 #include <railopt/vehicle/frequency_response.h>
 #include <railopt/vehicle/vehicle_model.h>
 
 namespace railopt::vehicle {
 namespace {
-
-constexpr double kMph = 17.6;
 
 struct Case {
   std::string name;

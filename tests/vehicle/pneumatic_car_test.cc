@@ -12,11 +12,10 @@
 #include <railopt/vehicle/vehicle_model.h>
 
 #include <gtest/gtest.h>
+#include "test_constants.h"
 
 namespace railopt::vehicle {
 namespace {
-
-const SourceLocation kHere{"<test>", 1};
 
 // The thesis design on the car: local control with Table 3.4.2's gains,
 // Table 4.5.1's airspring, 0.14 in^2 valves, k_f = 0.003 in^2/lb, 130 psig.

@@ -10,11 +10,10 @@
 #include <railopt/vehicle/vehicle_model.h>
 
 #include <gtest/gtest.h>
+#include "test_constants.h"
 
 namespace railopt::vehicle {
 namespace {
-
-const SourceLocation kHere{"<test>", 1};
 
 const std::vector<std::string> kMetrics = {"rms_front_accel_g",
                                            "rms_rear_accel_g",

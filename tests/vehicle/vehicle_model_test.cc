@@ -10,12 +10,12 @@
 #include <railopt/track/track_psd.h>
 
 #include <gtest/gtest.h>
+#include "test_constants.h"
 
 namespace railopt::vehicle {
 namespace {
 
 ParameterSet Defaults(const Model& model) { return ParameterSet(&model.schema()); }
-const SourceLocation kHere{"<test>", 1};
 
 TEST(VehicleModelTest, SchemaHasEveryTableParameterBySymbol) {
   VehicleModel model;

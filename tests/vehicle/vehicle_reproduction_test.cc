@@ -10,12 +10,11 @@
 
 #include "table_2_4_1.h"
 
+#include "test_constants.h"
 #include <railopt/vehicle/vehicle_model.h>
 
 namespace railopt::vehicle {
 namespace {
-
-constexpr double kMph = 17.6;
 
 Evaluation RunCase(double mph, bool active, Actuator::Kind kind, double bw,
                    double cv_lb_s_ft = 9000, double ca_lb_s2_ft = 400) {

@@ -16,11 +16,11 @@
 #include <railopt/vehicle/vehicle_model.h>
 
 #include <gtest/gtest.h>
+#include "test_constants.h"
 
 namespace railopt::vehicle {
 namespace {
 
-const SourceLocation kHere{"<test>", 1};
 using Assignments = std::vector<std::pair<std::string, ParameterValue>>;
 
 ParameterSet Parameters(const Model& model, const Assignments& values) {
