@@ -82,6 +82,8 @@ TruckActuatorSample TruckActuator::Rates(double t, double stroke, double stroke_
         sample.area = flows.area;
         sample.supply_flow = flows.supply;
         sample.command = command;
+        sample.flow_a = flows.w_a;
+        sample.flow_b = flows.w_b;
         return sample;
       },
       loop_->loop);

@@ -38,6 +38,8 @@ struct TruckActuatorSample {
   double area = 0.0;         // signed effective valve area after saturation, in^2
   double supply_flow = 0.0;  // weight flow drawn from the supply, lbf/s
   double command = 0.0;      // the area command before saturation, in^2 (bang-bang: +-A_max, 0)
+  double flow_a = 0.0;       // net weight flow into chamber a, lbf/s
+  double flow_b = 0.0;       // net weight flow into chamber b, lbf/s
 };
 
 class TruckActuator {

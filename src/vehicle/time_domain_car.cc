@@ -200,6 +200,8 @@ namespace {
 struct HeldSample {
   std::array<double, 2> stroke{}, actuator_force{}, bumpstop_force{};  // f0 convention, lbf
   std::array<double, 2> area{}, supply_flow{}, command{};              // in^2, lbf/s, in^2
+  std::array<double, 2> desired_force{};     // the local law's f_i, f0 convention, lbf
+  std::array<double, 2> flow_a{}, flow_b{};  // net weight flows into the chambers, lbf/s
 };
 
 // The inputs w of the linear part (track forces, then the channel forces f1,
@@ -271,6 +273,9 @@ class CarSystem {
         held_.area[k] = s.area;
         held_.supply_flow[k] = s.supply_flow;
         held_.command[k] = s.command;
+        held_.desired_force[k] = -desired;
+        held_.flow_a[k] = s.flow_a;
+        held_.flow_b[k] = s.flow_b;
       }
     }
   }
@@ -319,10 +324,18 @@ const char* const kTraceColumns[] = {"time_s",
                                      "rear_actuator_force_lb",
                                      "front_bumpstop_force_lb",
                                      "rear_bumpstop_force_lb"};
-const char* const kPneumaticTraceColumns[] = {"front_pressure_a_psia",   "front_pressure_b_psia",
-                                              "rear_pressure_a_psia",    "rear_pressure_b_psia",
-                                              "front_valve_area_in2",    "rear_valve_area_in2",
-                                              "front_supply_flow_lbm_s", "rear_supply_flow_lbm_s"};
+// With pneumatic actuators: the chambers, the valves, and what the diagnosis
+// of the linearization reads (the local law's desired force, per actuator as
+// the actuator force, the area command before saturation, each chamber's net
+// inflow).
+const char* const kPneumaticTraceColumns[] = {
+    "front_pressure_a_psia",   "front_pressure_b_psia",  "rear_pressure_a_psia",
+    "rear_pressure_b_psia",    "front_valve_area_in2",   "rear_valve_area_in2",
+    "front_supply_flow_lbm_s", "rear_supply_flow_lbm_s", "front_desired_force_lb",
+    "rear_desired_force_lb",   "front_area_command_in2", "rear_area_command_in2",
+    "front_flow_a_lbm_s",      "front_flow_b_lbm_s",     "rear_flow_a_lbm_s",
+    "rear_flow_b_lbm_s"};
+constexpr size_t kNumPneumaticTraceColumns = std::size(kPneumaticTraceColumns);
 
 // The statistics of one run, fed one output sample at a time.
 class SampleRecorder {
@@ -348,8 +361,8 @@ class SampleRecorder {
   // flows lbm/s; `extra` the pneumatic trace columns.
   void Add(long j, const std::array<double, 3>& accel, const HeldSample& h,
            const std::array<double, 2>& truck_force, const std::array<double, 2>& flow,
-           const std::array<double, 2>& track, const std::array<double, 8>* extra,
-           double max_area) {
+           const std::array<double, 2>& track,
+           const std::array<double, kNumPneumaticTraceColumns>* extra, double max_area) {
     const double g = units::kStandardGravity;
     if (j >= first_kept_) {
       for (int k = 0; k < 2; ++k) {
@@ -478,7 +491,7 @@ TimeDomainCarResult TimeDomainCar::Run(const TrackExcitation& track, bool record
     const long track_sample = 2 * i;
     const std::array<double, 2> rails = {track.Alignment(track_sample),
                                          track.Crosslevel(track_sample)};
-    std::array<double, 8> extra{};
+    std::array<double, kNumPneumaticTraceColumns> extra{};
     if (system.pneumatic())
       extra = {system.Pressure(pi, 0, 0),
                system.Pressure(pi, 0, 1),
@@ -487,7 +500,15 @@ TimeDomainCarResult TimeDomainCar::Run(const TrackExcitation& track, bool record
                h.area[0],
                h.area[1],
                flow[0],
-               flow[1]};
+               flow[1],
+               0.5 * h.desired_force[0],
+               0.5 * h.desired_force[1],
+               h.command[0],
+               h.command[1],
+               h.flow_a[0] * lbm_per_weight,
+               h.flow_b[0] * lbm_per_weight,
+               h.flow_a[1] * lbm_per_weight,
+               h.flow_b[1] * lbm_per_weight};
     recorder.Add(j, accel, h, force, flow, rails, system.pneumatic() ? &extra : nullptr, max_area);
     return true;
   };
