@@ -62,52 +62,85 @@ LinearActuator::LinearActuator(const LinearActuatorOptions& options) : o_(option
   v0_ = geometry.v0();
   avo_ = geometry.avo();
   apo_ = geometry.apo();
-  ks_ = 2.0 * geometry.cap() * op_.pressure;  // dF/dy of eq 4.4.1 with eq 4.5.6
+  cap_ = geometry.cap();
+  head_ = o_.gas.R * o_.supply.temperature / o_.gas.g;
 }
 
-ActuatorStateSpace LinearActuator::Realize(double n_gain) const {
-  RAILOPT_CHECK(n_gain > 0.0 && n_gain <= 1.0, "valve equivalent gain in (0, 1]");
-  const double head = o_.gas.R * o_.supply.temperature / o_.gas.g;  // H
+ActuatorGains LinearActuator::SmallSignalGains() const { return WithValveGain(1.0); }
+
+ActuatorGains LinearActuator::WithValveGain(double valve_gain) const {
+  return {valve_gain, op_.flow_gain(), 0.0, op_.pressure};
+}
+
+ActuatorStateSpace LinearActuator::Realize(const ActuatorGains& g) const {
+  RAILOPT_CHECK(g.valve_gain > 0.0 && g.valve_gain <= 1.0, "valve equivalent gain in (0, 1]");
+  RAILOPT_CHECK(g.flow_gain > 0.0 && g.leak <= 0.0 && g.pressure > o_.supply.exhaust_pressure &&
+                    g.pressure < o_.supply.supply_pressure,
+                "actuator gains: flow gain > 0, leak <= 0, pressure within the supply's");
   const double n = o_.polytropic_n;
-  // p_d' = kappa A - beta y' (eq 4.4.8, both chambers).
-  const double kappa = 2.0 * n * head * op_.flow_gain() / v0_;
-  const double beta = 2.0 * n * op_.pressure * avo_ / v0_;
+  // p_d' = kappa A + ell p_d - beta y' (eq 4.4.8, both chambers, G = K_q A + K_p p_d).
+  const double kappa = 2.0 * n * head_ * g.flow_gain / v0_;
+  const double ell = 2.0 * n * head_ * g.leak / v0_;
+  const double beta = 2.0 * n * g.pressure * avo_ / v0_;
+  const double ks = 2.0 * cap_ * g.pressure;  // dF/dy of eq 4.4.1 with eq 4.5.6
   // Measured force = c_m p_d + gamma y.
-  const double gamma = o_.feedback == ForceFeedback::kLoadCell ? ks_ : 0.0;
-  const double kf = o_.kf;
+  const double gamma = o_.feedback == ForceFeedback::kLoadCell ? ks : 0.0;
+  const double kf = o_.kf, valve_gain = g.valve_gain;
   const bool lagged = !instantaneous_valve();
   const int ns = lagged ? 2 : 1;
   ActuatorStateSpace ss;
   ss.a = Eigen::MatrixXd::Zero(ns, ns);
-  ss.b_cmd = ss.b_y = ss.b_v = ss.b_area = Eigen::VectorXd::Zero(ns);
+  ss.b_cmd = ss.b_y = ss.b_v = ss.b_flow = Eigen::VectorXd::Zero(ns);
   ss.c = ss.c_cmd = ss.c_area = Eigen::RowVectorXd::Zero(ns);
   ss.c(0) = apo_;
-  ss.d_y = ks_;
+  ss.d_y = ks;
   ss.c_cmd(0) = -kf * apo_;
   ss.d_cmd = kf;
   ss.d_cmd_y = -kf * gamma;
+  ss.a(0, 0) = ell;
   ss.b_v(0) = -beta;
+  ss.b_flow(0) = kappa;
   if (lagged) {
     const double wv = kTwoPi * o_.valve.bandwidth_hz;
-    // s' = w_v (N cmd - s), p_d' = kappa s - beta y'.
-    ss.a(0, 1) = kappa;
-    ss.a(1, 0) = wv * n_gain * ss.c_cmd(0);
+    // s' = w_v (cmd - s), p_d' = kappa N s + ell p_d - beta y'.
+    ss.a(0, 1) = kappa * valve_gain;
+    ss.a(1, 0) = wv * ss.c_cmd(0);
     ss.a(1, 1) = -wv;
-    ss.b_cmd(1) = wv * n_gain * ss.d_cmd;
-    ss.b_y(1) = wv * n_gain * ss.d_cmd_y;
-    ss.c_area(1) = 1.0;
-    ss.b_area(1) = wv;
+    ss.b_cmd(1) = wv * ss.d_cmd;
+    ss.b_y(1) = wv * ss.d_cmd_y;
+    ss.c_area(1) = valve_gain;
   } else {
-    // A = N cmd: p_d' = kappa N cmd - beta y'.
-    ss.a(0, 0) = kappa * n_gain * ss.c_cmd(0);
-    ss.b_cmd(0) = kappa * n_gain * ss.d_cmd;
-    ss.b_y(0) = kappa * n_gain * ss.d_cmd_y;
-    ss.b_area(0) = kappa;
-    ss.c_area = n_gain * ss.c_cmd;
-    ss.d_area = n_gain * ss.d_cmd;
-    ss.d_area_y = n_gain * ss.d_cmd_y;
+    // A = N cmd: p_d' = kappa N cmd + ell p_d - beta y'.
+    ss.a(0, 0) += kappa * valve_gain * ss.c_cmd(0);
+    ss.b_cmd(0) = kappa * valve_gain * ss.d_cmd;
+    ss.b_y(0) = kappa * valve_gain * ss.d_cmd_y;
+    ss.c_area = valve_gain * ss.c_cmd;
+    ss.d_area = valve_gain * ss.d_cmd;
+    ss.d_area_y = valve_gain * ss.d_cmd_y;
   }
   return ss;
+}
+
+PressureInjection LinearActuator::InjectionAt(const ActuatorGains& g) const {
+  const double n = o_.polytropic_n, to_rate = 2.0 * n * head_ / v0_;
+  const double kappa0 = to_rate * op_.flow_gain(), kappa = to_rate * g.flow_gain;
+  const double ell = to_rate * g.leak;
+  const double beta0 = 2.0 * n * op_.pressure * avo_ / v0_,
+               beta = 2.0 * n * g.pressure * avo_ / v0_;
+  // With load-cell feedback the loop measures F = A_po p_d + k_s(P_m) y; the
+  // pressure state p = p_d + c y, c = dk_s / A_po, keeps the small-signal
+  // loop's force row A_po p + k_s(P_0) y exact. p' = kappa N a + ell (p - c y)
+  // - (beta - c) y'; less the small-signal kappa_0 a - beta_0 y'.
+  const double c = o_.feedback == ForceFeedback::kLoadCell
+                       ? 2.0 * cap_ * (g.pressure - op_.pressure) / apo_
+                       : 0.0;
+  PressureInjection inj;
+  inj.alpha = kappa * g.valve_gain / kappa0 - 1.0;
+  inj.lambda = ell / kappa0;
+  inj.nu = -ell * c / kappa0;
+  inj.mu = -(beta - beta0 - c) / kappa0;
+  inj.stiffness_shift = c;
+  return inj;
 }
 
 namespace {
@@ -127,13 +160,13 @@ Cx ForceResponse(const ActuatorStateSpace& ss, double w, const Eigen::VectorXcd&
 }
 }  // namespace
 
-Cx LinearActuator::CommandResponse(double w, double n_gain) const {
-  const ActuatorStateSpace ss = Realize(n_gain);
+Cx LinearActuator::CommandResponse(double w, const ActuatorGains& gains) const {
+  const ActuatorStateSpace ss = Realize(gains);
   return ForceResponse(ss, w, ss.b_cmd.cast<Cx>(), 0.0);
 }
 
-Cx LinearActuator::StrokeImpedance(double w, double n_gain) const {
-  const ActuatorStateSpace ss = Realize(n_gain);
+Cx LinearActuator::StrokeImpedance(double w, const ActuatorGains& gains) const {
+  const ActuatorStateSpace ss = Realize(gains);
   const Eigen::VectorXcd b = ss.b_y.cast<Cx>() + Cx(0.0, w) * ss.b_v.cast<Cx>();
   return ForceResponse(ss, w, b, ss.d_y);
 }
@@ -158,15 +191,15 @@ double MinusThreeDecibelHz(const std::function<double(double)>& magnitude) {
   return std::numeric_limits<double>::infinity();
 }
 
-double LinearActuator::BandwidthHz(double n_gain) const {
-  const ActuatorStateSpace ss = Realize(n_gain);
+double LinearActuator::BandwidthHz(const ActuatorGains& gains) const {
+  const ActuatorStateSpace ss = Realize(gains);
   const Eigen::VectorXcd b = ss.b_cmd.cast<Cx>();
   return MinusThreeDecibelHz(
       [&](double f) { return std::abs(ForceResponse(ss, kTwoPi * f, b, 0.0)); });
 }
 
-double LinearActuator::LoopDampingRatio(double n_gain) const {
-  const Eigen::MatrixXd a = Realize(n_gain).a;
+double LinearActuator::LoopDampingRatio(const ActuatorGains& gains) const {
+  const Eigen::MatrixXd a = Realize(gains).a;
   Eigen::VectorXcd poles;
   if (a.rows() == 2) {  // the spool-lagged loop: lambda = m +- sqrt(m^2 - det)
     const double m = 0.5 * a.trace(), det = a.determinant();
@@ -181,13 +214,13 @@ double LinearActuator::LoopDampingRatio(double n_gain) const {
   return zeta;
 }
 
-double LinearActuator::StrokeDamping(double f_hz, double n_gain) const {
+double LinearActuator::StrokeDamping(double f_hz, const ActuatorGains& gains) const {
   const double w = kTwoPi * f_hz;
-  return -StrokeImpedance(w, n_gain).imag() / w;
+  return -StrokeImpedance(w, gains).imag() / w;
 }
 
 ValveStatistics LinearActuator::Statistics(double rms_command, double rms_linear_area,
-                                           double n_gain) const {
+                                           double n_gain, double supply_gain) const {
   ValveStatistics st;
   const double a = o_.valve.max_area;
   double rms_sat = 0.0, mean_abs_sat = 0.0;
@@ -208,9 +241,11 @@ ValveStatistics LinearActuator::Statistics(double rms_command, double rms_linear
                                : 1.0;
   st.rms_area = rms_sat * lag_ratio;
   st.mean_abs_area = mean_abs_sat * lag_ratio;
-  // Supply flow: the filling chamber's orifice, fill_gain |A| (to first order:
-  // the pressure perturbation's correlation with |A| vanishes by symmetry).
-  st.mean_supply_flow = op_.fill_gain * st.mean_abs_area;
+  // Supply flow: the filling chamber's orifice, fill_gain |A| about the
+  // small-signal point (to first order the pressure perturbation's correlation
+  // with |A| vanishes by symmetry), or the gain averaged over the chambers'
+  // pressures (flow_statistics.h).
+  st.mean_supply_flow = (supply_gain > 0.0 ? supply_gain : op_.fill_gain) * st.mean_abs_area;
   return st;
 }
 

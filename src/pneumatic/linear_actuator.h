@@ -10,11 +10,15 @@
 //   F    = A_po p_d + k_s y,                 k_s = 2 C_ap P_0
 //   e    = F_des - F_meas,                   F_meas = F (load cell) or A_po p_d
 //   cmd  = k_f e                             (commanded area, before saturation)
-//   s'   = w_v (N cmd - s),  A = s           (A = N cmd when the valve is instantaneous)
-//   p_d' = (2 n / V_0) (H K_q A - P_0 A_vo y')
+//   s'   = w_v (cmd - s),  A = N s             (A = N cmd when the valve is instantaneous)
+//   p_d' = (2 n / V_0) (H (K_q A + K_p p_d) - P_0 A_vo y')
 // H = R T / g, K_q the orifice's weight-flow gain per unit area and N the
-// equivalent gain of the area saturation (1 = small signal). Every gain comes
-// from the nonlinear engine's own ServoValve (no second copy of the orifice
+// equivalent gain of the area saturation (1 = small signal); s is the spool's
+// unit-gain response to the command. About the small-signal point K_p = 0 and
+// P_0 is eqs 4.5.2-4.5.4's pressure; the statistical linearization
+// (ActuatorGains) replaces K_q, K_p and P_0 by their averages over the
+// chambers' Gaussian pressures (flow_statistics.h). Every gain comes from the
+// nonlinear engine's own ServoValve (no second copy of the orifice
 // equations): docs/full-car-pneumatic.md derives the model and its limits.
 #pragma once
 
@@ -55,17 +59,42 @@ struct ActuatorOperatingPoint {
   double flow_gain() const { return 0.5 * (fill_gain + vent_gain); }
 };
 
+// What the linearization of an actuator is about: its valve's equivalent gain
+// and its flows, small-signal (LinearActuator::SmallSignalGains()) or averaged
+// over the chambers' Gaussian pressures (docs/full-car-pneumatic.md, "Chamber
+// pressures").
+struct ActuatorGains {
+  double valve_gain = 1.0;  // N in (0, 1]
+  double flow_gain = 0.0;   // K_q: (W_a - W_b) / 2 per unit area, lbf/s/in^2 > 0
+  double leak = 0.0;        // K_p: (W_a - W_b) / 2 per psi of p_d, lbf/s/psi <= 0
+  double pressure = 0.0;    // P_m: the chambers' mean pressure, psia
+};
+
+// The injection into the pressure state of the loop realized at the small-
+// signal gains that turns it into the loop at other gains:
+//   p' += kappa_0 (alpha a + lambda p + nu y + mu y'),
+// a the valve's unit-gain area (the command, or the spool's lagged command), y
+// the stroke, kappa_0 the small-signal p' per unit area and p the pressure
+// state p_d + (dk_s / A_po) y, which carries the area-change stiffness's
+// change dk_s = 2 C_ap (P_m - P_0) (with load-cell feedback; with pressure
+// feedback dk_s is left out: docs/full-car-pneumatic.md).
+struct PressureInjection {
+  double alpha = 0.0, lambda = 0.0, nu = 0.0, mu = 0.0;
+  double stiffness_shift = 0.0;  // dk_s / A_po, psi per in: p_d = p - stiffness_shift y
+};
+
 // State space in this file's convention:
 //   xi' = a xi + b_cmd F_des + b_y y + b_v y'
 //   F   = c xi + d_y y
 //   cmd = c_cmd xi + d_cmd F_des + d_cmd_y y        (commanded area, in^2)
 //   A   = c_area xi + d_area F_des + d_area_y y      (effective area, in^2)
+// xi = [p_d] with an instantaneous valve, [p_d, s] with a spool lag.
 struct ActuatorStateSpace {
   Eigen::MatrixXd a;
   Eigen::VectorXd b_cmd, b_y, b_v;
-  // Where the equivalent gain N enters: xi' holds N b_area cmd (the rest of
-  // xi' does not depend on N).
-  Eigen::VectorXd b_area;
+  // The pressure state's flow per unit area (kappa at p_d'): the column
+  // through which the linearization's injections enter (PressureInjection).
+  Eigen::VectorXd b_flow;
   Eigen::RowVectorXd c, c_cmd, c_area;
   double d_y = 0.0, d_cmd = 0.0, d_cmd_y = 0.0, d_area = 0.0, d_area_y = 0.0;
   int num_states() const { return static_cast<int>(a.rows()); }
@@ -89,35 +118,57 @@ class LinearActuator {
   const LinearActuatorOptions& options() const { return o_; }
   bool instantaneous_valve() const { return !(o_.valve.bandwidth_hz > 0.0); }
 
-  // Realization with the saturation's equivalent gain N in (0, 1].
-  ActuatorStateSpace Realize(double valve_gain = 1.0) const;
+  // The small-signal point: N = 1, the flows and pressure of operating_point().
+  ActuatorGains SmallSignalGains() const;
+  // The same with the valve's equivalent gain N in (0, 1].
+  ActuatorGains WithValveGain(double valve_gain) const;
+
+  // Realization at `gains` (N in (0, 1], K_q > 0, K_p <= 0, P_m in (P_e, P_s)).
+  ActuatorStateSpace Realize(const ActuatorGains& gains) const;
+  ActuatorStateSpace Realize(double valve_gain = 1.0) const {
+    return Realize(WithValveGain(valve_gain));
+  }
+  // The injection that turns the small-signal realization into the one at `gains`.
+  PressureInjection InjectionAt(const ActuatorGains& gains) const;
 
   // F / F_des with the stroke held (y = 0), at w rad/s.
-  std::complex<double> CommandResponse(double omega, double valve_gain = 1.0) const;
+  std::complex<double> CommandResponse(double omega, const ActuatorGains& gains) const;
+  std::complex<double> CommandResponse(double omega, double valve_gain = 1.0) const {
+    return CommandResponse(omega, WithValveGain(valve_gain));
+  }
   // F / y with F_des = 0 (the actuator's passive impedance; lbf/in), at w rad/s.
-  std::complex<double> StrokeImpedance(double omega, double valve_gain = 1.0) const;
+  std::complex<double> StrokeImpedance(double omega, const ActuatorGains& gains) const;
+  std::complex<double> StrokeImpedance(double omega, double valve_gain = 1.0) const {
+    return StrokeImpedance(omega, WithValveGain(valve_gain));
+  }
   // -3 dB frequency of |CommandResponse| relative to its value at 1e-3 Hz (the
   // first crossing, Hz; MinusThreeDecibelHz).
-  double BandwidthHz(double valve_gain = 1.0) const;
+  double BandwidthHz(const ActuatorGains& gains) const;
+  double BandwidthHz(double valve_gain = 1.0) const {
+    return BandwidthHz(WithValveGain(valve_gain));
+  }
   // Smallest damping ratio of the force loop's poles with the stroke held
   // (1 for a real pole): the lightly damped loop resonance a spool lag adds.
-  double LoopDampingRatio(double valve_gain = 1.0) const;
+  double LoopDampingRatio(const ActuatorGains& gains) const;
   // Equivalent viscous damping of the stroke impedance at f_hz: -Im(F/y) / w,
   // lb-s/in (positive: the force opposes the stroke velocity).
-  double StrokeDamping(double f_hz, double valve_gain = 1.0) const;
+  double StrokeDamping(double f_hz, const ActuatorGains& gains) const;
 
   // Statistics for a commanded area of rms `rms_command` (in^2) whose lagged,
   // linear area has rms `rms_linear_area` (= N rms_command with an
-  // instantaneous valve).
-  ValveStatistics Statistics(double rms_command, double rms_linear_area, double valve_gain) const;
+  // instantaneous valve); the supply delivers `supply_gain` (lbf/s/in^2) per
+  // unit of mean absolute area (0: the small-signal fill gain).
+  ValveStatistics Statistics(double rms_command, double rms_linear_area, double valve_gain,
+                             double supply_gain = 0.0) const;
 
  private:
   LinearActuatorOptions o_;
   ActuatorOperatingPoint op_;
-  double v0_ = 0.0;   // chamber volume at zero stroke, in^3
-  double avo_ = 0.0;  // dV/dy, in^2
-  double apo_ = 0.0;  // piston area, in^2
-  double ks_ = 0.0;   // 2 C_ap P_0, lbf/in
+  double v0_ = 0.0;    // chamber volume at zero stroke, in^3
+  double avo_ = 0.0;   // dV/dy, in^2
+  double apo_ = 0.0;   // piston area, in^2
+  double cap_ = 0.0;   // dA_p/dy of eq 4.5.6, in^2/in: k_s = 2 C_ap P_m
+  double head_ = 0.0;  // H = R T_s / g, in
 };
 
 // The operating point of a valve on a chamber (docs/full-car-pneumatic.md).

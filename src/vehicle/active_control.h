@@ -48,8 +48,9 @@ ControlGains LocalController(const LateralMatrices& m, double cv, double ca);
 struct StrokeCoupledRealization {
   Eigen::MatrixXd a;
   Eigen::VectorXd b, b_y, b_v;
-  // Where the valve's equivalent gain N enters: xi' holds N b_area cmd.
-  Eigen::VectorXd b_area;
+  // The pressure state's flow per unit area: where the pneumatic car's
+  // linearization injects (pneumatic::PressureInjection).
+  Eigen::VectorXd b_flow;
   Eigen::RowVectorXd c, c_cmd, c_area;
   double d = 0.0, d_y = 0.0, d_cmd = 0.0, d_cmd_y = 0.0, d_area = 0.0, d_area_y = 0.0;
 };

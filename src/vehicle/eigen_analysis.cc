@@ -140,7 +140,7 @@ void AddStrokeCoupling(const Loop& l, const Actuator& act, const Eigen::MatrixXd
     cl->input_u[1].block(row, 0, l.ns, kTrackInputs) += l.bv * l.su.row(i);
     const int c = l.used[static_cast<size_t>(i)];
     cl->force_u.row(c) = l.dy * l.su.row(i);
-    cl->gain_b.block(row, c, l.ns, 1) = r.b_area;
+    cl->gain_b.block(row, c, l.ns, 1) = r.b_flow;
     // Command and area: c_ xi + d_ fi + d__y y, fi = bm Km x'' + Kc x' + Kk x.
     const Eigen::RowVectorXd* cs[2] = {&r.c_cmd, &r.c_area};
     const double ds[2] = {r.d_cmd, r.d_area}, dys[2] = {r.d_cmd_y, r.d_area_y};

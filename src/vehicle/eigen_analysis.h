@@ -42,8 +42,9 @@ struct ClosedLoop {
   std::array<Eigen::MatrixXd, 2> input_u;     // n x kTrackInputs each
   Eigen::MatrixXd force_u;                    // kChannels x kTrackInputs
   Eigen::MatrixXd extra, extra_acc, extra_u;  // kNumValveOutputs x (n, kDof, kTrackInputs)
-  // Where the valve's equivalent gain N enters (n x 2, a column per truck):
-  // at gain N + delta, z' gains delta gain_b v, v = the valve commands.
+  // The actuators' pressure states' flow columns (n x 2, a column per truck,
+  // StrokeCoupledRealization::b_flow): where the pneumatic car's statistical
+  // linearization injects into the loop it decomposed (modal_response.h).
   Eigen::MatrixXd gain_b;
 };
 ClosedLoop BuildClosedLoop(const LateralMatrices& m, const ControlGains& gains,

@@ -52,10 +52,7 @@ ModalResponse::ModalResponse(const LateralMatrices& m, const ClosedLoop& cl, dou
   coupled_ = cl.stroke_coupled;
   BuildInputs(m, cl, lu, scale);
   BuildOutputs(OutputRows(m, cl), scale, p);
-  if (coupled_) {
-    BuildCommandRows(cl, scale, p);
-    BoundInjectionGain(cl, scale, p);
-  }
+  if (coupled_) BuildTruckRows(m, cl, scale, p);
 }
 
 // The real (1x1) and complex-pair (2x2) blocks of the real Jordan form d.
@@ -115,7 +112,7 @@ void ModalResponse::BuildInputs(const LateralMatrices& m, const ClosedLoop& cl,
 
 Eigen::MatrixXd ModalResponse::OutputRows(const LateralMatrices& m, const ClosedLoop& cl) {
   // Output rows in z = [x; x'; xi] space. The valve commands are formed apart
-  // (command_rows_); the valve areas need rows of their own only behind a
+  // (truck_rows_); the valve areas need rows of their own only behind a
   // spool lag: an instantaneous valve's area rows are its command rows.
   const auto area = [](const Eigen::MatrixXd& r) { return r.middleRows(kFrontValveArea, 2); };
   const auto command = [](const Eigen::MatrixXd& r) { return r.middleRows(kFrontValveCommand, 2); };
@@ -186,34 +183,99 @@ void ModalResponse::BuildOutputs(const Eigen::MatrixXd& rows, const Eigen::Vecto
   ok_ = out_.allFinite() && input_[0].allFinite() && input_[1].allFinite();
 }
 
-void ModalResponse::BuildCommandRows(const ClosedLoop& cl, const Eigen::VectorXd& scale,
-                                     const Eigen::MatrixXd& p) {
+void ModalResponse::BuildTruckRows(const LateralMatrices& m, const ClosedLoop& cl,
+                                   const Eigen::VectorXd& scale, const Eigen::MatrixXd& p) {
+  // One actuator per truck (both lateral channels used), ns states each: the
+  // pressure state first, then the spool's lagged command (response_sweep.h).
+  const int ns = (n_ - 2 * kDof) / 2;
+  RAILOPT_CHECK(ns >= 1 && 2 * kDof + 2 * ns == n_, "a stroke-coupled actuator on both trucks");
+  const bool lagged = ns == 2;
+  // z-space rows in the vehicle convention (x'' parts apart), then the
+  // pneumatic convention: the actuator's states and command change sign, the
+  // stroke does not.
+  Eigen::MatrixXd state = Eigen::MatrixXd::Zero(2 * kNumTruckRows, n_);
+  Eigen::MatrixXd acc = Eigen::MatrixXd::Zero(2 * kNumTruckRows, kDof);
+  truck_feed_ = Eigen::MatrixXd::Zero(2 * kNumTruckRows, kTrackInputs);
+  for (int k = 0; k < 2; ++k) {
+    const int base = kNumTruckRows * k, cmd = kFrontValveCommand + k;
+    state.row(base + kCommandRow) = -cl.extra.row(cmd);
+    acc.row(base + kCommandRow) = -cl.extra_acc.row(cmd);
+    truck_feed_.row(base + kCommandRow) = -cl.extra_u.row(cmd);
+    if (lagged) {
+      state(base + kAreaRow, 2 * kDof + k * ns + 1) = -1.0;
+    } else {
+      state.row(base + kAreaRow) = state.row(base + kCommandRow);
+      acc.row(base + kAreaRow) = acc.row(base + kCommandRow);
+      truck_feed_.row(base + kAreaRow) = truck_feed_.row(base + kCommandRow);
+    }
+    state(base + kPressureRow, 2 * kDof + k * ns) = -1.0;
+    state.block(base + kStrokeRow, 0, 1, kDof) = m.stroke_x[static_cast<size_t>(k)].transpose();
+    truck_feed_.row(base + kStrokeRow) = m.stroke_u[static_cast<size_t>(k)].transpose();
+  }
   const Eigen::MatrixXd sp = scale.asDiagonal() * p;
-  command_rows_.resize(4, n_);
-  command_rows_.topRows(2) = cl.extra.middleRows(kFrontValveCommand, 2) * sp;
-  command_rows_.bottomRows(2) = cl.extra_acc.middleRows(kFrontValveCommand, 2) * sp.topRows(kDof);
-  ok_ = ok_ && command_rows_.allFinite();
+  truck_rows_.resize(2 * 2 * kNumTruckRows, n_);
+  truck_rows_.topRows(2 * kNumTruckRows) = state * sp;
+  truck_rows_.bottomRows(2 * kNumTruckRows) = acc * sp.topRows(kDof);
+  // The bound's rows: a with its x'' part through the x'' rows of A (the
+  // injection does not enter them), p, y and y' = the stroke row on x'.
+  const Eigen::MatrixXd a_rows = state + acc * cl.a.middleRows(kDof, kDof);
+  Eigen::MatrixXd bound = Eigen::MatrixXd::Zero(8, n_);
+  for (int k = 0; k < 2; ++k) {
+    const int base = kNumTruckRows * k;
+    bound.row(4 * k + 0) = a_rows.row(base + kAreaRow);
+    bound.row(4 * k + 1) = state.row(base + kPressureRow);
+    bound.row(4 * k + 2) = state.row(base + kStrokeRow);
+    bound.block(4 * k + 3, kDof, 1, kDof) = m.stroke_x[static_cast<size_t>(k)].transpose();
+  }
+  bound_rows_ = bound * sp;
+  ok_ = ok_ && truck_rows_.allFinite() && bound_rows_.allFinite();
 }
 
-void ModalResponse::BoundInjectionGain(const ClosedLoop& cl, const Eigen::VectorXd& scale,
-                                       const Eigen::MatrixXd& p) {
-  // T(s) = C (sI - A)^-1 gain_b, C the valve commands' rows on z (their x''
-  // part through the x'' rows of A: the injection does not enter them). In
-  // modal coordinates T(s) = sum over blocks C_k (sI - D_k)^-1 G_k with D_k
-  // normal, so ||(jw I - D_k)^-1|| <= 1 / |Re lambda_k| for every w.
-  const Eigen::MatrixXd c =
-      (cl.extra.topRows(2) + cl.extra_acc.topRows(2) * cl.a.middleRows(kDof, kDof)) *
-      scale.asDiagonal() * p;
+namespace {
+// G: each truck's injection signal alpha a + lambda p + nu y + mu y' on the
+// modal states, from the bound's rows (4 per truck).
+Eigen::Matrix<double, 2, Eigen::Dynamic> SignalRows(
+    const Eigen::Matrix<double, 8, Eigen::Dynamic>& rows, const Injection& injection) {
+  Eigen::Matrix<double, 2, Eigen::Dynamic> g(2, rows.cols());
+  for (int k = 0; k < 2; ++k) {
+    const pneumatic::PressureInjection& c = injection.truck[static_cast<size_t>(k)];
+    g.row(k) = c.alpha * rows.row(4 * k) + c.lambda * rows.row(4 * k + 1) +
+               c.nu * rows.row(4 * k + 2) + c.mu * rows.row(4 * k + 3);
+  }
+  return g;
+}
+}  // namespace
+
+double ModalResponse::SpectralAbscissaUnder(const Injection& injection) const {
+  RAILOPT_CHECK(coupled_ && ok_, "an injection needs a decomposed stroke-coupled loop");
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n_, n_);
+  for (size_t b = 0; b < block_start_.size(); ++b) {
+    const int k = block_start_[b];
+    a(k, k) = block_re_[b];
+    if (block_size_[b] == 2) {
+      a(k, k + 1) = block_im_[b];
+      a(k + 1, k) = -block_im_[b];
+      a(k + 1, k + 1) = block_re_[b];
+    }
+  }
+  // The unit pneumatic injection's modal columns are -injection_ (RecordInjections).
+  a.noalias() -= injection_ * SignalRows(bound_rows_, injection);
+  return SpectralAbscissa(a);
+}
+
+double ModalResponse::InjectionGainBound(const Injection& injection) const {
+  // T(s) = G (sI - A)^-1 B, G the trucks' injection signals' rows, B the unit
+  // injections. In modal coordinates T(s) = sum over blocks G_k (sI - D_k)^-1
+  // B_k with D_k normal, so ||(jw I - D_k)^-1|| <= 1 / |Re lambda_k| for every w.
+  RAILOPT_CHECK(coupled_, "an injection needs a stroke-coupled actuator");
+  const Eigen::Matrix<double, 2, Eigen::Dynamic> g = SignalRows(bound_rows_, injection);
   double bound = 0.0;
   for (size_t b = 0; b < block_start_.size(); ++b) {
     const int k = block_start_[b], size = block_size_[b];
-    if (!(block_re_[b] < 0.0)) {
-      bound = std::numeric_limits<double>::infinity();
-      break;
-    }
-    bound += c.middleCols(k, size).norm() * injection_.middleRows(k, size).norm() / -block_re_[b];
+    if (!(block_re_[b] < 0.0)) return std::numeric_limits<double>::infinity();
+    bound += g.middleCols(k, size).norm() * injection_.middleRows(k, size).norm() / -block_re_[b];
   }
-  injection_gain_bound_ = bound;
+  return bound;
 }
 
 template <int kRows>
@@ -316,8 +378,7 @@ void ModalResponse::ModesOf(double w, Workspace* ws) const {
 // the valve commands at w; `ph` (the wheelset delays' phases) adds the track
 // input's direct feed of input kind `kind`.
 void ModalResponse::Outputs(double w, const Cx* ph, int kind, const Eigen::VectorXd& z_re,
-                            const Eigen::VectorXd& z_im, const ResponseSweep::Commands& commands,
-                            Cx* y) const {
+                            const Eigen::VectorXd& z_im, const Commands& commands, Cx* y) const {
   const Cx jw(0.0, w);
   const double w2 = w * w;
   for (int o = 0; o < 5; ++o) y[o] = -w2 * Cx(z_re(o), z_im(o));
@@ -390,8 +451,7 @@ void ModalResponse::TrackColumn(double w, const Cx* ph, int kind, Workspace* ws)
 }
 
 void ModalResponse::AddOutputs(size_t i, double w, const Cx* ph, int kind, double s,
-                               const ResponseSweep::Commands& commands, Workspace* ws,
-                               OutputPsds* out) const {
+                               const Commands& commands, Workspace* ws, OutputPsds* out) const {
   Axpy(ws->eta_re, ws->eta_im, &ws->y_re, &ws->y_im);
   for (int k = 0; k < num_basis_; ++k) {
     ws->z_re(basis_rows_[static_cast<size_t>(k)]) = ws->y_re(k);
@@ -412,25 +472,36 @@ void ModalResponse::AddOutputs(size_t i, double w, const Cx* ph, int kind, doubl
     out->valve_psd[static_cast<size_t>(e)][i] += std::norm(y[kNumOutputs + e]) * s;
 }
 
-ResponseSweep::Commands ModalResponse::CommandsOf(double w, const Cx* ph, int kind,
-                                                  Workspace* ws) const {
-  // The two command rows alone, state part - w^2 acceleration part formed
-  // column by column (what Outputs gives for them, without the other rows).
+TruckRows ModalResponse::RowsOf(double w, const Cx* ph, int kind, Workspace* ws) const {
+  // The trucks' rows alone, state part - w^2 acceleration part formed column
+  // by column (what Outputs gives for its rows, without the other rows).
+  constexpr int kRows = 2 * kNumTruckRows;
   const double w2 = w * w;
-  Eigen::Vector2d re = Eigen::Vector2d::Zero(), im = re;
+  Eigen::Matrix<double, kRows, 1> re = Eigen::Matrix<double, kRows, 1>::Zero(), im = re;
   for (int k = 0; k < n_; ++k) {
-    const auto col = command_rows_.col(k);
-    const Eigen::Vector2d row = col.head<2>() - w2 * col.tail<2>();
+    const auto col = truck_rows_.col(k);
+    const Eigen::Matrix<double, kRows, 1> row = col.head<kRows>() - w2 * col.tail<kRows>();
     re += ws->eta_re(k) * row;
     im += ws->eta_im(k) * row;
   }
-  ResponseSweep::Commands c;
-  for (int e = 0; e < 2; ++e) {
-    c[static_cast<size_t>(e)] = Cx(re(e), im(e));
-    if (ph) c[static_cast<size_t>(e)] += TrackFeed(valve_u_.row(kFrontValveCommand + e), ph, kind);
-  }
-  return c;
+  TruckRows rows;
+  for (int t = 0; t < 2; ++t)
+    for (int r = 0; r < kNumTruckRows; ++r) {
+      const int row = kNumTruckRows * t + r;
+      Cx value(re(row), im(row));
+      if (ph) value += TrackFeed(truck_feed_.row(row), ph, kind);
+      rows[static_cast<size_t>(t)][static_cast<size_t>(r)] = value;
+    }
+  return rows;
 }
+
+namespace {
+// The valve commands of the trucks' rows (the valve outputs' sign does not
+// matter: they enter the PSDs as |.|^2).
+std::array<Cx, 2> CommandsOfRows(const TruckRows& rows) {
+  return {rows[0][kCommandRow], rows[1][kCommandRow]};
+}
+}  // namespace
 
 void ModalResponse::StartPsds(const std::vector<double>& f_hz, OutputPsds* out) const {
   const size_t nf = f_hz.size();
@@ -449,8 +520,7 @@ void ModalResponse::Compute(const track::TrackInput& track, const std::vector<do
     for (int kind = 0; kind < 2; ++kind) {
       TrackColumn(w, ph, kind, &ws);
       ModesOf<false>(w, &ws);
-      const ResponseSweep::Commands c =
-          coupled_ ? CommandsOf(w, ph, kind, &ws) : ResponseSweep::Commands{};
+      const Commands c = coupled_ ? CommandsOfRows(RowsOf(w, ph, kind, &ws)) : Commands{};
       AddOutputs(i, w, ph, kind, s[kind], c, &ws, out);
     }
     if (!std::isfinite(out->psd[kFrontAccel][i]) || !std::isfinite(out->psd[kFrontStroke][i]))
@@ -464,7 +534,7 @@ void ModalResponse::Record(const track::TrackInput& track, const std::vector<dou
   sweep->frequency_hz = f_hz;
   sweep->input_psd.resize(f_hz.size());
   sweep->mean_square_weight = LogTrapezoidWeights(f_hz);
-  sweep->command.resize(f_hz.size());
+  sweep->rows.resize(f_hz.size());
   sweep->phase.resize(f_hz.size());
   sweep->transfer.clear();
   const auto columns = static_cast<Eigen::Index>(2 * f_hz.size());
@@ -486,7 +556,7 @@ void ModalResponse::Record(const track::TrackInput& track, const std::vector<dou
       const auto column = static_cast<Eigen::Index>(2 * i) + kind;
       sweep->track_modes[0].col(column) = ws.eta_re;
       sweep->track_modes[1].col(column) = ws.eta_im;
-      sweep->command[i][static_cast<size_t>(kind)] = CommandsOf(w, ph, kind, &ws);
+      sweep->rows[i][static_cast<size_t>(kind)] = RowsOf(w, ph, kind, &ws);
     }
   });
 }
@@ -502,81 +572,49 @@ void ModalResponse::RecordInjections(ResponseSweep* sweep) const {
     const double w = kTwoPi * sweep->frequency_hz[i];
     ws.res_re = sweep->resolvents[0].col(static_cast<Eigen::Index>(i));
     ws.res_im = sweep->resolvents[1].col(static_cast<Eigen::Index>(i));
-    for (int k = 0; k < 2; ++k) {  // unit command injected at truck k
-      ws.q_re = injection_.col(k);
+    for (int k = 0; k < 2; ++k) {
+      // A unit injection into truck k's pressure state in the pneumatic
+      // convention: the vehicle convention's state is its negative.
+      ws.q_re = -injection_.col(k);
       ModesOf<true>(w, &ws);
       const auto column = static_cast<Eigen::Index>(2 * i) + k;
       sweep->injected_modes[0].col(column) = ws.eta_re;
       sweep->injected_modes[1].col(column) = ws.eta_im;
-      sweep->transfer[i][static_cast<size_t>(k)] = CommandsOf(w, nullptr, 0, &ws);
+      sweep->transfer[i][static_cast<size_t>(k)] = RowsOf(w, nullptr, 0, &ws);
     }
   }
 }
 
-namespace {
-// The valve commands of both input kinds at gain N_ref + delta:
-// c = (I - delta T)^-1 c_ref, with T(r, k) the command r per unit command
-// injected at truck k (one inverse per frequency, both kinds).
-std::array<ResponseSweep::Commands, 2> CommandsAt(const ResponseSweep& sw, size_t i, double delta) {
-  const std::array<ResponseSweep::Commands, 2>& y = sw.command[i];
-  if (delta == 0.0) return y;  // the swept loop itself (no injections needed)
-  RAILOPT_CHECK(!sw.transfer.empty(), "another valve gain needs RecordInjections()");
-  const auto& t = sw.transfer[i];
-  const Cx a = 1.0 - delta * t[0][0], b = -delta * t[1][0], cc = -delta * t[0][1],
-           d = 1.0 - delta * t[1][1];
-  const Cx det = a * d - b * cc;
-  const Cx inverse = std::conj(det) / std::norm(det);  // one real division
-  const Cx ai = a * inverse, bi = b * inverse, ci = cc * inverse, di = d * inverse;
-  std::array<ResponseSweep::Commands, 2> c;
-  for (size_t kind = 0; kind < 2; ++kind)
-    c[kind] = {di * y[kind][0] - bi * y[kind][1], ai * y[kind][1] - ci * y[kind][0]};
-  return c;
-}
-}  // namespace
-
-std::array<double, 2> ValveCommandMeanSquares(const ResponseSweep& sw, double delta) {
-  // MeanSquareLogTrapezoid with its weights recorded (no logarithm here: the
-  // equivalent linearization calls this once per iteration).
-  std::array<double, 2> mean_square = {0.0, 0.0};
-  for (size_t i = 0; i < sw.frequency_hz.size(); ++i) {
-    const std::array<ResponseSweep::Commands, 2> c = CommandsAt(sw, i, delta);
-    for (size_t kind = 0; kind < 2; ++kind) {
-      const double weight = sw.mean_square_weight[i] * sw.input_psd[i][kind];
-      for (size_t k = 0; k < 2; ++k) mean_square[k] += std::norm(c[kind][k]) * weight;
-    }
-  }
-  return mean_square;
-}
-
-void ModalResponse::FormPsds(const ResponseSweep& sweep, double delta, OutputPsds* out) const {
+void ModalResponse::FormPsds(const ResponseSweep& sweep, const Injection& injection,
+                             OutputPsds* out) const {
   const size_t nf = sweep.frequency_hz.size();
-  RAILOPT_CHECK(coupled_ && sweep.command.size() == nf && sweep.phase.size() == nf &&
+  const bool injected = !injection.IsZero();
+  RAILOPT_CHECK(coupled_ && sweep.rows.size() == nf && sweep.phase.size() == nf &&
                     sweep.track_modes[0].cols() == static_cast<Eigen::Index>(2 * nf) &&
-                    (delta == 0.0 || sweep.transfer.size() == nf),
+                    (!injected || sweep.transfer.size() == nf),
                 "forming PSDs needs this response's recorded sweep (and injections)");
   StartPsds(sweep.frequency_hz, out);
   Workspace ws(*this);
   for (size_t i = 0; i < nf; ++i) {
     const double w = kTwoPi * sweep.frequency_hz[i];
     const Cx* ph = sweep.phase[i].data();
-    const std::array<ResponseSweep::Commands, 2> c = CommandsAt(sweep, i, delta);
+    const InjectedResponse response = InjectedAt(sweep, i, injection);
     for (int kind = 0; kind < 2; ++kind) {
       const auto column = static_cast<Eigen::Index>(2 * i) + kind;
+      const size_t kk = static_cast<size_t>(kind);
       ws.eta_re = sweep.track_modes[0].col(column);
       ws.eta_im = sweep.track_modes[1].col(column);
-      if (delta != 0.0) {
-        // The loop at N_ref + delta is the recorded one with the extra
-        // command delta c injected through gain_b.
-        for (int k = 0; k < 2; ++k) {
-          const Cx dc = delta * c[static_cast<size_t>(kind)][static_cast<size_t>(k)];
-          const auto inj_re = sweep.injected_modes[0].col(static_cast<Eigen::Index>(2 * i) + k);
-          const auto inj_im = sweep.injected_modes[1].col(static_cast<Eigen::Index>(2 * i) + k);
-          ws.eta_re += dc.real() * inj_re - dc.imag() * inj_im;
-          ws.eta_im += dc.real() * inj_im + dc.imag() * inj_re;
-        }
+      // The loop under the injection is the recorded one with the injections
+      // u added through the pressure states.
+      for (int k = 0; injected && k < 2; ++k) {
+        const Cx u = response.injected[kk][static_cast<size_t>(k)];
+        const auto inj_re = sweep.injected_modes[0].col(static_cast<Eigen::Index>(2 * i) + k);
+        const auto inj_im = sweep.injected_modes[1].col(static_cast<Eigen::Index>(2 * i) + k);
+        ws.eta_re += u.real() * inj_re - u.imag() * inj_im;
+        ws.eta_im += u.real() * inj_im + u.imag() * inj_re;
       }
-      const size_t kk = static_cast<size_t>(kind);
-      AddOutputs(i, w, ph, kind, sweep.input_psd[i][kk], c[kk], &ws, out);
+      AddOutputs(i, w, ph, kind, sweep.input_psd[i][kk], CommandsOfRows(response.rows[kk]), &ws,
+                 out);
     }
     if (!std::isfinite(out->psd[kFrontAccel][i]) || !std::isfinite(out->psd[kFrontStroke][i]))
       out->finite = false;

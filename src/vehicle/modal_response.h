@@ -19,37 +19,9 @@
 #include <railopt/vehicle/eigen_analysis.h>
 #include <railopt/vehicle/frequency_response.h>
 #include <railopt/vehicle/lateral_model.h>
+#include <railopt/vehicle/response_sweep.h>
 
 namespace railopt::vehicle {
-
-// What the equivalent linearization needs of a closed loop with a
-// stroke-coupled actuator at every frequency: the valve commands' responses
-// to each track input kind, and to a unit command injected at each truck
-// (ClosedLoop::gain_b). With them the commands at another valve gain follow
-// without a new decomposition: the gain enters the loop only as the command's
-// feedback through gain_b, so per frequency it is a 2x2 solve.
-struct ResponseSweep {
-  using Commands = std::array<std::complex<double>, 2>;  // front, rear valve command
-  std::vector<double> frequency_hz;
-  std::vector<std::array<double, 2>> input_psd;  // alignment, crosslevel temporal PSDs
-  // A PSD's mean square is sum_i mean_square_weight[i] psd[i] (Hz):
-  // LogTrapezoidWeights.
-  std::vector<double> mean_square_weight;
-  std::vector<std::array<Commands, 2>> command;  // per input kind, at the swept gain
-  // The wheelsets' delays as phases e^{-jw tau_j}.
-  std::vector<std::array<std::complex<double>, 4>> phase;
-  // transfer[i][k]: the commands per unit command injected at truck k; empty
-  // until recorded.
-  std::vector<std::array<Commands, 2>> transfer;
-  // The responses' modal coordinates (real, imaginary parts; column 2 i + kind
-  // or 2 i + truck), for FormPsds of the ModalResponse that recorded them.
-  std::array<Eigen::MatrixXd, 2> track_modes, injected_modes;
-  // The modal blocks' resolvents (real, imaginary parts; block x frequency).
-  std::array<Eigen::MatrixXd, 2> resolvents;
-};
-
-// Mean squares (in^4) of the front and rear valve commands at gain + delta.
-std::array<double, 2> ValveCommandMeanSquares(const ResponseSweep& sweep, double delta);
 
 class ModalResponse {
  public:
@@ -70,22 +42,27 @@ class ModalResponse {
   // Requires ok(). No allocation inside the frequency loop.
   void Compute(const track::TrackInput& track, const std::vector<double>& f_hz,
                OutputPsds* out) const;
-  // The valve commands' responses (stroke-coupled actuator only): two rows
-  // per frequency, not the outputs. The injected responses, needed for
-  // another gain, are added apart.
+  // Each truck's rows (TruckRow; stroke-coupled actuator only) for each track
+  // input kind, not the outputs. The responses to injections, needed for any
+  // other actuator gains, are added apart.
   void Record(const track::TrackInput& track, const std::vector<double>& f_hz,
               ResponseSweep* sweep) const;
   void RecordInjections(ResponseSweep* sweep) const;
-  // The PSDs of every output of the loop at the sweep's valve gain plus
-  // `delta` (delta = 0: the loop decomposed), from this response's recorded
-  // sweep: the recorded modal coordinates plus those of the extra command
-  // delta c (c from the 2x2 solve), then the output rows.
-  void FormPsds(const ResponseSweep& sweep, double delta, OutputPsds* out) const;
-  // An upper bound of sup_w ||T(jw)||_2, T the valve commands' response to the
-  // injected commands (2x2; stroke-coupled actuator only): by the small-gain
-  // theorem the loop at valve gain N + delta is stable when |delta| times it
-  // is below 1.
-  double InjectionGainBound() const { return injection_gain_bound_; }
+  // The PSDs of every output of the loop under `injection` (zero: the loop
+  // decomposed), from this response's recorded sweep: the recorded modal
+  // coordinates plus those of the injections (InjectedAt), then the output
+  // rows. The valve areas are the unit-gain areas (kAreaRow): the caller
+  // scales them by each truck's valve gain.
+  void FormPsds(const ResponseSweep& sweep, const Injection& injection, OutputPsds* out) const;
+  // An upper bound of sup_w ||T(jw)||_2, T the 2x2 response of the trucks'
+  // injection signals to the injections (stroke-coupled actuator only): by
+  // the small-gain theorem the loop under `injection` is stable when it is
+  // below 1 (the decomposed loop being stable).
+  double InjectionGainBound(const Injection& injection) const;
+  // The spectral abscissa (1/s) of the loop under `injection`: the
+  // eigenvalues of D + B G in the modal coordinates (B the unit injections,
+  // G the trucks' signal rows), similar to the loop's state matrix.
+  double SpectralAbscissaUnder(const Injection& injection) const;
 
  private:
   struct InputColumn {
@@ -107,12 +84,13 @@ class ModalResponse {
   // Output rows (num_rows_ x n): accel 0-4, stroke 5-6, force state part
   // 7-8, force acceleration part 9-10; behind a spool lag the valve areas'
   // state parts 11-12 and acceleration parts 13-14 (the valve commands are
-  // command_rows_). Only an independent subset of them is multiplied per
+  // truck_rows_). Only an independent subset of them is multiplied per
   // frequency: out_ holds its rows times S P (padded to an even count for
   // SSE2 vectorization), combine_dependent_ gives the other rows from it.
   static constexpr int kOutRows = 11, kAreaRows = 4;
   // Every output at one frequency: Output, then ValveOutput.
   using OutputRow = std::array<std::complex<double>, int{kNumOutputs} + int{kNumValveOutputs}>;
+  using Commands = std::array<std::complex<double>, 2>;  // front, rear valve command
   // Work space of one frequency loop, sized once.
   struct Workspace {
     explicit Workspace(const ModalResponse& r);
@@ -128,13 +106,12 @@ class ModalResponse {
   // Adds the outputs of the modal coordinates eta at w (frequency i, input
   // kind `kind`, its temporal PSD s) to out.
   void AddOutputs(size_t i, double w, const std::complex<double>* phase, int kind, double s,
-                  const ResponseSweep::Commands& commands, Workspace* ws, OutputPsds* out) const;
+                  const Commands& commands, Workspace* ws, OutputPsds* out) const;
   // The modal input q of track input kind `kind` at w.
   void TrackColumn(double w, const std::complex<double>* phase, int kind, Workspace* ws) const;
-  // The valve commands of the modal coordinates eta at w; `phase` adds the direct
-  // track feed of kind `kind`, none when null (an injected command).
-  ResponseSweep::Commands CommandsOf(double w, const std::complex<double>* phase, int kind,
-                                     Workspace* ws) const;
+  // The trucks' rows of the modal coordinates eta at w; `phase` adds the
+  // direct track feed of kind `kind`, none when null (an injection).
+  TruckRows RowsOf(double w, const std::complex<double>* phase, int kind, Workspace* ws) const;
   // The construction's steps: the modal blocks, the modal input columns, the
   // output rows in z = [x; x'; xi] space and their independent basis in modal
   // coordinates.
@@ -144,15 +121,13 @@ class ModalResponse {
   Eigen::MatrixXd OutputRows(const LateralMatrices& m, const ClosedLoop& cl);
   void BuildOutputs(const Eigen::MatrixXd& rows, const Eigen::VectorXd& scale,
                     const Eigen::MatrixXd& p);
-  void BuildCommandRows(const ClosedLoop& cl, const Eigen::VectorXd& scale,
-                        const Eigen::MatrixXd& p);
-  void BoundInjectionGain(const ClosedLoop& cl, const Eigen::VectorXd& scale,
-                          const Eigen::MatrixXd& p);
+  void BuildTruckRows(const LateralMatrices& m, const ClosedLoop& cl, const Eigen::VectorXd& scale,
+                      const Eigen::MatrixXd& p);
   void Resolvents(double w, Workspace* ws) const;
   template <bool kRealInput>
   void ModesOf(double w, Workspace* ws) const;
   void Outputs(double w, const std::complex<double>* phase, int kind, const Eigen::VectorXd& z_re,
-               const Eigen::VectorXd& z_im, const ResponseSweep::Commands& commands,
+               const Eigen::VectorXd& z_im, const Commands& commands,
                std::complex<double>* y) const;
   template <int kRows>
   void FixedAxpy(const Eigen::VectorXd& eta_re, const Eigen::VectorXd& eta_im,
@@ -172,10 +147,15 @@ class ModalResponse {
   std::array<Vec8, 2> stroke_u_;
   Eigen::MatrixXd force_u_, valve_u_;  // direct track parts (stroke-coupled actuator)
   Eigen::MatrixXd injection_;          // modal columns of ClosedLoop::gain_b
-  // The valve commands' rows times S P: state parts (rows 0-1) and
-  // acceleration parts (rows 2-3).
-  Eigen::Matrix<double, 4, Eigen::Dynamic> command_rows_;
-  double injection_gain_bound_ = 0.0;
+  // The trucks' rows (TruckRow order, front then rear; pneumatic convention)
+  // times S P: state parts (rows 0-7) and acceleration parts (rows 8-15), and
+  // their direct track feeds (8 x kTrackInputs).
+  Eigen::Matrix<double, 2 * 2 * kNumTruckRows, Eigen::Dynamic> truck_rows_;
+  Eigen::MatrixXd truck_feed_;
+  // For InjectionGainBound: per truck the rows of a (its x'' part through the
+  // x'' rows of A), p, y and y' on the modal states (rows 4 k + 0..3), and
+  // the modal columns of a unit injection (= injection_ up to sign).
+  Eigen::Matrix<double, 8, Eigen::Dynamic> bound_rows_;
   std::array<double, 4> delay_s_{};
   double speed_ = 0.0;
 };

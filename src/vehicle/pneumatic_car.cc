@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
-
 #include <functional>
+#include <limits>
+#include <sstream>
+#include <vector>
 
 #include <railopt/core/units.h>
+#include <railopt/pneumatic/flow_statistics.h>
 #include <railopt/pneumatic/sizing.h>
 #include <railopt/vehicle/eigen_analysis.h>
 #include <railopt/vehicle/modal_response.h>
@@ -22,8 +24,9 @@ bool PneumaticLinearization::IsValid(std::string* error) const {
   return true;
 }
 
-Actuator VehicleActuatorOf(const pneumatic::LinearActuator& actuator, double valve_gain) {
-  const pneumatic::ActuatorStateSpace ss = actuator.Realize(valve_gain);
+Actuator VehicleActuatorOf(const pneumatic::LinearActuator& actuator,
+                           const pneumatic::ActuatorGains& gains) {
+  const pneumatic::ActuatorStateSpace ss = actuator.Realize(gains);
   // Vehicle convention: f0 = -F, f_i = -F_des, xi_vehicle = -xi. The command
   // paths keep their sign, the stroke paths change it.
   Actuator act;
@@ -33,7 +36,7 @@ Actuator VehicleActuatorOf(const pneumatic::LinearActuator& actuator, double val
   r.b = ss.b_cmd;
   r.b_y = -ss.b_y;
   r.b_v = -ss.b_v;
-  r.b_area = ss.b_area;  // cmd changes sign with the states
+  r.b_flow = ss.b_flow;  // its input changes sign with the states
   r.c = ss.c;
   r.d = 0.0;
   r.d_y = -ss.d_y;
@@ -46,7 +49,160 @@ Actuator VehicleActuatorOf(const pneumatic::LinearActuator& actuator, double val
   return act;
 }
 
+Actuator VehicleActuatorOf(const pneumatic::LinearActuator& actuator, double valve_gain) {
+  return VehicleActuatorOf(actuator, actuator.WithValveGain(valve_gain));
+}
+
 namespace {
+
+// The linearization's unknowns, scaled to order 1: [N_f, N_r | P_m / P_0 |
+// K_q / K_q0 | K_p P_0 / K_q0] (front, rear each), P_0 and K_q0 the
+// small-signal pressure and flow gain.
+using State = Eigen::Matrix<double, 8, 1>;
+
+// The map x -> Phi(x) of the statistical linearization on a recorded sweep:
+// the car under x's gains gives each truck's rms valve command (its valve
+// gain, Bussgang) and the Gaussian statistics of its area and pressure
+// difference (its flows, mean pressure and leak: flow_statistics.h).
+class Linearization {
+ public:
+  Linearization(const pneumatic::LinearActuator& actuator, const PneumaticLinearization& options,
+                const ResponseSweep& sweep)
+      : actuator_(actuator),
+        options_(options),
+        sweep_(sweep),
+        valve_(actuator.options().valve, actuator.options().supply, actuator.options().gas,
+               pneumatic::Failure::kNone),
+        small_(actuator.SmallSignalGains()) {}
+
+  State SmallSignal() const {
+    State x;
+    x << 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0;
+    return x;
+  }
+  pneumatic::ActuatorGains GainsOf(const State& x, int k) const {
+    return {x(k), x(4 + k) * small_.flow_gain, x(6 + k) * small_.flow_gain / small_.pressure,
+            x(2 + k) * small_.pressure};
+  }
+  Injection InjectionOf(const State& x) const {
+    Injection inj;
+    for (int k = 0; k < 2; ++k)
+      inj.truck[static_cast<size_t>(k)] = actuator_.InjectionAt(GainsOf(x, k));
+    return inj;
+  }
+  // Keeps x where the gains are physical: N in (0, 1], P_m inside the supply's
+  // range, K_q > 0, K_p <= 0.
+  State Project(State x) const {
+    const pneumatic::SupplyConditions& s = actuator_.options().supply;
+    for (int k = 0; k < 2; ++k) {
+      x(k) = std::clamp(x(k), 1e-9, 1.0);
+      x(2 + k) = std::clamp(x(2 + k), 1.001 * s.exhaust_pressure / small_.pressure,
+                            0.999 * s.supply_pressure / small_.pressure);
+      x(4 + k) = std::max(x(4 + k), 1e-6);
+      x(6 + k) = std::min(x(6 + k), 0.0);
+    }
+    return x;
+  }
+  // Phi(x); `at` receives each truck's statistics under x.
+  State Map(const State& x, std::array<TruckLinearization, 2>* at) const;
+
+ private:
+  const pneumatic::LinearActuator& actuator_;
+  const PneumaticLinearization& options_;
+  const ResponseSweep& sweep_;
+  pneumatic::ServoValve valve_;
+  pneumatic::ActuatorGains small_;
+};
+
+State Linearization::Map(const State& x, std::array<TruckLinearization, 2>* at) const {
+  const Injection inj = InjectionOf(x);
+  const std::array<TruckMoments, 2> m = RowMoments(sweep_, inj);
+  const double max_area = actuator_.options().valve.max_area;
+  State next = SmallSignal();
+  for (int k = 0; k < 2; ++k) {
+    const size_t kk = static_cast<size_t>(k);
+    TruckLinearization& t = (*at)[kk];
+    t.gains = GainsOf(x, k);
+    t.rms_command_in2 = std::sqrt(std::max(0.0, m[kk].command));
+    if (options_.equivalent)
+      next(k) = pneumatic::SaturationEquivalentGain(max_area, t.rms_command_in2);
+    // The area in the loop under x is N a; p_d = p - c y (PressureInjection).
+    const double n = x(k), c = inj.truck[kk].stiffness_shift;
+    const double rms_area = n * std::sqrt(std::max(0.0, m[kk].area));
+    const double ms_pd = m[kk].pressure - 2.0 * c * m[kk].pressure_stroke + c * c * m[kk].stroke;
+    t.rms_pressure_difference_psi = std::sqrt(std::max(0.0, ms_pd));
+    const double cov = n * (m[kk].area_pressure - c * m[kk].area_stroke);
+    const double scale = rms_area * t.rms_pressure_difference_psi;
+    t.area_pressure_correlation = scale > 0.0 ? std::clamp(cov / scale, -1.0, 1.0) : 0.0;
+    double supply_gain = 0.0;
+    if (options_.statistical_pressures) {
+      const pneumatic::ChamberFlowStatistics st = pneumatic::GaussianChamberFlows(
+          valve_, actuator_.options().supply,
+          {t.rms_pressure_difference_psi, t.area_pressure_correlation}, t.gains.pressure);
+      next(2 + k) = st.mean_pressure / small_.pressure;
+      next(4 + k) = st.flow_gain / small_.flow_gain;
+      next(6 + k) = st.leak_per_rms_area * rms_area * small_.pressure / small_.flow_gain;
+      supply_gain = st.supply_gain;
+    }
+    t.valve = actuator_.Statistics(t.rms_command_in2, rms_area, n, supply_gain);
+  }
+  return next;
+}
+
+// The fixed point x = Phi(x) by Anderson's acceleration (type II, the last
+// three differences; without history a plain step), each iterate kept
+// physical (Project); restarted as a half step when the residual grows. A
+// secant-like method: the valve gain alone (the flows at the operating
+// point) converges as the former secant iteration did. False after
+// options.max_iterations maps.
+bool SolveFixedPoint(const Linearization& lin, const PneumaticLinearization& options, State* x,
+                     std::array<TruckLinearization, 2>* at, int* evaluations, std::string* why) {
+  constexpr int kHistory = 3;
+  std::vector<State> dx, dr;
+  State last_x = State::Zero(), last_r = State::Zero();
+  double last_norm = std::numeric_limits<double>::infinity();
+  for (int it = 0; it < options.max_iterations; ++it) {
+    const State r = lin.Map(*x, at) - *x;
+    ++*evaluations;
+    const double norm = r.lpNorm<Eigen::Infinity>();
+    if (!std::isfinite(norm)) break;
+    if (norm <= options.tolerance) return true;
+    if (it > 0) {
+      dx.push_back(*x - last_x);
+      dr.push_back(r - last_r);
+      if (static_cast<int>(dx.size()) > kHistory) {
+        dx.erase(dx.begin());
+        dr.erase(dr.begin());
+      }
+    }
+    if (norm > 10.0 * last_norm) {  // diverging: forget the history, take half a step
+      dx.clear();
+      dr.clear();
+    }
+    last_x = *x;
+    last_r = r;
+    last_norm = norm;
+    State step = r;
+    if (!dx.empty()) {
+      Eigen::MatrixXd f(8, static_cast<Eigen::Index>(dr.size())), g = f;
+      for (size_t j = 0; j < dr.size(); ++j) {
+        f.col(static_cast<Eigen::Index>(j)) = dr[j];
+        g.col(static_cast<Eigen::Index>(j)) = dx[j] + dr[j];
+      }
+      const Eigen::VectorXd gamma = f.colPivHouseholderQr().solve(r);
+      if (gamma.allFinite()) step = r - g * gamma;
+    } else if (it > 0) {
+      step = 0.5 * r;
+    }
+    *x = lin.Project(*x + step);
+  }
+  std::ostringstream text;
+  text << "statistical linearization of the actuators did not converge in "
+       << options.max_iterations << " evaluations (valve gains " << (*x)(0) << ", " << (*x)(1)
+       << ")";
+  *why = text.str();
+  return false;
+}
 
 // The fixed point N = Phi(N), Phi(N) = erf(A_max / (sqrt 2 sigma(N))). Phi
 // rises with N (more loop gain, smaller force error), so g(N) = N - Phi(N) is
@@ -91,6 +247,42 @@ std::array<double, 2> Rms(const std::array<double, 2>& mean_square) {
   return {std::sqrt(std::max(0.0, mean_square[0])), std::sqrt(std::max(0.0, mean_square[1]))};
 }
 
+// An ill-conditioned modal basis: the state-space solve at every valve gain,
+// both trucks at one (the more saturated truck's) and the flows at the
+// small-signal operating point, by the secant iteration on N = Phi(N).
+PneumaticCarSolution SolveByDirectSolves(const VehicleDesign& d, const LateralMatrices& m,
+                                         const pneumatic::LinearActuator& actuator,
+                                         const PneumaticLinearization& options,
+                                         const std::vector<double>& f_hz, OutputPsds* psd) {
+  PneumaticCarSolution sol;
+  const ControlGains gains = d.Gains(m);
+  const track::TrackInput track = d.MakeTrack();
+  std::array<double, 2> rms{};
+  auto phi = [&](double n) {
+    ComputeOutputPsds(m, gains, VehicleActuatorOf(actuator, n), track, f_hz, psd,
+                      ResponseMethod::kDirect);
+    rms = Rms({MeanSquareLogTrapezoid(f_hz, psd->valve_psd[kFrontValveCommand]),
+               MeanSquareLogTrapezoid(f_hz, psd->valve_psd[kRearValveCommand])});
+    return pneumatic::SaturationEquivalentGain(actuator.options().valve.max_area,
+                                               std::max(rms[0], rms[1]));
+  };
+  double n = 1.0;
+  if (!SolveGain(phi, options, &n, &sol.iterations, &sol.reason)) {
+    sol.status = EvaluationStatus::kNotConverged;
+    return sol;
+  }
+  phi(n);  // psd and rms at the converged gain
+  for (int k = 0; k < 2; ++k) {
+    TruckLinearization& t = sol.truck[static_cast<size_t>(k)];
+    t.gains = actuator.WithValveGain(n);
+    t.rms_command_in2 = rms[static_cast<size_t>(k)];
+    const double rms_area =
+        std::sqrt(std::max(0.0, MeanSquareLogTrapezoid(f_hz, psd->valve_psd[kFrontValveArea + k])));
+    t.valve = actuator.Statistics(t.rms_command_in2, rms_area, n);
+  }
+  return sol;
+}
+
 }  // namespace
 
 PneumaticCarSolution SolvePneumaticCar(const VehicleDesign& design,
@@ -98,94 +290,81 @@ PneumaticCarSolution SolvePneumaticCar(const VehicleDesign& design,
                                        const PneumaticLinearization& options,
                                        const std::vector<double>& f_hz, VehicleSpectra* spectra,
                                        double* abscissa) {
+  // One decomposition at the small-signal point; the loop at any other
+  // linearization follows from the recorded responses (ResponseSweep) by a
+  // 2x2 solve per frequency, and the outputs from one pass at the solution.
+  VehicleDesign d = design;
+  d.actuator = VehicleActuatorOf(actuator, 1.0);
+  const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
+  const ControlGains gains = d.Gains(m);
+  const ModalResponse modal(m, BuildClosedLoop(m, gains, d.actuator));
+  *abscissa = modal.spectral_abscissa();
+  if (!std::isfinite(*abscissa)) *abscissa = DesignSpectralAbscissa(d);
   PneumaticCarSolution sol;
   auto fail = [&](const VehicleSpectra& s) {
     sol.status = s.status;
     sol.reason = s.reason;
     return sol;
   };
-  // One decomposition at the small-signal gain N = 1; the valve commands at
-  // any other gain follow from the recorded responses (ResponseSweep) by a
-  // 2x2 solve per frequency, and the outputs from one pass at the converged
-  // gain.
-  VehicleDesign d = design;
-  d.actuator = VehicleActuatorOf(actuator, 1.0);
-  const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
-  const ControlGains gains = d.Gains(m);
-  const track::TrackInput track = d.MakeTrack();
-  const ModalResponse modal(m, BuildClosedLoop(m, gains, d.actuator));
-  *abscissa = modal.spectral_abscissa();
-  if (!std::isfinite(*abscissa)) *abscissa = DesignSpectralAbscissa(d);
   if (!(*abscissa < 0.0)) return fail(UnstableSpectra(d, *abscissa));
-  const bool recorded = modal.ok();
-  // Per thread and kept: its vectors are reused by the next evaluation.
-  thread_local ResponseSweep sweep;
-  if (recorded) modal.Record(track, f_hz, &sweep);
-  // Ill-conditioned modal basis: the state-space solve at every gain instead.
   OutputPsds psd;
-  auto solve_at = [&](double n) {
-    ComputeOutputPsds(m, gains, VehicleActuatorOf(actuator, n), track, f_hz, &psd,
-                      ResponseMethod::kDirect);
-    return Rms({MeanSquareLogTrapezoid(f_hz, psd.valve_psd[kFrontValveCommand]),
-                MeanSquareLogTrapezoid(f_hz, psd.valve_psd[kRearValveCommand])});
-  };
-  auto phi = [&](double n) {
-    if (recorded && n != 1.0 && sweep.transfer.empty()) modal.RecordInjections(&sweep);
-    const std::array<double, 2> rms =
-        recorded ? Rms(ValveCommandMeanSquares(sweep, n - 1.0)) : solve_at(n);
-    sol.rms_command_in2 = rms;
-    return pneumatic::SaturationEquivalentGain(actuator.options().valve.max_area,
-                                               std::max(rms[0], rms[1]));
-  };
-  if (!SolveGain(phi, options, &sol.valve_gain, &sol.iterations, &sol.reason)) {
-    sol.status = EvaluationStatus::kNotConverged;
-    return sol;
+  if (!modal.ok()) {
+    sol = SolveByDirectSolves(d, m, actuator, options, f_hz, &psd);
+    if (sol.status != EvaluationStatus::kOk) return sol;
+  } else {
+    // Per thread and kept: its vectors are reused by the next evaluation.
+    thread_local ResponseSweep sweep;
+    modal.Record(d.MakeTrack(), f_hz, &sweep);
+    modal.RecordInjections(&sweep);
+    const Linearization lin(actuator, options, sweep);
+    State x = lin.SmallSignal();
+    if (!SolveFixedPoint(lin, options, &x, &sol.truck, &sol.iterations, &sol.reason)) {
+      sol.status = EvaluationStatus::kNotConverged;
+      return sol;
+    }
+    const Injection inj = lin.InjectionOf(x);
+    // Stability of the loop under the injection: the small-gain theorem on
+    // the decomposed loop when it decides, else its own eigenvalues. The
+    // reported abscissa stays the small-signal loop's (docs/full-car-pneumatic.md).
+    if (!inj.IsZero() && !(modal.InjectionGainBound(inj) < 1.0)) {
+      const double under = modal.SpectralAbscissaUnder(inj);
+      if (!(under < 0.0)) return fail(UnstableSpectra(d, under));
+    }
+    modal.FormPsds(sweep, inj, &psd);
+    // The recorded areas are the unit-gain ones: each truck's is N a.
+    for (int k = 0; k < 2; ++k) {
+      const double n = x(k);
+      for (double& v : psd.valve_psd[kFrontValveArea + k]) v *= n * n;
+    }
   }
-  const double n = sol.valve_gain;
-  sol.actuator = VehicleActuatorOf(actuator, n);
-  // Stability at the converged gain: the small-gain theorem on the N = 1
-  // loop when it decides, else the loop's own eigenvalues. The reported
-  // abscissa stays the small-signal loop's (docs/full-car-pneumatic.md).
-  const bool certified = recorded && std::abs(n - 1.0) * modal.InjectionGainBound() < 1.0;
-  if (n != 1.0 && !certified) {
-    const double at_n = SpectralAbscissa(StateMatrix(m, gains, sol.actuator));
-    if (!(at_n < 0.0)) return fail(UnstableSpectra(d, at_n));
-  }
-  if (recorded) {
-    modal.FormPsds(sweep, n - 1.0, &psd);
-    // An instantaneous valve's area is N cmd: the recorded rows hold 1 x cmd.
-    if (actuator.instantaneous_valve())
-      for (int k = 0; k < 2; ++k)
-        for (size_t i = 0; i < f_hz.size(); ++i)
-          psd.valve_psd[kFrontValveArea + k][i] = n * n * psd.valve_psd[kFrontValveCommand + k][i];
-  }  // else psd holds the last solve, at n
+  sol.mean_gains = sol.truck[0].gains;
+  const pneumatic::ActuatorGains& rear = sol.truck[1].gains;
+  sol.mean_gains.valve_gain = 0.5 * (sol.mean_gains.valve_gain + rear.valve_gain);
+  sol.mean_gains.flow_gain = 0.5 * (sol.mean_gains.flow_gain + rear.flow_gain);
+  sol.mean_gains.leak = 0.5 * (sol.mean_gains.leak + rear.leak);
+  sol.mean_gains.pressure = 0.5 * (sol.mean_gains.pressure + rear.pressure);
+  sol.actuator = VehicleActuatorOf(actuator, sol.mean_gains);
   *spectra = SpectraFromOutputPsds(std::move(psd), f_hz);
   if (spectra->status != EvaluationStatus::kOk) return fail(*spectra);
-  for (int k = 0; k < 2; ++k) {
-    const size_t kk = static_cast<size_t>(k);
-    const double rms_area = std::sqrt(
-        std::max(0.0, MeanSquareLogTrapezoid(f_hz, spectra->valve_in2[kFrontValveArea + k])));
-    sol.valve[kk] = actuator.Statistics(sol.rms_command_in2[kk], rms_area, n);
-  }
   return sol;
 }
 
 void AddPneumaticMetrics(const pneumatic::LinearActuator& actuator, const PneumaticCarSolution& sol,
                          Metrics* mt) {
   constexpr double kTrucksPerCar = 2.0;  // one actuator per truck (section 4.3)
-  const double n = sol.valve_gain;
-  mt->Add("actuator_bandwidth_hz", actuator.BandwidthHz(n));
-  mt->Add("actuator_stroke_damping_lb_s_ft", actuator.StrokeDamping(1.0, n) * 12.0);
-  mt->Add("actuator_loop_damping_ratio", actuator.LoopDampingRatio(n));
-  const pneumatic::ValveStatistics& front = sol.valve[0];
-  const pneumatic::ValveStatistics& rear = sol.valve[1];
+  const pneumatic::ActuatorGains& mean = sol.mean_gains;
+  mt->Add("actuator_bandwidth_hz", actuator.BandwidthHz(mean));
+  mt->Add("actuator_stroke_damping_lb_s_ft", actuator.StrokeDamping(1.0, mean) * 12.0);
+  mt->Add("actuator_loop_damping_ratio", actuator.LoopDampingRatio(mean));
+  const pneumatic::ValveStatistics& front = sol.truck[0].valve;
+  const pneumatic::ValveStatistics& rear = sol.truck[1].valve;
   mt->Add("rms_valve_area_in2",
           std::sqrt(0.5 * (front.rms_area * front.rms_area + rear.rms_area * rear.rms_area)));
   mt->Add("rms_front_valve_area_in2", front.rms_area);
   mt->Add("rms_rear_valve_area_in2", rear.rms_area);
   mt->Add("valve_saturation_fraction",
           0.5 * (front.saturation_fraction + rear.saturation_fraction));
-  mt->Add("valve_equivalent_gain", n);
+  mt->Add("valve_equivalent_gain", sol.valve_gain());
   mt->Add("equivalent_linearization_iterations", static_cast<double>(sol.iterations));
   // Weight flow (lbf/s) to mass flow (lbm/s), per truck.
   const pneumatic::LinearActuatorOptions& o = actuator.options();
@@ -201,6 +380,12 @@ void AddPneumaticMetrics(const pneumatic::LinearActuator& actuator, const Pneuma
   mt->Add("compressor_power_hp", hp_adi);
   mt->Add("power_isothermal_hp_per_car", hp_iso);
   mt->Add("power_adiabatic_hp_per_car", hp_adi);
+  // What the linearization is about: the chambers' mean pressure and the rms
+  // of the pressure difference (mean of the trucks).
+  mt->Add("chamber_mean_pressure_psia", mean.pressure);
+  mt->Add("rms_chamber_pressure_difference_psi",
+          std::sqrt(0.5 * (std::pow(sol.truck[0].rms_pressure_difference_psi, 2) +
+                           std::pow(sol.truck[1].rms_pressure_difference_psi, 2))));
 }
 
 }  // namespace railopt::vehicle

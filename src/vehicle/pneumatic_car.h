@@ -1,11 +1,14 @@
 // The 15-DOF car with one linearized pneumatic actuator per truck (sections
 // 4.3-4.5 joined to chapter 3): the actuator's command-to-force response and
-// its passive stroke impedance both enter the car (Actuator::Kind::kPneumatic),
-// and the valve's area saturation is replaced by its equivalent (statistical)
-// gain, iterated until it agrees with the rms valve command it produces.
+// its passive stroke impedance both enter the car (Actuator::Kind::kPneumatic).
+// The linearization is statistical: each truck's valve saturation is replaced
+// by its equivalent gain and its orifice flows by their averages over the
+// chambers' Gaussian pressures (mean pressure, flow gain, leak), iterated
+// until they agree with the statistics of the car they produce.
 // docs/full-car-pneumatic.md gives the method and where it stops being valid.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <string>
 #include <vector>
@@ -19,35 +22,54 @@ namespace railopt::vehicle {
 struct VehicleDesign;
 struct VehicleSpectra;
 
-// How the valve saturation is linearized.
+// How the actuators are linearized.
 struct PneumaticLinearization {
-  // true: equivalent (statistical) linearization; false: small signal (gain 1).
+  // true: the valve saturation by its equivalent (statistical) gain; false:
+  // small signal (gain 1).
   bool equivalent = true;
-  double tolerance = 1e-4;  // on the equivalent gain, (0, 0.1]
+  // true: the orifice flows, the mean pressure and the stiffness averaged over
+  // the chambers' Gaussian pressures (flow_statistics.h); false: at the
+  // small-signal operating point.
+  bool statistical_pressures = true;
+  double tolerance = 1e-4;  // on the gains, relative, (0, 0.1]
   int max_iterations = 40;  // >= 1
   bool IsValid(std::string* error) const;
 };
 
 // The vehicle-convention actuator (active_control.h) of a linearized
-// pneumatic actuator with valve equivalent gain `valve_gain` in (0, 1]: the
-// carbody feels -F and the command is -F_des in the pneumatic convention.
+// pneumatic actuator at `gains`: the carbody feels -F and the command is
+// -F_des in the pneumatic convention.
+Actuator VehicleActuatorOf(const pneumatic::LinearActuator& actuator,
+                           const pneumatic::ActuatorGains& gains);
 Actuator VehicleActuatorOf(const pneumatic::LinearActuator& actuator, double valve_gain);
+
+// What one truck's actuator was linearized about, and its statistics there.
+struct TruckLinearization {
+  pneumatic::ActuatorGains gains;            // N, K_q, K_p, P_m
+  double rms_command_in2 = 0.0;              // the valve's area command
+  double rms_pressure_difference_psi = 0.0;  // p_d = P_a - P_b
+  double area_pressure_correlation = 0.0;    // of the valve area and p_d
+  pneumatic::ValveStatistics valve;
+};
 
 struct PneumaticCarSolution {
   EvaluationStatus status = EvaluationStatus::kOk;
   std::string reason;
-  double valve_gain = 1.0;  // equivalent gain N of the converged loop
-  int iterations = 0;       // frequency responses computed
-  Actuator actuator;        // the vehicle actuator at valve_gain
-  // Per truck (front, rear): statistics of its valve.
-  std::array<pneumatic::ValveStatistics, 2> valve;
-  std::array<double, 2> rms_command_in2{};
+  std::array<TruckLinearization, 2> truck;  // front, rear
+  int iterations = 0;                       // linearizations evaluated
+  // The vehicle actuator at the trucks' mean gains: what the critical speed,
+  // the modes and the actuator's own figures (bandwidth, damping) use.
+  Actuator actuator;
+  pneumatic::ActuatorGains mean_gains;
+  // The smaller valve gain (the more saturated truck's).
+  double valve_gain() const {
+    return std::min(truck[0].gains.valve_gain, truck[1].gains.valve_gain);
+  }
 };
 
 // Solves the car with the pneumatic actuator of `design` (its actuator field
-// is replaced): fills `spectra` (and `abscissa`) at the converged gain. The
-// gain is the one of the more saturated truck (the larger rms command), so
-// both trucks share one realization; each truck's statistics use its own rms.
+// is replaced): fills `spectra` (and `abscissa`, the small-signal loop's) at
+// the converged linearization, each truck at its own gains.
 PneumaticCarSolution SolvePneumaticCar(const VehicleDesign& design,
                                        const pneumatic::LinearActuator& actuator,
                                        const PneumaticLinearization& options,

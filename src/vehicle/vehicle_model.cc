@@ -161,6 +161,8 @@ const char* const kVehicleMetrics[] = {
     "compressor_power_hp",
     "power_isothermal_hp_per_car",
     "power_adiabatic_hp_per_car",
+    "chamber_mean_pressure_psia",
+    "rms_chamber_pressure_difference_psi",
 };
 
 // The declared metric list, shared by every evaluation's Metrics (they report
@@ -210,11 +212,16 @@ void AddSolverSchema(ParameterSchema* s) {
   s->Add(ParameterSpec::Flag("solver.equivalent_linearization", true,
                              "pneumatic: the valve saturation as its equivalent (statistical) "
                              "gain at the predicted rms command; false: small signal"));
+  s->Add(ParameterSpec::Flag("solver.statistical_pressures", true,
+                             "pneumatic: the orifice flows, mean pressure and stiffness averaged "
+                             "over the chambers' Gaussian pressures (docs/full-car-pneumatic.md); "
+                             "false: at the small-signal operating point"));
   s->Add(ParameterSpec::Real("solver.equivalent_linearization_tolerance", "", 1e-4, "",
-                             "pneumatic: convergence tolerance on the valve's equivalent gain")
+                             "pneumatic: convergence tolerance on the linearization's gains "
+                             "(relative)")
              .Range(1e-12, 0.1));
   s->Add(ParameterSpec::Integer("solver.equivalent_linearization_max_iterations", 40, "",
-                                "pneumatic: frequency responses allowed to converge the gain")
+                                "pneumatic: evaluations of the linearization allowed to converge")
              .Range(1, 1000));
 }
 
@@ -380,6 +387,7 @@ VehicleDesign DesignFromParameters(const ParameterSet& ps, PneumaticForm form) {
     d.pneumatic.emplace(options);
     d.actuator = VehicleActuatorOf(*d.pneumatic, 1.0);
     d.pneumatic_linearization.equivalent = ps.Flag("solver.equivalent_linearization");
+    d.pneumatic_linearization.statistical_pressures = ps.Flag("solver.statistical_pressures");
     d.pneumatic_linearization.tolerance = ps.Real("solver.equivalent_linearization_tolerance");
     d.pneumatic_linearization.max_iterations =
         static_cast<int>(ps.Integer("solver.equivalent_linearization_max_iterations"));

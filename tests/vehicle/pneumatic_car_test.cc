@@ -5,6 +5,8 @@
 #include <string>
 
 #include <railopt/core/error.h>
+#include <railopt/core/units.h>
+#include <railopt/pneumatic/flow_statistics.h>
 #include <railopt/pneumatic/linear_actuator_keys.h>
 #include <railopt/vehicle/eigen_analysis.h>
 #include <railopt/vehicle/frequency_response.h>
@@ -87,10 +89,27 @@ TEST(PneumaticCarTest, ModalResponseEqualsTheStateSpaceSolve) {
   }
 }
 
-TEST(PneumaticCarTest, AnotherValveGainFromTheRecordedSweepEqualsAFreshDecomposition) {
-  // The N = 1 decomposition with the injected responses gives the loop at any
-  // N by a 2x2 solve per frequency (ResponseSweep); a new decomposition at N
-  // must agree (the instantaneous valve's area rows excepted: N cmd).
+// Gains away from the small-signal point: the valve gain, a lower mean
+// pressure, a lower flow gain and a leak (the thesis design's averages).
+pneumatic::ActuatorGains Moved(const pneumatic::LinearActuator& actuator, double n) {
+  pneumatic::ActuatorGains g = actuator.SmallSignalGains();
+  g.valve_gain = n;
+  g.pressure = 107.0;
+  g.flow_gain *= 0.86;
+  g.leak = -0.001;
+  return g;
+}
+
+Injection Both(const pneumatic::LinearActuator& actuator, const pneumatic::ActuatorGains& g) {
+  Injection inj;
+  inj.truck = {actuator.InjectionAt(g), actuator.InjectionAt(g)};
+  return inj;
+}
+
+TEST(PneumaticCarTest, AnInjectionIntoTheRecordedSweepEqualsAFreshDecomposition) {
+  // The small-signal decomposition with the injected responses gives the loop
+  // at any gains by a 2x2 solve per frequency (ResponseSweep); a decomposition
+  // at those gains must agree (the recorded areas are the unit-gain ones: N a).
   VehicleModel model;
   for (double bandwidth : {0.0, 20.0}) {
     const VehicleDesign d = ThesisDesign(model, bandwidth);
@@ -101,47 +120,67 @@ TEST(PneumaticCarTest, AnotherValveGainFromTheRecordedSweepEqualsAFreshDecomposi
     ResponseSweep sweep;
     at_one.Record(d.MakeTrack(), f, &sweep);
     at_one.RecordInjections(&sweep);
-    for (double n : {0.6, 0.1}) {
-      const ModalResponse at_n(m, BuildClosedLoop(m, d.Gains(m), VehicleActuatorOf(actuator, n)));
-      ASSERT_TRUE(at_n.ok());
+    for (const pneumatic::ActuatorGains& g :
+         {actuator.WithValveGain(0.6), Moved(actuator, 0.6), Moved(actuator, 0.1)}) {
+      const ModalResponse fresh_loop(
+          m, BuildClosedLoop(m, d.Gains(m), VehicleActuatorOf(actuator, g)));
+      ASSERT_TRUE(fresh_loop.ok());
       OutputPsds fresh, formed;
-      at_n.Compute(d.MakeTrack(), f, &fresh);
-      at_one.FormPsds(sweep, n - 1.0, &formed);
+      fresh_loop.Compute(d.MakeTrack(), f, &fresh);
+      const Injection inj = Both(actuator, g);
+      at_one.FormPsds(sweep, inj, &formed);
+      const std::string at = "N " + std::to_string(g.valve_gain) + " P_m " +
+                             std::to_string(g.pressure) + " bandwidth " + std::to_string(bandwidth);
       for (int o = 0; o < kNumOutputs; ++o)
         EXPECT_NEAR(
             MeanSquareLogTrapezoid(f, formed.psd[o]) / MeanSquareLogTrapezoid(f, fresh.psd[o]), 1.0,
             1e-7)
-            << OutputName(static_cast<Output>(o)) << " N " << n;
-      // Behind a spool lag the area is a state of its own: its rows too.
-      std::vector<int> valve = {kFrontValveCommand, kRearValveCommand};
-      if (bandwidth > 0.0) valve.insert(valve.end(), {kFrontValveArea, kRearValveArea});
-      for (int e : valve)
-        EXPECT_NEAR(MeanSquareLogTrapezoid(f, formed.valve_psd[e]) /
+            << OutputName(static_cast<Output>(o)) << " " << at;
+      for (int e = 0; e < kNumValveOutputs; ++e) {
+        const double scale = e >= kFrontValveArea ? g.valve_gain * g.valve_gain : 1.0;
+        EXPECT_NEAR(scale * MeanSquareLogTrapezoid(f, formed.valve_psd[e]) /
                         MeanSquareLogTrapezoid(f, fresh.valve_psd[e]),
                     1.0, 1e-7)
-            << "valve output " << e << " N " << n;
-      const std::array<double, 2> ms = ValveCommandMeanSquares(sweep, n - 1.0);
-      // The small-gain bound holds: ||T(jw)||_2 <= InjectionGainBound() on the grid.
-      if (n == 0.6) {
-        double peak = 0.0;
-        for (const auto& inj : sweep.transfer) {
-          Eigen::Matrix2cd t;
-          t << inj[0][0], inj[1][0], inj[0][1], inj[1][1];
-          peak = std::max(peak, Eigen::JacobiSVD<Eigen::Matrix2cd>(t).singularValues()(0));
-        }
-        EXPECT_GT(peak, 0.0);
-        EXPECT_LE(peak, at_one.InjectionGainBound());
+            << "valve output " << e << " " << at;
       }
-      EXPECT_NEAR(ms[0] / MeanSquareLogTrapezoid(f, fresh.valve_psd[kFrontValveCommand]), 1.0,
-                  1e-7);
+      // The rows' moments: the command's mean square as the fresh loop's PSD.
+      const std::array<TruckMoments, 2> ms = RowMoments(sweep, inj);
+      EXPECT_NEAR(ms[0].command / MeanSquareLogTrapezoid(f, fresh.valve_psd[kFrontValveCommand]),
+                  1.0, 1e-7)
+          << at;
+      EXPECT_NEAR(ms[1].area * g.valve_gain * g.valve_gain /
+                      MeanSquareLogTrapezoid(f, fresh.valve_psd[kRearValveArea]),
+                  1.0, 1e-7)
+          << at;
+      // The small-gain bound holds: ||T(jw)||_2 <= InjectionGainBound() on the grid,
+      // and the loop under the injection has the fresh loop's abscissa.
+      double peak = 0.0;
+      for (size_t i = 0; i < f.size(); ++i) {
+        const double w = 2.0 * units::kPi * f[i];
+        Eigen::Matrix2cd t;
+        for (int k = 0; k < 2; ++k)
+          for (int j = 0; j < 2; ++j) {
+            const auto& row = sweep.transfer[i][static_cast<size_t>(j)][static_cast<size_t>(k)];
+            const pneumatic::PressureInjection& c = inj.truck[static_cast<size_t>(k)];
+            t(k, j) = c.alpha * row[kAreaRow] + c.lambda * row[kPressureRow] +
+                      std::complex<double>(c.nu, w * c.mu) * row[kStrokeRow];
+          }
+        peak = std::max(peak, Eigen::JacobiSVD<Eigen::Matrix2cd>(t).singularValues()(0));
+      }
+      EXPECT_GT(peak, 0.0);
+      EXPECT_LE(peak, at_one.InjectionGainBound(inj)) << at;
+      EXPECT_NEAR(at_one.SpectralAbscissaUnder(inj), fresh_loop.spectral_abscissa(),
+                  1e-6 * std::abs(fresh_loop.spectral_abscissa()))
+          << at;
     }
   }
 }
 
 TEST(PneumaticCarTest, TheSmallGainCertificateNeverPassesAnUnstableLoop) {
-  // Wherever |N - 1| InjectionGainBound() < 1 the loop at N must be stable by
-  // its own eigenvalues; designs from the joint study's box, the lightly damped
-  // slow-spool loops included, at the largest gain change the bound allows.
+  // Wherever InjectionGainBound() < 1 the loop under the injection must be
+  // stable by its own eigenvalues; designs from the joint study's box, the
+  // lightly damped slow-spool loops included, at the largest change of the
+  // valve gain the bound allows, and at the moved flows and pressure.
   VehicleModel model;
   const double designs[][5] = {// cv, ca, kf, bandwidth, dead volume
                                {9000, 400, 3e-3, 0, 0},     {9000, 400, 3e-4, 20, 0},
@@ -159,12 +198,17 @@ TEST(PneumaticCarTest, TheSmallGainCertificateNeverPassesAnUnstableLoop) {
     const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
     const ModalResponse at_one(m, BuildClosedLoop(m, d.Gains(m), VehicleActuatorOf(actuator, 1.0)));
     ASSERT_LT(at_one.spectral_abscissa(), 0.0);
-    const double bound = at_one.InjectionGainBound();
+    const double bound =
+        at_one.InjectionGainBound(Both(actuator, actuator.WithValveGain(0.0 + 1e-9)));
     ASSERT_GT(bound, 0.0);
-    // The largest certified change (every N in (0, 1] when the bound is below 1).
+    // The largest certified valve-gain change (every N in (0, 1] when the bound is below 1).
     const double n = std::max(1e-3, 1.0 - 0.999 / bound);
-    EXPECT_LT(SpectralAbscissa(StateMatrix(m, d.Gains(m), VehicleActuatorOf(actuator, n))), 0.0)
-        << "design cv " << x[0] << " kf " << x[2] << " bandwidth " << x[3] << " N " << n;
+    for (const pneumatic::ActuatorGains& g : {actuator.WithValveGain(n), Moved(actuator, 1.0)}) {
+      if (!(at_one.InjectionGainBound(Both(actuator, g)) < 1.0)) continue;
+      EXPECT_LT(SpectralAbscissa(StateMatrix(m, d.Gains(m), VehicleActuatorOf(actuator, g))), 0.0)
+          << "design cv " << x[0] << " kf " << x[2] << " bandwidth " << x[3] << " N "
+          << g.valve_gain << " P_m " << g.pressure;
+    }
   }
 }
 
@@ -194,15 +238,50 @@ TEST(PneumaticCarTest, EquivalentGainAgreesWithTheRmsCommandItProduces) {
   const PneumaticCarSolution sol =
       SolvePneumaticCar(d, actuator, d.pneumatic_linearization, f, &s, &abscissa);
   ASSERT_EQ(sol.status, EvaluationStatus::kOk) << sol.reason;
-  EXPECT_LT(sol.valve_gain, 0.9);
-  EXPECT_GT(sol.valve[0].saturation_fraction, 0.05);
-  const double sigma = std::max(sol.rms_command_in2[0], sol.rms_command_in2[1]);
-  EXPECT_NEAR(sol.valve_gain, std::erf(0.02 / (std::sqrt(2.0) * sigma)), 2e-4);
+  EXPECT_LT(sol.valve_gain(), 0.9);
+  for (const TruckLinearization& t : sol.truck) {
+    EXPECT_GT(t.valve.saturation_fraction, 0.05);
+    // Each truck's gain is erf of its own rms command (to the solver's tolerance).
+    EXPECT_NEAR(t.gains.valve_gain, std::erf(0.02 / (std::sqrt(2.0) * t.rms_command_in2)), 2e-4);
+  }
   // Small signal: the gain stays 1 and the same valve reads unsaturated.
   ps.Set("solver.equivalent_linearization", false, kHere);
+  ps.Set("solver.statistical_pressures", false, kHere);
   const Metrics small = Evaluate(model, ps);
   EXPECT_EQ(small.Get("valve_equivalent_gain"), 1.0);
   EXPECT_EQ(small.Get("equivalent_linearization_iterations"), 1.0);
+}
+
+TEST(PneumaticCarTest, StatisticalPressuresAgreeWithTheStatisticsTheyProduce) {
+  // At the solution each truck's mean pressure, flow gain and leak are those
+  // of flow_statistics.h at the rms pressure difference and correlation the
+  // car gives; large excursions put the mean pressure below the small-signal
+  // point, as the nonlinear car's does.
+  VehicleModel model;
+  ParameterSet ps = ThesisPneumaticCar(model);
+  ps.Set("actuator.kf", 9.65e-5, kHere);
+  ps.Set("valve.max_area", 0.4, kHere);
+  ps.Set("valve.bandwidth_hz", 15.0, kHere);
+  ps.Set("control.cv", 6716.0, kHere);
+  ps.Set("control.ca", 953.0, kHere);
+  const VehicleDesign d = DesignFromParameters(ps);
+  const pneumatic::LinearActuator& actuator = *d.pneumatic;
+  VehicleSpectra s;
+  double abscissa = 0.0;
+  const PneumaticCarSolution sol =
+      SolvePneumaticCar(d, actuator, d.pneumatic_linearization, d.grid.Build(), &s, &abscissa);
+  ASSERT_EQ(sol.status, EvaluationStatus::kOk) << sol.reason;
+  const pneumatic::LinearActuatorOptions& o = actuator.options();
+  const pneumatic::ServoValve valve(o.valve, o.supply, o.gas, pneumatic::Failure::kNone);
+  for (const TruckLinearization& t : sol.truck) {
+    const pneumatic::ChamberFlowStatistics st = pneumatic::GaussianChamberFlows(
+        valve, o.supply, {t.rms_pressure_difference_psi, t.area_pressure_correlation}, 110.0);
+    // The solver's tolerance is 1e-4 relative on the scaled gains.
+    EXPECT_NEAR(t.gains.pressure, st.mean_pressure, 2e-4 * actuator.operating_point().pressure);
+    EXPECT_NEAR(t.gains.flow_gain, st.flow_gain, 2e-4 * actuator.operating_point().flow_gain());
+    EXPECT_LT(t.gains.pressure, actuator.operating_point().pressure - 5.0);
+    EXPECT_LT(t.gains.leak, 0.0);
+  }
 }
 
 TEST(PneumaticCarTest, RideApproachesIdealAsTheForceLoopGainRises) {

@@ -1,0 +1,70 @@
+// What the pneumatic car's statistical linearization records of its closed
+// loop (docs/full-car-pneumatic.md, "Cost"): at every frequency, the rows of
+// each truck's actuator it reads, for each track input kind and for a unit
+// injection into each truck's pressure state. The loop at other actuator gains
+// is the recorded one with injections into those states
+// (pneumatic::PressureInjection), so it follows without a new decomposition:
+// per frequency a 2x2 solve for the injections, then the rows.
+#pragma once
+
+#include <array>
+#include <complex>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include <railopt/pneumatic/linear_actuator.h>
+
+namespace railopt::vehicle {
+
+// The rows of one truck, in the pneumatic convention (pneumatic/
+// linear_actuator.h): the valve's area command (in^2), its unit-gain area (in^2:
+// the spool's lagged command, or the command itself without a lag), the
+// pressure state (psi) and the stroke (in, carbody minus truck).
+enum TruckRow : int { kCommandRow = 0, kAreaRow, kPressureRow, kStrokeRow, kNumTruckRows };
+using TruckRows = std::array<std::array<std::complex<double>, kNumTruckRows>, 2>;  // front, rear
+
+// The injection into each truck's pressure state (front, rear).
+struct Injection {
+  std::array<pneumatic::PressureInjection, 2> truck{};
+  bool IsZero() const;
+};
+
+struct ResponseSweep {
+  std::vector<double> frequency_hz;
+  std::vector<std::array<double, 2>> input_psd;  // alignment, crosslevel temporal PSDs
+  // A PSD's mean square is sum_i mean_square_weight[i] psd[i] (Hz):
+  // LogTrapezoidWeights.
+  std::vector<double> mean_square_weight;
+  std::vector<std::array<TruckRows, 2>> rows;  // per input kind, of the decomposed loop
+  // The wheelsets' delays as phases e^{-jw tau_j}.
+  std::vector<std::array<std::complex<double>, 4>> phase;
+  // transfer[i][k]: the rows per unit injection into truck k's pressure state
+  // (kappa_0 times a unit signal: PressureInjection's scale); empty until recorded.
+  std::vector<std::array<TruckRows, 2>> transfer;
+  // The responses' modal coordinates (real, imaginary parts; column 2 i + kind
+  // or 2 i + truck), for FormPsds of the ModalResponse that recorded them.
+  std::array<Eigen::MatrixXd, 2> track_modes, injected_modes;
+  // The modal blocks' resolvents (real, imaginary parts; block x frequency).
+  std::array<Eigen::MatrixXd, 2> resolvents;
+};
+
+// At frequency i, for both input kinds: the injections u (per truck) that the
+// loop under `injection` adds to the recorded one, and its rows. One 2x2
+// inverse per frequency serves both kinds.
+struct InjectedResponse {
+  std::array<std::array<std::complex<double>, 2>, 2> injected;  // [kind][truck]
+  std::array<TruckRows, 2> rows;                                // [kind]
+};
+InjectedResponse InjectedAt(const ResponseSweep& sweep, size_t i, const Injection& injection);
+
+// Second moments of one truck's rows under an injection: mean squares of the
+// command and the unit-gain area (in^4), the pressure state (psi^2) and the
+// stroke (in^2), and the cross moments Re E[x conj(y)].
+struct TruckMoments {
+  double command = 0.0, area = 0.0, pressure = 0.0, stroke = 0.0;
+  double area_pressure = 0.0, area_stroke = 0.0, pressure_stroke = 0.0;
+};
+std::array<TruckMoments, 2> RowMoments(const ResponseSweep& sweep, const Injection& injection);
+
+}  // namespace railopt::vehicle
