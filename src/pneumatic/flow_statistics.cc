@@ -82,112 +82,90 @@ UnitFlows FlowsPerArea(const ServoValve& valve, const SupplyConditions& s, doubl
 // correlation rho to z: A | z is normal with mean rho z and rms sqrt(1 - rho^2).
 struct AreaMoments {
   double plus, minus, a_plus, a_minus;
+  double filling;  // P(A > 0 | z): the share of time the valve fills chamber a
 };
 
 AreaMoments Conditional(double rho, double z) {
   const double m = rho * z, s = std::sqrt(std::max(0.0, 1.0 - rho * rho));
   if (!(s > 1e-12)) {
     const double plus = std::max(m, 0.0), minus = std::max(-m, 0.0);
-    return {plus, minus, m * plus, -m * minus};
+    return {plus, minus, m * plus, -m * minus, m > 0.0 ? 1.0 : 0.0};
   }
   const double u = m / s, cdf = NormalCdf(u), pdf = NormalDensity(u);
   const double plus = m * cdf + s * pdf, second = m * m + s * s;
-  return {plus, plus - m, second * cdf + m * s * pdf, -(second * (1.0 - cdf) - m * s * pdf)};
-}
-
-// E[W_a + W_b] per unit rms area at the mean pressure pm: the chambers' mean
-// net inflow, which falls as pm rises (less filling, more venting).
-double MeanInflow(const ServoValve& valve, const SupplyConditions& s, const ChamberSignals& sig,
-                  double pm) {
-  const double sigma = std::max(sig.rms_pressure_difference, 1e-4);
-  const Quadrature q = Nodes(pm, sigma, s);
-  double sum = 0.0;
-  for (int i = 0; i < q.size; ++i) {
-    const double p = sigma * q.z[i];
-    const UnitFlows f = FlowsPerArea(valve, s, pm + 0.5 * p, pm - 0.5 * p);
-    const AreaMoments a = Conditional(sig.correlation, q.z[i]);
-    sum += q.w[i] * (a.plus * (f.plus_a + f.plus_b) + a.minus * (f.minus_a + f.minus_b));
-  }
-  return sum;
-}
-
-// The root of MeanInflow in (P_e, P_s): bracketed from the guess outward,
-// then the Illinois rule, to 1e-9 of the supply pressure.
-double MeanPressure(const ServoValve& valve, const SupplyConditions& s, const ChamberSignals& sig,
-                    double guess) {
-  const double lo_bound = s.exhaust_pressure, hi_bound = s.supply_pressure;
-  auto inflow = [&](double p) { return MeanInflow(valve, s, sig, p); };
-  double x0 = std::clamp(guess, lo_bound + 1e-6 * hi_bound, hi_bound - 1e-6 * hi_bound);
-  double f0 = inflow(x0);
-  double step = 0.02 * (hi_bound - lo_bound) * (f0 > 0.0 ? 1.0 : -1.0);
-  double x1 = x0, f1 = f0;
-  for (int i = 0; i < 60 && f0 * f1 > 0.0; ++i) {
-    x0 = x1;
-    f0 = f1;
-    x1 = std::clamp(x1 + step, lo_bound, hi_bound);
-    f1 = inflow(x1);
-    step *= 1.6;
-    if ((x1 == lo_bound || x1 == hi_bound) && f0 * f1 > 0.0) return x1;
-  }
-  // Illinois on [x0, x1] (either order).
-  for (int i = 0; i < 100 && std::abs(x1 - x0) > 1e-9 * hi_bound; ++i) {
-    const double x = x1 - f1 * (x1 - x0) / (f1 - f0), f = inflow(x);
-    if (f * f1 < 0.0) {
-      x0 = x1;
-      f0 = f1;
-    } else {
-      f0 *= 0.5;
-    }
-    x1 = x;
-    f1 = f;
-  }
-  return x1;
+  return {plus, plus - m, second * cdf + m * s * pdf, -(second * (1.0 - cdf) - m * s * pdf), cdf};
 }
 
 }  // namespace
 
-ChamberFlowStatistics GaussianChamberFlows(const ServoValve& valve, const SupplyConditions& supply,
-                                           const ChamberSignals& signals, double pressure_guess) {
+ChamberFlowStatistics GaussianChamberFlowsAt(const ServoValve& valve,
+                                             const SupplyConditions& supply,
+                                             const ChamberSignals& signals, double pm) {
   RAILOPT_CHECK(signals.rms_pressure_difference >= 0.0 && std::abs(signals.correlation) <= 1.0,
                 "chamber signals: rms >= 0, |correlation| <= 1");
-  const ChamberSignals& sig = signals;
-  const double sigma = std::max(sig.rms_pressure_difference, 1e-4);
-  const double rho = sig.correlation;
-  ChamberFlowStatistics st;
-  st.mean_pressure = MeanPressure(valve, supply, sig, pressure_guess);
-  const double pm = st.mean_pressure;
-  // K_A = E[dG/dA] (G = (W_a - W_b) / 2), the supply flow, and K_p from the
-  // regression on (A, p_d) of G - G_0, G_0 = A+ G+(0) + A- G-(0) its part at
-  // p_d = 0 (whose moments are exact: E[A G_0] = (G+(0) - G-(0)) / 2 and
-  // E[z G_0] = rho E[A G_0]), so that the normal equations do not cancel to
-  // O(sigma) at small signals. (The leak as E[dG/dp_d] would integrate the
-  // filling flow's 1 / sqrt(P_s - P) derivative near the supply.)
-  double g0_plus, g0_minus;
-  {
-    const UnitFlows f0 = FlowsPerArea(valve, supply, pm, pm);
-    g0_plus = 0.5 * (f0.plus_a - f0.plus_b);
-    g0_minus = 0.5 * (f0.minus_a - f0.minus_b);
-  }
-  double flow_gain = 0.0, a_g = 0.0, z_g = 0.0, supply_flow = 0.0;
-  const double s_a = std::sqrt(std::max(0.0, 1.0 - rho * rho));
+  const double sigma = std::max(signals.rms_pressure_difference, 1e-4);
+  const double rho = signals.correlation;
+  // The slope of the mean inflow by a difference of kStep psi on the same nodes.
+  constexpr double kStep = 0.01;
+  // K_q = E[dG/dA] (G = (W_a - W_b) / 2), the supply flow, the mean inflow
+  // E[W_a + W_b], and K_p from the regression on (A, p_d) of G - G_0, G_0 =
+  // A+ G+(0) + A- G-(0) its part at p_d = 0 (whose moments are exact: E[A G_0]
+  // = (G+(0) - G-(0)) / 2 and E[z G_0] = rho E[A G_0]), so that the normal
+  // equations do not cancel to O(sigma) at small signals. (The leak as
+  // E[dG/dp_d] would integrate the filling flow's 1 / sqrt(P_s - P)
+  // derivative near the supply.)
+  const UnitFlows f0 = FlowsPerArea(valve, supply, pm, pm);
+  const double g0_plus = 0.5 * (f0.plus_a - f0.plus_b), g0_minus = 0.5 * (f0.minus_a - f0.minus_b);
+  double flow_gain = 0.0, a_g = 0.0, z_g = 0.0, supply_flow = 0.0, inflow = 0.0, inflow_up = 0.0;
   const Quadrature q = Nodes(pm, sigma, supply);
   for (int i = 0; i < q.size; ++i) {
-    const double z = q.z[i], p = sigma * z;
+    const double z = q.z[i], p = sigma * z, w = q.w[i];
     const UnitFlows f = FlowsPerArea(valve, supply, pm + 0.5 * p, pm - 0.5 * p);
-    const double g_plus = 0.5 * (f.plus_a - f.plus_b), g_minus = 0.5 * (f.minus_a - f.minus_b);
+    const UnitFlows up = FlowsPerArea(valve, supply, pm + kStep + 0.5 * p, pm + kStep - 0.5 * p);
     const AreaMoments a = Conditional(rho, z);
-    // P(A > 0 | z): the share of time the valve fills chamber a.
-    const double filling = s_a > 1e-12 ? NormalCdf(rho * z / s_a) : (rho * z > 0.0 ? 1.0 : 0.0);
-    flow_gain += q.w[i] * (filling * g_plus - (1.0 - filling) * g_minus);
+    const double g_plus = 0.5 * (f.plus_a - f.plus_b), g_minus = 0.5 * (f.minus_a - f.minus_b);
+    flow_gain += w * (a.filling * g_plus - (1.0 - a.filling) * g_minus);
     const double dp = g_plus - g0_plus, dm = g_minus - g0_minus;  // G - G_0 per unit A+-
-    a_g += q.w[i] * (a.a_plus * dp + a.a_minus * dm);
-    z_g += q.w[i] * z * (a.plus * dp + a.minus * dm);
-    supply_flow += q.w[i] * (a.plus * f.plus_supply + a.minus * f.minus_supply);
+    a_g += w * (a.a_plus * dp + a.a_minus * dm);
+    z_g += w * z * (a.plus * dp + a.minus * dm);
+    supply_flow += w * (a.plus * f.plus_supply + a.minus * f.minus_supply);
+    inflow += w * (a.plus * (f.plus_a + f.plus_b) + a.minus * (f.minus_a + f.minus_b));
+    inflow_up += w * (a.plus * (up.plus_a + up.plus_b) + a.minus * (up.minus_a + up.minus_b));
   }
-  const double det = std::max(1.0 - rho * rho, 1e-6);
+  ChamberFlowStatistics st;
+  st.mean_pressure = pm;
   st.flow_gain = flow_gain;
-  st.leak_per_rms_area = (z_g - rho * a_g) / (det * sigma);
+  st.leak_per_rms_area = (z_g - rho * a_g) / (std::max(1.0 - rho * rho, 1e-6) * sigma);
   st.supply_gain = supply_flow / std::sqrt(2.0 / std::numbers::pi);  // E|A| of unit rms
+  st.mean_inflow = inflow;
+  st.inflow_slope = (inflow_up - inflow) / kStep;
+  return st;
+}
+
+double NextMeanPressure(const ChamberFlowStatistics& at, const SupplyConditions& supply) {
+  // The inflow falls as the mean pressure rises (less filling, more venting):
+  // a slope that is not negative (no flow at all) leaves the pressure.
+  if (!(at.inflow_slope < 0.0)) return at.mean_pressure;
+  const double lo = supply.exhaust_pressure * (1.0 + 1e-9),
+               hi = supply.supply_pressure * (1.0 - 1e-9);
+  return std::clamp(at.mean_pressure - at.mean_inflow / at.inflow_slope, lo, hi);
+}
+
+ChamberFlowStatistics GaussianChamberFlows(const ServoValve& valve, const SupplyConditions& supply,
+                                           const ChamberSignals& signals, double pressure_guess) {
+  // Newton's method on the mean inflow, kept inside its bracket (a sign change
+  // found on the way) by bisection.
+  double lo = supply.exhaust_pressure, hi = supply.supply_pressure;
+  double p = std::clamp(pressure_guess, lo + 1e-6 * hi, hi - 1e-6 * hi);
+  ChamberFlowStatistics st;
+  for (int it = 0; it < 100; ++it) {
+    st = GaussianChamberFlowsAt(valve, supply, signals, p);
+    (st.mean_inflow > 0.0 ? lo : hi) = p;
+    double next = NextMeanPressure(st, supply);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - p) <= 1e-9 * supply.supply_pressure || hi - lo <= 1e-9 * hi) break;
+    p = next;
+  }
   return st;
 }
 

@@ -39,12 +39,22 @@ struct ChamberFlowStatistics {
   // E[supply flow] / E|A|: the supply's weight flow per unit of mean absolute
   // area, lbf/s/in^2 (the small-signal value is ActuatorOperatingPoint::fill_gain).
   double supply_gain = 0.0;
+  // The chambers' mean net inflow E[W_a + W_b] per in^2 of rms area (lbf/s/in^2)
+  // at mean_pressure, and its slope per psi: 0 at the mean pressure's solution.
+  double mean_inflow = 0.0, inflow_slope = 0.0;
 };
 
-// The statistics for signals `s`, starting the mean pressure's search at
-// `pressure_guess` (psia; the last solution, or the small-signal operating
-// point). `valve` without failure; its saturation is not applied (the area's
+// The statistics for signals `s` at the mean pressure `mean_pressure` (psia,
+// inside the supply's range), whether or not the mean inflow vanishes there.
+// `valve` without failure; its saturation is not applied (the area's
 // statistics are the caller's).
+ChamberFlowStatistics GaussianChamberFlowsAt(const ServoValve& valve,
+                                             const SupplyConditions& supply,
+                                             const ChamberSignals& s, double mean_pressure);
+// Newton's step on the mean inflow from `at`, kept inside the supply's range.
+double NextMeanPressure(const ChamberFlowStatistics& at, const SupplyConditions& supply);
+// The statistics at the mean pressure where the mean inflow vanishes, searched
+// from `pressure_guess` (psia; the last solution, or the small-signal point).
 ChamberFlowStatistics GaussianChamberFlows(const ServoValve& valve, const SupplyConditions& supply,
                                            const ChamberSignals& s, double pressure_guess);
 

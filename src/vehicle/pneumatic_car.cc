@@ -55,9 +55,10 @@ Actuator VehicleActuatorOf(const pneumatic::LinearActuator& actuator, double val
 
 namespace {
 
-// The linearization's unknowns, scaled to order 1: [N_f, N_r | P_m / P_0 |
-// K_q / K_q0 | K_p P_0 / K_q0] (front, rear each), P_0 and K_q0 the
-// small-signal pressure and flow gain.
+// The linearization's unknowns, scaled to order 1: [ln N_f, ln N_r | P_m / P_0
+// | K_q / K_q0 | K_p P_0 / K_q0] (front, rear each), P_0 and K_q0 the
+// small-signal pressure and flow gain. The valve gain's logarithm: a heavily
+// saturated valve's gain spans decades (N ~ 1e-3 in a limit-cycling loop).
 using State = Eigen::Matrix<double, 8, 1>;
 
 // The map x -> Phi(x) of the statistical linearization on a recorded sweep:
@@ -77,12 +78,12 @@ class Linearization {
 
   State SmallSignal() const {
     State x;
-    x << 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0;
+    x << 0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0;
     return x;
   }
   pneumatic::ActuatorGains GainsOf(const State& x, int k) const {
-    return {x(k), x(4 + k) * small_.flow_gain, x(6 + k) * small_.flow_gain / small_.pressure,
-            x(2 + k) * small_.pressure};
+    return {std::exp(x(k)), x(4 + k) * small_.flow_gain,
+            x(6 + k) * small_.flow_gain / small_.pressure, x(2 + k) * small_.pressure};
   }
   Injection InjectionOf(const State& x) const {
     Injection inj;
@@ -95,7 +96,7 @@ class Linearization {
   State Project(State x) const {
     const pneumatic::SupplyConditions& s = actuator_.options().supply;
     for (int k = 0; k < 2; ++k) {
-      x(k) = std::clamp(x(k), 1e-9, 1.0);
+      x(k) = std::clamp(x(k), std::log(1e-9), 0.0);
       x(2 + k) = std::clamp(x(2 + k), 1.001 * s.exhaust_pressure / small_.pressure,
                             0.999 * s.supply_pressure / small_.pressure);
       x(4 + k) = std::max(x(4 + k), 1e-6);
@@ -125,9 +126,10 @@ State Linearization::Map(const State& x, std::array<TruckLinearization, 2>* at) 
     t.gains = GainsOf(x, k);
     t.rms_command_in2 = std::sqrt(std::max(0.0, m[kk].command));
     if (options_.equivalent)
-      next(k) = pneumatic::SaturationEquivalentGain(max_area, t.rms_command_in2);
+      next(k) = std::log(
+          std::max(pneumatic::SaturationEquivalentGain(max_area, t.rms_command_in2), 1e-300));
     // The area in the loop under x is N a; p_d = p - c y (PressureInjection).
-    const double n = x(k), c = inj.truck[kk].stiffness_shift;
+    const double n = t.gains.valve_gain, c = inj.truck[kk].stiffness_shift;
     const double rms_area = n * std::sqrt(std::max(0.0, m[kk].area));
     const double ms_pd = m[kk].pressure - 2.0 * c * m[kk].pressure_stroke + c * c * m[kk].stroke;
     t.rms_pressure_difference_psi = std::sqrt(std::max(0.0, ms_pd));
@@ -136,10 +138,12 @@ State Linearization::Map(const State& x, std::array<TruckLinearization, 2>* at) 
     t.area_pressure_correlation = scale > 0.0 ? std::clamp(cov / scale, -1.0, 1.0) : 0.0;
     double supply_gain = 0.0;
     if (options_.statistical_pressures) {
-      const pneumatic::ChamberFlowStatistics st = pneumatic::GaussianChamberFlows(
+      // The gains at x's mean pressure, and Newton's step toward the one where
+      // the chambers' mean inflow vanishes (the fixed point's, as a full solve's).
+      const pneumatic::ChamberFlowStatistics st = pneumatic::GaussianChamberFlowsAt(
           valve_, actuator_.options().supply,
           {t.rms_pressure_difference_psi, t.area_pressure_correlation}, t.gains.pressure);
-      next(2 + k) = st.mean_pressure / small_.pressure;
+      next(2 + k) = pneumatic::NextMeanPressure(st, actuator_.options().supply) / small_.pressure;
       next(4 + k) = st.flow_gain / small_.flow_gain;
       next(6 + k) = st.leak_per_rms_area * rms_area * small_.pressure / small_.flow_gain;
       supply_gain = st.supply_gain;
@@ -198,8 +202,8 @@ bool SolveFixedPoint(const Linearization& lin, const PneumaticLinearization& opt
   }
   std::ostringstream text;
   text << "statistical linearization of the actuators did not converge in "
-       << options.max_iterations << " evaluations (valve gains " << (*x)(0) << ", " << (*x)(1)
-       << ")";
+       << options.max_iterations << " evaluations (valve gains " << std::exp((*x)(0)) << ", "
+       << std::exp((*x)(1)) << ")";
   *why = text.str();
   return false;
 }
@@ -333,7 +337,7 @@ PneumaticCarSolution SolvePneumaticCar(const VehicleDesign& design,
     modal.FormPsds(sweep, inj, &psd);
     // The recorded areas are the unit-gain ones: each truck's is N a.
     for (int k = 0; k < 2; ++k) {
-      const double n = x(k);
+      const double n = sol.truck[static_cast<size_t>(k)].gains.valve_gain;
       for (double& v : psd.valve_psd[kFrontValveArea + k]) v *= n * n;
     }
   }
