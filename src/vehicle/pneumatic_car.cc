@@ -154,11 +154,12 @@ State Linearization::Map(const State& x, std::array<TruckLinearization, 2>* at) 
 }
 
 // The fixed point x = Phi(x) by Anderson's acceleration (type II, the last
-// three differences; without history a plain step), each iterate kept
-// physical (Project); restarted as a half step when the residual grows. A
-// secant-like method: the valve gain alone (the flows at the operating
-// point) converges as the former secant iteration did. False after
-// options.max_iterations maps.
+// three differences; without history the plain step x + r). An accelerated
+// step that leaves the physical gains (Project) is not taken, and a residual
+// that grew clears the history: the valve gain's map is far from linear in a
+// saturating loop (N = 1 gives 0.36, the fixed point is 0.04 in one box
+// design), where a secant through the first two points points the wrong way.
+// False after options.max_iterations maps.
 bool SolveFixedPoint(const Linearization& lin, const PneumaticLinearization& options, State* x,
                      std::array<TruckLinearization, 2>* at, int* evaluations, std::string* why) {
   constexpr int kHistory = 3;
@@ -179,14 +180,16 @@ bool SolveFixedPoint(const Linearization& lin, const PneumaticLinearization& opt
         dr.erase(dr.begin());
       }
     }
-    if (norm > 10.0 * last_norm) {  // diverging: forget the history, take half a step
+    // A residual that grew: the history misleads (the map is not near linear
+    // there); forget it and take the plain step.
+    if (norm > last_norm) {
       dx.clear();
       dr.clear();
     }
     last_x = *x;
     last_r = r;
     last_norm = norm;
-    State step = r;
+    State next = *x + r;
     if (!dx.empty()) {
       Eigen::MatrixXd f(8, static_cast<Eigen::Index>(dr.size())), g = f;
       for (size_t j = 0; j < dr.size(); ++j) {
@@ -194,11 +197,11 @@ bool SolveFixedPoint(const Linearization& lin, const PneumaticLinearization& opt
         g.col(static_cast<Eigen::Index>(j)) = dx[j] + dr[j];
       }
       const Eigen::VectorXd gamma = f.colPivHouseholderQr().solve(r);
-      if (gamma.allFinite()) step = r - g * gamma;
-    } else if (it > 0) {
-      step = 0.5 * r;
+      const State accelerated = *x + r - g * gamma;
+      // An accelerated step that leaves the physical gains is not taken.
+      if (gamma.allFinite() && lin.Project(accelerated) == accelerated) next = accelerated;
     }
-    *x = lin.Project(*x + step);
+    *x = lin.Project(next);
   }
   std::ostringstream text;
   text << "statistical linearization of the actuators did not converge in "
