@@ -319,7 +319,7 @@ def write_agreement(lines, designs, rows):
     lines.append("")
     lines += ["Every case (after; the validity metric and its parts, docs/full-car-pneumatic.md):",
               "", "| design | track.scale | front accel time / after | front stroke | front force | "
-              "avg flow | saturation | 3 sigma chamber / margin | validity | agrees |",
+              "avg flow | saturation | capacity error ratio | validity | agrees |",
               "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if "failed" in r:
@@ -340,7 +340,7 @@ def write_agreement(lines, designs, rows):
             r, "after", "avg_flow_lbm_s", 0.05)
         lines.append("| %s | %g | %s | %.3f | %.2f | %.2f | %s |" % (
             r["name"], r["scale"], " | ".join(cells), a["valve_saturation_fraction"],
-            a.get("chamber_excursion_ratio", float("nan")),
+            a.get("chamber_capacity_error_ratio", float("nan")),
             a.get("linearization_validity", float("nan")), "yes" if agrees else "**no**"))
     lines.append("")
 

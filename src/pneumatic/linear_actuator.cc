@@ -214,6 +214,15 @@ double LinearActuator::LoopDampingRatio(const ActuatorGains& gains) const {
   return zeta;
 }
 
+Cx LinearActuator::ValveLoopGain(double w, const ActuatorGains& g) const {
+  const double to_rate = 2.0 * o_.polytropic_n * head_ / v0_;
+  const Cx jw(0.0, w);
+  const Cx lag =
+      instantaneous_valve() ? Cx(1.0) : 1.0 / (1.0 + jw / (kTwoPi * o_.valve.bandwidth_hz));
+  // p_d' = kappa N A + ell p_d; F_meas = A_po p_d (with the stroke held); cmd = -k_f F_meas.
+  return o_.kf * apo_ * to_rate * g.flow_gain * g.valve_gain * lag / (jw - to_rate * g.leak);
+}
+
 double LinearActuator::StrokeDamping(double f_hz, const ActuatorGains& gains) const {
   const double w = kTwoPi * f_hz;
   return -StrokeImpedance(w, gains).imag() / w;

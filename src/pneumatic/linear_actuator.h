@@ -150,6 +150,9 @@ class LinearActuator {
   // Smallest damping ratio of the force loop's poles with the stroke held
   // (1 for a real pole): the lightly damped loop resonance a spool lag adds.
   double LoopDampingRatio(const ActuatorGains& gains) const;
+  // The force loop's open-loop gain broken at the valve with the stroke held:
+  // area -> p_d -> measured force -> k_f -> (spool lag) -> area, at w rad/s.
+  std::complex<double> ValveLoopGain(double omega, const ActuatorGains& gains) const;
   // Equivalent viscous damping of the stroke impedance at f_hz: -Im(F/y) / w,
   // lb-s/in (positive: the force opposes the stroke velocity).
   double StrokeDamping(double f_hz, const ActuatorGains& gains) const;

@@ -356,6 +356,33 @@ PneumaticCarSolution SolvePneumaticCar(const VehicleDesign& design,
   return sol;
 }
 
+double CapacityErrorRatio(const pneumatic::LinearActuator& actuator, const TruckLinearization& t) {
+  // The chambers hold between the exhaust and the supply: about P_m, p_d
+  // reaches +-2 min(P_s - P_m, P_m - P_e) (the excursion that puts one
+  // chamber at a bound while the other mirrors it). The force the Gaussian
+  // p_d asks beyond it, E[(|p_d| - p_max)+^2] = sigma^2 2 ((1 + u^2) Q(u) - u
+  // phi(u)), u = p_max / sigma, against the force error the linearized loop
+  // itself carries (its area command over k_f).
+  const pneumatic::LinearActuatorOptions& o = actuator.options();
+  const double sigma = t.rms_pressure_difference_psi;
+  const double error = o.kf > 0.0 ? t.rms_command_in2 / o.kf : 0.0;
+  if (!(sigma > 0.0)) return 0.0;
+  const double margin = std::min(o.supply.supply_pressure - t.gains.pressure,
+                                 t.gains.pressure - o.supply.exhaust_pressure);
+  const double u = 2.0 * std::max(margin, 0.0) / sigma;
+  const double tail = 0.5 * std::erfc(u / std::sqrt(2.0));
+  const double density = std::exp(-0.5 * u * u) / std::sqrt(2.0 * units::kPi);
+  const double beyond =
+      sigma * std::sqrt(std::max(0.0, 2.0 * ((1.0 + u * u) * tail - u * density)));
+  const double force_beyond = pneumatic::Actuator(o.geometry).apo() * beyond;
+  return error > 0.0 ? force_beyond / error : std::numeric_limits<double>::infinity();
+}
+
+double LinearizationValidity(double saturation_fraction, double capacity_error_ratio) {
+  return std::max(saturation_fraction / kValidSaturationFraction,
+                  capacity_error_ratio / kValidCapacityErrorRatio);
+}
+
 void AddPneumaticMetrics(const pneumatic::LinearActuator& actuator, const PneumaticCarSolution& sol,
                          Metrics* mt) {
   constexpr double kTrucksPerCar = 2.0;  // one actuator per truck (section 4.3)
@@ -393,6 +420,12 @@ void AddPneumaticMetrics(const pneumatic::LinearActuator& actuator, const Pneuma
   mt->Add("rms_chamber_pressure_difference_psi",
           std::sqrt(0.5 * (std::pow(sol.truck[0].rms_pressure_difference_psi, 2) +
                            std::pow(sol.truck[1].rms_pressure_difference_psi, 2))));
+  const double capacity = std::max(CapacityErrorRatio(actuator, sol.truck[0]),
+                                   CapacityErrorRatio(actuator, sol.truck[1]));
+  mt->Add("chamber_capacity_error_ratio", capacity);
+  mt->Add("linearization_validity",
+          LinearizationValidity(0.5 * (front.saturation_fraction + rear.saturation_fraction),
+                                capacity));
 }
 
 }  // namespace railopt::vehicle

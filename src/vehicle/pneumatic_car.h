@@ -83,4 +83,21 @@ PneumaticCarSolution SolvePneumaticCar(const VehicleDesign& design,
 void AddPneumaticMetrics(const pneumatic::LinearActuator& actuator,
                          const PneumaticCarSolution& solution, Metrics* metrics);
 
+// Where the statistical linearization holds (docs/full-car-pneumatic.md,
+// "Where it stops being valid", measured in results/linearization-gap.md).
+// The chamber capacity's error ratio of one truck: the rms force its Gaussian
+// pressure difference asks beyond the reach of the chambers (between exhaust
+// and supply about the mean pressure), over the rms force error the
+// linearized force loop carries. A fast loop (small error) whose chambers
+// reach a bound tracks until they do and then falls behind in bursts that no
+// Gaussian describes.
+double CapacityErrorRatio(const pneumatic::LinearActuator& actuator, const TruckLinearization& t);
+// The thresholds: at or below both the linearized car agreed with the
+// nonlinear one within 3 % (motions, forces) and 5 % (flow).
+inline constexpr double kValidSaturationFraction = 0.1;
+inline constexpr double kValidCapacityErrorRatio = 1.0;
+// max(saturation / its threshold, capacity error ratio / its threshold): at
+// most 1 where the linearization holds.
+double LinearizationValidity(double saturation_fraction, double capacity_error_ratio);
+
 }  // namespace railopt::vehicle

@@ -54,6 +54,58 @@ InjectedResponse InjectedAt(const ResponseSweep& sw, size_t i, const Injection& 
   return out;
 }
 
+std::array<std::vector<Cx>, 2> ValveLoopGains(const ResponseSweep& sw, const Injection& injection) {
+  RAILOPT_CHECK(sw.transfer.size() == sw.frequency_hz.size(), "loop gains need the injections");
+  std::array<std::vector<Cx>, 2> loop;
+  for (auto& l : loop) l.resize(sw.frequency_hz.size());
+  for (size_t i = 0; i < sw.frequency_hz.size(); ++i) {
+    const double w = units::kTwoPi * sw.frequency_hz[i];
+    const std::array<TruckRows, 2>& t = sw.transfer[i];
+    // (I - T_signal)^-1: an added injection e at truck k moves the injections
+    // by its column k, and the valve term of truck k by (1 + alpha) times the
+    // area's response to them.
+    const Cx a = 1.0 - Signal(injection.truck[0], t[0], 0, w),
+             b = -Signal(injection.truck[0], t[1], 0, w),
+             c = -Signal(injection.truck[1], t[0], 1, w),
+             d = 1.0 - Signal(injection.truck[1], t[1], 1, w);
+    const Cx inverse = 1.0 / (a * d - b * c);
+    const Cx m[2][2] = {{d * inverse, -b * inverse}, {-c * inverse, a * inverse}};
+    for (size_t k = 0; k < 2; ++k) {
+      Cx response = 0.0;
+      for (size_t j = 0; j < 2; ++j) response += m[j][k] * t[j][k][kAreaRow];
+      const Cx valve = (1.0 + injection.truck[k].alpha) * response;
+      loop[k][i] = -valve / (1.0 + valve);
+    }
+  }
+  return loop;
+}
+
+LoopMargins MarginsOf(const std::vector<double>& f, const std::vector<Cx>& loop) {
+  // The smallest margins over every crossing (a lightly damped loop can cross
+  // |L| = 1 more than once).
+  LoopMargins margins{kNoCrossingDb, 180.0};
+  for (size_t i = 1; i < f.size(); ++i) {
+    const Cx l0 = loop[i - 1], l1 = loop[i];
+    const double m0 = std::log(std::abs(l0)), m1 = std::log(std::abs(l1));
+    if (m0 * m1 <= 0.0 && m0 != m1) {  // |L| crosses 1
+      const double s = m0 / (m0 - m1);
+      // The phase unwrapped between neighbours (the grid is dense in log f).
+      const double p = std::arg(l0) + s * std::arg(l1 / l0);
+      const double phase_margin = 180.0 + std::remainder(p * 180.0 / units::kPi, 360.0);
+      margins.phase_deg = std::min(margins.phase_deg, phase_margin);
+    }
+    // arg L = 180 deg: Im L changes sign where Re L < 0.
+    if (l0.imag() * l1.imag() <= 0.0 && l0.imag() != l1.imag()) {
+      const double s = l0.imag() / (l0.imag() - l1.imag());
+      if ((l0 + s * (l1 - l0)).real() < 0.0) {
+        const double gain_db = -20.0 * (m0 + s * (m1 - m0)) / std::log(10.0);
+        margins.gain_db = std::min(margins.gain_db, gain_db);
+      }
+    }
+  }
+  return margins;
+}
+
 std::array<TruckMoments, 2> RowMoments(const ResponseSweep& sw, const Injection& injection) {
   // MeanSquareLogTrapezoid with its weights recorded (no logarithm here: the
   // linearization calls this once per iteration).

@@ -67,4 +67,24 @@ struct TruckMoments {
 };
 std::array<TruckMoments, 2> RowMoments(const ResponseSweep& sweep, const Injection& injection);
 
+// Each truck's force loop broken at its valve, the rest of the loop (the car,
+// the other truck) under `injection`, at every frequency of the sweep: the
+// open-loop gain L = -T / (1 + T), T the response of the valve's flow term
+// ((1 + alpha) a, in the pressure state's units) to an added injection at the
+// same point.
+std::array<std::vector<std::complex<double>>, 2> ValveLoopGains(const ResponseSweep& sweep,
+                                                                const Injection& injection);
+
+// The margins of a loop gain L sampled on a rising frequency grid: the
+// smallest phase margin 180 deg + arg L over the crossings of |L| = 1 (180
+// when |L| never reaches 1) and the smallest gain margin -20 log10 |L| over
+// the crossings of arg L = 180 deg (kNoCrossingDb when there is none);
+// crossings interpolated between grid points.
+struct LoopMargins {
+  double gain_db = 0.0, phase_deg = 0.0;
+};
+inline constexpr double kNoCrossingDb = 100.0;
+LoopMargins MarginsOf(const std::vector<double>& f_hz,
+                      const std::vector<std::complex<double>>& loop_gain);
+
 }  // namespace railopt::vehicle

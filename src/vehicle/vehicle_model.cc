@@ -163,6 +163,8 @@ const char* const kVehicleMetrics[] = {
     "power_adiabatic_hp_per_car",
     "chamber_mean_pressure_psia",
     "rms_chamber_pressure_difference_psi",
+    "chamber_capacity_error_ratio",
+    "linearization_validity",
 };
 
 // The declared metric list, shared by every evaluation's Metrics (they report
