@@ -255,8 +255,15 @@ void TrackInput::TemporalPsd(double f, double v, double* alignment, double* cros
     sa = AlignmentPsd(analytic_, omega);
     sc = CrosslevelPsd(analytic_, omega);
   }
-  *alignment = scale_ * TemporalPsdPerHz(sa, v);
-  *crosslevel = scale_ * TemporalPsdPerHz(sc, v);
+  const double patch = ContactPatchGain(omega);
+  *alignment = scale_ * patch * TemporalPsdPerHz(sa, v);
+  *crosslevel = scale_ * patch * TemporalPsdPerHz(sc, v);
+}
+
+double TrackInput::ContactPatchGain(double omega) const {
+  if (!(min_wavelength_in_ > 0.0)) return 1.0;
+  const double r = omega * min_wavelength_in_ / 6.283185307179586;  // Omega / Omega_c
+  return 1.0 / (1.0 + r * r * r * r);
 }
 
 }  // namespace railopt::track

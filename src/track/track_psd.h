@@ -87,12 +87,22 @@ class TrackInput {
   // Temporal PSDs (in^2/Hz) at frequency f > 0 and speed v > 0 (in/s).
   void TemporalPsd(double frequency_hz, double speed_in_per_s, double* alignment,
                    double* crosslevel) const;
+  // The wheel's contact patch averages the rail over a few centimetres, so a
+  // track PSD fitted to surveyed wavelengths is not extrapolated below about
+  // 1 m. With a positive min_wavelength_in both PSDs carry the second-order
+  // low-pass |H|^2 = 1 / (1 + (Omega / Omega_c)^4), Omega_c = 2 pi /
+  // min_wavelength (half power at that wavelength); 0 (the default) leaves
+  // them as the class defines them. >= 0.
+  void SetMinWavelength(double min_wavelength_in) { min_wavelength_in_ = min_wavelength_in; }
+  // |H|^2 of the contact-patch filter at wavenumber omega (rad/in).
+  double ContactPatchGain(double omega_rad_per_in) const;
 
  private:
   bool tabulated_ = false;
   AnalyticTrackParameters analytic_;
   std::vector<TabulatedSpatialPsd> table_;  // 0 or 1 element
   double scale_ = 1.0;
+  double min_wavelength_in_ = 0.0;
 };
 
 }  // namespace railopt::track

@@ -71,6 +71,12 @@ std::complex<double> Actuator::Response(double w) const {
 }
 
 std::complex<double> Actuator::CausalResponse(double w) const {
+  // The sensor chain's rational form, as in StateSpace (the direct and the
+  // modal solves see the same loop).
+  return command_filter.Laplace(std::complex<double>(0.0, w)) * OwnResponse(w);
+}
+
+std::complex<double> Actuator::OwnResponse(double w) const {
   using C = std::complex<double>;
   switch (kind) {
     case Kind::kIdeal:
@@ -109,10 +115,11 @@ std::complex<double> Actuator::CausalResponse(double w) const {
 
 std::complex<double> Actuator::Laplace(std::complex<double> s) const {
   RAILOPT_CHECK(rational(), "a measured actuator has no Laplace form");
-  if (kind == Kind::kLag1) return 1.0 / (1.0 + s / (kTwoPi * bandwidth_hz));
+  const std::complex<double> filter = command_filter.Laplace(s);
+  if (kind == Kind::kLag1) return filter / (1.0 + s / (kTwoPi * bandwidth_hz));
   if (kind == Kind::kLag2) {
     const double wn = kTwoPi * bandwidth_hz;
-    return wn * wn / (s * s + 2.0 * damping_ratio * wn * s + wn * wn);
+    return filter * wn * wn / (s * s + 2.0 * damping_ratio * wn * s + wn * wn);
   }
   if (kind == Kind::kPneumatic) {
     const auto n = pneumatic.a.rows();
@@ -121,7 +128,7 @@ std::complex<double> Actuator::Laplace(std::complex<double> s) const {
     const Eigen::VectorXcd x = z.partialPivLu().solve(pneumatic.b.cast<Cx>());
     return (pneumatic.c.cast<Cx>() * x)(0) + pneumatic.d;
   }
-  return 1.0;
+  return filter;
 }
 
 Actuator Actuator::FromCsv(const std::string& path) {
@@ -178,6 +185,11 @@ Actuator Actuator::FromCsv(const std::string& path) {
 }
 
 int Actuator::num_states() const {
+  if (kind != Kind::kPneumatic) return own_states() + command_filter.states();
+  return static_cast<int>(pneumatic.a.rows());
+}
+
+int Actuator::own_states() const {
   switch (kind) {
     case Kind::kLag1:
       return 1;
@@ -192,8 +204,20 @@ int Actuator::num_states() const {
 
 void Actuator::StateSpace(Eigen::MatrixXd* a, Eigen::VectorXd* b, Eigen::RowVectorXd* c,
                           double* d) const {
+  if (command_filter.states() == 0 && command_filter.d == 1.0) return OwnStateSpace(a, b, c, d);
+  SisoStateSpace own;
+  OwnStateSpace(&own.a, &own.b, &own.c, &own.d);
+  const SisoStateSpace both = Series(command_filter, own);
+  *a = both.a;
+  *b = both.b;
+  *c = both.c;
+  *d = both.d;
+}
+
+void Actuator::OwnStateSpace(Eigen::MatrixXd* a, Eigen::VectorXd* b, Eigen::RowVectorXd* c,
+                             double* d) const {
   RAILOPT_CHECK(rational(), "a measured actuator has no state-space form");
-  const int n = num_states();
+  const int n = own_states();
   a->setZero(n, n);
   b->setZero(n);
   c->setZero(n);
@@ -218,6 +242,51 @@ void Actuator::StateSpace(Eigen::MatrixXd* a, Eigen::VectorXd* b, Eigen::RowVect
     (*b)(1) = wn * wn;
     (*c)(0) = 1.0;
   }
+}
+
+}  // namespace railopt::vehicle
+
+namespace railopt::vehicle {
+
+StrokeCoupledRealization WithCommandFilter(const StrokeCoupledRealization& r,
+                                           const SisoStateSpace& f) {
+  const int nf = f.states(), na = static_cast<int>(r.a.rows());
+  if (nf == 0 && f.d == 1.0) return r;
+  // u = c_f x_f + d_f f_i drives the actuator: x_a' = a x_a + b u + ..; every
+  // output's direct share of u becomes its share of c_f x_f and of d_f f_i.
+  auto pad = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(nf + na);
+    out.tail(na) = v;
+    return out;
+  };
+  auto row = [&](const Eigen::RowVectorXd& c, double direct) {
+    Eigen::RowVectorXd out(nf + na);
+    if (nf > 0) out.head(nf) = direct * f.c;
+    out.tail(na) = c;
+    return out;
+  };
+  StrokeCoupledRealization o = r;
+  o.a = Eigen::MatrixXd::Zero(nf + na, nf + na);
+  if (nf > 0) {
+    o.a.topLeftCorner(nf, nf) = f.a;
+    o.a.bottomLeftCorner(na, nf) = r.b * f.c;
+  }
+  o.a.bottomRightCorner(na, na) = r.a;
+  o.b = Eigen::VectorXd::Zero(nf + na);
+  if (nf > 0) o.b.head(nf) = f.b;
+  o.b.tail(na) = r.b * f.d;
+  o.b_y = pad(r.b_y);
+  o.b_v = pad(r.b_v);
+  o.b_flow = pad(r.b_flow);
+  o.c = row(r.c, r.d);
+  o.c_cmd = row(r.c_cmd, r.d_cmd);
+  o.c_area = row(r.c_area, r.d_area);
+  o.d = r.d * f.d;
+  o.d_cmd = r.d_cmd * f.d;
+  o.d_area = r.d_area * f.d;
+  o.pressure_state = r.pressure_state + nf;
+  o.spool_state = r.spool_state < 0 ? -1 : r.spool_state + nf;
+  return o;
 }
 
 }  // namespace railopt::vehicle

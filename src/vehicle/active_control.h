@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <railopt/vehicle/lateral_model.h>
+#include <railopt/vehicle/sensor_chain.h>
 
 namespace railopt::vehicle {
 
@@ -53,7 +54,17 @@ struct StrokeCoupledRealization {
   Eigen::VectorXd b_flow;
   Eigen::RowVectorXd c, c_cmd, c_area;
   double d = 0.0, d_y = 0.0, d_cmd = 0.0, d_cmd_y = 0.0, d_area = 0.0, d_area_y = 0.0;
+  // Where the chamber pressure difference and the spool's lagged area sit
+  // among the states (-1: an instantaneous spool).
+  int pressure_state = 0;
+  int spool_state = -1;
 };
+
+// The realization with `filter` between the command f_i and its input (the
+// filter's states first): what the sensor chain adds in front of a pneumatic
+// actuator.
+StrokeCoupledRealization WithCommandFilter(const StrokeCoupledRealization& r,
+                                           const SisoStateSpace& filter);
 
 // The monitored valve outputs of a stroke-coupled actuator.
 enum ValveOutput : int {
@@ -83,8 +94,12 @@ struct Actuator {
   // causal: it has no state-space form, so rational() is false and the
   // frequency response takes the direct solve. Diagnostic only.
   bool conjugated = false;
-  // kPneumatic only.
+  // kPneumatic only (its realization carries its own sensor chain:
+  // WithCommandFilter).
   StrokeCoupledRealization pneumatic;
+  // The sensor chain in front of every other kind (sensor_chain.h): no
+  // states and unit gain by default.
+  SisoStateSpace command_filter;
   bool stroke_coupled() const { return kind == Kind::kPneumatic; }
 
   bool IsValid(std::string* error) const;
@@ -100,9 +115,16 @@ struct Actuator {
   // UserError naming file, line and column.
   static Actuator FromCsv(const std::string& path);
 
-  // SISO state-space of a rational actuator: xi' = A xi + B fi, f0 = C xi + Dd fi.
+  // SISO state-space of a rational actuator, its command filter first:
+  // xi' = A xi + B fi, f0 = C xi + Dd fi.
   int num_states() const;
   void StateSpace(Eigen::MatrixXd* a, Eigen::VectorXd* b, Eigen::RowVectorXd* c, double* d) const;
+
+ private:
+  std::complex<double> OwnResponse(double omega_rad_s) const;
+  int own_states() const;
+  void OwnStateSpace(Eigen::MatrixXd* a, Eigen::VectorXd* b, Eigen::RowVectorXd* c,
+                     double* d) const;
 };
 
 }  // namespace railopt::vehicle

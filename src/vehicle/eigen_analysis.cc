@@ -181,6 +181,8 @@ ClosedLoop BuildClosedLoop(const LateralMatrices& m, const ControlGains& g, cons
   }
   if (l.coupled) {
     cl.stroke_coupled = true;
+    cl.pressure_state = act.pneumatic.pressure_state;
+    cl.spool_state = act.pneumatic.spool_state;
     for (auto& iu : cl.input_u) iu = Eigen::MatrixXd::Zero(n, kTrackInputs);
     cl.force_u = Eigen::MatrixXd::Zero(kChannels, kTrackInputs);
     cl.extra = Eigen::MatrixXd::Zero(kNumValveOutputs, n);

@@ -46,6 +46,10 @@ struct ClosedLoop {
   // StrokeCoupledRealization::b_flow): where the pneumatic car's statistical
   // linearization injects into the loop it decomposed (modal_response.h).
   Eigen::MatrixXd gain_b;
+  // Within each truck's actuator block: its pressure and spool states
+  // (StrokeCoupledRealization).
+  int pressure_state = 0;
+  int spool_state = -1;
 };
 ClosedLoop BuildClosedLoop(const LateralMatrices& m, const ControlGains& gains,
                            const Actuator& actuator);

@@ -186,10 +186,11 @@ void ModalResponse::BuildOutputs(const Eigen::MatrixXd& rows, const Eigen::Vecto
 void ModalResponse::BuildTruckRows(const LateralMatrices& m, const ClosedLoop& cl,
                                    const Eigen::VectorXd& scale, const Eigen::MatrixXd& p) {
   // One actuator per truck (both lateral channels used), ns states each: the
-  // pressure state first, then the spool's lagged command (response_sweep.h).
+  // sensor chain's, the pressure state, the spool's lagged command
+  // (response_sweep.h).
   const int ns = (n_ - 2 * kDof) / 2;
   RAILOPT_CHECK(ns >= 1 && 2 * kDof + 2 * ns == n_, "a stroke-coupled actuator on both trucks");
-  const bool lagged = ns == 2;
+  const bool lagged = cl.spool_state >= 0;
   // z-space rows in the vehicle convention (x'' parts apart), then the
   // pneumatic convention: the actuator's states and command change sign, the
   // stroke does not.
@@ -202,13 +203,13 @@ void ModalResponse::BuildTruckRows(const LateralMatrices& m, const ClosedLoop& c
     acc.row(base + kCommandRow) = -cl.extra_acc.row(cmd);
     truck_feed_.row(base + kCommandRow) = -cl.extra_u.row(cmd);
     if (lagged) {
-      state(base + kAreaRow, 2 * kDof + k * ns + 1) = -1.0;
+      state(base + kAreaRow, 2 * kDof + k * ns + cl.spool_state) = -1.0;
     } else {
       state.row(base + kAreaRow) = state.row(base + kCommandRow);
       acc.row(base + kAreaRow) = acc.row(base + kCommandRow);
       truck_feed_.row(base + kAreaRow) = truck_feed_.row(base + kCommandRow);
     }
-    state(base + kPressureRow, 2 * kDof + k * ns) = -1.0;
+    state(base + kPressureRow, 2 * kDof + k * ns + cl.pressure_state) = -1.0;
     state.block(base + kStrokeRow, 0, 1, kDof) = m.stroke_x[static_cast<size_t>(k)].transpose();
     truck_feed_.row(base + kStrokeRow) = m.stroke_u[static_cast<size_t>(k)].transpose();
   }

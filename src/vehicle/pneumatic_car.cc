@@ -25,7 +25,7 @@ bool PneumaticLinearization::IsValid(std::string* error) const {
 }
 
 Actuator VehicleActuatorOf(const pneumatic::LinearActuator& actuator,
-                           const pneumatic::ActuatorGains& gains) {
+                           const pneumatic::ActuatorGains& gains, const SisoStateSpace& filter) {
   const pneumatic::ActuatorStateSpace ss = actuator.Realize(gains);
   // Vehicle convention: f0 = -F, f_i = -F_des, xi_vehicle = -xi. The command
   // paths keep their sign, the stroke paths change it.
@@ -46,11 +46,15 @@ Actuator VehicleActuatorOf(const pneumatic::LinearActuator& actuator,
   r.c_area = ss.c_area;
   r.d_area = ss.d_area;
   r.d_area_y = -ss.d_area_y;
+  r.pressure_state = 0;  // pneumatic::ActuatorStateSpace: p_d, then the spool
+  r.spool_state = actuator.instantaneous_valve() ? -1 : 1;
+  r = WithCommandFilter(r, filter);
   return act;
 }
 
-Actuator VehicleActuatorOf(const pneumatic::LinearActuator& actuator, double valve_gain) {
-  return VehicleActuatorOf(actuator, actuator.WithValveGain(valve_gain));
+Actuator VehicleActuatorOf(const pneumatic::LinearActuator& actuator, double valve_gain,
+                           const SisoStateSpace& filter) {
+  return VehicleActuatorOf(actuator, actuator.WithValveGain(valve_gain), filter);
 }
 
 namespace {
@@ -266,7 +270,7 @@ PneumaticCarSolution SolveByDirectSolves(const VehicleDesign& d, const LateralMa
   const track::TrackInput track = d.MakeTrack();
   std::array<double, 2> rms{};
   auto phi = [&](double n) {
-    ComputeOutputPsds(m, gains, VehicleActuatorOf(actuator, n), track, f_hz, psd,
+    ComputeOutputPsds(m, gains, VehicleActuatorOf(actuator, n, d.CommandFilter()), track, f_hz, psd,
                       ResponseMethod::kDirect);
     rms = Rms({MeanSquareLogTrapezoid(f_hz, psd->valve_psd[kFrontValveCommand]),
                MeanSquareLogTrapezoid(f_hz, psd->valve_psd[kRearValveCommand])});
@@ -286,6 +290,13 @@ PneumaticCarSolution SolveByDirectSolves(const VehicleDesign& d, const LateralMa
     const double rms_area =
         std::sqrt(std::max(0.0, MeanSquareLogTrapezoid(f_hz, psd->valve_psd[kFrontValveArea + k])));
     t.valve = actuator.Statistics(t.rms_command_in2, rms_area, n);
+    // No decomposition to break the loop in: the loop with the stroke held.
+    std::vector<std::complex<double>> held(f_hz.size());
+    for (size_t i = 0; i < f_hz.size(); ++i)
+      held[i] = actuator.ValveLoopGain(units::kTwoPi * f_hz[i], t.gains);
+    const LoopMargins margins = MarginsOf(f_hz, held);
+    t.gain_margin_db = margins.gain_db;
+    t.phase_margin_deg = margins.phase_deg;
   }
   return sol;
 }
@@ -301,7 +312,7 @@ PneumaticCarSolution SolvePneumaticCar(const VehicleDesign& design,
   // linearization follows from the recorded responses (ResponseSweep) by a
   // 2x2 solve per frequency, and the outputs from one pass at the solution.
   VehicleDesign d = design;
-  d.actuator = VehicleActuatorOf(actuator, 1.0);
+  d.actuator = VehicleActuatorOf(actuator, 1.0, d.CommandFilter());
   const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
   const ControlGains gains = d.Gains(m);
   const ModalResponse modal(m, BuildClosedLoop(m, gains, d.actuator));
@@ -338,6 +349,12 @@ PneumaticCarSolution SolvePneumaticCar(const VehicleDesign& design,
       if (!(under < 0.0)) return fail(UnstableSpectra(d, under));
     }
     modal.FormPsds(sweep, inj, &psd);
+    const auto loop = ValveLoopGains(sweep, inj);
+    for (size_t k = 0; k < 2; ++k) {
+      const LoopMargins margins = MarginsOf(sweep.frequency_hz, loop[k]);
+      sol.truck[k].gain_margin_db = margins.gain_db;
+      sol.truck[k].phase_margin_deg = margins.phase_deg;
+    }
     // The recorded areas are the unit-gain ones: each truck's is N a.
     for (int k = 0; k < 2; ++k) {
       const double n = sol.truck[static_cast<size_t>(k)].gains.valve_gain;
@@ -350,7 +367,7 @@ PneumaticCarSolution SolvePneumaticCar(const VehicleDesign& design,
   sol.mean_gains.flow_gain = 0.5 * (sol.mean_gains.flow_gain + rear.flow_gain);
   sol.mean_gains.leak = 0.5 * (sol.mean_gains.leak + rear.leak);
   sol.mean_gains.pressure = 0.5 * (sol.mean_gains.pressure + rear.pressure);
-  sol.actuator = VehicleActuatorOf(actuator, sol.mean_gains);
+  sol.actuator = VehicleActuatorOf(actuator, sol.mean_gains, design.CommandFilter());
   *spectra = SpectraFromOutputPsds(std::move(psd), f_hz);
   if (spectra->status != EvaluationStatus::kOk) return fail(*spectra);
   return sol;
@@ -420,6 +437,10 @@ void AddPneumaticMetrics(const pneumatic::LinearActuator& actuator, const Pneuma
   mt->Add("rms_chamber_pressure_difference_psi",
           std::sqrt(0.5 * (std::pow(sol.truck[0].rms_pressure_difference_psi, 2) +
                            std::pow(sol.truck[1].rms_pressure_difference_psi, 2))));
+  mt->Add("actuator_gain_margin_db",
+          std::min(sol.truck[0].gain_margin_db, sol.truck[1].gain_margin_db));
+  mt->Add("actuator_phase_margin_deg",
+          std::min(sol.truck[0].phase_margin_deg, sol.truck[1].phase_margin_deg));
   const double capacity = std::max(CapacityErrorRatio(actuator, sol.truck[0]),
                                    CapacityErrorRatio(actuator, sol.truck[1]));
   mt->Add("chamber_capacity_error_ratio", capacity);

@@ -16,6 +16,7 @@
 #include <railopt/model/model.h>
 #include <railopt/pneumatic/linear_actuator.h>
 #include <railopt/vehicle/active_control.h>
+#include <railopt/vehicle/response_sweep.h>
 
 namespace railopt::vehicle {
 
@@ -38,10 +39,13 @@ struct PneumaticLinearization {
 
 // The vehicle-convention actuator (active_control.h) of a linearized
 // pneumatic actuator at `gains`: the carbody feels -F and the command is
-// -F_des in the pneumatic convention.
+// -F_des in the pneumatic convention. `filter`: the sensor chain in front of
+// its command (RealizeSensorChain; none by default).
 Actuator VehicleActuatorOf(const pneumatic::LinearActuator& actuator,
-                           const pneumatic::ActuatorGains& gains);
-Actuator VehicleActuatorOf(const pneumatic::LinearActuator& actuator, double valve_gain);
+                           const pneumatic::ActuatorGains& gains,
+                           const SisoStateSpace& filter = {});
+Actuator VehicleActuatorOf(const pneumatic::LinearActuator& actuator, double valve_gain,
+                           const SisoStateSpace& filter = {});
 
 // What one truck's actuator was linearized about, and its statistics there.
 struct TruckLinearization {
@@ -50,6 +54,10 @@ struct TruckLinearization {
   double rms_pressure_difference_psi = 0.0;  // p_d = P_a - P_b
   double area_pressure_correlation = 0.0;    // of the valve area and p_d
   pneumatic::ValveStatistics valve;
+  // The force loop's margins, broken at the valve with the car attached
+  // (ValveLoopGains; kNoCrossingDb and 180 deg when it never crosses).
+  double gain_margin_db = kNoCrossingDb;
+  double phase_margin_deg = 180.0;
 };
 
 struct PneumaticCarSolution {

@@ -103,6 +103,12 @@ LoopMargins MarginsOf(const std::vector<double>& f, const std::vector<Cx>& loop)
       }
     }
   }
+  // A loop still above unity gain at the grid's end crosses beyond it, where
+  // its phase lags further: the margin at the end bounds it from above.
+  if (!f.empty() && std::abs(loop.back()) > 1.0)
+    margins.phase_deg =
+        std::min(margins.phase_deg,
+                 180.0 + std::remainder(std::arg(loop.back()) * 180.0 / units::kPi, 360.0));
   return margins;
 }
 

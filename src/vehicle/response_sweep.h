@@ -79,7 +79,8 @@ std::array<std::vector<std::complex<double>>, 2> ValveLoopGains(const ResponseSw
 // smallest phase margin 180 deg + arg L over the crossings of |L| = 1 (180
 // when |L| never reaches 1) and the smallest gain margin -20 log10 |L| over
 // the crossings of arg L = 180 deg (kNoCrossingDb when there is none);
-// crossings interpolated between grid points.
+// crossings interpolated between grid points. A loop above unity gain at
+// the grid's end: the phase margin there (an upper bound).
 struct LoopMargins {
   double gain_db = 0.0, phase_deg = 0.0;
 };

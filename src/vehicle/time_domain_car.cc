@@ -11,6 +11,7 @@
 #include <railopt/signal/fft.h>
 #include <railopt/vehicle/eigen_analysis.h>
 #include <railopt/vehicle/real_eigenvalues.h>
+#include <railopt/vehicle/sampled_controller.h>
 
 namespace railopt::vehicle {
 namespace {
@@ -83,6 +84,10 @@ struct TimeDomainCar::Plant {
   bool local = false;
   double cv = 0.0, ca = 0.0;
   double f_max_hz = 200.0;
+  // The pneumatic car's ride controller behind its sensor chain, sampled
+  // (sampled_controller.h); a rational actuator carries the chain's rational
+  // form in the closed loop instead.
+  std::optional<SensorChain> sampled;
 };
 
 namespace {
@@ -141,6 +146,7 @@ std::unique_ptr<TimeDomainCar::Plant> MakePlant(const VehicleDesign& d, bool pne
   p->cv = d.cv;
   p->ca = d.ca;
   p->f_max_hz = d.grid.f_max_hz;
+  if (pneumatic && d.local_control && d.sensor.active()) p->sampled = d.sensor;
   // The pneumatic actuators act as inputs on the passive car; a rational
   // actuator joins the closed loop.
   const ControlGains gains = pneumatic ? ControlGains{} : d.Gains(p->m);
@@ -224,10 +230,13 @@ class CarSystem {
       offset += actuators_.back().num_states();
       zero_command_[k] = pneumatic->truck[k].failure == pneumatic::Failure::kZeroCommand;
     }
+    filter_offset_ = offset;
+    if (plant.sampled) controller_.emplace(*plant.sampled, options.step_s());
   }
 
   Eigen::VectorXd InitialPneumaticState() const {
-    Eigen::VectorXd p(actuators_.empty() ? 0 : offset_[1] + actuators_[1].num_states());
+    const int filters = controller_ ? 2 * controller_->num_states() : 0;
+    Eigen::VectorXd p = Eigen::VectorXd::Zero(filter_offset_ + filters);
     for (size_t k = 0; k < actuators_.size(); ++k) {
       const auto x = actuators_[k].InitialState();
       for (int s = 0; s < actuators_[k].num_states(); ++s) p[offset_[k] + s] = x[s];
@@ -262,7 +271,9 @@ class CarSystem {
                            plant_.out_w.row(kFrontSensorAccelRow + row).dot(*w);
       const double velocity = stage_[kFrontSensorVelocityRow + row];
       // The local law's command f_i = C_v v + C_a a (eq 3.4.3) is -F_des on the carbody.
-      const double command = plant_.local ? plant_.cv * velocity + plant_.ca * accel : 0.0;
+      double command = plant_.local ? plant_.cv * velocity + plant_.ca * accel : 0.0;
+      if (controller_)
+        command = SampledCommand(static_cast<int>(k), command, half_step, p, step_start, dp);
       const double desired = zero_command_[k] ? 0.0 : -command;
       pneumatic::TruckActuator::State rates{};
       const pneumatic::TruckActuatorSample s =
@@ -278,6 +289,18 @@ class CarSystem {
         held_.flow_b[k] = s.flow_b;
       }
     }
+  }
+
+  // The command behind the sensor chain: the filter's rates at this stage,
+  // and at a step start the sample the controller applies over the step.
+  double SampledCommand(int k, double command, long half_step, const Eigen::VectorXd& p,
+                        bool step_start, Eigen::VectorXd* dp) {
+    const long at = filter_offset_ + k * controller_->num_states();
+    controller_->Rates(p.data() + at, command, dp->data() + at);
+    if (step_start)
+      applied_[k] = controller_->Step(k, static_cast<double>(half_step) * half_step_,
+                                      controller_->Filtered(p.data() + at, command));
+    return applied_[k];
   }
 
   const HeldSample& held() const { return held_; }
@@ -303,6 +326,9 @@ class CarSystem {
   std::vector<pneumatic::TruckActuator> actuators_;
   std::array<int, 2> offset_{};
   std::array<bool, 2> zero_command_{};
+  int filter_offset_ = 0;
+  std::optional<SampledController> controller_;
+  std::array<double, 2> applied_{};
   HeldSample held_;
   Eigen::VectorXd held_w_;
   Eigen::VectorXd stage_ = Eigen::VectorXd(kNumStageRows);

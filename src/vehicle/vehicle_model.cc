@@ -163,6 +163,8 @@ const char* const kVehicleMetrics[] = {
     "power_adiabatic_hp_per_car",
     "chamber_mean_pressure_psia",
     "rms_chamber_pressure_difference_psi",
+    "actuator_gain_margin_db",
+    "actuator_phase_margin_deg",
     "chamber_capacity_error_ratio",
     "linearization_validity",
 };
@@ -264,12 +266,31 @@ void AddCommonSchema(ParameterSchema* s) {
   s->Add(ParameterSpec::Real("track.scale", "", 1.0, "",
                              "roughness factor on both track PSDs (1 = the class)")
              .NonNegative());
+  s->Add(ParameterSpec::Real("track.min_wavelength_ft", "ft", 0.0, "",
+                             "contact-patch filter: both track PSDs roll off as 1 / (1 + "
+                             "(lambda_min / lambda)^4) below this wavelength (half power at "
+                             "it; 0: off, the class PSD extrapolated)")
+             .NonNegative());
   s->Add(ParameterSpec::Choice("control.law", {"passive", "local"}, "passive",
                                "passive, or the local ride controller of section 3.2"));
   s->Add(ParameterSpec::Real("control.cv", "lb-s/ft", 9000.0, "C_v",
                              "local controller velocity gain, per truck (Table 3.4.2)"));
   s->Add(ParameterSpec::Real("control.ca", "lb-s^2/ft", 400.0, "C_a",
                              "local controller acceleration gain, per truck (Table 3.4.2)"));
+  s->Add(ParameterSpec::Real("sensor.filter_hz", "Hz", 0.0, "",
+                             "the carbody accelerometers' Butterworth anti-alias filter, -3 dB "
+                             "frequency (0: none; docs/vehicle.md \"Sensor and sampled "
+                             "controller\")")
+             .NonNegative());
+  s->Add(ParameterSpec::Integer("sensor.filter_order", 2, "", "poles of sensor.filter_hz's filter")
+             .Range(1, 8));
+  s->Add(ParameterSpec::Real("control.sample_hz", "Hz", 0.0, "",
+                             "the ride controller's sampling rate, with a zero-order hold (0: a "
+                             "continuous controller)")
+             .NonNegative());
+  s->Add(ParameterSpec::Real("control.delay_ms", "ms", 0.0, "",
+                             "the ride controller's computation delay")
+             .NonNegative());
   s->Add(ParameterSpec::Choice("actuator.dynamics",
                                {"ideal", "lag1", "lag2", "measured", "pneumatic"}, "ideal",
                                "actuator dynamics of section 3.3 (a causal lag acts on the "
@@ -347,8 +368,15 @@ double ProfileConicity(const ParameterSet& ps) {
 }  // namespace
 
 track::TrackInput VehicleDesign::MakeTrack() const {
-  if (!measured_track.empty()) return track::TrackInput(measured_track.front(), track_scale);
-  return track::TrackInput(track::FraClass(track_class), track_scale);
+  track::TrackInput track = measured_track.empty()
+                                ? track::TrackInput(track::FraClass(track_class), track_scale)
+                                : track::TrackInput(measured_track.front(), track_scale);
+  track.SetMinWavelength(track_min_wavelength_in);
+  return track;
+}
+
+SisoStateSpace VehicleDesign::CommandFilter() const {
+  return local_control ? RealizeSensorChain(sensor) : SisoStateSpace{};
 }
 
 ControlGains VehicleDesign::Gains(const LateralMatrices& m) const {
@@ -368,8 +396,13 @@ VehicleDesign DesignFromParameters(const ParameterSet& ps, PneumaticForm form) {
   d.speed_in_per_s = ps.Internal("operation.speed_mph");
   d.track_class = static_cast<int>(ps.Integer("track.class"));
   d.track_scale = ps.Real("track.scale");
+  d.track_min_wavelength_in = ps.Internal("track.min_wavelength_ft");
   d.local_control = ps.Choice("control.law") == "local";
   d.cv = ps.Internal("control.cv");
+  d.sensor.filter_hz = ps.Real("sensor.filter_hz");
+  d.sensor.filter_order = static_cast<int>(ps.Integer("sensor.filter_order"));
+  d.sensor.sample_hz = ps.Real("control.sample_hz");
+  d.sensor.delay_s = ps.Internal("control.delay_ms");
   d.ca = ps.Internal("control.ca");
   if (ps.Choice("track.kind") == "measured")
     d.measured_track.push_back(
@@ -387,7 +420,7 @@ VehicleDesign DesignFromParameters(const ParameterSet& ps, PneumaticForm form) {
     if (!options.IsValid(&why))
       throw UserError(ps.Source("actuator.dynamics"), "actuator.dynamics", why);
     d.pneumatic.emplace(options);
-    d.actuator = VehicleActuatorOf(*d.pneumatic, 1.0);
+    d.actuator = VehicleActuatorOf(*d.pneumatic, 1.0, d.CommandFilter());
     d.pneumatic_linearization.equivalent = ps.Flag("solver.equivalent_linearization");
     d.pneumatic_linearization.statistical_pressures = ps.Flag("solver.statistical_pressures");
     d.pneumatic_linearization.tolerance = ps.Real("solver.equivalent_linearization_tolerance");
@@ -407,6 +440,7 @@ VehicleDesign DesignFromParameters(const ParameterSet& ps, PneumaticForm form) {
   d.model.roll_rate_creep_on_states = ps.Flag("model.roll_rate_creep_on_states");
   d.model.printed_truck_hts_sign = ps.Flag("model.printed_truck_hts_sign");
   d.actuator.conjugated = ps.Flag("model.conjugated_lag");
+  if (!d.actuator.stroke_coupled()) d.actuator.command_filter = d.CommandFilter();
   return d;
 }
 

@@ -21,6 +21,7 @@
 #include <railopt/vehicle/frequency_response.h>
 #include <railopt/vehicle/lateral_model.h>
 #include <railopt/vehicle/pneumatic_car.h>
+#include <railopt/vehicle/sensor_chain.h>
 #include <railopt/vehicle/vehicle_spectra_adapter.h>
 
 namespace railopt::vehicle {
@@ -34,6 +35,9 @@ struct VehicleDesign {
   int track_class = 6;
   std::vector<track::TabulatedSpatialPsd> measured_track;  // 0 or 1 element
   double track_scale = 1.0;                                // roughness factor on both PSDs, >= 0
+  double track_min_wavelength_in = 0.0;
+  SensorChain sensor;  // the ride controller's anti-alias filter, hold and delay  // contact-patch
+                       // filter (TrackInput::SetMinWavelength)
   bool local_control = false;
   double cv = 9000.0 / 12.0;  // lbf-s/in (thesis 9000 lb-s/ft)
   double ca = 400.0 / 12.0;   // lbf-s^2/in (thesis 400 lb-s^2/ft)
@@ -48,6 +52,9 @@ struct VehicleDesign {
   CriticalSpeedOptions critical;
 
   track::TrackInput MakeTrack() const;
+  // The sensor chain's rational form when the ride controller is on (its
+  // states would only be carried along otherwise).
+  SisoStateSpace CommandFilter() const;
   ControlGains Gains(const LateralMatrices& m) const;
 };
 

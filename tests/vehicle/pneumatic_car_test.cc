@@ -31,12 +31,26 @@ ParameterSet ThesisPneumaticCar(const Model& model) {
   return ps;
 }
 
-// The design of the thesis car with the valve's bandwidth (Hz; 0: instantaneous).
-VehicleDesign ThesisDesign(const Model& model, double bandwidth_hz) {
+// The design of the thesis car with the valve's bandwidth (Hz; 0:
+// instantaneous), and with `sensor_chain` the joint study's anti-alias
+// filter, sampling and delay in front of the actuators.
+VehicleDesign ThesisDesign(const Model& model, double bandwidth_hz, bool sensor_chain = false) {
   ParameterSet ps = ThesisPneumaticCar(model);
   ps.Set("valve.bandwidth_hz", bandwidth_hz, kHere);
+  if (sensor_chain) {
+    ps.Set("sensor.filter_hz", 100.0, kHere);
+    ps.Set("control.sample_hz", 500.0, kHere);
+    ps.Set("control.delay_ms", 1.0, kHere);
+  }
   return DesignFromParameters(ps);
 }
+
+// Valve bandwidths (Hz) and sensor chains the loop's identities are checked on.
+struct LoopCase {
+  double bandwidth_hz;
+  bool sensor_chain;
+};
+constexpr LoopCase kLoopCases[] = {{0.0, false}, {20.0, false}, {0.0, true}, {20.0, true}};
 
 Metrics Evaluate(const Model& model, const ParameterSet& ps) {
   model.Validate(ps);
@@ -65,8 +79,9 @@ TEST(PneumaticCarTest, TendsToTheIdealActuatorAsTheLoopBecomesFastAndUnsaturated
 
 TEST(PneumaticCarTest, ModalResponseEqualsTheStateSpaceSolve) {
   VehicleModel model;
-  for (double bandwidth : {0.0, 20.0}) {
-    const VehicleDesign d = ThesisDesign(model, bandwidth);
+  for (const LoopCase& lc : kLoopCases) {
+    SCOPED_TRACE(testing::Message() << lc.bandwidth_hz << " Hz valve, chain " << lc.sensor_chain);
+    const VehicleDesign d = ThesisDesign(model, lc.bandwidth_hz, lc.sensor_chain);
     const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
     const ClosedLoop cl = BuildClosedLoop(m, d.Gains(m), d.actuator);
     const std::vector<double> f = d.grid.Build();
@@ -111,26 +126,29 @@ TEST(PneumaticCarTest, AnInjectionIntoTheRecordedSweepEqualsAFreshDecomposition)
   // at any gains by a 2x2 solve per frequency (ResponseSweep); a decomposition
   // at those gains must agree (the recorded areas are the unit-gain ones: N a).
   VehicleModel model;
-  for (double bandwidth : {0.0, 20.0}) {
-    const VehicleDesign d = ThesisDesign(model, bandwidth);
+  for (const LoopCase& lc : kLoopCases) {
+    SCOPED_TRACE(testing::Message() << lc.bandwidth_hz << " Hz valve, chain " << lc.sensor_chain);
+    const VehicleDesign d = ThesisDesign(model, lc.bandwidth_hz, lc.sensor_chain);
     const pneumatic::LinearActuator& actuator = *d.pneumatic;
     const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
     const std::vector<double> f = d.grid.Build();
-    const ModalResponse at_one(m, BuildClosedLoop(m, d.Gains(m), VehicleActuatorOf(actuator, 1.0)));
+    const ModalResponse at_one(
+        m, BuildClosedLoop(m, d.Gains(m), VehicleActuatorOf(actuator, 1.0, d.CommandFilter())));
     ResponseSweep sweep;
     at_one.Record(d.MakeTrack(), f, &sweep);
     at_one.RecordInjections(&sweep);
     for (const pneumatic::ActuatorGains& g :
          {actuator.WithValveGain(0.6), Moved(actuator, 0.6), Moved(actuator, 0.1)}) {
       const ModalResponse fresh_loop(
-          m, BuildClosedLoop(m, d.Gains(m), VehicleActuatorOf(actuator, g)));
+          m, BuildClosedLoop(m, d.Gains(m), VehicleActuatorOf(actuator, g, d.CommandFilter())));
       ASSERT_TRUE(fresh_loop.ok());
       OutputPsds fresh, formed;
       fresh_loop.Compute(d.MakeTrack(), f, &fresh);
       const Injection inj = Both(actuator, g);
       at_one.FormPsds(sweep, inj, &formed);
       const std::string at = "N " + std::to_string(g.valve_gain) + " P_m " +
-                             std::to_string(g.pressure) + " bandwidth " + std::to_string(bandwidth);
+                             std::to_string(g.pressure) + " bandwidth " +
+                             std::to_string(lc.bandwidth_hz);
       for (int o = 0; o < kNumOutputs; ++o)
         EXPECT_NEAR(
             MeanSquareLogTrapezoid(f, formed.psd[o]) / MeanSquareLogTrapezoid(f, fresh.psd[o]), 1.0,
@@ -359,6 +377,49 @@ TEST(PneumaticCarTest, AnUnstableLinearizationIsAFailedCaseWithItsReason) {
   ASSERT_FALSE(ev.ok());
   EXPECT_EQ(ev.status, EvaluationStatus::kUnstable);
   EXPECT_NE(ev.reason.find("unstable"), std::string::npos) << ev.reason;
+}
+
+}  // namespace
+}  // namespace railopt::vehicle
+
+namespace railopt::vehicle {
+namespace {
+
+TEST(PneumaticCarTest, TheValveLoopWithTheCarTendsToTheHeldStrokeLoopAtHighFrequency) {
+  // Far above the car's modes the stroke barely moves under the actuator's
+  // force, so without the ride controller the loop broken at the valve is
+  // the stroke-held one (LinearActuator::ValveLoopGain, itself checked
+  // against the realized actuator's f0 / f_i = L / (1 + L)); near the modes
+  // the car changes it. (With the local law the carbody accelerometer adds
+  // a path that stays at high frequency: C_a / m per unit force.)
+  VehicleModel model;
+  for (double bandwidth : {0.0, 20.0}) {
+    ParameterSet ps = ThesisPneumaticCar(model);
+    ps.Set("valve.bandwidth_hz", bandwidth, kHere);
+    ps.Set("control.law", std::string("passive"), kHere);
+    const VehicleDesign d = DesignFromParameters(ps);
+    const pneumatic::LinearActuator& actuator = *d.pneumatic;
+    const LateralMatrices m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
+    const ModalResponse at_one(m, BuildClosedLoop(m, d.Gains(m), VehicleActuatorOf(actuator, 1.0)));
+    ResponseSweep sweep;
+    at_one.Record(d.MakeTrack(), d.grid.Build(), &sweep);
+    at_one.RecordInjections(&sweep);
+    const pneumatic::ActuatorGains g = Moved(actuator, 0.6);
+    const auto loop = ValveLoopGains(sweep, Both(actuator, g));
+    double low_difference = 0.0;
+    for (size_t i = 0; i < sweep.frequency_hz.size(); ++i) {
+      const double w = units::kTwoPi * sweep.frequency_hz[i];
+      const std::complex<double> held = actuator.ValveLoopGain(w, g);
+      const std::complex<double> t = VehicleActuatorOf(actuator, g).Laplace({0.0, w});
+      EXPECT_NEAR(std::abs(held / (t / (1.0 - t)) - 1.0), 0.0, 1e-9);
+      if (sweep.frequency_hz[i] > 50.0) {
+        EXPECT_NEAR(std::abs(loop[0][i] / held - 1.0), 0.0, 0.02) << sweep.frequency_hz[i];
+      } else {
+        low_difference = std::max(low_difference, std::abs(loop[0][i] / held - 1.0));
+      }
+    }
+    EXPECT_GT(low_difference, 0.1);  // the car is there
+  }
 }
 
 }  // namespace
