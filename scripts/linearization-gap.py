@@ -299,20 +299,28 @@ def write_agreement(lines, designs, rows):
     ok = [r for r in rows if "failed" not in r and r["after"]["status"] == "ok" and
           r["before"]["status"] == "ok"]
     failed = [r for r in rows if "failed" in r]
-    lines += ["| metric | before: median, worst difference | after: median, worst difference |",
-              "|---|---|---|"]
+    valid = [r for r in ok if r["after"]["metrics"]["linearization_validity"] <= 1.0]
+    lines += ["| metric | before: median, worst difference | after: median, worst difference | "
+              "after, the %d cases within validity: median, worst |" % len(valid),
+              "|---|---|---|---|"]
     for m in METRICS + ["avg_flow_lbm_s"]:
         cells = []
-        for which in ["before", "after"]:
-            d = [pct(r[which]["metrics"][m], r["time"][m]) for r in ok]
-            worst = max(d, key=abs)
-            cells.append("%+.1f %%, %+.1f %%" % (np.median(d), worst))
-        lines.append("| `%s` | %s | %s |" % (m, cells[0], cells[1]))
+        for which, among in [("before", ok), ("after", ok), ("after", valid)]:
+            d = [pct(r[which]["metrics"][m], r["time"][m]) for r in among]
+            worst = max(d, key=abs) if d else float("nan")
+            cells.append("%+.1f %%, %+.1f %%" % (np.median(d) if d else float("nan"), worst))
+        lines.append("| `%s` | %s |" % (m, " | ".join(cells)))
     lines.append("")
-    for which in ["before", "after"]:
-        agree = [r for r in ok if all(within(r, which, m, 0.03) for m in METRICS) and
+    for which, among, label in [("before", ok, "Before"), ("after", ok, "After"),
+                                ("after", valid, "After, within validity")]:
+        agree = [r for r in among if all(within(r, which, m, 0.03) for m in METRICS) and
                  within(r, which, "avg_flow_lbm_s", 0.05)]
-        lines.append("- %s: %d of %d cases agree." % (which.capitalize(), len(agree), len(ok)))
+        lines.append("- %s: %d of %d cases agree." % (label, len(agree), len(among)))
+    outside = [r for r in ok if r not in valid]
+    flagged = [r for r in outside if not (all(within(r, "after", m, 0.03) for m in METRICS) and
+                                          within(r, "after", "avg_flow_lbm_s", 0.05))]
+    lines.append("- Outside validity (`linearization_validity` > 1): %d cases, of which %d "
+                 "disagree." % (len(outside), len(flagged)))
     lines.append("- The time-domain car failed in %d cases (not compared): %s." % (
         len(failed), "; ".join("%s at %g: %s" % (r["name"], r["scale"], r["failed"][:90])
                                for r in failed) or "none"))

@@ -78,28 +78,40 @@ def saturation_and_stops(lines):
     lines += ["## The pneumatic car: where the nonlinear car departs from its linearization", "",
               "The thesis design (Table 3.4.2 gains, Table 4.5.1 airspring pair, 0.14 in^2 spool "
               "valves, k_f = 0.003 in^2/lb, 130 psig) with a 30 Hz spool, against the "
-              "frequency-domain car with the valve saturation equivalently linearized "
-              "(docs/full-car-pneumatic.md), as the track roughness grows (track.scale multiplies "
-              "both PSDs). 4 realizations of 55 s kept. Saturation: share of samples whose area "
-              "command exceeds A_max (frequency: the Gaussian erfc of the predicted command).", "",
+              "frequency-domain car with the valve saturation and the chamber pressures "
+              "statistically linearized (docs/full-car-pneumatic.md), as the track roughness "
+              "grows (track.scale multiplies both PSDs). 4 realizations of 55 s kept. "
+              "Saturation: share of samples whose area command exceeds A_max (frequency: the "
+              "Gaussian erfc of the predicted command). Validity: the linearized car's "
+              "`linearization_validity` (at most 1 where it holds).", "",
+              "Where the excess comes from: not the spool saturation alone (with an "
+              "instantaneous spool the saturation-only linearization predicted almost none, "
+              "yet the excess was there) but the orifice flows' dependence on the chamber "
+              "pressures, which makes the force-rate capacity fall with force level and bunches "
+              "the saturation into bursts at large forces; bump stops add under 0.1 % to the "
+              "mean square. The diagnosis, with the evidence, is results/linearization-gap.md. "
+              "The thesis design's fast force loop puts it outside the linearization's validity "
+              "(validity well above 1), so its rows here measure how far outside, not an error "
+              "of the method.", "",
               "| track.scale | rms front accel g (time / freq) | rms front stroke in | "
               "rms force lb | avg flow lbm/s | saturation | bump-stop contacts per run | "
-              "peak stroke in |", "|---|---|---|---|---|---|---|---|"]
+              "peak stroke in | validity |", "|---|---|---|---|---|---|---|---|---|"]
     for scale in [0.1, 0.3, 1.0, 2.0, 4.0]:
         sets = PNEUMATIC + ["track.scale=%g" % scale, "valve.bandwidth_hz=30"]
         t, f = run(*sets), frequency(*sets)
         if t["status"] != "ok":
-            lines.append("| %g | failed: %s | | | | | | |" % (scale, t["reason"]))
+            lines.append("| %g | failed: %s | | | | | | | |" % (scale, t["reason"]))
             continue
         tm, fm = t["metrics"], f["metrics"]
         cells = []
         for m in ["rms_front_accel_g", "rms_front_stroke_in", "rms_front_actuator_force_lb",
                   "avg_flow_lbm_s", "valve_saturation_fraction"]:
             cells.append("%s / %s (%s)" % (g(tm[m], 3), g(fm[m], 3), pct(tm[m], fm[m])))
-        lines.append("| %g | %s | %s | %s |" % (scale, " | ".join(cells),
-                                                g(tm["bumpstop_contacts"], 3),
-                                                g(max(tm["peak_front_stroke_in"],
-                                                      tm["peak_rear_stroke_in"]), 3)))
+        lines.append("| %g | %s | %s | %s | %s |" % (scale, " | ".join(cells),
+                                                     g(tm["bumpstop_contacts"], 3),
+                                                     g(max(tm["peak_front_stroke_in"],
+                                                           tm["peak_rear_stroke_in"]), 3),
+                                                     g(fm["linearization_validity"], 3)))
     lines.append("")
 
 

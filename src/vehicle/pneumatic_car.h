@@ -100,10 +100,14 @@ void AddPneumaticMetrics(const pneumatic::LinearActuator& actuator,
 // reach a bound tracks until they do and then falls behind in bursts that no
 // Gaussian describes.
 double CapacityErrorRatio(const pneumatic::LinearActuator& actuator, const TruckLinearization& t);
-// The thresholds: at or below both the linearized car agreed with the
-// nonlinear one within 3 % (motions, forces) and 5 % (flow).
+// The thresholds, from results/linearization-gap.md: every case that agreed
+// with the nonlinear car within 3 % (motions, forces) and 5 % (flow) had a
+// saturation share of at most 0.004 and a capacity error ratio of at most
+// 1.36; every case that disagreed had a share of at least 0.27, or (the
+// thesis design, 0.076) a ratio of 15. The untested range between is
+// counted outside.
 inline constexpr double kValidSaturationFraction = 0.1;
-inline constexpr double kValidCapacityErrorRatio = 1.0;
+inline constexpr double kValidCapacityErrorRatio = 1.5;
 // max(saturation / its threshold, capacity error ratio / its threshold): at
 // most 1 where the linearization holds.
 double LinearizationValidity(double saturation_fraction, double capacity_error_ratio);
