@@ -356,6 +356,14 @@ bool Nsga2Options::IsValid(std::string* error) const {
   for (double r : reference_point) {
     if (!std::isfinite(r)) return fail("reference_point entries must be finite numbers");
   }
+  if (initial_points.size() > static_cast<size_t>(population)) {
+    return fail("more initial points than one population");
+  }
+  for (const auto& point : initial_points) {
+    for (double u : point) {
+      if (!(u >= 0.0 && u <= 1.0)) return fail("initial points must lie in the unit box");
+    }
+  }
   return true;
 }
 
@@ -370,6 +378,10 @@ Nsga2::Nsga2(const Problem& problem, Nsga2Options options)
   }
   error = CheckReferencePoint(options_.reference_point, problem_.objective_count());
   if (!error.empty()) throw UserError(SourceLocation{}, "reference_point", error);
+  for (const auto& point : options_.initial_points) {
+    if (point.size() != problem_.dimension())
+      throw UserError(SourceLocation{}, "optimizer", "an initial point of the wrong dimension");
+  }
 }
 
 ParetoSummary Nsga2::Run() {
@@ -385,8 +397,10 @@ ParetoSummary Nsga2::Run() {
   summary.reference_point = options_.reference_point;
   GenerationEvaluator evaluator(problem_, options_, &summary);
 
-  // Generation 0: a Latin hypercube of the box (even coverage of every variable).
+  // Generation 0: a Latin hypercube of the box (even coverage of every
+  // variable), its first members replaced by the warm start's points.
   auto units = LatinHypercube(population, n, GenerationSeed(options_.seed, 0));
+  std::copy(options_.initial_points.begin(), options_.initial_points.end(), units.begin());
   auto results = evaluator.Evaluate(units, {});
   bool stopped = BatchEvaluator::AnySkipped(results);
   std::vector<Individual> parents = Survive(Join({}, std::move(units), std::move(results)),

@@ -61,6 +61,10 @@ struct Nsga2Options {
   // run and its front are those of a run with false; only the model is called
   // less (and a recorder inside the problem sees each design once).
   bool reuse_repeated_designs = true;
+  // A warm start: unit-box points that replace the first members of
+  // generation 0's Latin hypercube (at most `population`; each of the
+  // problem's dimension, inside the box). Empty: the hypercube alone.
+  std::vector<std::vector<double>> initial_points;
 
   bool IsValid(std::string* error) const;
 };

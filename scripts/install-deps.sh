@@ -16,6 +16,7 @@ packages=(
   libnlopt-cxx-dev coinor-libipopt-dev libceres-dev  # optimizer and identification layers
   libsqlite3-dev sqlite3   # case recorder (sqlite3: the CLI, for inspecting cases.sqlite)
   libfftw3-dev             # Welch PSDs
+  libdlib-dev              # kernel ridge regression: the correction surfaces of [verify] refine
   chromium                 # headless browser check of the HTML reports (tests/report_browser_test.sh)
   python3                  # the main job's results script (scripts/full-car-pneumatic.py)
   clang libclang-rt-14-dev # libFuzzer targets (scripts/fuzz.sh) and the TSan build
