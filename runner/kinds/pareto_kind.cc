@@ -10,6 +10,7 @@
 #include <railopt/optim/nsga2.h>
 #include <railopt/optim/optimizer.h>
 #include <railopt/runner/design_study.h>
+#include <railopt/runner/refinement.h>
 #include <railopt/runner/report/kind_report.h>
 #include <railopt/runner/step_check.h>
 #include <railopt/runner/toml_util.h>
@@ -198,6 +199,35 @@ void AddFrontCases(const optim::ParetoFront& front, const DesignStudy& design,
   }
 }
 
+// The search of a refinement round: NSGA-II with the round's own seed, the
+// previous front as its warm start and [verify] refine_evaluations as its
+// budget; the epsilon-constraint method as configured.
+RoundSearch RefinementSearch(const ParetoSpec& spec) {
+  return [&spec](const optim::Problem& problem, int round,
+                 const std::vector<std::vector<double>>& warm_start) {
+    if (spec.method != "nsga2") return optim::MinimizeEpsilonConstraint(problem, spec.epsilon);
+    optim::Nsga2Options options = spec.nsga2;
+    options.seed = spec.nsga2.seed + static_cast<std::uint64_t>(round);
+    if (spec.verify->refine_evaluations > 0)
+      options.max_evaluations = static_cast<int>(spec.verify->refine_evaluations);
+    const size_t kept = std::min(warm_start.size(), static_cast<size_t>(options.population));
+    options.initial_points.assign(warm_start.begin(), warm_start.begin() + kept);
+    return optim::Nsga2(problem, options).Run();
+  };
+}
+
+// A refinement round's budget must hold one NSGA-II population.
+void CheckRefineBudget(const ParetoSpec& spec) {
+  if (!spec.verify || !spec.verify->refine || spec.method != "nsga2") return;
+  const long budget = spec.verify->refine_evaluations;
+  if (budget > 0 && budget < spec.nsga2.population) {
+    throw UserError(spec.verify->refine_where, "verify.refine_evaluations",
+                    "a round needs at least one population (" +
+                        std::to_string(spec.nsga2.population) + " evaluations), got " +
+                        std::to_string(budget));
+  }
+}
+
 class ParetoKind final : public StudyKind {
  public:
   std::string_view name() const override { return "pareto"; }
@@ -221,7 +251,8 @@ class ParetoKind final : public StudyKind {
     if (const auto* weighted = root["objective"].as_table()) {
       spec->study.terms = ParseObjectiveTerms(path, *weighted);
     }
-    spec->verify = ParseVerify(path, root, spec->study, true);
+    spec->verify = ParseVerify(path, root, spec->study, true, spec->reference);
+    CheckRefineBudget(*spec);
     spec->step_check = ParseStepCheck(path, root, spec->study);
     spec->name = GetString(path, *root["study"].as_table(), "name", "study.", false,
                            std::filesystem::path(path).stem().string());
@@ -250,6 +281,10 @@ class ParetoKind final : public StudyKind {
       summary.run = optim::MinimizeEpsilonConstraint(recorded, spec.epsilon);
     }
     StudyResult result;
+    if (spec.verify && spec.verify->refine) {
+      summary.run = RefineFront(*spec.verify, design, recorded, std::move(summary.run),
+                                RefinementSearch(spec), options, &recording, &result);
+    }
     AddFrontCases(summary.run.front, design, model_name, &result);
     std::vector<double> weighted;
     if (auto optimum = WeightedOptimum(spec, resolved, options, &weighted)) {
@@ -264,11 +299,11 @@ class ParetoKind final : public StudyKind {
     summary.termination = StopReason(*recording.monitor, optim::ToString(summary.run.termination));
     result.summary = summary.ToJson();
     if (!step_check.is_null()) result.summary["step_check"] = step_check;
-    if (spec.verify) {
-      VerifyDesigns(
-          *spec.verify, design,
-          FrontDesignsToVerify(summary.run.front, design.objectives, spec.verify->designs),
-          "the front holds no feasible design: nothing to verify", options, &recording, &result);
+    if (spec.verify && !spec.verify->refine) {
+      VerifyDesigns(*spec.verify, design,
+                    FrontDesignsToVerify(summary.run.front, design.objectives, *spec.verify),
+                    "the front holds no feasible design: nothing to verify", options, &recording,
+                    &result);
     }
     recording.Finish(&result);
     if (options.show_progress) std::fprintf(stderr, "%s\n", summary.run.BriefReport().c_str());
