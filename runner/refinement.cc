@@ -79,17 +79,18 @@ void AddCounts(const optim::ParetoSummary& earlier, optim::ParetoSummary* total)
 }  // namespace
 
 std::vector<optim::MetricCorrection> FitCorrections(
-    const std::vector<std::string>& metrics, const std::vector<VerifiedDesign>& designs,
+    const std::vector<CorrectedMetric>& metrics, const std::vector<VerifiedDesign>& designs,
     std::vector<RefinementRound::Surface>* surfaces) {
   std::vector<optim::MetricCorrection> corrections;
-  for (const auto& metric : metrics) {
+  for (const auto& [metric, floor] : metrics) {
     std::vector<std::vector<double>> x;
     std::vector<double> y;
     for (const auto& d : designs) {
       const double* search = d.search.Find(metric);
       const double* time = d.time.Find(metric);
       if (search == nullptr || time == nullptr) continue;
-      if (!(*search > 0.0 && *time > 0.0 && std::isfinite(*search) && std::isfinite(*time)))
+      if (!(*search > 0.0 && *search >= floor && *time > 0.0 && std::isfinite(*search) &&
+            std::isfinite(*time)))
         continue;
       x.push_back(d.point);
       y.push_back(std::log(*time / *search));
@@ -120,7 +121,7 @@ optim::ParetoSummary RefineFront(const VerifySpec& spec, const DesignStudy& desi
     const long replayed_before = monitor.replayed.load();
     if (k > 0) {
       const std::vector<optim::MetricCorrection> corrections =
-          FitCorrections(spec.corrected_metrics, v.verified, &round.surfaces);
+          FitCorrections(spec.corrected, v.verified, &round.surfaces);
       const optim::CorrectedProblem corrected(search_problem.Clone(), spec.objectives,
                                               design.constraints, corrections);
       if (options.show_progress)

@@ -45,10 +45,11 @@ optim::ParetoSummary RefineFront(const VerifySpec& spec, const DesignStudy& desi
                                  StudyRecording* recording, StudyResult* result);
 
 // The corrections fitted to `designs` (each corrected metric with at least one
-// sample: a verified design whose search value and time figure are both
-// positive and finite), with their surfaces' figures in `surfaces`.
+// sample: a verified design whose search value is at least the metric's floor
+// and whose search value and time figure are both positive and finite), with
+// their surfaces' figures in `surfaces`.
 std::vector<optim::MetricCorrection> FitCorrections(
-    const std::vector<std::string>& metrics, const std::vector<VerifiedDesign>& designs,
+    const std::vector<CorrectedMetric>& metrics, const std::vector<VerifiedDesign>& designs,
     std::vector<RefinementRound::Surface>* surfaces);
 
 }  // namespace railopt::runner

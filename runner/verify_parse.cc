@@ -272,11 +272,21 @@ void ParseRefine(const std::string& path, const toml::table& table, const Design
   if (evaluations && spec->refine_evaluations < 1)
     throw UserError(Where(path, *evaluations), "verify.refine_evaluations", "must be >= 1");
   spec->refine_where = evaluations ? Where(path, *evaluations) : Where(path, where);
-  std::vector<std::string> goals = design.objectives;
-  for (const auto& c : design.constraints) goals.push_back(c.metric);
-  for (const auto& metric : goals) {
-    if (Reports(verify_metrics, metric) && !Reports(spec->corrected_metrics, metric))
-      spec->corrected_metrics.push_back(metric);
+  for (const auto& metric : design.objectives) {
+    if (Reports(verify_metrics, metric)) spec->corrected.push_back({metric, 0.0});
+  }
+  for (const auto& c : design.constraints) {
+    if (!Reports(verify_metrics, c.metric)) continue;
+    auto same = std::find_if(spec->corrected.begin(), spec->corrected.end(),
+                             [&](const CorrectedMetric& m) { return m.metric == c.metric; });
+    const bool upper = c.sense == optim::MetricConstraint::Sense::kMax && c.bound > 0.0;
+    if (same == spec->corrected.end()) {
+      spec->corrected.push_back({c.metric, upper ? 0.1 * c.bound : 0.0});
+    } else if (!upper) {
+      same->floor = 0.0;  // every sample: an objective, or bounded from below too
+    } else if (same->floor > 0.0) {
+      same->floor = std::min(same->floor, 0.1 * c.bound);
+    }
   }
 }
 

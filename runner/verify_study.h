@@ -28,6 +28,16 @@
 
 namespace railopt::runner {
 
+// A metric that refinement corrects, and the least search value of a design
+// whose ratio its surface is fitted to: a tenth of the bound of a metric only
+// constrained from above (far inside the bound, the ratio of two small numbers,
+// e.g. two valve saturation fractions of 1e-4, says nothing about the
+// constraint), else 0.
+struct CorrectedMetric {
+  std::string metric;
+  double floor = 0.0;
+};
+
 struct VerifySpec {
   enum class Designs { kBest, kKnee, kFront, kEveryNth };
   std::string model_file;  // [verify] model as written
@@ -53,7 +63,7 @@ struct VerifySpec {
   int refine_rounds = 3;        // rounds after the plain search, at most
   long refine_evaluations = 0;  // search evaluations per round (0: the optimizer's budget)
   SourceLocation refine_where;  // where refine_evaluations is (or [verify])
-  std::vector<std::string> corrected_metrics;  // objectives and constraint metrics both report
+  std::vector<CorrectedMetric> corrected;  // objectives and constraint metrics both report
 };
 
 // [verify] of a study file, checked against the design study: nullopt without

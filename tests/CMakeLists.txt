@@ -27,6 +27,11 @@ if(TARGET railopt_pneumatic)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults/kill_cycles_test.sh $<TARGET_FILE:railopt> ${PROJECT_SOURCE_DIR})
   set_tests_properties(faults_injected kill_cycles PROPERTIES LABELS "slow" TIMEOUT 600
                        PROCESSORS 2)
+  # A refining Pareto study ([verify] refine) killed between its rounds resumes
+  # to the uninterrupted refinement.
+  add_test(NAME refine_after_sigkill
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults/refine_kill_test.sh $<TARGET_FILE:railopt> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(refine_after_sigkill PROPERTIES LABELS "slow" TIMEOUT 600 PROCESSORS 2)
   set_tests_properties(faults_injected PROPERTIES COST 30)
   set_tests_properties(kill_cycles PROPERTIES COST 100)
 endif()

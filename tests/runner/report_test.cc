@@ -295,7 +295,11 @@ TEST(ReportSelection, FrontOfRecordedEvaluationsKeepsEveryNonDominatedDesignInOr
   std::uniform_int_distribution<int> level(0, 12);
   for (int m : {2, 3, 4}) {
     report::StudyFolder f;
-    for (int k = 0; k < m; ++k) f.goals.push_back({"f" + std::to_string(k), "f", k});
+    for (int k = 0; k < m; ++k) {
+      std::string goal = "f";  // appended, as the names below (GCC 12's -Wrestrict)
+      goal += std::to_string(k);
+      f.goals.push_back({goal, "f", k});
+    }
     for (int i = 0; i < 600; ++i) {
       report::Design d;
       d.id = i + 1;
