@@ -8,18 +8,18 @@ namespace railopt::optim {
 
 std::string CorrectedMetricName(const std::string& metric) { return metric + ".corrected"; }
 
-CorrectedProblem::CorrectedProblem(std::unique_ptr<Problem> inner,
+CorrectedProblem::CorrectedProblem(std::unique_ptr<Problem> wrapped,
                                    std::vector<std::string> objective_metrics,
                                    std::vector<MetricConstraint> constraints,
                                    std::vector<MetricCorrection> corrections)
-    : inner_(std::move(inner)),
+    : ForwardingProblem(std::move(wrapped)),
       objective_metrics_(std::move(objective_metrics)),
       constraints_(std::move(constraints)),
       corrections_(std::move(corrections)) {
   RAILOPT_CHECK(
-      objective_metrics_.size() >= 2 && objective_metrics_.size() == inner_->objective_count(),
+      objective_metrics_.size() >= 2 && objective_metrics_.size() == inner().objective_count(),
       "one objective metric per objective of a multi-objective inner problem");
-  RAILOPT_CHECK(constraints_.size() == inner_->constraint_count(),
+  RAILOPT_CHECK(constraints_.size() == inner().constraint_count(),
                 "the inner problem's constraints");
 }
 
@@ -41,20 +41,20 @@ void CorrectedProblem::Correct(const std::vector<double>& u, FitnessResult* r) c
 }
 
 FitnessResult CorrectedProblem::Fitness(const std::vector<double>& u) const {
-  FitnessResult r = inner_->Fitness(u);
+  FitnessResult r = inner().Fitness(u);
   Correct(u, &r);
   return r;
 }
 
 std::vector<FitnessResult> CorrectedProblem::BatchFitness(
     const std::vector<std::vector<double>>& points, const std::function<bool()>& stop) const {
-  std::vector<FitnessResult> results = inner_->BatchFitness(points, stop);
+  std::vector<FitnessResult> results = inner().BatchFitness(points, stop);
   for (size_t i = 0; i < results.size(); ++i) Correct(points[i], &results[i]);
   return results;
 }
 
 std::unique_ptr<Problem> CorrectedProblem::Clone() const {
-  return std::make_unique<CorrectedProblem>(inner_->Clone(), objective_metrics_, constraints_,
+  return std::make_unique<CorrectedProblem>(inner().Clone(), objective_metrics_, constraints_,
                                             corrections_);
 }
 

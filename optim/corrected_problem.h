@@ -27,27 +27,18 @@ struct MetricCorrection {
 // the metric's).
 std::string CorrectedMetricName(const std::string& metric);
 
-class CorrectedProblem final : public Problem {
+class CorrectedProblem final : public ForwardingProblem {
  public:
-  // `inner` must report `objective_metrics` as its objectives and
+  // `wrapped` must report `objective_metrics` as its objectives and
   // `constraints` as its constraints, in that order (a
   // ModelProblem::MultiObjective over the same goals, possibly decorated).
-  CorrectedProblem(std::unique_ptr<Problem> inner, std::vector<std::string> objective_metrics,
+  CorrectedProblem(std::unique_ptr<Problem> wrapped, std::vector<std::string> objective_metrics,
                    std::vector<MetricConstraint> constraints,
                    std::vector<MetricCorrection> corrections);
 
-  std::string name() const override { return inner_->name() + " (corrected)"; }
-  size_t dimension() const override { return inner_->dimension(); }
-  std::vector<double> lower_bounds() const override { return inner_->lower_bounds(); }
-  std::vector<double> upper_bounds() const override { return inner_->upper_bounds(); }
-  size_t objective_count() const override { return inner_->objective_count(); }
-  size_t constraint_count() const override { return inner_->constraint_count(); }
-  size_t equality_constraint_count() const override { return inner_->equality_constraint_count(); }
+  std::string name() const override { return inner().name() + " (corrected)"; }
   FitnessResult Fitness(const std::vector<double>& u) const override;
-  ThreadSafety thread_safety() const override { return inner_->thread_safety(); }
   std::unique_ptr<Problem> Clone() const override;
-  bool ShouldStop() const override { return inner_->ShouldStop(); }
-  bool has_batch_fitness() const override { return inner_->has_batch_fitness(); }
   std::vector<FitnessResult> BatchFitness(const std::vector<std::vector<double>>& points,
                                           const std::function<bool()>& stop) const override;
 
@@ -55,7 +46,6 @@ class CorrectedProblem final : public Problem {
   void Correct(const std::vector<double>& u, FitnessResult* result) const;
 
  private:
-  std::unique_ptr<Problem> inner_;
   std::vector<std::string> objective_metrics_;
   std::vector<MetricConstraint> constraints_;
   std::vector<MetricCorrection> corrections_;

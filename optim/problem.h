@@ -91,4 +91,33 @@ class Problem {
                                                   const std::function<bool()>& stop) const;
 };
 
+// A problem that forwards everything to another: the base of decorators (the
+// recorder's, the multi-fidelity correction's), which override what they
+// change.
+class ForwardingProblem : public Problem {
+ public:
+  explicit ForwardingProblem(std::unique_ptr<Problem> inner) : inner_(std::move(inner)) {}
+  std::string name() const override { return inner_->name(); }
+  size_t dimension() const override { return inner_->dimension(); }
+  std::vector<double> lower_bounds() const override { return inner_->lower_bounds(); }
+  std::vector<double> upper_bounds() const override { return inner_->upper_bounds(); }
+  size_t objective_count() const override { return inner_->objective_count(); }
+  size_t constraint_count() const override { return inner_->constraint_count(); }
+  size_t equality_constraint_count() const override { return inner_->equality_constraint_count(); }
+  FitnessResult Fitness(const std::vector<double>& x) const override { return inner_->Fitness(x); }
+  ThreadSafety thread_safety() const override { return inner_->thread_safety(); }
+  bool ShouldStop() const override { return inner_->ShouldStop(); }
+  bool has_batch_fitness() const override { return inner_->has_batch_fitness(); }
+  std::vector<FitnessResult> BatchFitness(const std::vector<std::vector<double>>& points,
+                                          const std::function<bool()>& stop) const override {
+    return inner_->BatchFitness(points, stop);
+  }
+
+ protected:
+  const Problem& inner() const { return *inner_; }
+
+ private:
+  std::unique_ptr<Problem> inner_;
+};
+
 }  // namespace railopt::optim

@@ -165,10 +165,12 @@ std::unique_ptr<optim::Problem> Distributed(std::unique_ptr<optim::Problem> inne
 
 RecordingProblem::RecordingProblem(std::unique_ptr<optim::Problem> inner,
                                    const optim::DesignSpace* space, StudyMonitor* monitor)
-    : inner_(Distributed(std::move(inner), *monitor)), space_(space), monitor_(monitor) {}
+    : ForwardingProblem(Distributed(std::move(inner), *monitor)),
+      space_(space),
+      monitor_(monitor) {}
 
 std::unique_ptr<optim::Problem> RecordingProblem::Clone() const {
-  return std::make_unique<RecordingProblem>(inner_->Clone(), space_, monitor_);
+  return std::make_unique<RecordingProblem>(inner().Clone(), space_, monitor_);
 }
 
 bool RecordingProblem::Replayed(const std::vector<double>& x, optim::FitnessResult* f) const {
@@ -177,7 +179,7 @@ bool RecordingProblem::Replayed(const std::vector<double>& x, optim::FitnessResu
   if (hit == monitor_->replay.end()) return false;
   ++monitor_->replayed;
   *f = FromRecord(hit->second);
-  UpdateBest(monitor_, *f, inner_->objective_count());
+  UpdateBest(monitor_, *f, inner().objective_count());
   return true;
 }
 
@@ -187,7 +189,7 @@ optim::FitnessResult RecordingProblem::Fitness(const std::vector<double>& x) con
   const auto start = std::chrono::steady_clock::now();
   try {
     const core::ScopedDeadline deadline(monitor_->EvaluationDeadline(start));
-    f = inner_->Fitness(x);
+    f = inner().Fitness(x);
   } catch (const core::EvaluationTimeout&) {
     // The study's budget ran out mid-evaluation: the point is not a result
     // (it is not recorded, and resume computes it). Its own limit: a failed
@@ -214,7 +216,7 @@ std::vector<optim::FitnessResult> RecordingProblem::BatchFitness(
     missing.push_back(points[i]);
     slots.push_back(i);
   }
-  auto computed = inner_->BatchFitness(missing, stop);
+  auto computed = inner().BatchFitness(missing, stop);
   for (size_t j = 0; j < computed.size(); ++j) {
     optim::FitnessResult& f = computed[j];
     if (f.evaluated) Store(missing[j], f, std::max(f.wall_time_s, 0.0), std::max(f.worker, 0));
@@ -227,7 +229,7 @@ void RecordingProblem::Store(const std::vector<double>& x, optim::FitnessResult&
                              int thread) const {
   ++monitor_->evaluated;
   if (!f.ok) ++monitor_->failed;
-  UpdateBest(monitor_, f, inner_->objective_count());
+  UpdateBest(monitor_, f, inner().objective_count());
   if (monitor_->recorder != nullptr) {
     // This thread's record, refilled in place: its vectors and strings keep
     // their capacity, so recording a case allocates nothing in steady state

@@ -76,25 +76,17 @@ struct StudyMonitor {
 void InstallStopHandlers();
 bool StopRequested();
 
-class RecordingProblem final : public optim::Problem {
+class RecordingProblem final : public optim::ForwardingProblem {
  public:
   RecordingProblem(std::unique_ptr<optim::Problem> inner, const optim::DesignSpace* space,
                    StudyMonitor* monitor);
 
-  std::string name() const override { return inner_->name(); }
-  size_t dimension() const override { return inner_->dimension(); }
-  std::vector<double> lower_bounds() const override { return inner_->lower_bounds(); }
-  std::vector<double> upper_bounds() const override { return inner_->upper_bounds(); }
-  size_t objective_count() const override { return inner_->objective_count(); }
-  size_t constraint_count() const override { return inner_->constraint_count(); }
-  size_t equality_constraint_count() const override { return inner_->equality_constraint_count(); }
   optim::FitnessResult Fitness(const std::vector<double>& x) const override;
-  ThreadSafety thread_safety() const override { return inner_->thread_safety(); }
   std::unique_ptr<optim::Problem> Clone() const override;
   bool ShouldStop() const override { return monitor_->ShouldStop(); }
-  // A distributed study's problem evaluates whole batches on the cluster; the
-  // points already recorded are replayed here and never sent.
-  bool has_batch_fitness() const override { return inner_->has_batch_fitness(); }
+  // A distributed study's problem evaluates whole batches on the cluster
+  // (has_batch_fitness, forwarded); the points already recorded are replayed
+  // here and never sent.
   std::vector<optim::FitnessResult> BatchFitness(const std::vector<std::vector<double>>& points,
                                                  const std::function<bool()>& stop) const override;
 
@@ -103,7 +95,6 @@ class RecordingProblem final : public optim::Problem {
   bool Replayed(const std::vector<double>& x, optim::FitnessResult* f) const;
   // Counts, records and reports one computed evaluation.
   void Store(const std::vector<double>& x, optim::FitnessResult& f, double wall, int thread) const;
-  std::unique_ptr<optim::Problem> inner_;
   const optim::DesignSpace* space_;
   StudyMonitor* monitor_;
 };

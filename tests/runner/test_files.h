@@ -27,6 +27,18 @@ inline std::string StudyErrorOf(const std::string& path) {
   return "";
 }
 
+// Running the study file at `path` throws a one-line UserError naming `file`,
+// the key `key` and saying `message`.
+inline void ExpectStudyError(const std::string& path, const std::string& file,
+                             const std::string& key, const std::string& message) {
+  const std::string what = StudyErrorOf(path);
+  ASSERT_FALSE(what.empty()) << "no error for " << key;
+  EXPECT_NE(what.find(file), std::string::npos) << what;
+  EXPECT_NE(what.find("key '" + key + "'"), std::string::npos) << what;
+  EXPECT_NE(what.find(message), std::string::npos) << what;
+  EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+}
+
 class TempDir {
  public:
   TempDir() {

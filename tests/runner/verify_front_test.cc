@@ -22,7 +22,6 @@ namespace {
 
 using runner::RunOptions;
 using runner::RunStudy;
-using runner::StudyResult;
 using runner::VerifiedDesign;
 using testing::TempDir;
 
@@ -141,7 +140,7 @@ double X(const VerifiedDesign& d) { return d.inputs.at(0).second; }
 
 TEST(VerifyFront, EveryDesignPassesOrFailsByTheRulesWithItsReason) {
   TempDir dir;
-  const StudyResult result =
+  const runner::StudyResult result =
       RunStudy(EchoStudy(dir, "designs = \"front\"\npaired_seeds = true\n"), Quiet());
   ASSERT_TRUE(result.verification);
   const auto& v = *result.verification;
@@ -184,7 +183,7 @@ TEST(VerifyFront, EveryDesignPassesOrFailsByTheRulesWithItsReason) {
   EXPECT_EQ(v.passed, passed);
   // A tighter ride tolerance than the time/linear ratio 1.10 / 1.05 = 1.0476
   // fails every design that reaches the ride rule.
-  const StudyResult tight = RunStudy(
+  const runner::StudyResult tight = RunStudy(
       EchoStudy(dir, "designs = \"front\"\npaired_seeds = true\nride_tolerance = 0.04\n"), Quiet());
   for (const auto& d : tight.verification->verified) {
     if (X(d) > 0.9) continue;
@@ -198,7 +197,7 @@ TEST(VerifyFront, EveryDesignPassesOrFailsByTheRulesWithItsReason) {
 
 TEST(VerifyFront, PairedSeedsGiveBothRunsTheSameSeedsAndCancelTheirNoise) {
   TempDir dir;
-  const StudyResult paired =
+  const runner::StudyResult paired =
       RunStudy(EchoStudy(dir, "designs = \"every-2nd\"\npaired_seeds = true\n"), Quiet());
   ASSERT_TRUE(paired.verification);
   for (const auto& d : paired.verification->verified) {
@@ -215,7 +214,7 @@ TEST(VerifyFront, PairedSeedsGiveBothRunsTheSameSeedsAndCancelTheirNoise) {
     EXPECT_EQ(d.time.Get("power_hp"), d.verify.metrics.Get("power_hp")) << "ideal reports no 0";
   }
   // Without pairing, the time figure is the verify model's own, noise included.
-  const StudyResult plain = RunStudy(EchoStudy(dir, "designs = \"every-2nd\"\n"), Quiet());
+  const runner::StudyResult plain = RunStudy(EchoStudy(dir, "designs = \"every-2nd\"\n"), Quiet());
   for (const auto& d : plain.verification->verified) {
     if (!d.verify.ok()) continue;
     EXPECT_FALSE(d.paired);
@@ -225,11 +224,11 @@ TEST(VerifyFront, PairedSeedsGiveBothRunsTheSameSeedsAndCancelTheirNoise) {
 
 TEST(VerifyFront, EveryNthPicksFrontDesignsZeroNTwoN) {
   TempDir dir;
-  const StudyResult all = RunStudy(EchoStudy(dir, "designs = \"front\"\n"), Quiet());
+  const runner::StudyResult all = RunStudy(EchoStudy(dir, "designs = \"front\"\n"), Quiet());
   const size_t front = all.verification->verified.size();
   ASSERT_GE(front, 10u);
   for (const auto& [text, n] : {std::pair{"every-1st", 1}, {"every-3rd", 3}, {"every-4th", 4}}) {
-    const StudyResult some =
+    const runner::StudyResult some =
         RunStudy(EchoStudy(dir, "designs = \"" + std::string(text) + "\"\n"), Quiet());
     const auto& verified = some.verification->verified;
     ASSERT_EQ(verified.size(), (front + n - 1) / n) << text;
@@ -246,7 +245,7 @@ TEST(VerifyFront, JsonAndCsvCarryEachDesignsOutcome) {
   TempDir dir;
   RunOptions options = Quiet();
   options.out_dir = dir.path() + "/out";
-  const StudyResult result =
+  const runner::StudyResult result =
       RunStudy(EchoStudy(dir, "designs = \"front\"\npaired_seeds = true\n"), options);
   const nlohmann::json v = runner::ToJson(result)["verification"];
   EXPECT_EQ(v["paired_seeds"], true);
@@ -300,18 +299,8 @@ TEST(VerifyFront, BadVerifyKeysAreUserErrorsNamingTheKey) {
        "one population (20"},
       {"refines = true\n", "verify.refines", "unknown"},
   };
-  for (const auto& c : cases) {
-    const std::string path = EchoStudy(dir, c.lines);
-    try {
-      RunStudy(path, Quiet());
-      ADD_FAILURE() << "no error for " << c.lines;
-    } catch (const UserError& error) {
-      const std::string what = error.what();
-      EXPECT_NE(what.find("echo.toml"), std::string::npos) << what;
-      EXPECT_NE(what.find("key '" + c.key + "'"), std::string::npos) << what;
-      EXPECT_NE(what.find(c.message), std::string::npos) << what;
-    }
-  }
+  for (const auto& c : cases)
+    testing::ExpectStudyError(EchoStudy(dir, c.lines), "echo.toml", c.key, c.message);
   // The oscillator model has no track record and no actuator.
   dir.Write("heavy.toml", "[study]\nmodel = \"oscillator\"\n[oscillator]\nmass = 1500.0\n");
   const std::string pareto = testing::OscillatorPareto("nsga2", "", "");
@@ -331,16 +320,8 @@ TEST(VerifyFront, BadVerifyKeysAreUserErrorsNamingTheKey) {
        "pareto study"},
   };
   for (const auto& c : oscillator) {
-    const std::string path = testing::WriteOscillatorStudy(dir, "bad.toml", c.study);
-    try {
-      RunStudy(path, Quiet());
-      ADD_FAILURE() << "no error for " << c.key;
-    } catch (const UserError& error) {
-      const std::string what = error.what();
-      EXPECT_NE(what.find("bad.toml"), std::string::npos) << what;
-      EXPECT_NE(what.find("key '" + c.key + "'"), std::string::npos) << what;
-      EXPECT_NE(what.find(c.message), std::string::npos) << what;
-    }
+    testing::ExpectStudyError(testing::WriteOscillatorStudy(dir, "bad.toml", c.study), "bad.toml",
+                              c.key, c.message);
   }
 }
 
