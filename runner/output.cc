@@ -55,95 +55,6 @@ std::string TableCsv(const Table& table) {
   return out.str();
 }
 
-// Both models' metrics of one verified design, one row per metric: the search
-// model's first, then those only the verify model reports.
-void VerifiedDesignText(const VerifiedDesign& d, std::ostream& out) {
-  out << "design " << d.role << ":";
-  for (const auto& [key, value] : d.inputs) out << " " << key << " = " << ReportNumber(value, 6);
-  out << "\n  " << (d.passed ? "passes" : "FAILS: " + d.failure_reason);
-  if (d.verified_duration_min > 0.0) {
-    out << " (" << ReportNumber(d.verified_duration_min, 4) << " min of track";
-    if (std::isfinite(d.contact_rate_per_min))
-      out << ", " << ReportNumber(d.contact_rate_per_min, 3) << " bump-stop contacts per min";
-    out << ")";
-  }
-  out << (d.on_verified_front ? ", on the verified front" : "") << "\n";
-  std::vector<std::string> names;
-  for (const auto& [name, value] : d.search.items()) names.push_back(name);
-  for (const auto& [name, value] : d.verify.metrics.items()) {
-    if (d.search.Find(name) == nullptr) names.push_back(name);
-  }
-  size_t width = 6;
-  for (const auto& name : names) width = std::max(width, name.size());
-  const int w = static_cast<int>(width);
-  out << "  " << std::left << std::setw(w) << "metric"
-      << "  " << std::setw(14) << "search" << std::setw(14) << "verify" << std::setw(14)
-      << "time figure"
-      << "difference\n";
-  for (const auto& name : names) {
-    const double* search = d.search.Find(name);
-    const double* verify = d.verify.metrics.Find(name);
-    const double* time = d.time.Find(name);
-    out << "  " << std::setw(w) << name << "  " << std::setw(14)
-        << (search ? ReportNumber(*search, 6) : "-") << std::setw(14)
-        << (verify ? ReportNumber(*verify, 6) : "-") << std::setw(14)
-        << (time && d.paired ? ReportNumber(*time, 6) : "-");
-    if (search && verify)
-      out << ReportNumber(100.0 * RelativeDifference(*search, *verify), 3) << " %";
-    out << "\n";
-  }
-}
-
-// The rules, the verified front and the refinement's rounds.
-void VerificationRulesText(const Verification& v, std::ostream& out) {
-  out << "  rules: " << (v.paired_seeds ? "paired seeds, " : "");
-  if (v.duration_min > 0.0)
-    out << v.realizations << " realizations for " << ReportNumber(v.duration_min, 4)
-        << " min of track, ";
-  out << "ride within " << ReportNumber(100.0 * v.ride_tolerance, 3) << " % of the claim";
-  if (std::isfinite(v.max_contact_rate_per_min))
-    out << ", at most " << ReportNumber(v.max_contact_rate_per_min, 3)
-        << " bump-stop contacts per min (" << v.contact_limit_from << ")";
-  out << "\n  verified front: " << v.passed << " of " << v.verified.size() << " designs pass";
-  if (std::isfinite(v.verified_hypervolume))
-    out << ", hypervolume " << ReportNumber(v.verified_hypervolume, 6);
-  out << ":";
-  for (const auto& d : v.verified) {
-    if (d.on_verified_front) out << " " << d.role;
-  }
-  out << "\n";
-  if (!v.refined) return;
-  const Refinement& r = v.refinement;
-  out << "  refinement: " << r.termination << " after "
-      << (r.rounds.empty() ? 0 : r.rounds.back().round) << " of " << r.max_rounds << " rounds, "
-      << ReportNumber(r.wall_time_s, 4) << " s\n";
-  for (const auto& round : r.rounds) {
-    out << "    round " << round.round << ": " << round.search_evaluations << " search, "
-        << round.verify_evaluations << " verify evaluations (" << round.verify_replayed
-        << " from the record), " << round.passed << " of " << round.designs
-        << " pass, verified hypervolume " << ReportNumber(round.verified_hypervolume, 6);
-    if (std::isfinite(round.relative_change))
-      out << " (" << ReportNumber(100.0 * round.relative_change, 3) << " % change)";
-    out << "\n";
-  }
-}
-
-// The verification of a design study: both models' numbers side by side.
-void VerificationText(const Verification& v, std::ostream& out) {
-  out << "verification: designs \"" << v.designs << "\" of model " << v.search_model << " on model "
-      << v.verify_model << " (" << v.model_file << "): " << v.verified.size() << " designs, "
-      << v.evaluated << " evaluated, " << v.replayed << " from the record, " << v.failed
-      << " failed\n";
-  if (!v.skipped_keys.empty()) {
-    out << "  not applied to the verify model (no such key):";
-    for (const auto& key : v.skipped_keys) out << " " << key;
-    out << "\n";
-  }
-  if (!v.note.empty()) out << "  " << v.note << "\n";
-  VerificationRulesText(v, out);
-  for (const auto& d : v.verified) VerifiedDesignText(d, out);
-}
-
 }  // namespace
 
 std::string SafeFileName(const std::string& name) {
@@ -254,7 +165,7 @@ std::string HumanReport(const StudyResult& result) {
     for (const auto& [key, value] : kind_summary.items()) {
       out << key << ": " << value.dump() << "\n";
     }
-    if (result.verification) VerificationText(*result.verification, out);
+    if (result.verification) WriteVerificationText(*result.verification, out);
     // A design study prints its first case (the best design of an optimization);
     // every case is in --json, --out and `railopt cases`.
     const size_t shown = result.kind->is_single_evaluation()

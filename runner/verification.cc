@@ -118,6 +118,16 @@ VerifiedDesign DesignOf(const nlohmann::json& json) {
   if (json.contains("failure_reason") && json["failure_reason"].is_string())
     d.failure_reason = json["failure_reason"].get<std::string>();
   d.failures = StringsOf(json, "failures");
+  if (!json.contains("passed")) {
+    // A verification recorded before designs were judged: a run that
+    // succeeded passes, a failed one fails with its reason.
+    d.passed = d.evaluated && d.verify.ok();
+    if (!d.passed) {
+      d.failures = {d.evaluated ? "evaluation" : "not-evaluated"};
+      d.failure_reason = d.evaluated ? d.verify.reason : "not evaluated";
+    }
+    d.time = d.verify.metrics;
+  }
   d.on_verified_front = json.value("on_verified_front", false);
   return d;
 }

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -122,6 +123,11 @@ nlohmann::json ToJson(const Verification& verification);
 // Reads ToJson's document (a null or non-object document: an empty
 // verification). Entries it does not know are ignored.
 Verification VerificationFromJson(const nlohmann::json& json);
+
+// The text summary: the rules, the refinement's rounds, then each design
+// with both models' metrics, or (beyond four designs) the verified front one
+// line per design and the designs that fail with their reasons.
+void WriteVerificationText(const Verification& verification, std::ostream& out);
 
 // The verified designs as CSV, one row per design: role, round, passed,
 // on_verified_front, failure_reason, the variables, then the time-domain

@@ -89,6 +89,24 @@ TEST(Cli, KneeVerificationOfAnOptimizeStudyExitsWithTwoInOneLine) {
   EXPECT_EQ(std::count(outcome.err.begin(), outcome.err.end(), '\n'), 1) << outcome.err;
 }
 
+TEST(Cli, BadFrontVerificationKeysExitWithTwoNamingTheKey) {
+  TempDir dir;
+  const std::string pareto =
+      railopt::testing::OscillatorPareto("nsga2", "", "") + "[verify]\nmodel = \"osc.toml\"\n";
+  for (const auto& [lines, key] :
+       {std::pair{"designs = \"every-2th\"\n", "verify.designs"},
+        {"ride_tolerance = -1.0\n", "verify.ride_tolerance"},
+        {"refine = true\n", "verify.refine"},  // no [objectives] reference_point
+        {"duration_min = 10.0\n", "verify.duration_min"}}) {
+    const auto path = railopt::testing::WriteOscillatorStudy(dir, "pareto.toml", pareto + lines);
+    const auto outcome = RunCli("run " + path + " --json", dir);
+    EXPECT_EQ(outcome.exit_code, 2) << key;
+    EXPECT_TRUE(outcome.out.empty()) << outcome.out;
+    EXPECT_NE(outcome.err.find(path + ":"), std::string::npos) << outcome.err;
+    EXPECT_NE(outcome.err.find("key '" + std::string(key) + "'"), std::string::npos) << outcome.err;
+  }
+}
+
 TEST(Cli, KeysListsEveryKeyWithValueAndUnit) {
   TempDir dir;
   const auto path = dir.Write("osc.toml", kOscillatorStudy);
