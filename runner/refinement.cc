@@ -142,6 +142,12 @@ optim::ParetoSummary RefineFront(const VerifySpec& spec, const DesignStudy& desi
       break;
     }
     const auto designs = FrontDesignsToVerify(last.front, spec.objectives, spec);
+    if (designs.empty()) {
+      v.refinement.termination = "no-feasible-front";
+      v.note =
+          "round " + std::to_string(k) + "'s front holds no feasible design: nothing to verify";
+      break;
+    }
     const VerifyRound verified =
         EvaluateDesigns(spec, design, designs, k, ReplaySource(recorded, v), options, recording);
     round.wall_time_s = round_start_s + SecondsSince(start);

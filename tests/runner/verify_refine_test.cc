@@ -79,6 +79,22 @@ TEST(VerifyRefine, CorrectsTheSearchByTheVerifiedRatiosAndSettles) {
   EXPECT_NE(runner::HumanReport(result).find("refinement: converged"), std::string::npos);
 }
 
+TEST(VerifyRefine, StopsWhenARoundsFrontHoldsNoFeasibleDesign) {
+  TempDir dir;
+  dir.Write("heavy.toml", "[study]\nmodel = \"oscillator\"\n[oscillator]\nmass = 1500.0\n");
+  // A damping ratio below zero: no design of the box is feasible.
+  std::string study = testing::OscillatorPareto("nsga2", "reference_point = [0.2, 2.0]\n", "") +
+                      "[verify]\nmodel = \"heavy.toml\"\nrefine = true\nrefine_rounds = 3\n";
+  study.replace(study.find("max = 0.3"), 9, "max = -1.0");
+  const std::string path = testing::WriteOscillatorStudy(dir, "none.toml", study);
+  const runner::StudyResult result = RunStudy(path, RefineOptions(dir));
+  ASSERT_TRUE(result.verification);
+  const auto& v = *result.verification;
+  EXPECT_EQ(v.refinement.termination, "no-feasible-front");
+  EXPECT_TRUE(v.verified.empty());
+  EXPECT_NE(v.note.find("no feasible design"), std::string::npos) << v.note;
+}
+
 // What a resumed refinement must reproduce: the cases and every verified
 // design with its outcome and the rounds' hypervolumes.
 void ExpectSameRefinement(const nlohmann::json& reference, const nlohmann::json& resumed) {
