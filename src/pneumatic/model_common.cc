@@ -59,8 +59,9 @@ void AddActuatorSchema(ParameterSchema* s) {
   s->Add(
       Spec::Real("actuator.cylinder_area", "in^2", 25.0, "A_p", "cylinder bore area (section 5.5)")
           .Positive());
-  s->Add(Spec::Real("actuator.cylinder_half_stroke", "in", 1.5, "",
-                    "cylinder stroke from centre to end: V = V_d + A_p (half stroke +- y)")
+  s->Add(Spec::Real("actuator.travel_in", "in", 1.5, "",
+                    "cylinder travel from centre to its end stop (half stroke; apart from "
+                    "bumpstop.clearance): V = V_d + A_p (travel +- y)")
              .Positive());
   s->Add(Spec::Real("actuator.polytropic_n", "", 1.4, "n",
                     "polytropic exponent of eq 4.4.8: 1 isothermal, 1.4 adiabatic (eq 4.4.9)")
@@ -142,7 +143,7 @@ ActuatorGeometry ReadGeometry(const ParameterSet& p) {
   g.area_gain = p.Internal("actuator.cap");
   g.dead_volume = p.Internal("actuator.dead_volume");
   g.cylinder_area = p.Internal("actuator.cylinder_area");
-  g.cylinder_half_stroke = p.Internal("actuator.cylinder_half_stroke");
+  g.cylinder_half_stroke = p.Internal("actuator.travel_in");
   return g;
 }
 

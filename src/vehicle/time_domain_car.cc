@@ -457,6 +457,14 @@ std::string SampleFailure(const CarSystem& system, const Eigen::VectorXd& p, con
       *infeasible = true;
       return "stroke " + std::to_string(h.stroke[k]) + " in leaves no chamber volume, " + where(k);
     }
+    const pneumatic::ActuatorGeometry& geometry = system.actuator(k).options().geometry;
+    if (geometry.kind == pneumatic::ActuatorKind::kCylinder &&
+        std::abs(h.stroke[k]) >= geometry.cylinder_half_stroke) {
+      *infeasible = true;
+      return "stroke " + std::to_string(h.stroke[k]) + " in reaches the cylinder's end stop at " +
+             std::to_string(geometry.cylinder_half_stroke) + " in (actuator.travel_in), " +
+             where(k);
+    }
     if (!(system.Pressure(p, k, 0) > 0.0) || !(system.Pressure(p, k, 1) > 0.0)) {
       // Near the end of its travel a chamber's volume vanishes and eq 4.4.8
       // with it: the design bottoms its actuator (the frequency model cannot

@@ -13,6 +13,7 @@
 #include <railopt/pneumatic/sizing.h>
 #include <railopt/ride/ride.h>
 #include <railopt/signal/profile.h>
+#include <railopt/vehicle/design_limits.h>
 #include <railopt/vehicle/modal_response.h>
 
 namespace railopt::vehicle {
@@ -145,6 +146,11 @@ const char* const kVehicleMetrics[] = {
     "en12299_nmv_lateral_rear",
     "sperling_wz_lateral_front",
     "sperling_wz_lateral_rear",
+    // A designer's limits on the strokes (design_limits.h).
+    "bumpstop_contact_rate_per_min",
+    "travel_limit_crossing_rate_per_min",
+    "peak_stroke_in",
+    "peak_stroke_clearance_ratio",
     // Actuator figures (pneumatic: the linearized actuator; ideal and lag
     // actuators report no flow).
     "actuator_bandwidth_hz",
@@ -167,6 +173,9 @@ const char* const kVehicleMetrics[] = {
     "actuator_phase_margin_deg",
     "chamber_capacity_error_ratio",
     "linearization_validity",
+    "min_chamber_pressure_margin_psi",
+    "free_air_cfm_per_car",
+    "free_air_supply_fraction",
 };
 
 // The declared metric list, shared by every evaluation's Metrics (they report
@@ -311,6 +320,7 @@ void AddCommonSchema(ParameterSchema* s) {
   AddSolverSchema(s);
   // The thesis actuator by default: Table 4.5.1 with the 0.14 in^2 valve of 5.2.
   pneumatic::AddLinearActuatorSchema(s, 0.14);
+  AddDesignLimitSchema(s);
   s->Add(ParameterSpec::Flag("model.roll_rate_creep_on_states", true,
                              "roll-rate creep r0 a11/a on the wheelset states as on the input "
                              "(false: printed Appendix A; diagnostic)"));
@@ -365,6 +375,13 @@ double ProfileConicity(const ParameterSet& ps) {
   return conicity;
 }
 
+// The linearized actuator as installed: its line volume in the dead volume.
+pneumatic::LinearActuatorOptions InstalledLinearActuator(const ParameterSet& ps) {
+  pneumatic::LinearActuatorOptions options = pneumatic::ReadLinearActuator(ps);
+  AddLineVolume(ps, &options.geometry);
+  return options;
+}
+
 }  // namespace
 
 track::TrackInput VehicleDesign::MakeTrack() const {
@@ -394,6 +411,7 @@ VehicleDesign DesignFromParameters(const ParameterSet& ps, PneumaticForm form) {
   for (const VehicleKey& k : kVehicleKeys) d.vehicle.*(k.field) = ps.Internal(k.key);
   if (!ps.Path("wheelrail.profile_file").empty()) d.vehicle.conicity = ProfileConicity(ps);
   d.speed_in_per_s = ps.Internal("operation.speed_mph");
+  d.limits = ReadDesignLimits(ps);
   d.track_class = static_cast<int>(ps.Integer("track.class"));
   d.track_scale = ps.Real("track.scale");
   d.track_min_wavelength_in = ps.Internal("track.min_wavelength_ft");
@@ -415,7 +433,7 @@ VehicleDesign DesignFromParameters(const ParameterSet& ps, PneumaticForm form) {
                     : dyn == "measured" ? Actuator::Kind::kMeasured
                                         : Actuator::Kind::kIdeal;
   if (dyn == "pneumatic" && form == PneumaticForm::kLinearized) {
-    const pneumatic::LinearActuatorOptions options = pneumatic::ReadLinearActuator(ps);
+    const pneumatic::LinearActuatorOptions options = InstalledLinearActuator(ps);
     std::string why;
     if (!options.IsValid(&why))
       throw UserError(ps.Source("actuator.dynamics"), "actuator.dynamics", why);
@@ -457,7 +475,7 @@ void ValidateVehicleParameters(const ParameterSet& ps, PneumaticForm form) {
   if (ps.Choice("actuator.dynamics") == "pneumatic" && form == PneumaticForm::kLinearized) {
     pneumatic::ValidateLinearActuator(ps);
     std::string why;
-    if (!pneumatic::ReadLinearActuator(ps).IsValid(&why))
+    if (!InstalledLinearActuator(ps).IsValid(&why))
       throw UserError(ps.Source("actuator.dynamics"), "actuator.dynamics", why);
   }
   if (ps.Flag("model.conjugated_lag")) {
@@ -725,6 +743,20 @@ Evaluation VehicleModel::EvaluateDesign(const VehicleDesign& d, const Evaluation
     s = ComputeVehicleSpectra(d, f, &abscissa);
   }
   if (s.status != EvaluationStatus::kOk) return Evaluation::Failure(s.status, s.reason);
+  const std::array<StrokeStatistics, 2> strokes = {
+      StrokeStatistics{Rms(f, s.front_stroke_in), 12.0 * Rms(f, s.front_actuator_velocity_ft_s)},
+      StrokeStatistics{Rms(f, s.rear_stroke_in), 12.0 * Rms(f, s.rear_actuator_velocity_ft_s)}};
+  double travel_limit_in = std::numeric_limits<double>::infinity();
+  if (d.pneumatic) {
+    const pneumatic::ActuatorGeometry& geometry = d.pneumatic->options().geometry;
+    // Two actuators' forces per truck (the force PSDs are per actuator).
+    const std::string short_travel = TravelShortfall(
+        d.limits, geometry, strokes,
+        {2.0 * Rms(f, s.front_actuator_force_lb), 2.0 * Rms(f, s.rear_actuator_force_lb)});
+    if (!short_travel.empty())
+      return Evaluation::Failure(EvaluationStatus::kInfeasibleDesign, short_travel);
+    travel_limit_in = TravelLimitIn(geometry);
+  }
 
   Evaluation ev;
   ev.metrics = Metrics(VehicleMetricNames());  // reported in the declared order
@@ -734,8 +766,11 @@ Evaluation VehicleModel::EvaluateDesign(const VehicleDesign& d, const Evaluation
   mt.Add("critical_speed_mph", CriticalSpeedMph(d, pn));
   ride::Spectrum front, rear;
   AddRideMetrics(f, s, &front, &rear, &mt);
+  AddStrokeLimitMetrics(d.limits, strokes, travel_limit_in, &mt);
   if (d.pneumatic) {
     AddPneumaticMetrics(*d.pneumatic, pn, &mt);
+    AddSupplyLimitMetrics(d.limits, d.pneumatic->options().supply.supply_pressure, pn,
+                          mt.Get("free_air_cfm"), &mt);
   } else {
     AddActuatorMetrics(d.actuator, &mt);
   }

@@ -17,6 +17,7 @@
 #include <railopt/model/model.h>
 #include <railopt/track/track_psd.h>
 #include <railopt/vehicle/active_control.h>
+#include <railopt/vehicle/design_limits.h>
 #include <railopt/vehicle/eigen_analysis.h>
 #include <railopt/vehicle/frequency_response.h>
 #include <railopt/vehicle/lateral_model.h>
@@ -50,6 +51,8 @@ struct VehicleDesign {
   FrequencyGrid grid;
   bool compute_critical_speed = true;
   CriticalSpeedOptions critical;
+  // The designer's limits: bump stops, exposure, curving offset, air supply.
+  DesignLimits limits;
 
   track::TrackInput MakeTrack() const;
   // The sensor chain's rational form when the ride controller is on (its

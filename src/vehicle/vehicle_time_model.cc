@@ -10,6 +10,7 @@
 #include <railopt/core/error.h>
 #include <railopt/pneumatic/linear_actuator_keys.h>
 #include <railopt/pneumatic/sizing.h>
+#include <railopt/vehicle/design_limits.h>
 
 namespace railopt::vehicle {
 namespace {
@@ -95,12 +96,6 @@ void AddTimeSchema(ParameterSchema* s) {
                       "the rest by RK4 stages (Lawson); rk4: classic RK4 on everything "
                       "(reference; docs/vehicle-time.md)"));
   s->Add(Spec::Integer("sim.substeps", 1, "", "integrator steps per output sample").Range(1, 1000));
-  s->Add(Spec::Real("bumpstop.clearance", "in", 1.5, "",
-                    "secondary lateral stroke at which the bump stops engage (section 3.4b)")
-             .Positive());
-  s->Add(Spec::Real("bumpstop.stiffness", "lb/ft", 88800.0, "",
-                    "bump stop stiffness per truck (section 3.4b); 0 removes the stops")
-             .NonNegative());
   s->Add(Spec::Real("sensor.accel_noise_g", "g", 0.0, "",
                     "white noise (rms) added to the trace's accelerations: a simulated ride "
                     "test's sensors (the metrics are the car's motion)")
@@ -171,7 +166,8 @@ VehicleTimeDesign TimeDesignFromParameters(const ParameterSet& p) {
   VehicleTimeDesign d;
   d.car = DesignFromParameters(p, PneumaticForm::kNonlinear);
   if (p.Choice("actuator.dynamics") == "pneumatic") {
-    const pneumatic::TruckActuatorOptions options = pneumatic::ReadTruckActuator(p);
+    pneumatic::TruckActuatorOptions options = pneumatic::ReadTruckActuator(p);
+    AddLineVolume(p, &options.geometry);
     const std::string& failed = p.Choice("failure.truck");
     PneumaticTrucks trucks;
     for (int k = 0; k < 2; ++k) {
@@ -187,8 +183,8 @@ VehicleTimeDesign TimeDesignFromParameters(const ParameterSet& p) {
   d.sim.substeps = static_cast<int>(p.Integer("sim.substeps"));
   d.sim.integrator = p.Choice("sim.integrator") == "rk4" ? ode::LinearPartMethod::kRk4
                                                          : ode::LinearPartMethod::kLawsonRk4;
-  d.sim.bumpstops.clearance_in = p.Internal("bumpstop.clearance");
-  d.sim.bumpstops.stiffness_lbf_per_in = p.Internal("bumpstop.stiffness");
+  d.sim.bumpstops.clearance_in = d.car.limits.clearance_in;
+  d.sim.bumpstops.stiffness_lbf_per_in = d.car.limits.stop_stiffness_lbf_per_in;
   d.sim.trace_accel_noise_g = p.Real("sensor.accel_noise_g");
   d.seed = static_cast<std::uint64_t>(p.Integer("track.seed"));
   d.realizations = static_cast<int>(p.Integer("track.realizations"));

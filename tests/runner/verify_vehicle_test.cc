@@ -60,13 +60,15 @@ RunOptions Quiet() {
 
 TEST(VerifyVehicle, ACylinderOutOfTravelFailsWithTheModelsReason) {
   TempDir dir;
-  // Section 5.5's 25 in^2 cylinder with 1 in^3 of dead volume empties a
-  // chamber at 1.54 in of stroke; twice the class 6 PSD drives it there within
-  // seconds (at the design of studies/vehicle-time.toml: t = 4.1 s).
+  // Section 5.5's 25 in^2 cylinder reaches its end stop at 1.5 in of stroke
+  // (with 1 in^3 of dead volume a chamber would empty at 1.54 in); twice the
+  // class 6 PSD drives it there within seconds. Without
+  // bump stops the frequency-domain car does not ask its travel to reach
+  // past their compression, so the search keeps such designs.
   TimeModel(dir, 15.0, "");
   const std::string path = CarStudy(
       dir,
-      R"(, "actuator.dynamics" = "pneumatic", "actuator.kind" = "cylinder", "actuator.cylinder_area" = 25.0, "actuator.dead_volume" = 1.0, "valve.bandwidth_hz" = 30.0, "track.scale" = 2.0)",
+      R"(, "actuator.dynamics" = "pneumatic", "actuator.kind" = "cylinder", "actuator.cylinder_area" = 25.0, "actuator.dead_volume" = 1.0, "actuator.line_volume_in3" = 0.0, "bumpstop.stiffness" = 0.0, "valve.bandwidth_hz" = 30.0, "track.scale" = 2.0)",
       "model = \"time.toml\"\ndesigns = \"every-3rd\"\npaired_seeds = true\nduration_min = 0.3\n");
   const runner::StudyResult result = RunStudy(path, Quiet());
   ASSERT_TRUE(result.verification);
@@ -81,6 +83,7 @@ TEST(VerifyVehicle, ACylinderOutOfTravelFailsWithTheModelsReason) {
     EXPECT_EQ(d.verify.status, EvaluationStatus::kInfeasibleDesign) << d.verify.reason;
     EXPECT_EQ(d.failures, std::vector<std::string>{"evaluation"});
     const bool travel = d.verify.reason.find("leaves no chamber volume") != std::string::npos ||
+                        d.verify.reason.find("end stop") != std::string::npos ||
                         d.verify.reason.find("chamber pressure not positive") != std::string::npos;
     EXPECT_TRUE(travel) << d.verify.reason;
     EXPECT_NE(d.failure_reason.find(d.verify.reason), std::string::npos) << d.failure_reason;

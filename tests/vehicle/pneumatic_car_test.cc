@@ -28,6 +28,7 @@ ParameterSet ThesisPneumaticCar(const Model& model) {
   ps.Set("actuator.kf", 0.003, kHere);
   ps.Set("valve.max_area", 0.14, kHere);
   ps.Set("solver.compute_critical_speed", false, kHere);
+  ps.Set("actuator.line_volume_in3", 0.0, kHere);  // the thesis actuator: no passage
   return ps;
 }
 
@@ -334,6 +335,9 @@ TEST(PneumaticCarTest, MeanFlowRisesWithChamberVolumeAndACylinderCutsIt) {
   cylinder.Set("actuator.kind", std::string("cylinder"), kHere);
   cylinder.Set("actuator.cylinder_area", 25.0, kHere);
   cylinder.Set("actuator.dead_volume", 2.5, kHere);
+  // Section 5.5's 1.5 in travel, without the check that it reaches past the
+  // bump stops' compression (no stops).
+  cylinder.Set("bumpstop.stiffness", 0.0, kHere);
   const double q_air = Evaluate(model, airspring).Get("avg_flow_lbm_s");
   const double q_cyl = Evaluate(model, cylinder).Get("avg_flow_lbm_s");
   EXPECT_LT(q_cyl, 0.6 * q_air);  // section 5.5: about 65 % less

@@ -226,6 +226,25 @@ TEST(VehicleTime, ADivergingIntegrationIsAFailedCase) {
   EXPECT_TRUE(model.Evaluate(Parameters(model, values), {}).ok());
 }
 
+// A cylinder whose travel is far below the strokes of class 6 track reaches
+// its end stop (0.3 in), long before a chamber of 30 in^3 dead volume would
+// empty (0.3 + 30 / 25 in): an infeasible design, with that reason.
+TEST(VehicleTime, ACylinderThatReachesItsEndStopIsInfeasible) {
+  const VehicleTimeModel model;
+  Assignments values = LinearCase("local", "pneumatic");
+  values.push_back({"actuator.kind", std::string("cylinder")});
+  values.push_back({"actuator.cylinder_area", 25.0});
+  values.push_back({"actuator.dead_volume", 20.0});
+  values.push_back({"actuator.travel_in", 0.3});
+  values.push_back({"actuator.kf", 0.003});
+  values.push_back({"valve.max_area", 0.14});
+  values.push_back({"sim.duration", 10.0});
+  values.push_back({"track.realizations", static_cast<std::int64_t>(2)});
+  const Evaluation failed = model.Evaluate(Parameters(model, values), {});
+  EXPECT_EQ(failed.status, EvaluationStatus::kInfeasibleDesign) << failed.reason;
+  EXPECT_NE(failed.reason.find("end stop at 0.300000 in"), std::string::npos) << failed.reason;
+}
+
 // Bad input names the key.
 std::string RejectedKey(const Assignments& values) {
   const VehicleTimeModel model;
