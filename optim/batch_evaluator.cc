@@ -14,6 +14,11 @@ BatchEvaluator::BatchEvaluator(const Problem& problem, int threads)
 
 std::vector<FitnessResult> BatchEvaluator::Evaluate(
     const std::vector<std::vector<double>>& points) const {
+  return Evaluate(points, nullptr);
+}
+
+std::vector<FitnessResult> BatchEvaluator::Evaluate(const std::vector<std::vector<double>>& points,
+                                                    const std::function<bool()>& stop) const {
   std::vector<FitnessResult> results(points.size());
   const int n = static_cast<int>(points.size());
   // Inside an enclosing parallel region (e.g. one thread per multi-start run) the
@@ -24,6 +29,7 @@ std::vector<FitnessResult> BatchEvaluator::Evaluate(
   // A problem that evaluates batches itself (in other processes) gets the
   // whole batch, from the calling thread.
   if (problem_.has_batch_fitness()) {
+    if (stop) return problem_.BatchFitness(points, stop);
     return problem_.BatchFitness(points, [this] { return problem_.ShouldStop(); });
   }
   const int threads = nested ? 1 : std::min(instances_.threads(), std::max(n, 1));
@@ -35,7 +41,7 @@ std::vector<FitnessResult> BatchEvaluator::Evaluate(
     const int thread = nested ? outer_thread : omp_get_thread_num();
     const Problem& instance = ForThread(thread);
     FitnessResult& result = results[static_cast<size_t>(i)];
-    if (stopped.load(std::memory_order_relaxed) || instance.ShouldStop()) {
+    if (stopped.load(std::memory_order_relaxed) || (stop ? stop() : instance.ShouldStop())) {
       stopped.store(true, std::memory_order_relaxed);
       result = FitnessResult::NotEvaluated();
       continue;

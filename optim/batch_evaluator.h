@@ -10,6 +10,7 @@
 // Points already running finish.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -24,6 +25,11 @@ class BatchEvaluator {
   BatchEvaluator(const Problem& problem, int threads);
 
   std::vector<FitnessResult> Evaluate(const std::vector<std::vector<double>>& points) const;
+  // The same with `stop` asked instead of the problem's ShouldStop() (a
+  // problem that evaluates its points as batches of other points is told its
+  // caller's stop request).
+  std::vector<FitnessResult> Evaluate(const std::vector<std::vector<double>>& points,
+                                      const std::function<bool()>& stop) const;
   // True when `results` holds a point skipped on a stop request.
   static bool AnySkipped(const std::vector<FitnessResult>& results);
 

@@ -15,11 +15,13 @@ double Unit01(std::mt19937_64& generator) {
 }  // namespace
 
 double Variable::FromUnit(double u) const {
+  if (scale == Scale::kValue) return u;
   if (scale == Scale::kLog) return lower * std::pow(upper / lower, u);
   return lower + u * (upper - lower);
 }
 
 double Variable::ToUnit(double value) const {
+  if (scale == Scale::kValue) return value;
   if (scale == Scale::kLog) return std::log(value / lower) / std::log(upper / lower);
   return (value - lower) / (upper - lower);
 }
@@ -45,6 +47,7 @@ void DesignSpace::Validate(const ParameterSchema& schema) const {
       throw UserError(v.where, v.key, "scale = \"log\" needs lower > 0");
     }
     for (double bound : {v.lower, v.upper}) {
+      if (v.scale == Variable::Scale::kValue && !std::isfinite(bound)) continue;
       const std::string problem = spec->Check(bound);
       if (!problem.empty()) throw UserError(v.where, v.key, "bound " + problem);
     }

@@ -1,6 +1,9 @@
 // Design variables: model keys with bounds and a scale. Algorithms see the unit
 // box [0, 1]^n; a variable maps u in [0, 1] to its value linearly
 // (lower + u (upper - lower)) or logarithmically (lower (upper/lower)^u).
+// A kValue variable's coordinate is its value itself: the samples of an
+// uncertain input (the sensitivity study), whose bounds are its distribution's
+// support and may be infinite.
 #pragma once
 
 #include <cstdint>
@@ -16,7 +19,7 @@ struct Variable {
   std::string key;  // a real parameter of the model: "control.cv"
   double lower = 0.0;
   double upper = 1.0;
-  enum class Scale { kLinear, kLog } scale = Scale::kLinear;
+  enum class Scale { kLinear, kLog, kValue } scale = Scale::kLinear;
   SourceLocation where;  // where it was declared, for errors
 
   double FromUnit(double u) const;
@@ -30,7 +33,8 @@ class DesignSpace {
 
   // Checks every variable against the model's schema before any evaluation:
   // unknown key, non-real key, lower >= upper, log scale with lower <= 0, and
-  // bounds outside the key's valid range. Throws UserError naming the variable.
+  // bounds outside the key's valid range (a kValue variable's finite bounds
+  // only). Throws UserError naming the variable.
   void Validate(const ParameterSchema& schema) const;
 
   size_t size() const { return variables_.size(); }

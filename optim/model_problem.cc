@@ -34,35 +34,53 @@ ParameterSet Rebind(const ParameterSet& values, const ParameterSchema& schema) {
 
 }  // namespace
 
-double MetricConstraint::Value(double metric_value) const {
-  const double norm = bound == 0.0 ? 1.0 : std::fabs(bound);
-  return sense == Sense::kMax ? (metric_value - bound) / norm : (bound - metric_value) / norm;
-}
-
 ModelProblem::ModelProblem(std::unique_ptr<Model> model, const ParameterSet& base,
                            DesignSpace space, std::vector<ObjectiveTerm> objective,
                            std::vector<MetricConstraint> constraints)
     : model_(std::move(model)),
       base_(Rebind(base, model_->schema())),
       space_(std::move(space)),
-      objective_(std::move(objective)),
-      constraints_(std::move(constraints)) {
+      goals_{std::move(objective), std::move(constraints), {}} {
   space_.Validate(model_->schema());
-  if (objective_.empty()) throw UserError("the objective needs at least one term");
-  for (const auto& term : objective_) {
-    RequireMetric(*model_, term.metric, term.where);
-    if (!(term.scale > 0.0) || !std::isfinite(term.scale)) {
-      throw UserError(term.where, "scale", "objective scale must be > 0");
-    }
-    if (!std::isfinite(term.weight)) throw UserError(term.where, "weight", "weight must be finite");
-  }
-  for (const auto& c : constraints_) RequireMetric(*model_, c.metric, c.where);
+  if (goals_.objective.empty()) throw UserError("the objective needs at least one term");
+  goals_.Check([this](const std::string& metric, const SourceLocation& where) {
+    RequireMetric(*model_, metric, where);
+  });
 }
 
 ModelProblem::ModelProblem(NoGoals, std::unique_ptr<Model> model, const ParameterSet& base,
                            DesignSpace space)
     : model_(std::move(model)), base_(Rebind(base, model_->schema())), space_(std::move(space)) {
   space_.Validate(model_->schema());
+}
+
+void ModelProblem::SetScenarios(
+    std::vector<std::vector<std::pair<std::string, ParameterValue>>> sets,
+    const std::vector<SourceLocation>& where) {
+  scenario_sets_ = std::move(sets);
+  scenario_bases_.clear();
+  for (size_t s = 0; s < scenario_sets_.size(); ++s) {
+    ParameterSet parameters = base_;
+    const SourceLocation& at = s < where.size() ? where[s] : SourceLocation{};
+    for (const auto& [key, value] : scenario_sets_[s]) parameters.Set(key, value, at);
+    scenario_bases_.push_back(std::move(parameters));
+  }
+}
+
+std::unique_ptr<ModelProblem> ModelProblem::ScenarioPairs(std::unique_ptr<Model> model,
+                                                          const ParameterSet& base,
+                                                          DesignSpace space,
+                                                          const std::vector<Scenario>& scenarios) {
+  RAILOPT_CHECK(!scenarios.empty(), "a pair problem without scenarios");
+  auto problem = MetricsOnly(std::move(model), base, std::move(space));
+  std::vector<std::vector<std::pair<std::string, ParameterValue>>> sets;
+  std::vector<SourceLocation> where;
+  for (const auto& s : scenarios) {
+    sets.push_back(s.set);
+    where.push_back(s.where);
+  }
+  problem->SetScenarios(std::move(sets), where);
+  return problem;
 }
 
 std::unique_ptr<ModelProblem> ModelProblem::MetricsOnly(std::unique_ptr<Model> model,
@@ -77,10 +95,9 @@ ModelProblem::ModelProblem(Rebuilt, std::unique_ptr<Model> model, const Paramete
     : model_(std::move(model)),
       base_(Rebind(base, model_->schema())),
       space_(DesignSpace(definition.variables)),
-      objective_(definition.objective),
-      constraints_(definition.constraints),
-      objective_metrics_(definition.objective_metrics) {
+      goals_{definition.objective, definition.constraints, definition.objective_metrics} {
   space_.Validate(model_->schema());
+  if (!definition.scenario_sets.empty()) SetScenarios(definition.scenario_sets, {});
 }
 
 ModelProblemDefinition ModelProblem::definition() const {
@@ -89,9 +106,10 @@ ModelProblemDefinition ModelProblem::definition() const {
   for (const auto& spec : model_->schema().specs())
     d.base.emplace_back(spec.key, base_.Value(spec.key));
   d.variables = space_.variables();
-  d.objective = objective_;
-  d.constraints = constraints_;
-  d.objective_metrics = objective_metrics_;
+  d.objective = goals_.objective;
+  d.constraints = goals_.constraints;
+  d.objective_metrics = goals_.objective_metrics;
+  d.scenario_sets = scenario_sets_;
   return d;
 }
 
@@ -109,57 +127,63 @@ ModelProblem::ModelProblem(const ModelProblem& other)
       model_(other.model_->Clone()),
       base_(Rebind(other.base_, model_->schema())),
       space_(other.space_),
-      objective_(other.objective_),
-      constraints_(other.constraints_),
-      objective_metrics_(other.objective_metrics_) {}
+      goals_(other.goals_),
+      scenario_sets_(other.scenario_sets_) {
+  for (const auto& parameters : other.scenario_bases_) {
+    scenario_bases_.push_back(Rebind(parameters, model_->schema()));
+  }
+}
 
 std::unique_ptr<ModelProblem> ModelProblem::MultiObjective(
     std::unique_ptr<Model> model, const ParameterSet& base, DesignSpace space,
     std::vector<std::string> objective_metrics, std::vector<MetricConstraint> constraints,
     SourceLocation where) {
-  if (objective_metrics.size() < 2 || objective_metrics.size() > 3) {
-    throw UserError(where, "objectives.metrics", "give 2 or 3 metrics to minimize together");
-  }
-  for (size_t i = 0; i < objective_metrics.size(); ++i) {
-    for (size_t j = 0; j < i; ++j) {
-      if (objective_metrics[i] == objective_metrics[j]) {
-        throw UserError(where, "objectives.metrics", "metric '" + objective_metrics[i] + "' twice");
-      }
-    }
-  }
+  CheckObjectiveMetrics(objective_metrics, where);
   std::vector<ObjectiveTerm> terms;
   for (const auto& metric : objective_metrics) terms.push_back({metric, 1.0, 1.0, where});
   auto problem = std::make_unique<ModelProblem>(std::move(model), base, std::move(space),
                                                 std::move(terms), std::move(constraints));
-  problem->objective_metrics_ = std::move(objective_metrics);
+  problem->goals_.objective_metrics = std::move(objective_metrics);
   return problem;
 }
 
 std::string ModelProblem::name() const { return std::string(model_->name()); }
 
 std::vector<double> ModelProblem::lower_bounds() const {
-  return std::vector<double>(space_.size(), 0.0);
+  return std::vector<double>(dimension(), 0.0);
 }
 
 std::vector<double> ModelProblem::upper_bounds() const {
-  return std::vector<double>(space_.size(), 1.0);
+  std::vector<double> upper(space_.size(), 1.0);
+  if (!scenario_bases_.empty()) upper.push_back(static_cast<double>(scenario_bases_.size() - 1));
+  return upper;
 }
 
 ParameterSet ModelProblem::ParametersAt(const std::vector<double>& u) const {
-  ParameterSet parameters = base_;
-  const auto values = space_.FromUnit(u);
-  for (size_t i = 0; i < values.size(); ++i) {
+  RAILOPT_CHECK(u.size() == dimension(), "a point of the wrong dimension");
+  const ParameterSet* base = &base_;
+  if (!scenario_bases_.empty()) {
+    const double index = u.back();
+    RAILOPT_CHECK(index >= 0.0 && index < static_cast<double>(scenario_bases_.size()) &&
+                      index == std::floor(index),
+                  "a scenario index out of range");
+    base = &scenario_bases_[static_cast<size_t>(index)];
+  }
+  ParameterSet parameters = *base;
+  for (size_t i = 0; i < space_.size(); ++i) {
     // Clamp: algorithms may step a rounding error outside the box.
     const auto& v = space_.variables()[i];
-    parameters.Set(v.key, std::clamp(values[i], v.lower, v.upper), v.where);
+    parameters.Set(v.key, std::clamp(v.FromUnit(u[i]), v.lower, v.upper), v.where);
   }
   return parameters;
 }
 
 FitnessResult ModelProblem::Fitness(const std::vector<double>& u) const {
-  ParameterSet parameters = ParametersAt(u);
   Evaluation evaluation;
   try {
+    // Inside: a sampled value (a kValue variable) may lie outside its key's
+    // valid range, a failed point like any other.
+    const ParameterSet parameters = ParametersAt(u);
     model_->Validate(parameters);
     evaluation = model_->Evaluate(parameters, EvaluationOptions{});
   } catch (const UserError& error) {
@@ -180,25 +204,13 @@ FitnessResult ModelProblem::Fitness(const std::vector<double>& u) const {
     return FitnessResult::Failed(EvaluationStatus::kNonFinite, "metric " + bad + " is not finite");
   }
   FitnessResult result;
-  if (objective_metrics_.empty()) {
-    for (const auto& term : objective_) {
-      result.objective += term.weight * evaluation.metrics.Get(term.metric) / term.scale;
-    }
-  } else {
-    for (const auto& metric : objective_metrics_) {
-      result.objectives.push_back(evaluation.metrics.Get(metric));
-    }
-    result.objective = result.objectives.front();
-  }
-  for (const auto& c : constraints_) {
-    result.constraints.push_back(c.Value(evaluation.metrics.Get(c.metric)));
-  }
+  goals_.Score(evaluation.metrics, &result);
   result.metrics = std::move(evaluation.metrics);
   return result;
 }
 
 bool ModelProblem::has_gradient() const {
-  if (!objective_metrics_.empty()) return false;
+  if (!goals_.objective_metrics.empty() || !scenario_bases_.empty()) return false;
   std::vector<std::string> keys;
   for (const auto& v : space_.variables()) keys.push_back(v.key);
   return model_->HasMetricGradients(keys);
@@ -210,8 +222,10 @@ bool ModelProblem::Gradient(const std::vector<double>& u, std::vector<double>* o
   const ParameterSet parameters = ParametersAt(u);
   std::vector<std::string> keys, metrics;
   for (const auto& v : space_.variables()) keys.push_back(v.key);
-  for (const auto& term : objective_) metrics.push_back(term.metric);
-  for (const auto& c : constraints_) metrics.push_back(c.metric);
+  const auto& objective = goals_.objective;
+  const auto& constraints = goals_.constraints;
+  for (const auto& term : objective) metrics.push_back(term.metric);
+  for (const auto& c : constraints) metrics.push_back(c.metric);
   std::vector<std::vector<double>> d;  // d metric / d key
   if (!model_->MetricGradients(parameters, keys, metrics, &d)) return false;
   // d value / d u of each variable's map (linear or log).
@@ -219,23 +233,23 @@ bool ModelProblem::Gradient(const std::vector<double>& u, std::vector<double>* o
   std::vector<double> dvalue_du(keys.size());
   for (size_t j = 0; j < keys.size(); ++j) {
     const auto& v = space_.variables()[j];
-    dvalue_du[j] = v.scale == Variable::Scale::kLog ? values[j] * std::log(v.upper / v.lower)
-                                                    : v.upper - v.lower;
+    dvalue_du[j] = v.scale == Variable::Scale::kLog     ? values[j] * std::log(v.upper / v.lower)
+                   : v.scale == Variable::Scale::kValue ? 1.0
+                                                        : v.upper - v.lower;
   }
   objective_gradient->assign(keys.size(), 0.0);
-  for (size_t i = 0; i < objective_.size(); ++i) {
+  for (size_t i = 0; i < objective.size(); ++i) {
     for (size_t j = 0; j < keys.size(); ++j) {
-      (*objective_gradient)[j] +=
-          objective_[i].weight / objective_[i].scale * d[i][j] * dvalue_du[j];
+      (*objective_gradient)[j] += objective[i].weight / objective[i].scale * d[i][j] * dvalue_du[j];
     }
   }
-  constraint_jacobian->assign(constraints_.size(), std::vector<double>(keys.size(), 0.0));
-  for (size_t i = 0; i < constraints_.size(); ++i) {
-    const auto& c = constraints_[i];
+  constraint_jacobian->assign(constraints.size(), std::vector<double>(keys.size(), 0.0));
+  for (size_t i = 0; i < constraints.size(); ++i) {
+    const auto& c = constraints[i];
     const double norm = c.bound == 0.0 ? 1.0 : std::fabs(c.bound);
     const double sign = c.sense == MetricConstraint::Sense::kMax ? 1.0 : -1.0;
     for (size_t j = 0; j < keys.size(); ++j) {
-      (*constraint_jacobian)[i][j] = sign / norm * d[objective_.size() + i][j] * dvalue_du[j];
+      (*constraint_jacobian)[i][j] = sign / norm * d[objective.size() + i][j] * dvalue_du[j];
     }
   }
   return true;

@@ -1,10 +1,6 @@
 // A design problem over a railopt Model: variables are model keys, the objective
-// is a weighted sum of metrics, constraints bound metrics. The problem's
-// coordinates are the unit box (see DesignSpace).
-//
-//   objective = sum_i weight_i * metric_i / scale_i
-//   constraint (max) g = (metric - max) / |max|,  (min) g = (min - metric) / |min|
-//   (divided by 1 instead when the bound is 0), feasible when g <= 0.
+// is a weighted sum of metrics, constraints bound metrics (optim/goals.h). The
+// problem's coordinates are the unit box (see DesignSpace).
 #pragma once
 
 #include <memory>
@@ -13,24 +9,11 @@
 
 #include <railopt/model/model.h>
 #include <railopt/optim/design_space.h>
+#include <railopt/optim/goals.h>
 #include <railopt/optim/problem.h>
+#include <railopt/optim/scenarios.h>
 
 namespace railopt::optim {
-
-struct ObjectiveTerm {
-  std::string metric;
-  double weight = 1.0;
-  double scale = 1.0;  // > 0: brings the term to order one
-  SourceLocation where;
-};
-
-struct MetricConstraint {
-  std::string metric;
-  enum class Sense { kMax, kMin } sense = Sense::kMax;
-  double bound = 0.0;
-  SourceLocation where;
-  double Value(double metric_value) const;
-};
 
 // What a ModelProblem is made of, so that another process (a worker of a
 // distributed study, runner/cluster.h) can rebuild the same problem: the
@@ -43,6 +26,8 @@ struct ModelProblemDefinition {
   std::vector<ObjectiveTerm> objective;
   std::vector<MetricConstraint> constraints;
   std::vector<std::string> objective_metrics;  // multi-objective problems only
+  // A problem over (design, scenario) pairs: each scenario's values over `base`.
+  std::vector<std::vector<std::pair<std::string, ParameterValue>>> scenario_sets;
 };
 
 class ModelProblem final : public Problem {
@@ -67,14 +52,25 @@ class ModelProblem final : public Problem {
   static std::unique_ptr<ModelProblem> MetricsOnly(std::unique_ptr<Model> model,
                                                    const ParameterSet& base, DesignSpace space);
 
+  // A problem over (design, scenario) pairs, what a problem over operating
+  // scenarios (optim/scenario_problem.h) farms out: a point is a design's
+  // unit-box coordinates followed by a scenario's index (0 .. count - 1).
+  // Fitness() reports the model's metrics for the design in that scenario,
+  // with `base` and the scenario's set as its parameters (UserError, at the
+  // scenario, for a key or value the schema refuses). The scenarios'
+  // parameters are built here, once: a pair costs a plain evaluation.
+  static std::unique_ptr<ModelProblem> ScenarioPairs(std::unique_ptr<Model> model,
+                                                     const ParameterSet& base, DesignSpace space,
+                                                     const std::vector<Scenario>& scenarios);
+
   std::string name() const override;
-  size_t dimension() const override { return space_.size(); }
+  size_t dimension() const override { return space_.size() + (scenario_bases_.empty() ? 0 : 1); }
   std::vector<double> lower_bounds() const override;
   std::vector<double> upper_bounds() const override;
   size_t objective_count() const override {
-    return objective_metrics_.empty() ? 1 : objective_metrics_.size();
+    return goals_.objective_metrics.empty() ? 1 : goals_.objective_metrics.size();
   }
-  size_t constraint_count() const override { return constraints_.size(); }
+  size_t constraint_count() const override { return goals_.constraints.size(); }
   FitnessResult Fitness(const std::vector<double>& u) const override;
   // Exact gradients when the model has them for every variable (chain rule
   // through the unit-box map); otherwise drivers use finite differences.
@@ -86,7 +82,8 @@ class ModelProblem final : public Problem {
 
   const DesignSpace& space() const { return space_; }
   const Model& model() const { return *model_; }
-  // The model parameters at unit-box point u.
+  // The model parameters at unit-box point u (of a pair problem: at the
+  // design and in the scenario u names).
   ParameterSet ParametersAt(const std::vector<double>& u) const;
 
   ModelProblemDefinition definition() const;
@@ -102,13 +99,17 @@ class ModelProblem final : public Problem {
   ModelProblem(Rebuilt, std::unique_ptr<Model> model, const ParameterSet& base,
                const ModelProblemDefinition& definition);
   ModelProblem(NoGoals, std::unique_ptr<Model> model, const ParameterSet& base, DesignSpace space);
+  // scenario_bases_ from base_ and the sets (UserError at `where` of each).
+  void SetScenarios(std::vector<std::vector<std::pair<std::string, ParameterValue>>> sets,
+                    const std::vector<SourceLocation>& where);
 
   std::unique_ptr<Model> model_;
   ParameterSet base_;
   DesignSpace space_;
-  std::vector<ObjectiveTerm> objective_;
-  std::vector<MetricConstraint> constraints_;
-  std::vector<std::string> objective_metrics_;  // multi-objective problems only
+  Goals goals_;
+  // A pair problem's: each scenario's values, and base_ with them applied.
+  std::vector<std::vector<std::pair<std::string, ParameterValue>>> scenario_sets_;
+  std::vector<ParameterSet> scenario_bases_;
 };
 
 }  // namespace railopt::optim
