@@ -4,6 +4,7 @@
 railopt_upper_library(railopt_runner
   SOURCES toml_util.cc study_file.cc model_registry.cc run.cc output.cc figure_tally.cc reproduction_markdown.cc step_check.cc design_study.cc
           version.cc json_values.cc listings.cc design_evaluator.cc study_command.cc cluster.cc cluster_dispatch.cc distributed.cc recorder.cc recorder_sqlite.cc folder_lock.cc input_files.cc case_reader.cc recording_problem.cc study_kind.cc
+          study_scenarios.cc
           verification.cc verify_study.cc
           kinds/evaluate_kind.cc kinds/reproduce_kind.cc kinds/optimize_kind.cc
           kinds/sweep_kind.cc kinds/pareto_kind.cc kinds/ride_test_kind.cc kinds/profile_kind.cc

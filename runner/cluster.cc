@@ -28,22 +28,33 @@ ParameterValue ValueOf(const Json& json) {
 Json VariablesJson(const std::vector<optim::Variable>& variables) {
   Json array = Json::array();
   for (const auto& v : variables) {
-    array.push_back({v.key, v.lower, v.upper, v.scale == optim::Variable::Scale::kLog});
+    array.push_back({v.key, v.lower, v.upper, static_cast<int>(v.scale)});
   }
   return array;
+}
+
+Json AssignmentsJson(const std::vector<std::pair<std::string, ParameterValue>>& values) {
+  Json array = Json::array();
+  for (const auto& [key, value] : values) array.push_back({key, ValueJson(value)});
+  return array;
+}
+
+std::vector<std::pair<std::string, ParameterValue>> AssignmentsFrom(const Json& json) {
+  std::vector<std::pair<std::string, ParameterValue>> values;
+  for (const auto& entry : json) values.emplace_back(entry[0], ValueOf(entry[1]));
+  return values;
 }
 
 optim::ModelProblemDefinition DefinitionFrom(const Json& json) {
   optim::ModelProblemDefinition d;
   d.model_name = json.at("model").get<std::string>();
-  for (const auto& entry : json.at("base")) d.base.emplace_back(entry[0], ValueOf(entry[1]));
+  d.base = AssignmentsFrom(json.at("base"));
   for (const auto& v : json.at("variables")) {
     optim::Variable variable;
     variable.key = v[0];
     variable.lower = v[1];
     variable.upper = v[2];
-    variable.scale =
-        v[3].get<bool>() ? optim::Variable::Scale::kLog : optim::Variable::Scale::kLinear;
+    variable.scale = static_cast<optim::Variable::Scale>(v[3].get<int>());
     d.variables.push_back(variable);
   }
   for (const auto& t : json.at("objective")) {
@@ -58,6 +69,7 @@ optim::ModelProblemDefinition DefinitionFrom(const Json& json) {
     d.constraints.push_back(constraint);
   }
   d.objective_metrics = json.at("objective_metrics").get<std::vector<std::string>>();
+  for (const auto& set : json.at("scenario_sets")) d.scenario_sets.push_back(AssignmentsFrom(set));
   return d;
 }
 
@@ -113,8 +125,8 @@ EvaluationCluster* ActiveCluster() { return g_cluster.load(); }
 void SetActiveCluster(EvaluationCluster* cluster) { g_cluster.store(cluster); }
 
 std::vector<std::uint8_t> DefinitionBytes(const optim::ModelProblemDefinition& d) {
-  Json base = Json::array();
-  for (const auto& [key, value] : d.base) base.push_back({key, ValueJson(value)});
+  Json scenario_sets = Json::array();
+  for (const auto& set : d.scenario_sets) scenario_sets.push_back(AssignmentsJson(set));
   Json objective = Json::array();
   for (const auto& t : d.objective) objective.push_back({t.metric, t.weight, t.scale});
   Json constraints = Json::array();
@@ -122,11 +134,12 @@ std::vector<std::uint8_t> DefinitionBytes(const optim::ModelProblemDefinition& d
     constraints.push_back({c.metric, c.sense == optim::MetricConstraint::Sense::kMin, c.bound});
   }
   const Json json = {{"model", d.model_name},
-                     {"base", base},
+                     {"base", AssignmentsJson(d.base)},
                      {"variables", VariablesJson(d.variables)},
                      {"objective", objective},
                      {"constraints", constraints},
-                     {"objective_metrics", d.objective_metrics}};
+                     {"objective_metrics", d.objective_metrics},
+                     {"scenario_sets", scenario_sets}};
   return Json::to_cbor(json);
 }
 

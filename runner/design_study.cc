@@ -11,6 +11,7 @@
 #include <railopt/optim/optimizer.h>
 #include <railopt/runner/input_files.h>
 #include <railopt/runner/output.h>
+#include <railopt/runner/study_scenarios.h>
 #include <railopt/runner/toml_util.h>
 #include <railopt/runner/version_info.h>
 
@@ -177,6 +178,7 @@ DesignStudy LoadDesignStudy(const StudySource& source, const toml::table& root,
   // Check keys and bounds against the model before anything runs.
   const ResolvedModel resolved = ResolveDesign(design);
   design.space.Validate(resolved.model->schema());
+  design.scenarios = ParseScenarios(path, root, resolved, design);
   return design;
 }
 

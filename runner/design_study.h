@@ -11,6 +11,7 @@
 
 #include <railopt/optim/design_space.h>
 #include <railopt/optim/model_problem.h>
+#include <railopt/optim/scenarios.h>
 #include <railopt/runner/recorder.h>
 #include <railopt/runner/recording_problem.h>
 #include <railopt/runner/run.h>
@@ -32,10 +33,11 @@ struct DesignStudy {
   std::vector<optim::ObjectiveTerm> terms;           // [objective] terms (weighted sum)
   std::vector<optim::MetricConstraint> constraints;  // [[constraints]]
   double constraint_tolerance = 1.0e-6;              // [optimizer] constraint_tolerance
+  std::vector<optim::Scenario> scenarios;            // [[scenarios]] (runner/study_scenarios.h)
 };
 
-// Parses [study] model/set/max_wall_time_s/evaluation_timeout_s and [[variables]] (keys checked
-// against the model). The kind parses its goals and constraints.
+// Parses [study] model/set/max_wall_time_s/evaluation_timeout_s, [[variables]] (keys checked
+// against the model) and [[scenarios]]. The kind parses its goals and constraints.
 DesignStudy LoadDesignStudy(const StudySource& source, const toml::table& root,
                             const std::vector<Assignment>& overrides);
 

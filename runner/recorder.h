@@ -199,7 +199,8 @@ class CaseReader {
   std::optional<std::string> State(const std::string& key) const;
   // All cases in evaluation order; `where` is an SQL condition over the columns
   // id, status, reason, wall_time_s, thread and one column per input and metric
-  // (by its name, e.g. `rms_front_accel_g < 0.05 AND status = 'ok'`).
+  // (by its name, e.g. `rms_front_accel_g < 0.05 AND status = 'ok'`); names
+  // that are not SQL identifiers (max(NAME), NAME@SCENARIO) as written.
   std::vector<RecordedCase> Cases(const std::string& where = "") const;
   std::int64_t Count() const;
 
@@ -208,6 +209,11 @@ class CaseReader {
   sqlite3* db_;
   std::string path_;
 };
+
+// `where` with every name of `names` that SQL would not read as one column
+// (max(rms_front_accel_g), rms_front_accel_g@worn-120) double-quoted, outside
+// the condition's string literals and quoted identifiers.
+std::string QuoteColumnNames(const std::string& where, const std::vector<std::string>& names);
 
 // Hex digest used for the study-file hash (FNV-1a 64-bit twice; a change
 // detector, not a cryptographic hash).

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include <railopt/optim/pareto.h>
+#include <railopt/optim/scenario_problem.h>
 #include <railopt/runner/cluster.h>
 
 namespace railopt::runner {
@@ -148,24 +149,81 @@ optim::FitnessResult FromRecord(const RecordedCase& record) {
   return f;
 }
 
+optim::FitnessResult TimedFitness(const optim::Problem& inner, const std::vector<double>& x,
+                                  StudyMonitor* monitor) {
+  const auto start = std::chrono::steady_clock::now();
+  optim::FitnessResult f;
+  try {
+    const core::ScopedDeadline deadline(monitor->EvaluationDeadline(start));
+    f = inner.Fitness(x);
+  } catch (const core::EvaluationTimeout&) {
+    // The study's budget ran out mid-evaluation: the point is not a result
+    // (it is not recorded, and resume computes it). Its own limit: a failed
+    // case, recorded like any other, and the study goes on.
+    if (monitor->BudgetPassed()) {
+      monitor->budget_spent = true;
+      return optim::FitnessResult::NotEvaluated();
+    }
+    f = optim::FitnessResult::Failed(EvaluationStatus::kTimeout, "timeout");
+  }
+  if (f.wall_time_s < 0.0) f.wall_time_s = ElapsedS(start);
+  return f;
+}
+
 namespace {
 
-// In a distributed run, a model problem's evaluations go to the cluster.
-std::unique_ptr<optim::Problem> Distributed(std::unique_ptr<optim::Problem> inner,
-                                            const StudyMonitor& monitor) {
-  EvaluationCluster* cluster = ActiveCluster();
+// The (design, scenario) pairs of a study over scenarios, evaluated in this
+// process: each pair under the study's time limits on whichever thread runs
+// it, as a plain design is.
+class TimedPairs final : public optim::Problem {
+ public:
+  TimedPairs(std::unique_ptr<optim::Problem> inner, StudyMonitor* monitor)
+      : inner_(std::move(inner)), monitor_(monitor) {}
+  std::string name() const override { return inner_->name(); }
+  size_t dimension() const override { return inner_->dimension(); }
+  std::vector<double> lower_bounds() const override { return inner_->lower_bounds(); }
+  std::vector<double> upper_bounds() const override { return inner_->upper_bounds(); }
+  optim::FitnessResult Fitness(const std::vector<double>& x) const override {
+    return TimedFitness(*inner_, x, monitor_);
+  }
+  ThreadSafety thread_safety() const override { return inner_->thread_safety(); }
+  std::unique_ptr<optim::Problem> Clone() const override {
+    return std::make_unique<TimedPairs>(inner_->Clone(), monitor_);
+  }
+
+ private:
+  std::unique_ptr<optim::Problem> inner_;
+  StudyMonitor* monitor_;
+};
+
+// A model problem's evaluations in this run: on the cluster in a distributed
+// run; a scenario pair's under the study's time limits here otherwise. A
+// problem already placed (a clone of one) stays as it is.
+std::unique_ptr<optim::Problem> Placed(std::unique_ptr<optim::Problem> inner, StudyMonitor* monitor,
+                                       bool pairs) {
   auto* model_problem = dynamic_cast<optim::ModelProblem*>(inner.get());
-  if (cluster == nullptr || model_problem == nullptr) return inner;
-  inner.release();
-  return std::make_unique<RemoteProblem>(std::unique_ptr<optim::ModelProblem>(model_problem),
-                                         cluster, monitor.evaluation_timeout_s);
+  if (model_problem == nullptr) return inner;
+  if (EvaluationCluster* cluster = ActiveCluster()) {
+    inner.release();
+    return std::make_unique<RemoteProblem>(std::unique_ptr<optim::ModelProblem>(model_problem),
+                                           cluster, monitor->evaluation_timeout_s);
+  }
+  return pairs ? std::make_unique<TimedPairs>(std::move(inner), monitor) : std::move(inner);
+}
+
+std::unique_ptr<optim::Problem> ForThisRun(std::unique_ptr<optim::Problem> inner,
+                                           StudyMonitor* monitor) {
+  if (const auto* scenarios = dynamic_cast<const optim::ScenarioProblem*>(inner.get())) {
+    return scenarios->WithPairs(Placed(scenarios->pairs().Clone(), monitor, true));
+  }
+  return Placed(std::move(inner), monitor, false);
 }
 
 }  // namespace
 
 RecordingProblem::RecordingProblem(std::unique_ptr<optim::Problem> inner,
                                    const optim::DesignSpace* space, StudyMonitor* monitor)
-    : inner_(Distributed(std::move(inner), *monitor)), space_(space), monitor_(monitor) {}
+    : inner_(ForThisRun(std::move(inner), monitor)), space_(space), monitor_(monitor) {}
 
 std::unique_ptr<optim::Problem> RecordingProblem::Clone() const {
   return std::make_unique<RecordingProblem>(inner_->Clone(), space_, monitor_);
@@ -184,23 +242,9 @@ bool RecordingProblem::Replayed(const std::vector<double>& x, optim::FitnessResu
 optim::FitnessResult RecordingProblem::Fitness(const std::vector<double>& x) const {
   optim::FitnessResult f;
   if (Replayed(x, &f)) return f;
-  const auto start = std::chrono::steady_clock::now();
-  try {
-    const core::ScopedDeadline deadline(monitor_->EvaluationDeadline(start));
-    f = inner_->Fitness(x);
-  } catch (const core::EvaluationTimeout&) {
-    // The study's budget ran out mid-evaluation: the point is not a result
-    // (it is not recorded, and resume computes it). Its own limit: a failed
-    // case, recorded like any other, and the study goes on.
-    if (monitor_->BudgetPassed()) {
-      monitor_->budget_spent = true;
-      return optim::FitnessResult::NotEvaluated();
-    }
-    f = optim::FitnessResult::Failed(EvaluationStatus::kTimeout, "timeout");
-  }
+  f = TimedFitness(*inner_, x, monitor_);
   if (!f.evaluated) return f;
-  Store(x, f, f.wall_time_s >= 0.0 ? f.wall_time_s : ElapsedS(start),
-        f.worker >= 0 ? f.worker : omp_get_thread_num());
+  Store(x, f, f.wall_time_s, f.worker >= 0 ? f.worker : omp_get_thread_num());
   return f;
 }
 

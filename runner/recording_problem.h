@@ -108,6 +108,13 @@ class RecordingProblem final : public optim::Problem {
   StudyMonitor* monitor_;
 };
 
+// inner.Fitness(x) under the monitor's time limits (its evaluation timeout and
+// the study's wall-time budget): a timeout is a failed point "timeout", or,
+// once the budget has passed, a point not evaluated. wall_time_s is measured
+// here unless the evaluation measured its own (elsewhere, or per scenario).
+optim::FitnessResult TimedFitness(const optim::Problem& inner, const std::vector<double>& x,
+                                  StudyMonitor* monitor);
+
 // The exact bits of a point, as the replay key.
 std::string PointKey(const std::vector<double>& x);
 optim::FitnessResult FromRecord(const RecordedCase& record);

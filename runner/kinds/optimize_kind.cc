@@ -9,6 +9,7 @@
 #include <railopt/runner/design_study.h>
 #include <railopt/runner/report/kind_report.h>
 #include <railopt/runner/step_check.h>
+#include <railopt/runner/study_scenarios.h>
 #include <railopt/runner/toml_util.h>
 #include <railopt/runner/verify_study.h>
 
@@ -79,9 +80,9 @@ class OptimizeKind final : public StudyKind {
     const toml::table root = ParseTomlText(source.text, path);
     auto spec = std::make_unique<OptimizeSpec>();
     spec->study = LoadDesignStudy(source, root, options.overrides);
-    CheckKeys(
-        path, root, "",
-        {"study", "variables", "objective", "constraints", "optimizer", "verify", "step_check"});
+    CheckKeys(path, root, "",
+              {"study", "variables", "objective", "constraints", "optimizer", "verify",
+               "step_check", "scenarios"});
     const auto* objective = root["objective"].as_table();
     if (objective == nullptr)
       throw UserError(SourceLocation{path, 0}, "objective", "missing [objective]");
@@ -106,16 +107,15 @@ class OptimizeKind final : public StudyKind {
   StudyResult Run(const StudySpec& base, const RunOptions& options) const override {
     const auto& spec = static_cast<const OptimizeSpec&>(base);
     const DesignStudy& design = spec.study;
-    ResolvedModel resolved = Resolve(design.model_study, design.set);
+    const ResolvedModel resolved = Resolve(design.model_study, design.set);
     const std::string model_name(resolved.model->name());
-    const ParameterSet parameters = resolved.parameters;
     const nlohmann::json step_check =
         CheckStudyStep(spec.step_check, design, resolved, options.threads);
-    optim::ModelProblem problem(std::move(resolved.model), parameters, design.space, design.terms,
-                                design.constraints);
+    const auto problem = MakeDesignProblem(design, resolved, {design.terms, design.constraints, {}},
+                                           options.threads);
     StudyRecording recording =
         OpenRecording(spec, options, spec.optimizer.seed, spec.optimizer.max_evaluations);
-    RecordingProblem recorded(problem.Clone(), &design.space, recording.monitor.get());
+    RecordingProblem recorded(problem->Clone(), &design.space, recording.monitor.get());
     OptimizeSummary summary;
     summary.run = optim::Minimize(recorded, spec.optimizer);
 

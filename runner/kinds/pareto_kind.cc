@@ -12,6 +12,7 @@
 #include <railopt/runner/design_study.h>
 #include <railopt/runner/report/kind_report.h>
 #include <railopt/runner/step_check.h>
+#include <railopt/runner/study_scenarios.h>
 #include <railopt/runner/toml_util.h>
 #include <railopt/runner/verify_study.h>
 
@@ -173,9 +174,9 @@ std::optional<CaseResult> WeightedOptimum(const ParetoSpec& spec, const Resolved
   single.seed = spec.nsga2.seed;
   single.max_evaluations = 800;
   single.threads = options.threads;
-  optim::ModelProblem problem(resolved.model->Clone(), resolved.parameters, design.space,
-                              design.terms, design.constraints);
-  const auto best = optim::Minimize(problem, single);
+  const auto problem =
+      MakeDesignProblem(design, resolved, {design.terms, design.constraints, {}}, options.threads);
+  const auto best = optim::Minimize(*problem, single);
   if (!best.best.ok) return std::nullopt;
   for (const auto& metric : design.objectives) objectives->push_back(best.best.metrics.Get(metric));
   return DesignCase("weighted", design.space, design.space.FromUnit(best.best_x), best.best,
@@ -212,7 +213,7 @@ class ParetoKind final : public StudyKind {
     const toml::table root = ParseTomlText(source.text, path);
     CheckKeys(path, root, "",
               {"study", "variables", "objectives", "constraints", "optimizer", "objective",
-               "verify", "step_check"});
+               "verify", "step_check", "scenarios"});
     auto spec = std::make_unique<ParetoSpec>();
     spec->study = LoadDesignStudy(source, root, options.overrides);
     ParseObjectives(path, root, spec.get());
@@ -235,9 +236,9 @@ class ParetoKind final : public StudyKind {
     const std::string model_name(resolved.model->name());
     const nlohmann::json step_check =
         CheckStudyStep(spec.step_check, design, resolved, options.threads);
-    const auto problem = optim::ModelProblem::MultiObjective(
-        resolved.model->Clone(), resolved.parameters, design.space, design.objectives,
-        design.constraints, spec.objectives_where);
+    const auto problem =
+        MakeDesignProblem(design, resolved, {{}, design.constraints, design.objectives},
+                          options.threads, spec.objectives_where);
     StudyRecording recording =
         OpenRecording(spec, options, spec.nsga2.seed, spec.nsga2.max_evaluations);
     recording.monitor->progress_front.reference = spec.reference;  // hypervolume on progress lines

@@ -98,7 +98,7 @@ class SweepKind final : public StudyKind {
                                    const RunOptions& options) const override {
     const toml::table root = ParseTomlText(source.text, source.path);
     RejectVerify(source.path, root, name());
-    CheckKeys(source.path, root, "", {"study", "variables", "sweep"});
+    CheckKeys(source.path, root, "", {"study", "variables", "sweep", "scenarios"});
     auto spec = std::make_unique<SweepSpec>();
     spec->study = LoadDesignStudy(source, root, options.overrides);
     ParseSampling(source.path, root, spec.get());
@@ -110,17 +110,14 @@ class SweepKind final : public StudyKind {
   StudyResult Run(const StudySpec& base, const RunOptions& options) const override {
     const auto& spec = static_cast<const SweepSpec&>(base);
     const DesignStudy& design = spec.study;
-    ResolvedModel resolved = Resolve(design.model_study, design.set);
+    const ResolvedModel resolved = Resolve(design.model_study, design.set);
     const std::string model_name(resolved.model->name());
-    const ParameterSet parameters = resolved.parameters;
-    // The sweep's "objective" is irrelevant: every metric is reported.
-    const std::string any_metric = resolved.model->metric_names().front();
-    optim::ModelProblem problem(std::move(resolved.model), parameters, design.space,
-                                {{any_metric, 1.0, 1.0, {}}}, {});
+    // No goals: every metric is reported.
+    const auto problem = MakeDesignProblem(design, resolved, {}, options.threads);
     const auto start = std::chrono::steady_clock::now();
     StudyRecording recording =
         OpenRecording(spec, options, spec.seed, static_cast<long>(spec.points.size()));
-    RecordingProblem recorded(problem.Clone(), &design.space, recording.monitor.get());
+    RecordingProblem recorded(problem->Clone(), &design.space, recording.monitor.get());
     const auto fitness = optim::BatchEvaluator(recorded, options.threads).Evaluate(spec.points);
     StudyResult result;
     SweepSummary summary;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <railopt/core/format.h>
+#include <railopt/optim/scenarios.h>
 #include <railopt/runner/report/svg_plot.h>
 
 namespace railopt::runner::report {
@@ -32,6 +33,15 @@ std::string ReadText(const std::filesystem::path& path) {
 }
 
 NamePart SplitUnit(const std::string& name) {
+  // A scenario study's names (optim/scenarios.h): the unit of the metric they
+  // carry, and a label that says which scenario or aggregate.
+  if (const auto scenario_metric = optim::ParseScenarioMetric(name)) {
+    NamePart part = SplitUnit(scenario_metric->metric);
+    part.label = scenario_metric->kind == optim::ScenarioMetric::Kind::kInScenario
+                     ? part.label + " @ " + scenario_metric->scenario
+                     : std::string(optim::AggregateName(scenario_metric->kind)) + " " + part.label;
+    return part;
+  }
   static const std::vector<std::pair<std::string, std::string>> kSuffixes = {
       {"_rad2_s4_hz", "rad²/s⁴/Hz"},
       {"_ft2_s2_hz", "ft²/s²/Hz"},
