@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Kill a running study with SIGKILL at a random moment; `railopt resume` must
 # finish it with no evaluation lost or duplicated and the same result as an
-# uninterrupted run with the same seed. Runs for a sweep and an optimization of
-# the pneumatic single-mass model (each evaluation ~0.5 ms, so the kill lands
-# mid-study).
+# uninterrupted run with the same seed. Runs for a sweep, an optimization and
+# an optimization over operating scenarios of the pneumatic single-mass model
+# (each evaluation ~0.5 ms, so the kill lands mid-study).
 #   resume_kill_test.sh RAILOPT_BINARY SOURCE_DIR
 set -euo pipefail
 railopt=$1
@@ -36,14 +36,43 @@ max_evaluations = 3000
 TOML
 } > "$work/optimize.toml"
 
-for study in sweep optimize; do
+# The optimization over four operating scenarios (input roughness and car
+# mass): each design is its four scenario evaluations, recorded as one case.
+{ airmass_study optimize "$source_dir/studies/airmass.toml"; cat <<TOML
+[objective]
+terms = [{ metric = "max(rms_accel_g)", weight = 1.0, scale = 0.03 }, { metric = "mean(avg_flow_lbm_s)", weight = 1.0, scale = 0.1 }]
+[[constraints]]
+metric = "max(rms_stroke_in)"
+max = 0.6
+[optimizer]
+algorithm = "nlopt:GN_ISRES"  # stochastic, uses its whole budget
+starts = 2
+seed = 3
+max_evaluations = 2000
+[[scenarios]]
+name = "smooth"
+set = { "input.scale" = 0.8 }
+[[scenarios]]
+name = "rough-heavy"
+set = { "input.scale" = 1.2, "vehicle.mc" = 1400.0 }
+[[scenarios]]
+name = "nominal"
+[[scenarios]]
+name = "light"
+set = { "vehicle.mc" = 1000.0 }
+weight = 2.0
+TOML
+} > "$work/scenarios.toml"
+
+for study in sweep optimize scenarios; do
   "$railopt" run "$work/$study.toml" --out "$work/$study-reference" --json --quiet --threads 2 \
     > "$work/$study-reference.json" 2>/dev/null
   "$railopt" run "$work/$study.toml" --out "$work/$study-killed" --quiet --threads 2 \
     > /dev/null 2>&1 &
   pid=$!
-  # A random moment within the first part of the run.
-  sleep "0.$(( (RANDOM % 6) + 2 ))"
+  # A random moment within the first part of the run (1.0-1.5 s into the
+  # 7 s study over scenarios, after the recorder's first commits).
+  if [ "$study" = scenarios ]; then sleep "1.$(( RANDOM % 6 ))"; else sleep "0.$(( (RANDOM % 6) + 2 ))"; fi
   kill -KILL "$pid" 2>/dev/null || true
   wait "$pid" 2>/dev/null || true
   recorded=$(python3 -c "import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute('select count(*) from cases').fetchone()[0])" "$work/$study-killed/cases.sqlite")

@@ -167,6 +167,30 @@ TEST(Cluster, MultiStartCobylaIsTheSameOnAnyNumberOfWorkers) {
                          railopt::testing::OscillatorOptimize("# cobyla\n", 10.0, 4, 400));
 }
 
+// Over scenarios the cluster evaluates (design, scenario) pairs: the same
+// cases, each with every scenario's metrics, as the plain run.
+TEST(Cluster, ScenarioStudiesAreTheSameOnAnyNumberOfWorkers) {
+  const std::string scenarios = railopt::testing::kOscillatorMassScenarios;
+  ExpectSameOnAnyCluster("sweep.toml", railopt::testing::OscillatorGridSweep(7, 5) + scenarios);
+  ExpectSameOnAnyCluster("robust.toml", R"toml([study]
+kind = "optimize"
+model = "osc.toml"
+[[variables]]
+key = "oscillator.damping"
+lower = 50.0
+upper = 400.0
+[objective]
+terms = [{ metric = "max(rms_velocity_in_s)", weight = 1.0, scale = 0.1 }]
+[[constraints]]
+metric = "max(damping_ratio)"
+max = 0.2
+[optimizer]
+algorithm = "nlopt:LN_COBYLA"
+starts = 3
+max_evaluations = 300
+)toml" + scenarios);
+}
+
 TEST(Cluster, AWorkerOfAnotherBuildIsRefusedByName) {
   Mailboxes boxes(3);
   InProcessTransport zero(&boxes, 0), one(&boxes, 1), two(&boxes, 2);

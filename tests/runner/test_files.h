@@ -159,6 +159,18 @@ seed = 3
 )" + optimizer;
 }
 
+// Two operating scenarios of osc.toml: a light car and a heavy one (its mass
+// as "NUMBER UNIT", weight 3).
+inline const char* kOscillatorMassScenarios = R"(
+[[scenarios]]
+name = "light"
+set = { "oscillator.mass" = 600.0 }
+[[scenarios]]
+name = "heavy"
+set = { "oscillator.mass" = "2400 slug" }
+weight = 3.0
+)";
+
 // Writes the oscillator model study as osc.toml and `text` as `name` beside
 // it (a study that varies or reproduces osc.toml); returns the study's path.
 inline std::string WriteOscillatorStudy(const TempDir& dir, const std::string& name,
