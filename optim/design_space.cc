@@ -47,7 +47,7 @@ void DesignSpace::Validate(const ParameterSchema& schema) const {
       throw UserError(v.where, v.key, "scale = \"log\" needs lower > 0");
     }
     for (double bound : {v.lower, v.upper}) {
-      if (v.scale == Variable::Scale::kValue && !std::isfinite(bound)) continue;
+      if (v.scale == Variable::Scale::kValue) continue;  // checked by what samples it
       const std::string problem = spec->Check(bound);
       if (!problem.empty()) throw UserError(v.where, v.key, "bound " + problem);
     }

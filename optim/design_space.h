@@ -33,8 +33,8 @@ class DesignSpace {
 
   // Checks every variable against the model's schema before any evaluation:
   // unknown key, non-real key, lower >= upper, log scale with lower <= 0, and
-  // bounds outside the key's valid range (a kValue variable's finite bounds
-  // only). Throws UserError naming the variable.
+  // bounds outside the key's valid range (not for a kValue variable, whose
+  // sampler checks its values). Throws UserError naming the variable.
   void Validate(const ParameterSchema& schema) const;
 
   size_t size() const { return variables_.size(); }

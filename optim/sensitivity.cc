@@ -61,7 +61,10 @@ std::vector<SobolIndex> SobolFromRows(const SobolRows& r, const std::vector<size
     double first = 0.0, total = 0.0;
     for (size_t j : rows) {
       const double d = r.ab[g][j] - r.a[j];
-      first += r.b[j] * d;
+      // f(B) centred by the mean: the same expectation (E[f(AB) - f(A)] = 0)
+      // without the variance f0^2 adds when the mean is large beside the
+      // spread (a ride metric: 0.07 g +- 0.006 widened S's interval 40-fold).
+      first += (r.b[j] - mean) * d;
       total += d * d;
     }
     indices[g].first = first / n / v;

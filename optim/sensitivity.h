@@ -7,8 +7,10 @@
 // Sobol (Saltelli et al. 2010, "Variance based sensitivity analysis of model
 // output", Comput. Phys. Commun. 181): A and B are independent samples of N
 // points; AB_g is A with the columns of factor g taken from B. With
-// V = Var(Y) over the 2N points of A and B:
-//   first order  S_g  = (1/N) sum_j f(B)_j (f(AB_g)_j - f(A)_j) / V    (Saltelli 2010, eq b)
+// f0 and V = Var(Y) the mean and variance over the 2N points of A and B
+// (centring f(B) by f0 keeps the estimator unbiased and its variance that of
+// the output's spread, not of its mean):
+//   first order  S_g  = (1/N) sum_j (f(B)_j - f0) (f(AB_g)_j - f(A)_j) / V  (Saltelli 2010, b)
 //   total        ST_g = (1/2N) sum_j (f(A)_j - f(AB_g)_j)^2 / V        (Jansen 1999, eq f)
 // A factor is a group of inputs (one input, or inputs correlated with each
 // other: the indices of the group, Jacques et al. 2006). Cost: N (k + 2)

@@ -4,7 +4,7 @@
 railopt_upper_library(railopt_runner
   SOURCES toml_util.cc study_file.cc model_registry.cc run.cc output.cc figure_tally.cc reproduction_markdown.cc step_check.cc design_study.cc
           version.cc json_values.cc listings.cc design_evaluator.cc study_command.cc cluster.cc cluster_dispatch.cc distributed.cc recorder.cc recorder_sqlite.cc folder_lock.cc input_files.cc case_reader.cc recording_problem.cc study_kind.cc
-          study_scenarios.cc
+          study_scenarios.cc sensitivity_study.cc kinds/sensitivity_kind.cc
           verification.cc verify_study.cc
           kinds/evaluate_kind.cc kinds/reproduce_kind.cc kinds/optimize_kind.cc
           kinds/sweep_kind.cc kinds/pareto_kind.cc kinds/ride_test_kind.cc kinds/profile_kind.cc
@@ -15,7 +15,7 @@ railopt_upper_library(railopt_runner
           report/design_table.cc report/chosen_section.cc report/kind_report.cc
           report/evaluate_section.cc report/reproduce_section.cc report/optimize_section.cc
           report/sweep_section.cc report/pareto_section.cc report/ride_test_section.cc
-          report/profile_section.cc report/verification_section.cc
+          report/profile_section.cc report/verification_section.cc report/sensitivity_section.cc
           report/svg_plot.cc report/svg_ticks.cc report/svg_layout.cc report/svg_axes.cc
           report/svg_series.cc report/svg_legend.cc
   DEPS railopt_model railopt_analytic railopt_signal railopt_optim tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json

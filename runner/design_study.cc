@@ -147,6 +147,26 @@ void StudyRecording::Finish(StudyResult* result) {
 
 DesignStudy LoadDesignStudy(const StudySource& source, const toml::table& root,
                             const std::vector<Assignment>& overrides) {
+  DesignStudy design = LoadStudyModel(source, root, overrides);
+  const std::string& path = source.path;
+  const auto* variables = root["variables"].as_array();
+  if (variables == nullptr || variables->empty()) {
+    throw UserError(SourceLocation{path, 0}, "variables", "the study needs [[variables]]");
+  }
+  std::vector<optim::Variable> list;
+  for (size_t i = 0; i < variables->size(); ++i) {
+    list.push_back(ParseVariable(path, (*variables)[i], i, &design.levels));
+  }
+  design.space = optim::DesignSpace(std::move(list));
+  // Check keys and bounds against the model before anything runs.
+  const ResolvedModel resolved = ResolveDesign(design);
+  design.space.Validate(resolved.model->schema());
+  design.scenarios = ParseScenarios(path, root, resolved, design);
+  return design;
+}
+
+DesignStudy LoadStudyModel(const StudySource& source, const toml::table& root,
+                           const std::vector<Assignment>& overrides) {
   const std::string& path = source.path;
   const toml::table& study = StudyTable(path, root);
   CheckKeys(
@@ -166,19 +186,6 @@ DesignStudy LoadDesignStudy(const StudySource& source, const toml::table& root,
     throw UserError(Where(path, *study.get("evaluation_timeout_s")), "study.evaluation_timeout_s",
                     "must be > 0 s (leave it out for no limit)");
   }
-  const auto* variables = root["variables"].as_array();
-  if (variables == nullptr || variables->empty()) {
-    throw UserError(SourceLocation{path, 0}, "variables", "the study needs [[variables]]");
-  }
-  std::vector<optim::Variable> list;
-  for (size_t i = 0; i < variables->size(); ++i) {
-    list.push_back(ParseVariable(path, (*variables)[i], i, &design.levels));
-  }
-  design.space = optim::DesignSpace(std::move(list));
-  // Check keys and bounds against the model before anything runs.
-  const ResolvedModel resolved = ResolveDesign(design);
-  design.space.Validate(resolved.model->schema());
-  design.scenarios = ParseScenarios(path, root, resolved, design);
   return design;
 }
 

@@ -40,6 +40,10 @@ struct DesignStudy {
 // against the model) and [[scenarios]]. The kind parses its goals and constraints.
 DesignStudy LoadDesignStudy(const StudySource& source, const toml::table& root,
                             const std::vector<Assignment>& overrides);
+// Its [study] part only (model, set and --set, the time limits): the design
+// space is the caller's.
+DesignStudy LoadStudyModel(const StudySource& source, const toml::table& root,
+                           const std::vector<Assignment>& overrides);
 
 // The spec of a design-study kind.
 struct DesignStudySpec : StudySpec {

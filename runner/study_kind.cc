@@ -19,6 +19,7 @@ std::unique_ptr<StudyKind> MakeSweepKind();
 std::unique_ptr<StudyKind> MakeParetoKind();
 std::unique_ptr<StudyKind> MakeRideTestKind();
 std::unique_ptr<StudyKind> MakeProfileKind();
+std::unique_ptr<StudyKind> MakeSensitivityKind();
 #ifdef HAVE_RAILOPT_IDENTIFY
 std::unique_ptr<StudyKind> MakeIdentifyKind();
 #endif
@@ -42,6 +43,7 @@ const std::map<std::string, std::unique_ptr<StudyKind>, std::less<>>& Registry()
     add(MakeParetoKind());
     add(MakeRideTestKind());
     add(MakeProfileKind());
+    add(MakeSensitivityKind());
 #ifdef HAVE_RAILOPT_IDENTIFY
     add(MakeIdentifyKind());
 #endif

@@ -7,6 +7,7 @@
 #include <railopt/optim/batch_evaluator.h>
 #include <railopt/runner/design_study.h>
 #include <railopt/runner/report/kind_report.h>
+#include <railopt/runner/study_scenarios.h>
 #include <railopt/runner/toml_util.h>
 #include <railopt/runner/verify_study.h>
 

@@ -243,6 +243,10 @@ void ChosenSection(Page* page, const StudyFolder& f, const std::vector<Chosen>& 
         << "the folder holds no table CSVs (`railopt run --traces` writes them).</p>\n";
     return;
   }
+  if (!f.spectra_scenario.empty()) {
+    out << "<p>Spectra and traces in the scenario " << Esc(f.spectra_scenario)
+        << " (the study's first of its [[scenarios]]).</p>\n";
+  }
   bool vehicle = false, pneumatic = false;
   for (const auto& c : chosen) {
     vehicle = vehicle || FindTable(c.evaluation, "psd") != nullptr;

@@ -65,5 +65,8 @@ std::unique_ptr<KindReport> MakeRideTestReport();
 // profile: the cases' metrics, the conicity and contact-angle constant against
 // the shift amplitude they are fitted over.
 std::unique_ptr<KindReport> MakeProfileReport();
+// sensitivity: the inputs, each metric's indices (or elementary effects) as a
+// bar chart with their intervals, and the metrics' statistics.
+std::unique_ptr<KindReport> MakeSensitivityReport();
 
 }  // namespace railopt::runner::report

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <railopt/core/error.h>
+#include <railopt/optim/scenarios.h>
 #include <railopt/runner/output.h>
 #include <railopt/runner/run.h>
 
@@ -61,6 +62,10 @@ void Reevaluate(StudyFolder* f, const ModelStudy& model, Chosen* chosen) {
     std::string worst_name;
     for (const auto& [name, value] : chosen->design.metrics.items()) {
       const double* now = result.evaluation.metrics.Find(name);
+      if (const auto in = optim::ParseScenarioMetric(name);
+          now == nullptr && in && in->scenario == f->spectra_scenario) {
+        now = result.evaluation.metrics.Find(in->metric);  // NAME@first scenario
+      }
       if (now == nullptr || !std::isfinite(value)) continue;
       const double diff = std::fabs(*now - value) / std::max(std::fabs(value), 1e-12);
       if (diff > worst) worst = diff, worst_name = name;

@@ -116,6 +116,9 @@ struct StudyFolder {
   std::vector<std::string> objective_terms;    // the metrics of [objective] terms (optimize)
   std::string model_path;                      // the model study a design study varies
   std::vector<Assignment> base_assignments;    // its [study] set, then the recorded --set
+  // A study over [[scenarios]]: the first scenario, whose set ends
+  // base_assignments: the chosen designs' spectra are of that scenario.
+  std::string spectra_scenario;
 };
 
 // Reads the folder: the database, the result document, the study file, the
@@ -128,8 +131,8 @@ StudyFolder LoadFolder(const std::string& directory, const ReportOptions& option
 // the recorded overrides; a study text that no longer parses (a model study
 // moved or changed since the run) is a warning. Reads f->study_text,
 // study_path, study_kind; fills title, variables, constraints,
-// constraint_tolerance, objective_metrics, objective_terms, model_path and
-// base_assignments.
+// constraint_tolerance, objective_metrics, objective_terms, model_path,
+// base_assignments and spectra_scenario.
 void ReadStudyFile(StudyFolder* f, const std::vector<Assignment>& overrides);
 
 }  // namespace railopt::runner::report

@@ -23,6 +23,12 @@ void ReadDesign(const DesignStudy& design, StudyFolder* f) {
   for (const auto& term : design.terms) f->objective_terms.push_back(term.metric);
   f->model_path = design.model_study.path;
   f->base_assignments = design.set;
+  if (!design.scenarios.empty()) {
+    const optim::Scenario& first = design.scenarios.front();
+    f->spectra_scenario = first.name;
+    for (const auto& [key, value] : first.set)
+      f->base_assignments.push_back({key, value, first.where});
+  }
 }
 
 }  // namespace
