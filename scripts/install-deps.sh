@@ -24,6 +24,7 @@ packages=(
   python3-pytest           # its test suite (tests/python/)
   python3-scipy            # examples/python/optuna_or_scipy.py and its test
   python3-matplotlib       # examples/python/plot_front.py (skipped when absent)
+  python3-openturns        # the peer of the sensitivity kind's Sobol indices (tests/python/test_sensitivity_peer.py)
   libopenmpi-dev openmpi-bin  # distributed studies: the MPI plugin and mpirun (docs/distributed.md)
 )
 missing=()
