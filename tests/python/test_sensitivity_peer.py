@@ -94,6 +94,9 @@ def test_sobol_indices_agree_with_openturns_within_their_intervals(tmp_path):
         for key, their in zip(KEYS, theirs):
             our = ours[key]
             for index in ("first", "total"):
+                # The figures docs/sensitivity.md quotes (pytest -s shows them).
+                print(f"{metric} {key} {index}: railopt {our[index]:.4f} {np.round(our[index + '_ci'], 4)}"
+                      f" OpenTURNS {their[index]:.4f} {np.round(their[index + '_ci'], 4)}")
                 assert overlap(our[index], our[index + "_ci"], their[index], their[index + "_ci"]), (
                     metric, key, index, our, their)
         # The same input dominates for both.
