@@ -7,6 +7,7 @@
 #include <random>
 
 #include <railopt/core/error.h>
+#include <railopt/optim/design_space.h>
 
 namespace railopt::optim {
 namespace {
@@ -77,10 +78,11 @@ std::vector<SobolIndex> SobolFromRows(const SobolRows& r, const std::vector<size
 
 std::vector<std::vector<double>> OpenUnitSamples(size_t count, size_t dimension,
                                                  std::uint64_t seed) {
-  std::mt19937_64 generator(seed);
-  std::vector<std::vector<double>> points(count, std::vector<double>(dimension));
+  // UniformSamples' k 2^-53 moved by half a step: OpenUnitDraw's (k + 1/2)
+  // 2^-53, the same rounding of the same real number, bit for bit.
+  auto points = UniformSamples(count, dimension, seed);
   for (auto& point : points) {
-    for (auto& u : point) u = OpenUnitDraw(generator);
+    for (auto& u : point) u += 0x1.0p-54;
   }
   return points;
 }

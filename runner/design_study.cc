@@ -228,15 +228,7 @@ std::vector<optim::ObjectiveTerm> ParseObjectiveTerms(const std::string& path,
 std::vector<optim::MetricConstraint> ParseConstraints(const std::string& path,
                                                       const toml::table& root) {
   std::vector<optim::MetricConstraint> constraints;
-  const toml::node* list_node = root.get("constraints");
-  if (list_node == nullptr) return constraints;
-  const auto* list = list_node->as_array();
-  if (list == nullptr)
-    throw UserError(Where(path, *list_node), "constraints", "expected [[constraints]]");
-  for (size_t i = 0; i < list->size(); ++i) {
-    const std::string context = "constraints[" + std::to_string(i) + "].";
-    const auto* c = (*list)[i].as_table();
-    if (c == nullptr) throw UserError(Where(path, (*list)[i]), context, "expected a table");
+  for (const auto& [c, context] : ArrayOfTables(path, root, "constraints")) {
     CheckKeys(path, *c, context, {"metric", "max", "min"});
     const bool has_max = c->get("max") != nullptr, has_min = c->get("min") != nullptr;
     if (has_max == has_min)

@@ -72,15 +72,7 @@ SensitivityInput ParseInput(const std::string& path, const toml::node& node, siz
 std::vector<optim::Correlation> ParseCorrelations(const std::string& path, const toml::table& root,
                                                   const std::vector<SensitivityInput>& inputs) {
   std::vector<optim::Correlation> correlations;
-  const toml::node* node = root.get("correlations");
-  if (node == nullptr) return correlations;
-  const auto* list = node->as_array();
-  if (list == nullptr)
-    throw UserError(Where(path, *node), "correlations", "expected [[correlations]]");
-  for (size_t i = 0; i < list->size(); ++i) {
-    const std::string context = "correlations[" + std::to_string(i) + "].";
-    const auto* table = (*list)[i].as_table();
-    if (table == nullptr) throw UserError(Where(path, (*list)[i]), context, "expected a table");
+  for (const auto& [table, context] : ArrayOfTables(path, root, "correlations")) {
     CheckKeys(path, *table, context, {"keys", "rho"});
     const auto* keys = (*table)["keys"].as_array();
     if (keys == nullptr || keys->size() != 2 || !(*keys)[0].is_string() ||

@@ -97,6 +97,22 @@ ParameterValue LeafValue(const std::string& file, const std::string& key, const 
                   "unsupported value type (expected a number, boolean or string)");
 }
 
+std::vector<ContextTable> ArrayOfTables(const std::string& file, const toml::table& root,
+                                        const std::string& name) {
+  std::vector<ContextTable> tables;
+  const toml::node* node = root.get(name);
+  if (node == nullptr) return tables;
+  const auto* list = node->as_array();
+  if (list == nullptr) throw UserError(Where(file, *node), name, "expected [[" + name + "]]");
+  for (size_t i = 0; i < list->size(); ++i) {
+    ContextTable entry{(*list)[i].as_table(), name + "[" + std::to_string(i) + "]."};
+    if (entry.table == nullptr)
+      throw UserError(Where(file, (*list)[i]), entry.context, "expected a table");
+    tables.push_back(std::move(entry));
+  }
+  return tables;
+}
+
 std::vector<Assignment> InlineAssignments(const std::string& file, const toml::node& node,
                                           const std::string& context) {
   const auto* table = node.as_table();

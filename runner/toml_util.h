@@ -48,6 +48,15 @@ T GetChoice(const std::string& file, const toml::table& table, const std::string
 }
 // A number, boolean or string leaf as a ParameterValue (NaN and other types refused).
 ParameterValue LeafValue(const std::string& file, const std::string& key, const toml::node& node);
+// The tables of the array of tables `name` of `root` ([[name]]), none when
+// it is absent, each with its context "name[i].". UserError for a value that
+// is no array, or an entry that is no table.
+struct ContextTable {
+  const toml::table* table;
+  std::string context;
+};
+std::vector<ContextTable> ArrayOfTables(const std::string& file, const toml::table& root,
+                                        const std::string& name);
 // `set = { "a.b" = 1, ... }` as assignments.
 std::vector<Assignment> InlineAssignments(const std::string& file, const toml::node& node,
                                           const std::string& context);

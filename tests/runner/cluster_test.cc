@@ -172,23 +172,9 @@ TEST(Cluster, MultiStartCobylaIsTheSameOnAnyNumberOfWorkers) {
 TEST(Cluster, ScenarioStudiesAreTheSameOnAnyNumberOfWorkers) {
   const std::string scenarios = railopt::testing::kOscillatorMassScenarios;
   ExpectSameOnAnyCluster("sweep.toml", railopt::testing::OscillatorGridSweep(7, 5) + scenarios);
-  ExpectSameOnAnyCluster("robust.toml", R"toml([study]
-kind = "optimize"
-model = "osc.toml"
-[[variables]]
-key = "oscillator.damping"
-lower = 50.0
-upper = 400.0
-[objective]
-terms = [{ metric = "max(rms_velocity_in_s)", weight = 1.0, scale = 0.1 }]
-[[constraints]]
-metric = "max(damping_ratio)"
-max = 0.2
-[optimizer]
-algorithm = "nlopt:LN_COBYLA"
-starts = 3
-max_evaluations = 300
-)toml" + scenarios);
+  ExpectSameOnAnyCluster(
+      "robust.toml", railopt::testing::OscillatorRobustDamping("max(rms_velocity_in_s)",
+                                                               "max(damping_ratio)", scenarios, 3));
 }
 
 TEST(Cluster, AWorkerOfAnotherBuildIsRefusedByName) {

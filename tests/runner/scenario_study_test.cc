@@ -26,44 +26,7 @@ using railopt::testing::WriteOscillatorStudy;
 const char* const kMassScenarios = railopt::testing::kOscillatorMassScenarios;
 
 std::string DampingSweep(const std::string& scenarios) {
-  return std::string(R"([study]
-kind = "sweep"
-model = "osc.toml"
-[[variables]]
-key = "oscillator.damping"
-lower = -50.0
-upper = 400.0
-levels = 4
-[sweep]
-method = "grid"
-)") + scenarios;
-}
-
-// The least max rms velocity with the damping ratio at most 0.2 in both
-// scenarios (optim's scenarios_test derives the optimum, 141.42 lbf-s/in).
-std::string RobustDamping(const std::string& objective, const std::string& constraint,
-                          const std::string& scenarios) {
-  return std::string(R"([study]
-kind = "optimize"
-model = "osc.toml"
-[[variables]]
-key = "oscillator.damping"
-lower = 50.0
-upper = 400.0
-[objective]
-terms = [{ metric = ")") +
-         objective + R"(", weight = 1.0, scale = 0.1 }]
-[[constraints]]
-metric = ")" +
-         constraint +
-         R"("
-max = 0.2
-[optimizer]
-algorithm = "nlopt:LN_COBYLA"
-starts = 2
-seed = 1
-max_evaluations = 300
-)" + scenarios;
+  return railopt::testing::OscillatorDampingGrid(4) + "[sweep]\nmethod = \"grid\"\n" + scenarios;
 }
 
 TEST(ScenarioStudy, EveryCaseCarriesEachScenarioAndTheAggregates) {
@@ -89,9 +52,10 @@ TEST(ScenarioStudy, EveryCaseCarriesEachScenarioAndTheAggregates) {
 
 TEST(ScenarioStudy, AnOptimizationUsesTheAggregatesByName) {
   TempDir dir;
-  const auto path = WriteOscillatorStudy(
-      dir, "robust.toml",
-      RobustDamping("max(rms_velocity_in_s)", "max(damping_ratio)", kMassScenarios));
+  const auto path =
+      WriteOscillatorStudy(dir, "robust.toml",
+                           railopt::testing::OscillatorRobustDamping(
+                               "max(rms_velocity_in_s)", "max(damping_ratio)", kMassScenarios));
   const auto result = RunStudy(path, {});
   ASSERT_TRUE(result.goal_met);
   const auto& best = result.cases.front();
@@ -118,13 +82,17 @@ TEST(ScenarioStudy, BadScenariosAndNamesAreRefusedNamingThem) {
       {DampingSweep("[[scenarios]]\nname = \"a b\"\n"), "scenario name 'a b'"},
       {DampingSweep("[[scenarios]]\nset = { \"oscillator.damping\" = 9.0 }\nname = \"a\"\n"),
        "sets a design variable"},
-      {RobustDamping("max(rms_speed_in_s)", "max(damping_ratio)", kMassScenarios),
+      {railopt::testing::OscillatorRobustDamping("max(rms_speed_in_s)", "max(damping_ratio)",
+                                                 kMassScenarios),
        "the model has no metric 'rms_speed_in_s'"},
-      {RobustDamping("max(rms_velocity_in_s)", "damping_ratio@worn", kMassScenarios),
+      {railopt::testing::OscillatorRobustDamping("max(rms_velocity_in_s)", "damping_ratio@worn",
+                                                 kMassScenarios),
        "no scenario 'worn'"},
-      {RobustDamping("rms_velocity_in_s", "max(damping_ratio)", kMassScenarios),
+      {railopt::testing::OscillatorRobustDamping("rms_velocity_in_s", "max(damping_ratio)",
+                                                 kMassScenarios),
        "differs between the [[scenarios]]"},
-      {RobustDamping("max(rms_velocity_in_s)", "max(damping_ratio)", "[scenarios]\nname = 1\n"),
+      {railopt::testing::OscillatorRobustDamping("max(rms_velocity_in_s)", "max(damping_ratio)",
+                                                 "[scenarios]\nname = 1\n"),
        "expected [[scenarios]]"},
   };
   for (const auto& [text, expected] : bad) {
@@ -133,9 +101,9 @@ TEST(ScenarioStudy, BadScenariosAndNamesAreRefusedNamingThem) {
         << "expected '" << expected << "' in '" << error << "'";
     EXPECT_NE(error.find("bad.toml"), std::string::npos) << error;
   }
-  const std::string verify =
-      error_of(RobustDamping("max(rms_velocity_in_s)", "max(damping_ratio)",
-                             std::string(kMassScenarios) + "[verify]\nmodel = \"osc.toml\"\n"));
+  const std::string verify = error_of(railopt::testing::OscillatorRobustDamping(
+      "max(rms_velocity_in_s)", "max(damping_ratio)",
+      std::string(kMassScenarios) + "[verify]\nmodel = \"osc.toml\"\n"));
   EXPECT_NE(verify.find("[verify]"), std::string::npos) << verify;
 }
 
@@ -182,7 +150,8 @@ set = { "oscillator.mass" = 600.0, "solver.busy_s" = 0.005 }
 name = "fast"
 )";
   const auto path =
-      dir.Write("robust.toml", RobustDamping("max(rms_velocity_in_s)", "max(damping_ratio)", busy));
+      dir.Write("robust.toml", railopt::testing::OscillatorRobustDamping(
+                                   "max(rms_velocity_in_s)", "max(damping_ratio)", busy));
   RunOptions options;
   options.threads = 2;
   options.show_progress = false;

@@ -76,56 +76,62 @@ damping = 200.0
 force_psd = 1.0e4
 )";
 
+// A COBYLA optimization of osc.toml's damping from `lower` to `upper` (TOML
+// numbers): the least `objective` (scale 0.1) with `constraint` at most 0.2.
+// `heading` precedes the [study] table, `set` (a line, or "") ends it.
+inline std::string OscillatorCobyla(const std::string& heading, const std::string& set,
+                                    const std::string& lower, const std::string& upper,
+                                    const std::string& objective, const std::string& constraint,
+                                    int starts, int max_evaluations) {
+  // A stream, not a chain of operator+: GCC 12 warns (-Wrestrict) on the
+  // latter inlined into a static initializer.
+  std::ostringstream text;
+  text << heading << "[study]\nkind = \"optimize\"\nmodel = \"osc.toml\"\n"
+       << set << "[[variables]]\nkey = \"oscillator.damping\"\nlower = " << lower
+       << "\nupper = " << upper << "\n[objective]\nterms = [{ metric = \"" << objective
+       << "\", weight = 1.0, scale = 0.1 }]\n[[constraints]]\nmetric = \"" << constraint
+       << "\"\nmax = 0.2\n[optimizer]\nalgorithm = \"nlopt:LN_COBYLA\"\nstarts = " << starts
+       << "\nseed = 1\nmax_evaluations = " << max_evaluations << "\n";
+  return text.str();
+}
+
 // An optimize study of osc.toml's damping at a stiffness of 2500 lbf/ft: the
 // least rms velocity with a damping ratio of at most 0.2, by COBYLA. `heading`
 // precedes the [study] table (a comment line).
 inline std::string OscillatorOptimize(const std::string& heading, double damping_lower, int starts,
                                       int max_evaluations) {
-  std::ostringstream text;
-  text << heading << R"([study]
-kind = "optimize"
-model = "osc.toml"
-set = { "oscillator.stiffness" = 2500.0 }
-[[variables]]
-key = "oscillator.damping"
-lower = )"
-       << std::showpoint << damping_lower << std::noshowpoint << R"(
-upper = 2000.0
-[objective]
-terms = [{ metric = "rms_velocity_in_s", weight = 1.0, scale = 0.1 }]
-[[constraints]]
-metric = "damping_ratio"
-max = 0.2
-[optimizer]
-algorithm = "nlopt:LN_COBYLA"
-starts = )"
-       << starts << "\nseed = 1\nmax_evaluations = " << max_evaluations << "\n";
-  return text.str();
+  std::ostringstream lower;
+  lower << std::showpoint << damping_lower;
+  return OscillatorCobyla(heading, "set = { \"oscillator.stiffness\" = 2500.0 }\n", lower.str(),
+                          "2000.0", "rms_velocity_in_s", "damping_ratio", starts, max_evaluations);
+}
+
+// Over `scenarios`: the least `objective` with `constraint` at most 0.2, the
+// damping from 50 to 400 lbf-s/in (with max(rms_velocity_in_s) and
+// max(damping_ratio) over kOscillatorMassScenarios optim's scenarios_test
+// derives the optimum, 141.42 lbf-s/in).
+inline std::string OscillatorRobustDamping(const std::string& objective,
+                                           const std::string& constraint,
+                                           const std::string& scenarios, int starts = 2) {
+  return OscillatorCobyla("", "", "50.0", "400.0", objective, constraint, starts, 300) + scenarios;
+}
+
+// The [study] table and damping variable (-50 to 400 lbf-s/ft, `levels`
+// points) of a grid sweep of osc.toml.
+inline std::string OscillatorDampingGrid(int levels) {
+  return std::string(
+             "[study]\nkind = \"sweep\"\nmodel = \"osc.toml\"\n[[variables]]\nkey = "
+             "\"oscillator.damping\"\nlower = -50.0\nupper = 400.0\nlevels = ") +
+         std::to_string(levels) + "\n";
 }
 
 // A grid sweep of osc.toml's damping (-50 to 400 lbf-s/ft) and stiffness (1000
 // to 4000 lbf/ft) at the given numbers of levels.
 inline std::string OscillatorGridSweep(int damping_levels, int stiffness_levels) {
-  return R"([study]
-kind = "sweep"
-model = "osc.toml"
-[[variables]]
-key = "oscillator.damping"
-lower = -50.0
-upper = 400.0
-levels = )" +
-         std::to_string(damping_levels) +
-         R"(
-[[variables]]
-key = "oscillator.stiffness"
-lower = 1000.0
-upper = 4000.0
-levels = )" +
-         std::to_string(stiffness_levels) +
-         R"(
-[sweep]
-method = "grid"
-)";
+  return OscillatorDampingGrid(damping_levels) +
+         "[[variables]]\nkey = \"oscillator.stiffness\"\nlower = 1000.0\nupper = 4000.0\nlevels "
+         "= " +
+         std::to_string(stiffness_levels) + "\n[sweep]\nmethod = \"grid\"\n";
 }
 
 // A two-objective pareto study of osc.toml's stiffness and damping: stiffer is
