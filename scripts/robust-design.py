@@ -37,7 +37,7 @@ VEHICLE = os.path.join(SOURCE, "studies", "vehicle.toml")
 VARIABLES = ["control.cv", "control.ca", "actuator.kf", "vehicle.kpx", "vehicle.kpy"]
 SETS = ["control.law=local", "actuator.dynamics=pneumatic", "solver.compute_critical_speed=true"]
 METRICS = ["rms_front_accel_g", "rms_rear_accel_g", "rms_front_stroke_in", "rms_rear_stroke_in",
-           "critical_speed_mph", "avg_flow_lbm_s"]
+           "critical_speed_mph", "avg_flow_lbm_s", "linearization_validity"]
 TOP_SPEED, MARGIN = 120.0, 1.1
 WHEELS = {"new": 0.05, "worn": 0.3}
 GRID = [(w, v, t) for w in WHEELS for t in (6, 5) for v in (60, 80, 100, 120)]
@@ -145,7 +145,8 @@ def main():
              "The variables: the local controller's gains Cv and Ca, the pneumatic actuator's force-loop gain "
              "k_f and the primary stiffnesses k_px and k_py. The objective: the worst front-passenger ride "
              "of the scenarios, max(rms_front_accel_g). The constraints: rms secondary stroke <= 0.5 in front "
-             f"and rear in every scenario, min(critical_speed_mph) >= {MARGIN} x {TOP_SPEED:.0f} mph. "
+             f"and rear in every scenario, min(critical_speed_mph) >= {MARGIN} x {TOP_SPEED:.0f} mph, and "
+             "max(linearization_validity) <= 1 (the pneumatic car's statistical linearization holds). "
              "COBYLA, 6 seeded starts, 1 800 evaluations at most.", "",
              "## The designs", "",
              "| design | Cv (lb-s/ft) | Ca (lb-s^2/ft) | k_f (in^2/lbf) | k_px (lb/ft) | k_py (lb/ft) |",
@@ -247,7 +248,7 @@ def main():
                  "the bound: COBYLA's constraint tolerance"
                  if crit('nominal + worn margin', worn_scen) < MARGIN * TOP_SPEED else "")
               + f"): it stiffens the primary (k_py {designs['nominal'][0]['vehicle.kpy']:.3g} to "
-              f"{designs['nominal + worn margin'][0]['vehicle.kpy']:.3g} lb/ft) rather than give up ride.",
+              f"{designs['nominal + worn margin'][0]['vehicle.kpy']:.3g} lb/ft) and gives up that much ride.",
               f"- So the {100 * (r_nom / n_nom - 1):.0f} % the robust optimum pays at the nominal point is "
               f"mostly the other speeds and class-5 track: the new-wheels-only optimum already rides at "
               f"{fmt(grids['new wheels only'][NOMINAL][0]['rms_front_accel_g'])} g there "
@@ -266,6 +267,20 @@ def main():
                  "i.e. curving, "
                  "which the model does not measure." if np.isclose(nm_worst, r_worst, rtol=1e-6) else
                  f"the margin costs {100 * (r_worst / nm_worst - 1):.1f} % of the worst ride."), ""]
+    validity = {label: max(grids[label][s][0]["linearization_validity"] for s in study_scenarios
+                           if grids[label][s][1] == "ok") for label in grids}
+    worst_validity = {label: max((s for s in study_scenarios if grids[label][s][1] == "ok"),
+                                 key=lambda s: grids[label][s][0]["linearization_validity"])
+                      for label in grids}
+    lines += ["## Where the pneumatic linearization holds", "",
+              "linearization_validity (at most 1 where the linearized pneumatic car agreed with the "
+              "nonlinear one within 3 % in motions and forces, docs/full-car-pneumatic.md), the largest "
+              "over the study's scenarios:", "",
+              "| design | max linearization_validity | in |", "|---|---:|---|"]
+    lines += [f"| {label} | {validity[label]:.3f} | {worst_validity[label]} |" for label in grids]
+    lines += ["", "The studies constrain it in their own scenarios; the thesis design, and any design "
+              "evaluated off the scenarios it was optimized for, may exceed it: a figure above 1 is the "
+              "linearized car's, outside the range where it was checked against the nonlinear one.", ""]
     least_m = least["cases"][0]["metrics"]
     lines += ["## Why class-5 track stops at 80 mph", "",
               "Minimizing the larger rms stroke over class-5 track at 100 mph (new and worn wheels) over the "
