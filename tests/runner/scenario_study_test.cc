@@ -4,6 +4,7 @@
 // resumes to the uninterrupted result.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -63,6 +64,38 @@ TEST(ScenarioStudy, AnOptimizationUsesTheAggregatesByName) {
   // COBYLA's tolerance on the unit box: 350 x 1e-6 lbf-s/in; 0.01 leaves room.
   EXPECT_NEAR(std::get<double>(best.inputs[0].second), 0.4 * std::sqrt(2500.0 * 50.0), 0.01);
   EXPECT_NEAR(best.evaluation.metrics.Get("damping_ratio@light"), 0.2, 1e-6);
+}
+
+// A pareto study names the aggregates as its objectives and constraints too;
+// each case of its front carries every scenario's metrics, and the
+// aggregates are theirs (weights 1 and 3: kOscillatorMassScenarios).
+TEST(ScenarioStudy, AParetoStudyOverScenariosTradesTheAggregates) {
+  std::string text = railopt::testing::OscillatorPareto("nsga2", "", "") + kMassScenarios;
+  const std::vector<std::pair<std::string, std::string>> names = {
+      {"rms_displacement_in", "max"}, {"natural_frequency_hz", "mean"}, {"damping_ratio", "max"}};
+  for (const auto& [plain, aggregate] : names) {
+    const std::string quoted = "\"" + plain + "\"";
+    const size_t at = text.find(quoted);
+    ASSERT_NE(at, std::string::npos) << plain;
+    text.replace(at, quoted.size(), "\"" + aggregate + "(" + plain + ")\"");
+  }
+  TempDir dir;
+  const auto result = RunStudy(WriteOscillatorStudy(dir, "pareto.toml", text), {});
+  size_t checked = 0;
+  for (const auto& c : result.cases) {
+    if (!c.evaluation.ok()) continue;
+    const auto& m = c.evaluation.metrics;
+    const double light = m.Get("rms_displacement_in@light"),
+                 heavy = m.Get("rms_displacement_in@heavy");
+    EXPECT_EQ(m.Get("max(rms_displacement_in)"), std::max(light, heavy)) << c.name;
+    // The weighted mean of two values: a few roundings, 1e-12 relative.
+    const double mean =
+        (m.Get("natural_frequency_hz@light") + 3.0 * m.Get("natural_frequency_hz@heavy")) / 4.0;
+    EXPECT_NEAR(m.Get("mean(natural_frequency_hz)"), mean, 1e-12 * mean) << c.name;
+    EXPECT_LE(m.Get("max(damping_ratio)"), 0.3 * (1 + 1e-6)) << c.name;  // the constraint held
+    ++checked;
+  }
+  EXPECT_GE(checked, 3u) << "a front of a few designs";
 }
 
 TEST(ScenarioStudy, BadScenariosAndNamesAreRefusedNamingThem) {
