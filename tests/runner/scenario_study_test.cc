@@ -178,7 +178,7 @@ TEST(ScenarioStudy, AStoppedStudyResumesToTheSameResult) {
   const std::string busy = R"(
 [[scenarios]]
 name = "slow"
-set = { "oscillator.mass" = 600.0, "solver.busy_s" = 0.005 }
+set = { "oscillator.mass" = 600.0, "solver.busy_s" = 0.02 }
 [[scenarios]]
 name = "fast"
 )";
@@ -190,8 +190,9 @@ name = "fast"
   options.show_progress = false;
   const auto reference = ToJson(RunStudy(path, options));
   options.out_dir = dir.path() + "/out";
-  // The reference takes ~50 designs x 5 ms (the slow scenario's pairs run
-  // one start per thread): a 0.1 s budget stops it mid-run.
+  // Each COBYLA start takes about 12 designs, one after the other, and each
+  // design's slow pair 20 ms: a start lasts at least 0.24 s however fast
+  // the machine, so a 0.1 s budget stops the study mid-run.
   options.max_wall_time_s = 0.1;
   const auto stopped = ToJson(RunStudy(path, options));
   EXPECT_EQ(stopped["summary"]["termination"], "wall-time-budget");
