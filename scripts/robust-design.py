@@ -8,6 +8,8 @@ It runs, on 2 threads, each recorded in a temporary folder:
   - studies/robust-gains.toml (12 operating scenarios: the robust optimum);
   - the same study over its nominal scenario only (100 mph, new wheels, class 6);
   - the same study without the critical-speed margin (stability still required);
+  - the same study over its new-wheel scenarios only;
+  - the nominal study with a worn-wheel scenario that only the margin reads;
   - the least rms stroke any design of the space reaches on class-5 track at
     100 mph (why the study leaves those scenarios out);
   - an LHS sweep of 150 designs over the full 16-scenario grid against a plain
