@@ -11,6 +11,7 @@
 #include <railopt/optim/optimizer.h>
 #include <railopt/runner/input_files.h>
 #include <railopt/runner/output.h>
+#include <railopt/runner/study_scenarios.h>
 #include <railopt/runner/toml_util.h>
 #include <railopt/runner/version_info.h>
 
@@ -146,6 +147,26 @@ void StudyRecording::Finish(StudyResult* result) {
 
 DesignStudy LoadDesignStudy(const StudySource& source, const toml::table& root,
                             const std::vector<Assignment>& overrides) {
+  DesignStudy design = LoadStudyModel(source, root, overrides);
+  const std::string& path = source.path;
+  const auto* variables = root["variables"].as_array();
+  if (variables == nullptr || variables->empty()) {
+    throw UserError(SourceLocation{path, 0}, "variables", "the study needs [[variables]]");
+  }
+  std::vector<optim::Variable> list;
+  for (size_t i = 0; i < variables->size(); ++i) {
+    list.push_back(ParseVariable(path, (*variables)[i], i, &design.levels));
+  }
+  design.space = optim::DesignSpace(std::move(list));
+  // Check keys and bounds against the model before anything runs.
+  const ResolvedModel resolved = ResolveDesign(design);
+  design.space.Validate(resolved.model->schema());
+  design.scenarios = ParseScenarios(path, root, resolved, design);
+  return design;
+}
+
+DesignStudy LoadStudyModel(const StudySource& source, const toml::table& root,
+                           const std::vector<Assignment>& overrides) {
   const std::string& path = source.path;
   const toml::table& study = StudyTable(path, root);
   CheckKeys(
@@ -165,18 +186,6 @@ DesignStudy LoadDesignStudy(const StudySource& source, const toml::table& root,
     throw UserError(Where(path, *study.get("evaluation_timeout_s")), "study.evaluation_timeout_s",
                     "must be > 0 s (leave it out for no limit)");
   }
-  const auto* variables = root["variables"].as_array();
-  if (variables == nullptr || variables->empty()) {
-    throw UserError(SourceLocation{path, 0}, "variables", "the study needs [[variables]]");
-  }
-  std::vector<optim::Variable> list;
-  for (size_t i = 0; i < variables->size(); ++i) {
-    list.push_back(ParseVariable(path, (*variables)[i], i, &design.levels));
-  }
-  design.space = optim::DesignSpace(std::move(list));
-  // Check keys and bounds against the model before anything runs.
-  const ResolvedModel resolved = ResolveDesign(design);
-  design.space.Validate(resolved.model->schema());
   return design;
 }
 
@@ -219,15 +228,7 @@ std::vector<optim::ObjectiveTerm> ParseObjectiveTerms(const std::string& path,
 std::vector<optim::MetricConstraint> ParseConstraints(const std::string& path,
                                                       const toml::table& root) {
   std::vector<optim::MetricConstraint> constraints;
-  const toml::node* list_node = root.get("constraints");
-  if (list_node == nullptr) return constraints;
-  const auto* list = list_node->as_array();
-  if (list == nullptr)
-    throw UserError(Where(path, *list_node), "constraints", "expected [[constraints]]");
-  for (size_t i = 0; i < list->size(); ++i) {
-    const std::string context = "constraints[" + std::to_string(i) + "].";
-    const auto* c = (*list)[i].as_table();
-    if (c == nullptr) throw UserError(Where(path, (*list)[i]), context, "expected a table");
+  for (const auto& [c, context] : ArrayOfTables(path, root, "constraints")) {
     CheckKeys(path, *c, context, {"metric", "max", "min"});
     const bool has_max = c->get("max") != nullptr, has_min = c->get("min") != nullptr;
     if (has_max == has_min)

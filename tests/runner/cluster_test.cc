@@ -167,6 +167,16 @@ TEST(Cluster, MultiStartCobylaIsTheSameOnAnyNumberOfWorkers) {
                          railopt::testing::OscillatorOptimize("# cobyla\n", 10.0, 4, 400));
 }
 
+// Over scenarios the cluster evaluates (design, scenario) pairs: the same
+// cases, each with every scenario's metrics, as the plain run.
+TEST(Cluster, ScenarioStudiesAreTheSameOnAnyNumberOfWorkers) {
+  const std::string scenarios = railopt::testing::kOscillatorMassScenarios;
+  ExpectSameOnAnyCluster("sweep.toml", railopt::testing::OscillatorGridSweep(7, 5) + scenarios);
+  ExpectSameOnAnyCluster(
+      "robust.toml", railopt::testing::OscillatorRobustDamping("max(rms_velocity_in_s)",
+                                                               "max(damping_ratio)", scenarios, 3));
+}
+
 TEST(Cluster, AWorkerOfAnotherBuildIsRefusedByName) {
   Mailboxes boxes(3);
   InProcessTransport zero(&boxes, 0), one(&boxes, 1), two(&boxes, 2);
