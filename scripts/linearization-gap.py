@@ -204,6 +204,59 @@ def write_diagnosis(lines, rows):
             r["sat_error_share"], ", ".join("%.0f" % b for b in r["error_bands"]),
             ", ".join("%.3f" % b for b in r["flow_bands"])))
     lines.append("")
+    write_verdict(lines, rows)
+
+
+def find(rows, label_start, scale, stops=True):
+    for r in rows:
+        if r["label"].startswith(label_start) and r["scale"] == scale and r["stops"] == stops \
+                and r["status"] == "ok":
+            return r
+    return None
+
+
+def write_verdict(lines, rows):
+    """Which nonlinearity carries the excess: the reading of the two tables."""
+    inst, big = find(rows, "instantaneous", 1.0), find(rows, "1 in^2", 1.0)
+    slow, inst_off = find(rows, "30 Hz", 1.0), find(rows, "instantaneous", 1.0, False)
+    small = find(rows, "instantaneous", 0.1)
+    if not all([inst, big, slow, inst_off, small]):
+        lines += ["(A diagnosis case failed: no verdict.)", ""]
+        return
+    excess = lambda r: 100.0 * (r["time_over_ideal"] - 1.0)
+    lines += ["**Which nonlinearity carries the excess** (rms front acceleration over ideal, "
+              "time domain, track.scale 1):", "",
+              "- *Spool saturation* is not the whole of it: the 1 in^2 valve, saturated %.1f %% "
+              "of the time, still rides %+.1f %% over ideal against %+.1f %% for the 0.14 in^2 "
+              "valve (saturated %.1f %%) and %+.1f %% with a 30 Hz spool; at track.scale 0.1 the "
+              "excess is %+.1f %%, as the linearization says." % (
+                  100 * big["sat_time"], excess(big), excess(inst), 100 * inst["sat_time"],
+                  excess(slow), excess(small)),
+              "- *Orifice flow through the pressure ratio and choking, and the chambers' reach*: "
+              "a chamber is within 10 psi of the supply or the exhaust %.0f %% of the time, and "
+              "%.0f %% of the force error's energy falls then (1 in^2 valve: %.0f %%); the error's "
+              "kurtosis is %.0f (%.0f), not 3: bursts, which the Gaussian statistical "
+              "linearization cannot describe, at the forces where the flows collapse." % (
+                  100 * inst["near_share"], 100 * inst["near_error_share"],
+                  100 * big["near_error_share"], inst["kurtosis"], big["kurtosis"]),
+              "- *Mean pressure drift*: the chambers' mean pressure falls to %.1f psia in the "
+              "time domain; the statistical linearization predicts %.1f psia (the small-signal "
+              "point is 116.8): captured, and not a source of excess." % (
+                  inst["mean_pressure"], inst["pm_after"]),
+              "- *Bump stops*: %.3f with the stops, %.3f without (%.1f contacts per run): none." % (
+                  inst["time_over_ideal"], inst_off["time_over_ideal"], inst["contacts"]),
+              "- *An error in a model*: at small amplitude both cars agree (%.3f against %.3f), "
+              "and an independent nonlinear model reproduces the time domain's excess (the "
+              "issue's evidence); the statistical linearization carries the pressure-dependent "
+              "flows and mean pressure, and over the joint study's designs inside its validity "
+              "it agrees with the time domain (below)." % (
+                  small["time_over_ideal"], small["after_over_ideal"]),
+              "",
+              "So the thesis design's fast force loop (k_f = 0.003) runs its chambers into the "
+              "supply and exhaust in bursts: outside what a Gaussian linearization can carry. "
+              "Its `linearization_validity` says so (capacity error ratio about 15), and the "
+              "designs of the joint study, whose slower loops keep the chambers inside their "
+              "reach, are where the linearized car is exact to the contract.", ""]
 
 
 # ---------------------------------------------------------------- agreement
@@ -222,6 +275,12 @@ def study_designs():
             c = cases[round(i * (len(cases) - 1) / (count - 1))]
             designs.append(("%s front %d" % (kind, i + 1), dict(c["inputs"], **{
                 "actuator.kind": kind})))
+    # A cylinder with 3 in of travel: its end stop (at the 1.5 in clearance the
+    # old fronts' cylinders reach it, docs/full-car-pneumatic.md "Designer's
+    # limits") is not what this study compares.
+    for _, d in designs:
+        if d["actuator.kind"] == "cylinder":
+            d["actuator.travel_in"] = 3.0
     rng = np.random.default_rng(7)
     while len(designs) < (12 if QUICK else 24):
         x = {"control.cv": 30000 * rng.random(), "control.ca": 3000 * rng.random(),
@@ -230,6 +289,8 @@ def study_designs():
              "valve.bandwidth_hz": 2.0 * 50 ** rng.random(),
              "actuator.dead_volume": 1.0 + 149.0 * rng.random(),
              "actuator.kind": "airspring" if rng.random() < 0.5 else "cylinder"}
+        if x["actuator.kind"] == "cylinder":
+            x["actuator.travel_in"] = 3.0
         designs.append(("box %d" % (len(designs) - 15), x))
     return designs
 

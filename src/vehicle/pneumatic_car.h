@@ -103,10 +103,10 @@ double CapacityErrorRatio(const pneumatic::LinearActuator& actuator, const Truck
 // The thresholds, from results/linearization-gap.md: every case that agreed
 // with the nonlinear car within 3 % (motions, forces) and 5 % (flow) had a
 // saturation share of at most 0.004 and a capacity error ratio of at most
-// 1.36; every case that disagreed had a share of at least 0.27, or (the
-// thesis design, 0.076) a ratio of 15. The untested range between is
-// counted outside.
-inline constexpr double kValidSaturationFraction = 0.1;
+// 1.36; the cases that disagreed had a share of 0.011 (a cylinder at full
+// track level, 3.1 % off) or more, or (the thesis design, share 0.076) a
+// ratio of 15. The untested range between is counted outside.
+inline constexpr double kValidSaturationFraction = 0.01;
 inline constexpr double kValidCapacityErrorRatio = 1.5;
 // max(saturation / its threshold, capacity error ratio / its threshold): at
 // most 1 where the linearization holds.
