@@ -1,17 +1,35 @@
 #!/usr/bin/env python3
 """Writes results/full-car-pneumatic.md: the thesis' pneumatic design on the
 15-DOF car against the single-mass conclusions, ride against valve speed,
-flow against the frequency grid's reach, and the joint Pareto study (airspring
-and cylinder) with its knee designs, verified on the time-domain car. Every figure is computed here by
-`railopt run`; nothing is copied from a previous run.
+flow against the frequency grid's reach, and the joint Pareto study
+(studies/pareto-full-car-pneumatic.toml, airspring and cylinder) with its
+designer's limits and every front design verified on the time-domain car:
 
-  python3 scripts/full-car-pneumatic.py
+- at the study's 1.5 in bump-stop clearance, where its front is empty (the
+  least contact rate the search found);
+- at 2.0 in (--set bumpstop.clearance=2.0): the verified fronts, the designs
+  that fail with their reasons, the thesis's conclusions restated on them, and
+  what 25 cfm of free air per car buys (studies/pareto-full-car-pneumatic-air.toml);
+- valve speed and dead volume at each verified front's knee.
+
+By default the joint studies run the main job's short budget (SHORT_BUDGET:
+fewer NSGA-II evaluations, 2 min of track per verified design, one refinement
+round) from a temporary copy of the study files, since --set reaches model
+keys only; --full runs the studies' own budget. The verified 2.0 in studies are
+written to results/full-car-pneumatic/{airspring,cylinder}/. Every figure is
+computed here by `railopt run`; nothing is copied from a previous run.
+
+  python3 scripts/full-car-pneumatic.py [--full]
 """
 import argparse
 import json
 import os
 import subprocess
 import sys
+import time
+
+from full_car_joint import (HP, LIMIT_NAMES, SHORT_BUDGET, WD, WIDE_CLEARANCE_IN, broken, joint,
+                            knee_of)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 EXE = os.path.join(ROOT, "build", "railopt")
@@ -125,9 +143,9 @@ def valve_speed(lines, base):
 
 def grid(lines):
     lines += ["## Flow against the frequency grid's reach", "",
-              "solver.f_max_hz varied (40 points a decade above 0.1 Hz). The acceleration "
-              "feedback hands the cross-level input's high-frequency roll acceleration to the "
-              "force loop; the valve's bandwidth, or the loop's, bounds what reaches the flow.", "",
+              "solver.f_max_hz varied (40 points a decade above 0.1 Hz): Table 3.4.2's gains, "
+              "without the joint study's sensor chain. The joint-study knees against the grid, "
+              "with and without the sensor chain, are in results/grid-convergence.md.", "",
               "| k_f | valve bandwidth, Hz | f_max, Hz | flow, lbm/s per truck | rms valve area, in^2 |",
               "|---|---|---|---|---|"]
     for kf, bw in ((3e-3, 0), (3e-2, 0), (3e-3, 100), (3e-3, 50)):
@@ -140,124 +158,24 @@ def grid(lines):
     lines.append("")
 
 
-VARIABLES = ["control.cv", "control.ca", "actuator.kf", "valve.max_area", "valve.bandwidth_hz",
-             "actuator.dead_volume"]
-
-
-def knee(front, verification=None):
-    """The front's knee: the design the study verified as its knee (optim::KneeIndex:
-    the least sum of the objectives normalized to [0, 1] over the front), else the
-    same rule here."""
-    for c in front:
-        if c.get("knee"):
-            return c
-    for v in (verification or {}).get("verified", []):
-        if v["role"] == "knee":
-            for c in front:
-                if all(c["inputs"][k] == v["inputs"][k] for k in VARIABLES):
-                    return c
-    objectives = ["compressor_power_hp", "iso2631_wd_rms_front_m_s2"]
-    lo = {o: min(c["metrics"][o] for c in front) for o in objectives}
-    hi = {o: max(c["metrics"][o] for c in front) for o in objectives}
-    return min(front, key=lambda c: sum((c["metrics"][o] - lo[o]) / ((hi[o] - lo[o]) or 1)
-                                        for o in objectives))
-
-
-def ideal_at(c):
-    """The ideal actuator's ride with the design's own gains."""
-    i = c["inputs"]
-    return ideal("control.cv=%r" % i["control.cv"], "control.ca=%r" % i["control.ca"])["metrics"]
-
-
-def pareto(lines, kind, walls):
-    out = os.path.join(ROOT, "results", "full-car-pneumatic", kind)
-    args = [EXE, "run", os.path.join(ROOT, "studies/pareto-full-car-pneumatic.toml"), "--out", out,
-            "--overwrite", "--quiet", "--set", "actuator.kind=%s" % kind]
-    done = subprocess.run(args, capture_output=True, text=True)
-    if done.returncode != 0:
-        sys.exit("pareto study failed: %s\n%s" % (" ".join(args), done.stderr))
-    subprocess.run([EXE, "report", out], capture_output=True, text=True, check=True)
-    doc = json.load(open(os.path.join(out, "pareto-full-car-pneumatic.json")))
-    s = doc["summary"]
-    walls.append(s["wall_time_s"])
-    front = sorted((c for c in doc["cases"] if c["name"].startswith("front")),
-                   key=lambda c: c["metrics"]["compressor_power_hp"])
-    for c in front:
-        c["ideal_wd"] = ideal_at(c)["iso2631_wd_rms_front_m_s2"]
-    lines += ["## Joint design study, %s (studies/pareto-full-car-pneumatic.toml)" % kind, "",
-              "%d evaluations (%d failed: unstable or not converged), %.1f s wall on 2 threads; "
-              "front of %d designs, hypervolume %.4g. Report: results/full-car-pneumatic/%s/"
-              "report.html (regenerated by the main job, not committed)." % (
-                  s["evaluations"], s["failed_evaluations"], s["wall_time_s"], len(front),
-                  s["hypervolume"], kind), "",
-              "Every twelfth front design, by power; `/ ideal` is the ride over the ideal "
-              "actuator's with the same gains.", "",
-              "| Wd rms front, m/s^2 | / ideal | compressor, hp/car | C_v, lb-s/ft | C_a, lb-s^2/ft "
-              "| k_f | valve area, in^2 | valve bandwidth, Hz | dead volume, in^3 | flow, lbm/s "
-              "| saturated |", "|---|---|---|---|---|---|---|---|---|---|---|"]
-    k = knee(front, doc.get("verification"))
-    k["knee"] = True  # the knee of every later section
-    step = max(1, len(front) // 12)
-    rows = front[::step] + ([k] if k not in front[::step] else [])
-    for c in sorted(rows, key=lambda c: c["metrics"]["compressor_power_hp"]):
-        i, m = c["inputs"], c["metrics"]
-        lines.append("| %.4f%s | %.3f | %.2f | %.0f | %.0f | %.2g | %.3f | %.1f | %.1f | %.4f | %.1f %% |" % (
-            m["iso2631_wd_rms_front_m_s2"], " (knee)" if c is k else "",
-            m["iso2631_wd_rms_front_m_s2"] / c["ideal_wd"], m["compressor_power_hp"],
-            i["control.cv"], i["control.ca"], i["actuator.kf"], i["valve.max_area"],
-            i["valve.bandwidth_hz"], i["actuator.dead_volume"], m["avg_flow_lbm_s"],
-            100 * m["valve_saturation_fraction"]))
-    lines.append("")
-    verified(lines, kind, doc.get("verification"))
-    return front
-
-
-VERIFIED_METRICS = ["iso2631_wd_rms_front_m_s2", "rms_front_accel_g", "rms_rear_accel_g",
-                    "rms_front_stroke_in", "rms_rear_stroke_in", "rms_front_actuator_force_lb",
-                    "avg_flow_lbm_s", "compressor_power_hp", "valve_saturation_fraction"]
-TIME_ONLY = ["peak_front_stroke_in", "peak_rear_stroke_in", "bumpstop_contacts",
-             "peak_actuator_force_lb", "peak_flow_lbm_s"]
-
-
-def verified(lines, kind, verification):
-    """The knee design run again on the time-domain car ([verify] in the study file)."""
-    lines += ["### %s knee on the time-domain car" % kind.capitalize(), ""]
-    if not verification or not verification.get("verified"):
-        lines += ["Not verified: %s" % ((verification or {}).get("note") or "no verification"), ""]
-        return
-    v = verification["verified"][0]
-    lines += ["The study's `[verify]` section ran its knee on `%s` (model %s: nonlinear "
-              "orifices, chambers and spool saturation, bump stops, 4 track realizations of 55 s; "
-              "docs/vehicle-time.md) after the search." % (verification["model"],
-                                                       verification["verify_model"]), ""]
-    if v["verify_status"] != "ok":
-        lines += ["The time-domain car **failed** on it: %s: %s." % (v["verify_status"],
-                                                                    v.get("verify_reason", "")),
-                  ""]
-        return
-    sm, vm = v["search_metrics"], v["verify_metrics"]
-    lines += ["| metric | frequency domain (search) | time domain | +- s.e. | difference |",
-              "|---|---|---|---|---|"]
-    for m in VERIFIED_METRICS:
-        se = vm.get(m + ".std_error")
-        diff = v["relative_difference"].get(m)
-        lines.append("| `%s` | %s | %s | %s | %s |" % (
-            m, fmt(sm[m]), fmt(vm[m]), fmt(se, 2) if se is not None else "-",
-            "%+.1f %%" % (100 * diff) if diff is not None and abs(sm[m]) > 1e-6 else "-"))
-    lines += ["", "Seen only in the time domain: " + ", ".join(
-        "`%s` %s" % (m, fmt(vm[m])) for m in TIME_ONLY) + ".", ""]
-
-
-def knee_sweep(lines, kind, front):
-    """At a front's knee gains: ride over ideal and power against valve speed and dead volume."""
-    k = knee(front)
+def knee_sweep(lines, kind, front, study):
+    """At a verified front's knee: ride over ideal and power against valve speed and dead
+    volume, on the search model with the study's settings."""
+    k = knee_of(front)
     i = k["inputs"]
-    base = ["actuator.kind=%s" % kind, "solver.f_max_hz=400"] + [
+    ideal_wd = k["paired"]["search_metrics"][WD]
+    base = ["%s=%s" % (key, str(v).lower() if isinstance(v, bool) else v)
+            for key, v in study["study"]["set"].items()]
+    base += ["actuator.kind=%s" % kind, "bumpstop.clearance=%g" % WIDE_CLEARANCE_IN] + [
         "%s=%r" % (key, i[key]) for key in ("control.cv", "control.ca", "actuator.kf",
-                                            "valve.max_area")]
-    lines += ["### %s knee: valve speed and dead volume" % kind.capitalize(), "",
-              "The knee's gains, k_f and valve area held; Wd ride over the ideal actuator's "
-              "with the same gains (%.4f m/s^2) and compressor power per car." % k["ideal_wd"], "",
+                                            "valve.max_area", "actuator.travel_in")]
+    lines += ["### %s verified knee: valve speed and dead volume" % kind.capitalize(), "",
+              "The verified knee's gains, k_f, valve area and travel held (its own valve %.1f Hz, "
+              "%.1f in^3); the frequency-domain car with the study's settings; Wd ride over the "
+              "ideal actuator's with the same gains (%.4f m/s^2) and compressor power per car; "
+              "in brackets the designer's limits the design breaks (peak: stroke over clearance; "
+              "pressure: chamber pressure margin; validity: linearization)." % (
+                  i["valve.bandwidth_hz"], i["actuator.dead_volume"], ideal_wd), "",
               "| dead volume, in^3 | " + " | ".join("%g Hz" % bw for bw in BANDWIDTHS) + " |",
               "|---" * (len(BANDWIDTHS) + 1) + "|"]
     grid_ok = []
@@ -269,11 +187,13 @@ def knee_sweep(lines, kind, front):
                 cells.append(c["status"])
                 continue
             m = c["metrics"]
-            r = m["iso2631_wd_rms_front_m_s2"] / k["ideal_wd"]
-            cells.append("%.3f, %.1f hp%s" % (r, m["compressor_power_hp"],
-                                              "" if m["valve_saturation_fraction"] <= 0.2 else " (sat)"))
-            if r <= 1.1 and m["valve_saturation_fraction"] <= 0.2:
-                grid_ok.append((bw, dead, m["compressor_power_hp"]))
+            r = m[WD] / ideal_wd
+            bad = broken(m, study["constraints"])
+            ok = not bad
+            cells.append("%.3f, %.1f hp%s" % (r, m[HP], "" if ok else " (%s)" % ", ".join(
+                LIMIT_NAMES.get(b, b) for b in bad)))
+            if r <= 1.1 and ok:
+                grid_ok.append((bw, dead, m[HP]))
         lines.append("| %g | %s |" % (dead, " | ".join(cells)))
     lines.append("")
     return grid_ok
@@ -282,41 +202,15 @@ def knee_sweep(lines, kind, front):
 BANDWIDTHS = (2.0, 5.0, 10.0, 20.0, 50.0, 100.0)
 
 
-def answer(lines, fronts):
-    """The joint question in numbers: within 10 % of the ideal actuator's ride."""
-    lines += ["## Within 10 % of the ideal actuator", "",
-              "Front designs whose Wd ride is within 10 % of the ideal actuator's with the same "
-              "gains; the ranges of their valve speed, dead volume and power:", "",
-              "| actuator | designs | valve bandwidth, Hz | dead volume, in^3 | k_f | "
-              "compressor, hp/car | best ride, m/s^2 | cheapest such design |",
-              "|---|---|---|---|---|---|---|---|"]
-    for kind, front in fronts.items():
-        ok = [c for c in front if c["metrics"]["iso2631_wd_rms_front_m_s2"] <= 1.1 * c["ideal_wd"]]
-        if not ok:
-            lines.append("| %s | 0 | | | | | | |" % kind)
-            continue
-        span = lambda key, src="inputs": "%.3g-%.3g" % (min(c[src][key] for c in ok),
-                                                         max(c[src][key] for c in ok))
-        cheap = min(ok, key=lambda c: c["metrics"]["compressor_power_hp"])
-        lines.append("| %s | %d of %d | %s | %s | %s | %s | %.4f | %.1f hp, Wd %.3f m/s^2, %.0f Hz, "
-                     "%.1f in^3 |" % (
-            kind, len(ok), len(front), span("valve.bandwidth_hz"), span("actuator.dead_volume"),
-            span("actuator.kf"), span("compressor_power_hp", "metrics"),
-            min(c["metrics"]["iso2631_wd_rms_front_m_s2"] for c in ok),
-            cheap["metrics"]["compressor_power_hp"], cheap["metrics"]["iso2631_wd_rms_front_m_s2"],
-            cheap["inputs"]["valve.bandwidth_hz"], cheap["inputs"]["actuator.dead_volume"]))
-    lines.append("")
-
-
 def speed(lines, walls):
     """Pneumatic over ideal evaluation time, as ratios inside one benchmark run."""
     bench = os.path.join(ROOT, "build", "bench", "vehicle", "vehicle_pneumatic_bench")
     lines += ["## Speed", "",
+              "Wall time of the joint studies above on 2 threads (host shared): " + "; ".join(
+                  "%s %.0f s" % w for w in walls) + ".", "",
               "One evaluation with `actuator.dynamics = \"pneumatic\"` against the same evaluation "
               "with the ideal actuator (same gains, grid and machine minutes: the two alternate "
-              "inside one benchmark, `bench/vehicle/pneumatic_car_bench.cc`; target 1.5x). The "
-              "20 000-evaluation studies above ran in %s s on 2 threads (target 60 s)." % (
-                  " and ".join("%.1f" % w for w in walls)), ""]
+              "inside one benchmark, `bench/vehicle/pneumatic_car_bench.cc`; target 1.5x).", ""]
     if not os.access(bench, os.X_OK):
         lines += ["(benchmark not built: configure with benchmarks on)", ""]
         return
@@ -334,30 +228,37 @@ def speed(lines, walls):
 
 
 def main():
-    argparse.ArgumentParser(description=__doc__).parse_args()
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--full", action="store_true",
+                        help="run the joint studies with their own budget (about 12-20 min "
+                        "per verified study) instead of the main job's short one")
+    budget = None if parser.parse_args().full else SHORT_BUDGET
+    start = time.monotonic()
     lines = ["# The full car with pneumatic actuators", "",
-             "Generated by `python3 scripts/full-car-pneumatic.py` (method: "
-             "docs/full-car-pneumatic.md).", ""]
+             "Generated by `python3 scripts/full-car-pneumatic.py%s` (method: "
+             "docs/full-car-pneumatic.md)." % (" --full" if budget is None else ""), ""]
     base = thesis_design(lines)
     valve_speed(lines, base)
     grid(lines)
-    walls = []
-    fronts = {kind: pareto(lines, kind, walls) for kind in ("airspring", "cylinder")}
-    answer(lines, fronts)
-    sweeps = {kind: knee_sweep(lines, kind, fronts[kind]) for kind in fronts}
+    fronts, study, walls = joint(lines, budget)
+    sweeps = {kind: knee_sweep(lines, kind, fronts[kind], study)
+              for kind in fronts if fronts[kind]}
     lines += ["### In numbers", ""]
     for kind, ok in sweeps.items():
         if not ok:
-            lines.append("- %s knee: no valve speed and dead volume on the grid keeps the ride "
-                         "within 10 %% of ideal." % kind)
+            lines.append("- %s verified knee: no valve speed and dead volume on the grid keeps "
+                         "the ride within 10 %% of ideal inside the designer's limits." % kind)
             continue
-        lines.append("- %s knee: within 10 %% of ideal for valve bandwidths %g-%g Hz and dead "
-                     "volumes %g-%g in^3 on the grid above, at %.1f-%.1f hp per car." % (
+        lines.append("- %s verified knee: within 10 %% of ideal, inside the limits, for valve "
+                     "bandwidths %g-%g Hz and dead volumes %g-%g in^3 on the grid above, at "
+                     "%.1f-%.1f hp per car." % (
                          kind, min(o[0] for o in ok), max(o[0] for o in ok),
                          min(o[1] for o in ok), max(o[1] for o in ok),
                          min(o[2] for o in ok), max(o[2] for o in ok)))
     lines.append("")
     speed(lines, walls)
+    lines += ["Script wall time: %.0f s." % (time.monotonic() - start), ""]
     path = os.path.join(ROOT, "results", "full-car-pneumatic.md")
     with open(path + ".tmp", "w") as f:
         f.write("\n".join(lines) + "\n")

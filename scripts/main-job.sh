@@ -6,10 +6,13 @@
 #    single-mass model) with their HTML reports in results/pareto-*/report.html
 #    (reports are regenerated here, not committed);
 #  - the joint design study of the full car with pneumatic actuators (gains,
-#    force-loop gain, valve size and speed, dead volume against compressor
-#    power; airspring and cylinder, 20 000 evaluations each, ~10 s each) and
-#    results/full-car-pneumatic.md, reports in results/full-car-pneumatic/*/,
-#    each study's knee verified on the time-domain car;
+#    force-loop gain, valve size and speed, dead volume, travel against
+#    compressor power, under the designer's limits; airspring and cylinder) at
+#    the thesis's 1.5 in clearance (no feasible front) and at 2.0 in, every
+#    front design verified on the time-domain car, with a short budget (the
+#    full study: railopt run studies/pareto-full-car-pneumatic.toml, or
+#    scripts/full-car-pneumatic.py --full) and results/full-car-pneumatic.md,
+#    reports in results/full-car-pneumatic/*/;
 #  - where the ideal-actuator stroke and force excess sits
 #    (results/stroke-excess.md);
 #  - the time-domain car against the frequency-domain car
