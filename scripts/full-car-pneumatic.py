@@ -217,8 +217,8 @@ def speed(lines, walls):
     out = subprocess.run([bench, "--benchmark_filter=PneumaticOverIdeal",
                           "--benchmark_format=json"], capture_output=True, text=True, check=True)
     lines += ["| designs | ideal, us | pneumatic, us | ratio |", "|---|---|---|---|"]
-    label = {"ThesisDesign": "thesis design (0.14 in^2 valve saturates 2.5 %: N = 0.974)",
-             "Unsaturated": "thesis design with a 1 in^2 valve (N = 1)",
+    label = {"ThesisDesign": "thesis design (0.14 in^2 valve)",
+             "Unsaturated": "thesis design with a 1 in^2 valve",
              "StudyBox": "65 designs of the study's box (most saturate)"}
     for b in json.loads(out.stdout)["benchmarks"]:
         name = b["name"].replace("BM_PneumaticOverIdeal", "")
