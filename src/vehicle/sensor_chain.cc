@@ -72,14 +72,13 @@ Cx SensorChain::Response(double w) const {
   Cx s(0.0, w), r = 1.0;
   if (filter_hz > 0.0) {
     const double wf = units::kTwoPi * filter_hz;
-    for (int k = 1; k <= filter_order; ++k)
-      r *= 1.0 / (s / wf - std::polar(1.0, units::kPi * (2.0 * k + filter_order - 1) /
-                                               (2.0 * filter_order)));
-    // The product of -p_k is 1 (|p_k| = 1, conjugate pairs, and -1 for odd n).
-    Cx dc = 1.0;
-    for (int k = 1; k <= filter_order; ++k)
-      dc *= -std::polar(1.0, units::kPi * (2.0 * k + filter_order - 1) / (2.0 * filter_order));
-    r *= dc;
+    // B_n(x) = prod -p_k / (x - p_k) over the poles p_k on the unit circle
+    // (unit gain at DC).
+    for (int k = 1; k <= filter_order; ++k) {
+      const Cx pole =
+          std::polar(1.0, units::kPi * (2.0 * k + filter_order - 1) / (2.0 * filter_order));
+      r *= -pole / (s / wf - pole);
+    }
   }
   if (sample_hz > 0.0 && w > 0.0) {
     const double t = 1.0 / sample_hz;
