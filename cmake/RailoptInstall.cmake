@@ -16,8 +16,12 @@ install(TARGETS ${railopt_libraries} railopt_options EXPORT railoptTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS railopt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The public headers: include/ and nothing else (a library's internal headers
+# stay beside its sources). The dashboard's are not: it is not installed.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/railopt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        PATTERN serve EXCLUDE)
 # The studies and their data: `railopt run vehicle` and railopt.Model("vehicle")
-# find them by name (runner/study_search.h).
+# find them by name (include/railopt/runner/study/study_search.h).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/studies/ DESTINATION ${CMAKE_INSTALL_DATADIR}/railopt/studies)
 
 set(RAILOPT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/railopt)
@@ -34,8 +38,19 @@ install(FILES ${PROJECT_BINARY_DIR}/railoptConfig.cmake
 
 # pkg-config: static libraries, so the libraries they need are listed too, in
 # link order; relocatable (the prefix relative to the .pc file).
-set(RAILOPT_PC_LIBS "")
-foreach(library runner identify optim vehicle signal analytic pneumatic track ride ode model core)
+# The registration libraries (models, study kinds) are linked whole, as
+# railopt::runner links them (cmake/RailoptOptions.cmake, railopt_registrations).
+set(RAILOPT_PC_LIBS " -Wl,--whole-archive")
+get_property(railopt_kinds GLOBAL PROPERTY RAILOPT_KINDS)
+foreach(registration ${railopt_kinds} railopt_analytic_models railopt_pneumatic_models
+                     railopt_vehicle_models)
+  if(TARGET ${registration})
+    string(APPEND RAILOPT_PC_LIBS " -l${registration}_objects")
+  endif()
+endforeach()
+string(APPEND RAILOPT_PC_LIBS " -Wl,--no-whole-archive")
+foreach(library report report_svg design data study record cluster runner_base identify optim
+                vehicle signal analytic pneumatic track ride ode model core)
   if(TARGET railopt_${library})
     string(APPEND RAILOPT_PC_LIBS " -lrailopt_${library}")
   endif()

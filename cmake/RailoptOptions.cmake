@@ -71,37 +71,43 @@ if(RAILOPT_FUZZ)
   target_link_options(railopt_options INTERFACE -fsanitize=address,undefined)
 endif()
 
-# Every railopt header is included as <railopt/LIBRARY/x.h>, in the tree and
-# out of it (installed under P/include/railopt/). In the build tree the
-# include roots are folders of symbolic links: build/include/core/railopt/vehicle
-# -> src/vehicle, build/include/upper/railopt/optim -> optim. The core root
-# holds the core-physics folders only, so a library under src/ still cannot
-# include a header of optim/, runner/ or identify/.
-function(railopt_link_include_folder tier)
-  get_filename_component(folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
-  set(root ${PROJECT_BINARY_DIR}/include/${tier}/railopt)
-  file(MAKE_DIRECTORY ${root})
-  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${root}/${folder} SYMBOLIC)
-  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/railopt/${folder}
-          FILES_MATCHING PATTERN "*.h")
-endfunction()
-
+# Every public railopt header is included as <railopt/LIBRARY/x.h> and is the
+# file include/railopt/LIBRARY/x.h, in the tree and installed (P/include/); a
+# library's internal headers stay beside its .cc files and are included by a
+# path relative to them. tests/layering_test.sh checks the tiers over both.
 # railopt_library(NAME TIER SOURCES ... DEPS ...): one static library of the
 # folder it is declared in, exported as railopt::<NAME without railopt_>.
 function(railopt_library name tier)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
-  railopt_link_include_folder(${tier})
   add_library(${name} STATIC ${ARG_SOURCES})
   target_include_directories(${name} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include/${tier}>
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE railopt_options)
   # The headers are C++20: a consumer of the installed targets gets it too.
   target_compile_features(${name} PUBLIC cxx_std_20)
+  railopt_export(${name})
+endfunction()
+
+# railopt_export(NAME): exported (and installed) as railopt::<NAME without railopt_>.
+function(railopt_export name)
   string(REGEX REPLACE "^railopt_" "" export_name ${name})
   set_target_properties(${name} PROPERTIES EXPORT_NAME ${export_name})
   add_library(railopt::${export_name} ALIAS ${name})
   set_property(GLOBAL APPEND PROPERTY RAILOPT_LIBRARIES ${name})
+endfunction()
+
+# railopt_registrations(NAME SOURCES ... DEPS ...): a library of registration
+# lines (models, study kinds: static objects that add themselves to a registry),
+# NAME, linked whole by whoever links it: nothing references a registration, so
+# a plain static link would drop it. NAME is an interface target over the
+# archive NAME_objects.
+function(railopt_registrations name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  railopt_library(${name}_objects registration SOURCES ${ARG_SOURCES} DEPS ${ARG_DEPS})
+  add_library(${name} INTERFACE)
+  target_link_libraries(${name} INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${name}_objects>")
+  railopt_export(${name})
 endfunction()
 
 # railopt_core_library(NAME SOURCES ... DEPS ...): a core-physics library under src/.

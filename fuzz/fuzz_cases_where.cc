@@ -6,8 +6,8 @@
 
 #include "harness.h"
 #include "temp_dir.h"
-#include <railopt/runner/output.h>
-#include <railopt/runner/recorder.h>
+#include <railopt/runner/record/recorder.h>
+#include <railopt/runner/study/output.h>
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "harness.h"
-#include <railopt/runner/study_file.h>
+#include <railopt/runner/study/study_file.h>
 
 namespace {
 

@@ -11,9 +11,9 @@
 #include <fstream>
 
 #include "harness.h"
-#include <railopt/runner/study_kind.h>
+#include <railopt/runner/study/study_kind.h>
 #if HAVE_RAILOPT_IDENTIFY
-#include <railopt/runner/identify_study.h>
+#include <railopt/runner/kinds/identify/identify_study.h>
 #endif
 #include "temp_dir.h"
 

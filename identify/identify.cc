@@ -4,7 +4,7 @@
 
 #include <chrono>
 
-#include <railopt/identify/identify_internal.h>
+#include "identify_internal.h"
 
 namespace railopt::identify {
 

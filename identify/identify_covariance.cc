@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <boost/math/distributions/normal.hpp>
 
-#include <railopt/identify/identify_internal.h>
+#include "identify_internal.h"
 
 namespace railopt::identify::internal {
 namespace {

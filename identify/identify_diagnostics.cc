@@ -1,7 +1,7 @@
 // The diagnostics of a fit: measured against fitted per channel, goodness of
 // fit, identifiability (singular values of the Jacobian) and the warnings
 // about parameters at a bound or inseparable pairs.
-#include <railopt/identify/identify_internal.h>
+#include "identify_internal.h"
 #include <railopt/signal/welch.h>
 
 namespace railopt::identify::internal {

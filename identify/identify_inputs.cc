@@ -3,7 +3,7 @@
 // parameter's location or the run's data file.
 #include <set>
 
-#include <railopt/identify/identify_internal.h>
+#include "identify_internal.h"
 
 namespace railopt::identify::internal {
 namespace {

@@ -1,4 +1,4 @@
-// The pieces of Identify() (identify/identify.h), shared by the files of this
+// The pieces of Identify() (include/railopt/identify/identify.h), shared by the files of this
 // library and by nothing else. One fit runs through them in order:
 //   inputs (identify_inputs.cc)       ValidateInputs
 //   setup (identify_setup.cc)         FitSetup, CheckInitialValues, BuildProblem
@@ -51,7 +51,7 @@ struct Coordinate {
   double ScaledUpper() const { return log ? 1.0 + std::log(upper / lower) : 2.0; }
 };
 
-// The standardized residual of the cost (identify/identify.h) for one run's
+// The standardized residual of the cost (include/railopt/identify/identify.h) for one run's
 // degrees of freedom.
 struct ResidualForm {
   SpectralCost cost = SpectralCost::kLogSpectral;
@@ -125,7 +125,7 @@ struct FitSetup {
   std::vector<RunContext> contexts;
 };
 
-// identify_inputs.cc: the UserErrors of Identify() (identify/identify.h).
+// identify_inputs.cc: the UserErrors of Identify() (include/railopt/identify/identify.h).
 void ValidateInputs(const SpectralModel& model, const std::vector<FitRun>& runs,
                     const std::vector<FitParameter>& parameters);
 

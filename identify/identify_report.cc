@@ -1,5 +1,5 @@
 // The text reports of a fit (IdentifySummary::BriefReport, FullReport).
-#include <railopt/identify/identify_internal.h>
+#include "identify_internal.h"
 
 namespace railopt::identify {
 

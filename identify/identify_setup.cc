@@ -5,7 +5,7 @@
 #include <boost/math/special_functions/trigamma.hpp>
 #include <map>
 
-#include <railopt/identify/identify_internal.h>
+#include "identify_internal.h"
 
 namespace railopt::identify::internal {
 

@@ -1,6 +1,6 @@
 // The solve of a fit: Ceres' Levenberg-Marquardt within the bounds, and the
 // Jacobian at the solution for the covariance and the diagnostics.
-#include <railopt/identify/identify_internal.h>
+#include "identify_internal.h"
 
 namespace railopt::identify::internal {
 namespace {

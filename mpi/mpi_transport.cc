@@ -1,6 +1,6 @@
 // runner::MessageTransport over MPI: non-blocking sends of byte messages, probe
 // and receive of whatever arrives. MPI_THREAD_SERIALIZED: rank 0's callers
-// take turns (runner/cluster_dispatch.cc holds a lock around every call).
+// take turns (runner/cluster/cluster_dispatch.cc holds a lock around every call).
 #include <mpi.h>
 
 #include <cstdio>
@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include <railopt/runner/transport.h>
+#include <railopt/runner/cluster/transport.h>
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include <railopt/optim/ipopt_run.h>
+#include "ipopt_run.h"
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>

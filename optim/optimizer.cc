@@ -8,9 +8,9 @@
 #include <nlopt.hpp>
 #include <sstream>
 
+#include "ipopt_run.h"
 #include <railopt/optim/batch_evaluator.h>
 #include <railopt/optim/design_space.h>
-#include <railopt/optim/ipopt_run.h>
 #include <railopt/optim/run_context.h>
 
 namespace railopt::optim {

@@ -1,5 +1,5 @@
 # The Python package `railopt` (docs/python.md): a pybind11 extension over the
-# runner (runner/design_evaluator.h, runner/study_command.h) and a thin
+# runner (include/railopt/runner/design/design_evaluator.h, include/railopt/runner/study/study_command.h) and a thin
 # pure-Python layer (railopt/__init__.py). Built by the normal build into
 # build/python/railopt/ (PYTHONPATH=build/python) and installed beside the
 # libraries.

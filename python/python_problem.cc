@@ -7,7 +7,7 @@
 #include <vector>
 
 #include <railopt/core/error.h>
-#include <railopt/runner/study_problem.h>
+#include <railopt/runner/design/study_problem.h>
 
 namespace py = pybind11;
 

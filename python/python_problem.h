@@ -1,5 +1,5 @@
 // railopt._railopt._Problem: a design study as an optimization problem
-// (runner/study_problem.h), for railopt.Problem (docs/python.md).
+// (include/railopt/runner/design/study_problem.h), for railopt.Problem (docs/python.md).
 #pragma once
 
 #include <pybind11/pybind11.h>

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include <railopt/runner/study_file.h>
+#include <railopt/runner/study/study_file.h>
 
 namespace railopt::python {
 

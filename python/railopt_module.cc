@@ -13,12 +13,12 @@
 #include <vector>
 
 #include <railopt/core/error.h>
-#include <railopt/runner/design_evaluator.h>
-#include <railopt/runner/listings.h>
-#include <railopt/runner/output.h>
-#include <railopt/runner/recorder.h>
-#include <railopt/runner/study_command.h>
-#include <railopt/runner/version_info.h>
+#include <railopt/runner/base/version_info.h>
+#include <railopt/runner/design/design_evaluator.h>
+#include <railopt/runner/record/recorder.h>
+#include <railopt/runner/study/listings.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/study_command.h>
 
 #include "python_problem.h"
 #include "python_values.h"

@@ -1,5 +1,5 @@
 // railopt command line. Parses arguments and calls the study runner; holds no
-// logic of its own. Exit codes: runner::ExitCode (runner/run.h, docs/cli.md).
+// logic of its own. Exit codes: runner::ExitCode (include/railopt/runner/study/run.h, docs/cli.md).
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <iostream>
@@ -8,18 +8,18 @@
 #include <vector>
 
 #include <railopt/core/error.h>
-#include <railopt/runner/distributed.h>
-#include <railopt/runner/listings.h>
-#include <railopt/runner/model_registry.h>
-#include <railopt/runner/output.h>
-#include <railopt/runner/recorder.h>
-#include <railopt/runner/recording_problem.h>
+#include <railopt/model/model_registry.h>
+#include <railopt/runner/base/version_info.h>
+#include <railopt/runner/cluster/distributed.h>
+#include <railopt/runner/record/recorder.h>
+#include <railopt/runner/record/recording_problem.h>
 #include <railopt/runner/report/report.h>
-#include <railopt/runner/run.h>
-#include <railopt/runner/study_command.h>
-#include <railopt/runner/study_file.h>
-#include <railopt/runner/study_kind.h>
-#include <railopt/runner/version_info.h>
+#include <railopt/runner/study/listings.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/run.h>
+#include <railopt/runner/study/study_command.h>
+#include <railopt/runner/study/study_file.h>
+#include <railopt/runner/study/study_kind.h>
 #ifdef HAVE_RAILOPT_SERVE
 #include <railopt/runner/serve/server.h>
 #endif

@@ -14,9 +14,9 @@
 #include <railopt/optim/batch_evaluator.h>
 #include <railopt/optim/design_space.h>
 #include <railopt/optim/model_problem.h>
-#include <railopt/runner/recorder.h>
-#include <railopt/runner/run.h>
-#include <railopt/runner/study_file.h>
+#include <railopt/runner/record/recorder.h>
+#include <railopt/runner/study/run.h>
+#include <railopt/runner/study/study_file.h>
 
 namespace railopt {
 namespace {

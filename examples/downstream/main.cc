@@ -14,8 +14,8 @@
 #include <railopt/core/error.h>
 #include <railopt/model/model.h>
 #include <railopt/model/parameter.h>
-#include <railopt/runner/run.h>
-#include <railopt/runner/study_file.h>
+#include <railopt/runner/study/run.h>
+#include <railopt/runner/study/study_file.h>
 
 namespace {
 

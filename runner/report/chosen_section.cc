@@ -1,4 +1,4 @@
-#include <railopt/runner/report/chosen_section.h>
+#include "chosen_section.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include <railopt/runner/report/design_table.h>
 #include <railopt/runner/report/reevaluation.h>
-#include <railopt/runner/report/svg_plot.h>
+#include <railopt/runner/report/svg/svg_plot.h>
 
 // Figures are described with C++20 designated initializers that name only the
 // fields differing from svg::Series' defaults; GCC 12 flags every omitted field

@@ -1,5 +1,5 @@
+#include "plot_aliases.h"
 #include <railopt/runner/report/figures.h>
-#include <railopt/runner/report/plot_aliases.h>
 
 #include <algorithm>
 #include <cmath>

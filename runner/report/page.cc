@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include <railopt/runner/report/verification_section.h>
-#include <railopt/runner/version_info.h>
+#include "verification_section.h"
+#include <railopt/runner/base/version_info.h>
 
 namespace railopt::runner::report {
 namespace {

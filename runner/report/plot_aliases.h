@@ -5,7 +5,7 @@
 // each has a default member initializer. Internal to runner/report/.
 #pragma once
 
-#include <railopt/runner/report/svg_plot.h>
+#include <railopt/runner/report/svg/svg_plot.h>
 
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 

@@ -9,8 +9,8 @@
 
 #include <railopt/core/error.h>
 #include <railopt/optim/scenarios.h>
-#include <railopt/runner/output.h>
-#include <railopt/runner/run.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/run.h>
 
 namespace railopt::runner::report {
 namespace {

@@ -4,14 +4,14 @@
 #include <fstream>
 #include <optional>
 
+#include "chosen_section.h"
+#include "verification_section.h"
 #include <railopt/core/error.h>
-#include <railopt/runner/report/chosen_section.h>
 #include <railopt/runner/report/kind_report.h>
 #include <railopt/runner/report/page.h>
 #include <railopt/runner/report/reevaluation.h>
 #include <railopt/runner/report/selection.h>
 #include <railopt/runner/report/study_folder.h>
-#include <railopt/runner/report/verification_section.h>
 
 namespace railopt::runner {
 

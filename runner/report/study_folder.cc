@@ -8,7 +8,7 @@
 
 #include <railopt/core/error.h>
 #include <railopt/runner/report/report.h>
-#include <railopt/runner/study_kind.h>
+#include <railopt/runner/study/study_kind.h>
 
 namespace railopt::runner::report {
 namespace {

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include <railopt/core/error.h>
-#include <railopt/runner/design_study.h>
+#include <railopt/runner/design/design_study.h>
 #include <railopt/runner/report/study_folder.h>
 
 namespace railopt::runner::report {

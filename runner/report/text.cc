@@ -10,7 +10,7 @@
 
 #include <railopt/core/format.h>
 #include <railopt/optim/scenarios.h>
-#include <railopt/runner/report/svg_plot.h>
+#include <railopt/runner/report/svg/svg_plot.h>
 
 namespace railopt::runner::report {
 
@@ -33,7 +33,7 @@ std::string ReadText(const std::filesystem::path& path) {
 }
 
 NamePart SplitUnit(const std::string& name) {
-  // A scenario study's names (optim/scenarios.h): the unit of the metric they
+  // A scenario study's names (include/railopt/optim/scenarios.h): the unit of the metric they
   // carry, and a label that says which scenario or aggregate.
   if (const auto scenario_metric = optim::ParseScenarioMetric(name)) {
     NamePart part = SplitUnit(scenario_metric->metric);

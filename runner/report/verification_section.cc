@@ -1,10 +1,10 @@
-#include <railopt/runner/report/verification_section.h>
+#include "verification_section.h"
 
 #include <algorithm>
 #include <cmath>
 
+#include <railopt/runner/design/verify_rules.h>
 #include <railopt/runner/report/design_table.h>
-#include <railopt/runner/verify_rules.h>
 
 // Series are described with designated initializers naming only the fields
 // that differ from the defaults (GCC 12 flags every omitted field).

@@ -1,4 +1,4 @@
-#include <railopt/runner/serve/json_api.h>
+#include "json_api.h"
 
 #include <algorithm>
 #include <charconv>

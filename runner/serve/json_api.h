@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include <railopt/runner/recorder.h>
+#include <railopt/runner/record/recorder.h>
 #include <railopt/runner/serve/study_index.h>
 
 namespace railopt::runner::serve {

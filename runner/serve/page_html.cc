@@ -1,4 +1,4 @@
-#include <railopt/runner/serve/page_html.h>
+#include "page_html.h"
 
 #include <railopt/runner/report/page.h>
 

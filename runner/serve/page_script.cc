@@ -5,7 +5,7 @@
 // draws its progress, figures and cases again only when the evaluations
 // moved, and while the study runs at most every REFRESH_MS: a page left open
 // takes little from the study it watches.
-#include <railopt/runner/serve/page_html.h>
+#include "page_html.h"
 
 namespace railopt::runner::serve {
 

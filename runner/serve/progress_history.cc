@@ -1,4 +1,4 @@
-#include <railopt/runner/serve/progress_history.h>
+#include "progress_history.h"
 
 #include <algorithm>
 #include <cmath>

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include <railopt/runner/recorder.h>
+#include <railopt/runner/record/recorder.h>
 
 namespace railopt::runner::serve {
 

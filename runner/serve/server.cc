@@ -11,12 +11,12 @@
 
 #include <sys/resource.h>
 
+#include "json_api.h"
+#include "page_html.h"
+#include "study_view.h"
 #include <railopt/core/error.h>
 #include <railopt/runner/report/text.h>
-#include <railopt/runner/serve/json_api.h>
-#include <railopt/runner/serve/page_html.h>
 #include <railopt/runner/serve/study_index.h>
-#include <railopt/runner/serve/study_view.h>
 
 namespace railopt::runner::serve {
 namespace {

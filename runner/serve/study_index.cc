@@ -8,8 +8,8 @@
 #include <set>
 
 #include <railopt/core/error.h>
-#include <railopt/runner/folder_lock.h>
-#include <railopt/runner/recorder.h>
+#include <railopt/runner/record/folder_lock.h>
+#include <railopt/runner/record/recorder.h>
 
 namespace railopt::runner::serve {
 namespace {

@@ -1,4 +1,4 @@
-#include <railopt/runner/serve/study_view.h>
+#include "study_view.h"
 
 #include <toml++/toml.h>
 #include <algorithm>
@@ -6,14 +6,14 @@
 #include <set>
 
 #include <railopt/core/error.h>
-#include <railopt/runner/folder_lock.h>
-#include <railopt/runner/listings.h>
+#include <railopt/runner/record/folder_lock.h>
 #include <railopt/runner/report/kind_report.h>
 #include <railopt/runner/report/page.h>
 #include <railopt/runner/report/report.h>
 #include <railopt/runner/report/selection.h>
-#include <railopt/runner/report/svg_plot.h>
+#include <railopt/runner/report/svg/svg_plot.h>
 #include <railopt/runner/serve/study_index.h>
+#include <railopt/runner/study/listings.h>
 
 namespace railopt::runner::serve {
 namespace {

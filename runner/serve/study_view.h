@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include <railopt/runner/recorder.h>
+#include "progress_history.h"
+#include <railopt/runner/record/recorder.h>
 #include <railopt/runner/report/study_folder.h>
-#include <railopt/runner/serve/progress_history.h>
 
 namespace railopt::runner::serve {
 

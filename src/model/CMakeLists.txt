@@ -1,3 +1,3 @@
 railopt_core_library(railopt_model
-  SOURCES parameter.cc model.cc
+  SOURCES parameter.cc model.cc model_registry.cc
   DEPS railopt_core)

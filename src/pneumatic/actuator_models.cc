@@ -3,8 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "model_common.h"
 #include <railopt/core/error.h>
-#include <railopt/pneumatic/model_common.h>
 #include <railopt/pneumatic/pneumatic_models.h>
 #include <railopt/pneumatic/valve_actuator.h>
 

@@ -5,10 +5,10 @@
 #include <numbers>
 #include <string>
 
+#include "linear_single_mass.h"
+#include "model_common.h"
 #include <railopt/core/error.h>
 #include <railopt/core/units.h>
-#include <railopt/pneumatic/linear_single_mass.h>
-#include <railopt/pneumatic/model_common.h>
 #include <railopt/pneumatic/pneumatic_models.h>
 #include <railopt/pneumatic/single_mass.h>
 #include <railopt/pneumatic/sizing.h>

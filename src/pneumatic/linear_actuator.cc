@@ -3,9 +3,9 @@
 #include <cmath>
 #include <limits>
 
+#include "actuator_checks.h"
 #include <railopt/core/error.h>
 #include <railopt/core/units.h>
-#include <railopt/pneumatic/actuator_checks.h>
 
 namespace railopt::pneumatic {
 namespace {

@@ -1,8 +1,8 @@
 #include <railopt/pneumatic/linear_actuator_keys.h>
 
+#include "linear_single_mass.h"
+#include "model_common.h"
 #include <railopt/core/error.h>
-#include <railopt/pneumatic/linear_single_mass.h>
-#include <railopt/pneumatic/model_common.h>
 
 namespace railopt::pneumatic {
 

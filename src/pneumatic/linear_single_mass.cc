@@ -1,4 +1,4 @@
-#include <railopt/pneumatic/linear_single_mass.h>
+#include "linear_single_mass.h"
 
 #include <array>
 #include <cmath>

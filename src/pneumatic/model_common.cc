@@ -1,4 +1,4 @@
-#include <railopt/pneumatic/model_common.h>
+#include "model_common.h"
 
 #include <numbers>
 #include <string>

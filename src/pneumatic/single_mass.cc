@@ -5,11 +5,11 @@
 #include <iterator>
 #include <optional>
 
+#include "force_loop.h"
 #include <railopt/core/error.h>
 #include <railopt/core/units.h>
 #include <railopt/ode/adaptive.h>
 #include <railopt/ode/rk4.h>
-#include <railopt/pneumatic/force_loop.h>
 
 namespace railopt::pneumatic {
 

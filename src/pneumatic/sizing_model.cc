@@ -2,8 +2,8 @@
 // 4.4c-d, 4.5a and 5.5, computed from their equations.
 #include <cmath>
 
+#include "model_common.h"
 #include <railopt/core/units.h>
-#include <railopt/pneumatic/model_common.h>
 #include <railopt/pneumatic/orifice_flow.h>
 #include <railopt/pneumatic/pneumatic_models.h>
 #include <railopt/pneumatic/sizing.h>
@@ -160,17 +160,5 @@ class SizingModel final : public Model {
 }  // namespace
 
 std::unique_ptr<Model> MakeSizingModel() { return std::make_unique<SizingModel>(); }
-
-std::vector<std::string> PneumaticModelNames() {
-  return {"airmass", "valve-step", "stroke-disturbance", "pneumatic-sizing"};
-}
-
-std::unique_ptr<Model> MakePneumaticModel(const std::string& name) {
-  if (name == "airmass") return MakeAirmassModel();
-  if (name == "valve-step") return MakeValveStepModel();
-  if (name == "stroke-disturbance") return MakeStrokeDisturbanceModel();
-  if (name == "pneumatic-sizing") return MakeSizingModel();
-  return nullptr;
-}
 
 }  // namespace railopt::pneumatic

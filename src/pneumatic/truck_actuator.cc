@@ -2,9 +2,9 @@
 
 #include <variant>
 
+#include "actuator_checks.h"
+#include "force_loop.h"
 #include <railopt/core/error.h>
-#include <railopt/pneumatic/actuator_checks.h>
-#include <railopt/pneumatic/force_loop.h>
 
 namespace railopt::pneumatic {
 

@@ -1,4 +1,4 @@
-#include <railopt/vehicle/ensemble_contact_rate.h>
+#include "ensemble_contact_rate.h"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include <railopt/vehicle/response_sweep.h>
+#include "response_sweep.h"
 
 #include <algorithm>
 

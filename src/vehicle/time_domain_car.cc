@@ -1,4 +1,4 @@
-#include <railopt/vehicle/time_domain_car.h>
+#include "time_domain_car.h"
 
 #include <algorithm>
 #include <cmath>

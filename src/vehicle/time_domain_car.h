@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "track_excitation.h"
 #include <railopt/ode/linear_part_rk4.h>
 #include <railopt/pneumatic/single_mass.h>
 #include <railopt/pneumatic/statistics.h>
 #include <railopt/pneumatic/truck_actuator.h>
-#include <railopt/vehicle/track_excitation.h>
 #include <railopt/vehicle/vehicle_model.h>
 
 namespace railopt::vehicle {

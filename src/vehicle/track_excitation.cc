@@ -1,4 +1,4 @@
-#include <railopt/vehicle/track_excitation.h>
+#include "track_excitation.h"
 
 #include <algorithm>
 #include <array>

@@ -7,11 +7,11 @@
 #include <functional>
 #include <numbers>
 
+#include "ensemble_contact_rate.h"
 #include <railopt/core/error.h>
 #include <railopt/pneumatic/linear_actuator_keys.h>
 #include <railopt/pneumatic/sizing.h>
 #include <railopt/vehicle/design_limits.h>
-#include <railopt/vehicle/ensemble_contact_rate.h>
 
 namespace railopt::vehicle {
 namespace {

@@ -1,4 +1,4 @@
-// Tests of identify/identify.h: exact-data recovery, the synthetic ride tests'
+// Tests of include/railopt/identify/identify.h: exact-data recovery, the synthetic ride tests'
 // coverage of the reported 95 % intervals, robust loss, identifiability warnings
 // and input errors.
 #include <railopt/identify/identify.h>

@@ -21,8 +21,15 @@ tmp=$(mktemp -d "${TMPDIR:-/tmp}/railopt-install-test.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 prefix=$tmp/prefix
 version=0.2.0
-# One entry per exported target railopt::<name>.
-libraries=(core model vehicle pneumatic optim identify runner signal track ride ode analytic)
+# The static libraries railopt::<name>, and the headers' folders include/railopt/<folder>.
+libraries=(core model vehicle pneumatic optim identify signal track ride ode analytic
+  runner_base cluster record study design data report report_svg)
+header_folders=(core model vehicle pneumatic optim identify signal track ride ode analytic
+  runner/base runner/cluster runner/record runner/study runner/design runner/data runner/report
+  runner/report/svg)
+# Interface targets: railopt::runner (every room, kind and model), the kinds, the
+# models' registrations.
+interfaces=(runner kinds vehicle_models pneumatic_models analytic_models kind_optimize)
 
 step() { echo "install_test: $*"; }
 pass() { echo "  ok: $*"; }
@@ -66,15 +73,33 @@ pass "CMake package: ${config_dir#"$prefix"/}/railoptConfig{,Version}.cmake, rai
 
 for library in "${libraries[@]}"; do
   [[ -f $libdir/librailopt_$library.a ]] || fail "${libdir#"$prefix"/}/librailopt_$library.a not installed"
-  compgen -G "$prefix/include/railopt/$library/*.h" >/dev/null ||
-    fail "no headers in include/railopt/$library/"
   grep -q "railopt::$library\b" "$config_dir/railoptTargets.cmake" ||
     fail "railoptTargets.cmake does not define railopt::$library"
 done
-pass "libraries, headers and targets of: ${libraries[*]}"
-for header in vehicle/vehicle_model.h runner/run.h runner/study_file.h model/model.h core/error.h; do
+for target in "${interfaces[@]}"; do
+  grep -q "railopt::$target\b" "$config_dir/railoptTargets.cmake" ||
+    fail "railoptTargets.cmake does not define railopt::$target"
+done
+for folder in "${header_folders[@]}"; do
+  compgen -G "$prefix/include/railopt/$folder/*.h" >/dev/null ||
+    fail "no headers in include/railopt/$folder/"
+done
+pass "libraries, headers and targets of: ${libraries[*]} (and ${interfaces[*]})"
+for header in vehicle/vehicle_model.h runner/study/run.h runner/study/study_file.h model/model.h \
+  model/model_registry.h core/error.h; do
   [[ -f $prefix/include/railopt/$header ]] || fail "include/railopt/$header not installed"
 done
+# Only include/ is installed: the installed headers are exactly the tree's
+# include/railopt/ (less the dashboard's, which is not installed), so no
+# internal header (one beside its library's sources) is.
+installed=$(cd "$prefix/include" && find railopt -name '*.h' | sort)
+public=$(cd "$source/include" && find railopt -name '*.h' -not -path 'railopt/runner/serve/*' | sort)
+[[ $installed == "$public" ]] ||
+  fail "the installed headers differ from include/: $(diff <(echo "$public") <(echo "$installed") | head)"
+for internal in identify_internal.h recorder_sqlite.h svg_parts.h plot_aliases.h; do
+  if find "$prefix" -name "$internal" | grep -q .; then fail "internal header $internal installed"; fi
+done
+pass "$(wc -l <<<"$installed") headers installed, those of include/ only; no internal header"
 # Every <railopt/...> an installed header includes must be installed too (a
 # generated header, say, left in the build tree).
 missing=$(cd "$prefix/include" &&

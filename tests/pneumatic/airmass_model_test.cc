@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <railopt/core/error.h>
+#include <railopt/model/model_registry.h>
 #include <railopt/pneumatic/pneumatic_models.h>
 
 namespace railopt::pneumatic {
@@ -107,8 +108,10 @@ TEST(AirmassModelTest, NonFiniteMetricIsAFailureNamingIt) {
 }
 
 TEST(AirmassModelTest, OtherModelsEvaluate) {
-  for (const std::string& name : PneumaticModelNames()) {
-    const auto model = MakePneumaticModel(name);
+  // Each pneumatic model is registered under its name (pneumatic_registration.cc).
+  for (const std::string name :
+       {"airmass", "valve-step", "stroke-disturbance", "pneumatic-sizing"}) {
+    const auto model = MakeModel(name);
     ASSERT_NE(model, nullptr) << name;
     ParameterSet p(&model->schema());
     if (model->schema().Find("sim.integrator") != nullptr) {
@@ -123,7 +126,7 @@ TEST(AirmassModelTest, OtherModelsEvaluate) {
     }
     EXPECT_NE(model->Clone(), nullptr);
   }
-  EXPECT_EQ(MakePneumaticModel("nope"), nullptr);
+  EXPECT_EQ(MakeModel("nope"), nullptr);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <railopt/model/model_registry.h>
 #include <railopt/pneumatic/pneumatic_models.h>
 
 namespace railopt::pneumatic {
@@ -17,7 +18,7 @@ namespace {
 using Settings = std::map<std::string, ParameterValue>;
 
 Metrics RunModel(const std::string& model_name, const Settings& settings) {
-  const auto model = MakePneumaticModel(model_name);
+  const auto model = MakeModel(model_name);
   ParameterSet p(&model->schema());
   if (model->schema().Find("sim.integrator") != nullptr) {
     p.Set("sim.integrator", std::string("dysys-rk4"), SourceLocation{});

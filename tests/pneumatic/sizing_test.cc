@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <railopt/core/error.h>
+#include <railopt/model/model_registry.h>
 #include <railopt/pneumatic/pneumatic_models.h>
 
 namespace railopt::pneumatic {
@@ -50,7 +51,7 @@ TEST(SizingTest, CompressorWorkAndPower) {
 // one, which is P_s - P_i (eq 5.5.5, 130 psi) by default and P_s absolute (the printed
 // 145 psi) with sizing.hydraulic_power_pressure = "supply".
 Metrics SizingMetrics(const std::string& hydraulic_pressure) {
-  const auto model = MakePneumaticModel("pneumatic-sizing");
+  const auto model = MakeModel("pneumatic-sizing");
   ParameterSet p(&model->schema());
   p.Set("sizing.hydraulic_power_pressure", hydraulic_pressure, SourceLocation{});
   model->Validate(p);
@@ -78,7 +79,7 @@ TEST(SizingTest, HydraulicPowerRatioFollowsTheChosenPressure) {
 }
 
 TEST(SizingTest, UnknownHydraulicPowerPressureIsAUserError) {
-  const auto model = MakePneumaticModel("pneumatic-sizing");
+  const auto model = MakeModel("pneumatic-sizing");
   ParameterSet p(&model->schema());
   EXPECT_THROW(p.Set("sizing.hydraulic_power_pressure", std::string("gauge"), SourceLocation{}),
                UserError);

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <railopt/core/error.h>
+#include <railopt/model/model_registry.h>
 #include <railopt/pneumatic/orifice_flow.h>
 #include <railopt/pneumatic/pneumatic_models.h>
 #include <railopt/pneumatic/valve.h>
@@ -22,7 +23,7 @@ using Settings = std::map<std::string, ParameterValue>;
 
 Evaluation EvaluateModel(const std::string& model_name, const Settings& settings,
                          bool tables = false) {
-  const auto model = MakePneumaticModel(model_name);
+  const auto model = MakeModel(model_name);
   ParameterSet p(&model->schema());
   for (const auto& [key, value] : settings) p.Set(key, value, SourceLocation{});
   model->Validate(p);
@@ -56,7 +57,7 @@ double RiseTime(const Settings& settings) {
 
 TEST(ValveBandwidthTest, KeyAndOptionValidation) {
   for (const std::string name : {"airmass", "valve-step", "stroke-disturbance"}) {
-    const auto model = MakePneumaticModel(name);
+    const auto model = MakeModel(name);
     const ParameterSpec* spec = model->schema().Find("valve.bandwidth_hz");
     ASSERT_NE(spec, nullptr) << name;
     EXPECT_EQ(spec->unit, "Hz");
@@ -88,7 +89,7 @@ TEST(ValveBandwidthTest, ZeroBandwidthIsTheInstantaneousValveExactly) {
       const Evaluation untouched = EvaluateModel(name, base, true);
       const Evaluation zero = EvaluateModel(name, With(base, {{"valve.bandwidth_hz", 0.0}}), true);
       ASSERT_TRUE(untouched.ok() && zero.ok());
-      const auto model = MakePneumaticModel(name);
+      const auto model = MakeModel(name);
       for (const std::string& metric : model->metric_names()) {
         EXPECT_EQ(untouched.metrics.Get(metric), zero.metrics.Get(metric))
             << name << " " << integrator << " " << metric;
@@ -239,7 +240,7 @@ TEST(ValveBandwidthTest, FailureStatesOverrideTheSpool) {
                          {"valve.bandwidth_hz", 5.0},
                          {"sim.duration", 0.1}};
   for (const std::string failure : {"closed", "split"}) {
-    const auto model = MakePneumaticModel("stroke-disturbance");
+    const auto model = MakeModel("stroke-disturbance");
     ParameterSet p(&model->schema());
     for (const auto& [key, value] : With(base, {{"failure", failure}}))
       p.Set(key, value, SourceLocation{});
@@ -255,7 +256,7 @@ TEST(ValveBandwidthTest, FailureStatesOverrideTheSpool) {
 
 TEST(ValveBandwidthTest, BangBangWithBandwidthIsAUserError) {
   for (const std::string name : {"airmass", "valve-step", "stroke-disturbance"}) {
-    const auto model = MakePneumaticModel(name);
+    const auto model = MakeModel(name);
     ParameterSet p(&model->schema());
     p.Set("valve.kind", std::string("bang-bang"), SourceLocation{"f.toml", 3});
     model->Validate(p);  // bandwidth 0: fine
@@ -273,7 +274,7 @@ TEST(ValveBandwidthTest, BangBangWithBandwidthIsAUserError) {
 
 TEST(ValveBandwidthTest, FixedStepBeyondTheSpoolsStabilityLimitIsAUserError) {
   // RK4 is stable on ds/dt = -w s for w dt <= 2.785: 1e4 Hz needs dt <= 44 us.
-  const auto model = MakePneumaticModel("valve-step");
+  const auto model = MakeModel("valve-step");
   ParameterSet p(&model->schema());
   p.Set("valve.bandwidth_hz", 1.0e4, SourceLocation{"f.toml", 4});
   model->Validate(p);  // adaptive (the default): fine
@@ -291,7 +292,7 @@ TEST(ValveBandwidthTest, FixedStepBeyondTheSpoolsStabilityLimitIsAUserError) {
     model->Validate(p);
   }
   // Airmass' passive and ideal actuators have no valve to integrate.
-  const auto airmass = MakePneumaticModel("airmass");
+  const auto airmass = MakeModel("airmass");
   ParameterSet q(&airmass->schema());
   q.Set("valve.bandwidth_hz", 1.0e4, SourceLocation{});
   q.Set("sim.integrator", std::string("dysys-rk4"), SourceLocation{});

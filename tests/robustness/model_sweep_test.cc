@@ -22,7 +22,7 @@
 
 #include "design_sampler.h"
 #include "sweep_runner.h"
-#include <railopt/runner/study_file.h>
+#include <railopt/runner/study/study_file.h>
 
 namespace railopt::robustness {
 namespace {

@@ -13,7 +13,7 @@ if(TARGET railopt_vehicle)
   list(APPEND sources step_check_test.cc gain_search_test.cc verify_vehicle_test.cc
        study_problem_test.cc)
   # pagmo2 (Debian libpagmo-dev) is a test-time peer: its NSGA-II on a study
-  # as a problem (runner/study_problem.h). Without it that test is left out.
+  # as a problem (include/railopt/runner/design/study_problem.h). Without it that test is left out.
   find_package(pagmo CONFIG QUIET)
   if(pagmo_FOUND)
     list(APPEND sources study_problem_pagmo_test.cc)

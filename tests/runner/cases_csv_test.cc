@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include <railopt/runner/output.h>
-#include <railopt/runner/recorder.h>
+#include <railopt/runner/record/recorder.h>
+#include <railopt/runner/study/output.h>
 
 namespace railopt::runner {
 namespace {

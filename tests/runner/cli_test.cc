@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "test_files.h"
-#include <railopt/runner/output.h>
-#include <railopt/runner/study_kind.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/study_kind.h>
 
 namespace railopt {
 namespace {

@@ -9,10 +9,10 @@
 #include <thread>
 #include <tuple>
 
-#include <railopt/runner/cluster.h>
-#include <railopt/runner/cluster_dispatch.h>
-#include <railopt/runner/output.h>
-#include <railopt/runner/run.h>
+#include <railopt/runner/cluster/cluster.h>
+#include <railopt/runner/cluster/cluster_dispatch.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/run.h>
 
 #include "test_files.h"
 

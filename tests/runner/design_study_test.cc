@@ -1,4 +1,4 @@
-#include <railopt/runner/design_study.h>
+#include <railopt/runner/design/design_study.h>
 
 #include <gtest/gtest.h>
 
@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "test_files.h"
-#include <railopt/runner/output.h>
-#include <railopt/runner/recorder.h>
-#include <railopt/runner/study_kind.h>
+#include <railopt/runner/record/recorder.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/study_kind.h>
 
 namespace railopt::runner {
 namespace {

@@ -8,8 +8,8 @@
 #include <fstream>
 
 #include "test_files.h"
-#include <railopt/runner/model_registry.h>
-#include <railopt/runner/run.h>
+#include <railopt/model/model_registry.h>
+#include <railopt/runner/study/run.h>
 
 namespace railopt::runner {
 namespace {

@@ -1,4 +1,4 @@
-// The `identify` study kind (runner/identify_study.h): the contract
+// The `identify` study kind (include/railopt/runner/kinds/identify/identify_study.h): the contract
 // (inputs = fitted values, metrics K.std_error, final_cost, iterations), the
 // section 2.4 study on its synthetic ride-test data, the generator of that data,
 // and errors naming file/line/key and file/line/column.
@@ -18,9 +18,9 @@
 
 #include "../identify/synthetic_ride.h"
 #include "test_files.h"
-#include <railopt/runner/output.h>
-#include <railopt/runner/run.h>
-#include <railopt/runner/study_file.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/run.h>
+#include <railopt/runner/study/study_file.h>
 #include <railopt/signal/measured_psd.h>
 
 namespace railopt::runner {

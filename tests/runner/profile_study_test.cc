@@ -1,4 +1,4 @@
-// The `profile` study kind (runner/profile_study.h): metrics at the stated
+// The `profile` study kind (runner/kinds/profile/profile_study.h): metrics at the stated
 // amplitude, the conicity-against-amplitude table and its report figure.
 #include <gtest/gtest.h>
 
@@ -9,9 +9,9 @@
 #include <string>
 
 #include "test_files.h"
-#include <railopt/runner/output.h>
 #include <railopt/runner/report/report.h>
-#include <railopt/runner/run.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/run.h>
 
 namespace railopt::runner {
 namespace {

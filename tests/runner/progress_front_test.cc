@@ -4,7 +4,7 @@
 #include <vector>
 
 #include <railopt/optim/pareto.h>
-#include <railopt/runner/recording_problem.h>
+#include <railopt/runner/record/recording_problem.h>
 
 namespace railopt::runner {
 namespace {

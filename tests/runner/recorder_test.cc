@@ -1,4 +1,4 @@
-#include <railopt/runner/recorder.h>
+#include <railopt/runner/record/recorder.h>
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -15,8 +15,8 @@
 #include <thread>
 
 #include "test_files.h"
-#include <railopt/runner/run.h>
-#include <railopt/runner/study_file.h>
+#include <railopt/runner/study/run.h>
+#include <railopt/runner/study/study_file.h>
 
 namespace railopt::runner {
 namespace {

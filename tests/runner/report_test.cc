@@ -17,11 +17,11 @@
 
 #include "test_files.h"
 #include <railopt/core/error.h>
-#include <railopt/runner/output.h>
-#include <railopt/runner/recorder.h>
+#include <railopt/runner/record/recorder.h>
 #include <railopt/runner/report/selection.h>
-#include <railopt/runner/report/svg_plot.h>
-#include <railopt/runner/run.h>
+#include <railopt/runner/report/svg/svg_plot.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/run.h>
 
 namespace railopt::runner {
 namespace {

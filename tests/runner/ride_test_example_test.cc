@@ -17,9 +17,9 @@
 #include <vector>
 
 #include "test_files.h"
-#include <railopt/runner/output.h>
-#include <railopt/runner/run.h>
-#include <railopt/runner/study_file.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/run.h>
+#include <railopt/runner/study/study_file.h>
 #include <railopt/signal/time_history.h>
 
 namespace railopt::runner {

@@ -1,6 +1,6 @@
-// The `ride-test` study kind (runner/ride_test_study.h): the metric and file
-// contracts, the bad-data errors (file, line, column; exit 2 from the binary)
-// and the report's spectra section.
+// The `ride-test` study kind (include/railopt/runner/kinds/ride_test/ride_test_study.h): the metric
+// and file contracts, the bad-data errors (file, line, column; exit 2 from the binary) and the
+// report's spectra section.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "test_files.h"
-#include <railopt/runner/output.h>
 #include <railopt/runner/report/report.h>
-#include <railopt/runner/run.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/run.h>
 #include <railopt/signal/measured_psd.h>
 #include <railopt/signal/time_history.h>
 

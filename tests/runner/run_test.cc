@@ -1,9 +1,10 @@
-// The exit code of a finished study (runner/run.h), which users' scripts read.
-#include <railopt/runner/run.h>
+// The exit code of a finished study (include/railopt/runner/study/run.h), which users' scripts
+// read.
+#include <railopt/runner/study/run.h>
 
 #include <gtest/gtest.h>
 
-#include <railopt/runner/study_kind.h>
+#include <railopt/runner/study/study_kind.h>
 
 namespace railopt::runner {
 namespace {

@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "test_files.h"
-#include <railopt/runner/output.h>
-#include <railopt/runner/recorder.h>
-#include <railopt/runner/run.h>
+#include <railopt/runner/record/recorder.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/run.h>
 
 namespace railopt::runner {
 namespace {

@@ -12,10 +12,10 @@
 
 #include "test_files.h"
 #include <railopt/optim/model_problem.h>
-#include <railopt/runner/output.h>
-#include <railopt/runner/recorder.h>
-#include <railopt/runner/run.h>
-#include <railopt/runner/sensitivity_study.h>
+#include <railopt/runner/kinds/sensitivity/sensitivity_study.h>
+#include <railopt/runner/record/recorder.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/run.h>
 
 namespace railopt::runner {
 namespace {

@@ -5,9 +5,9 @@
 #include <string>
 
 #include "test_files.h"
-#include <railopt/runner/output.h>
-#include <railopt/runner/run.h>
-#include <railopt/runner/step_check.h>
+#include <railopt/runner/design/step_check.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/run.h>
 
 namespace railopt::runner {
 namespace {

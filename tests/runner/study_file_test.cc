@@ -1,13 +1,13 @@
-#include <railopt/runner/study_file.h>
+#include <railopt/runner/study/study_file.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "test_files.h"
-#include <railopt/runner/output.h>
-#include <railopt/runner/reproduction_markdown.h>
-#include <railopt/runner/run.h>
+#include <railopt/runner/kinds/reproduce/reproduction_markdown.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/run.h>
 
 namespace railopt::runner {
 namespace {
@@ -167,12 +167,12 @@ expect = [
 ]
 )");
   const auto result = RunStudy(path, {});
-  ASSERT_EQ(result.expectations.size(), 3u);
-  EXPECT_TRUE(result.expectations[0].within());
-  EXPECT_FALSE(result.expectations[1].within());
-  EXPECT_FALSE(result.expectations[2].asserted);
+  ASSERT_EQ(ReproductionOf(result)->expectations.size(), 3u);
+  EXPECT_TRUE(ReproductionOf(result)->expectations[0].within());
+  EXPECT_FALSE(ReproductionOf(result)->expectations[1].within());
+  EXPECT_FALSE(ReproductionOf(result)->expectations[2].asserted);
   EXPECT_FALSE(result.success()) << "the failing asserted row must fail the study";
-  const std::string markdown = ReproductionMarkdown(result, "test");
+  const std::string markdown = ReproductionMarkdown(result, *ReproductionOf(result), "test");
   EXPECT_NE(markdown.find("**3 distinct thesis figures: 1 reproduced within tolerance, 1 not "
                           "reproduced (each with a tested explanation), 0 not attempted, 1 "
                           "OUTSIDE tolerance"),
@@ -219,11 +219,11 @@ TEST(Run, ReproduceCountsEachFigureOnceAndComparesAcrossCases) {
   TempDir dir;
   const auto path = WriteOscillatorStudy(dir, "repro.toml", kFigureStudy);
   const auto result = RunStudy(path, {});
-  ASSERT_EQ(result.expectations.size(), 6u);
-  EXPECT_NEAR(result.expectations[1].computed, 0.5, 1e-12);
-  EXPECT_NEAR(result.expectations[2].computed, 50.0, 1e-10);
+  ASSERT_EQ(ReproductionOf(result)->expectations.size(), 6u);
+  EXPECT_NEAR(ReproductionOf(result)->expectations[1].computed, 0.5, 1e-12);
+  EXPECT_NEAR(ReproductionOf(result)->expectations[2].computed, 50.0, 1e-10);
   EXPECT_TRUE(result.success());
-  const std::string markdown = ReproductionMarkdown(result, "test");
+  const std::string markdown = ReproductionMarkdown(result, *ReproductionOf(result), "test");
   // x200 (two rows) and the ratio are the thesis figures; the others apart.
   EXPECT_NE(markdown.find("**2 distinct thesis figures: 2 reproduced within tolerance, 0 not "
                           "reproduced (each with a tested explanation), 1 not attempted; listed "

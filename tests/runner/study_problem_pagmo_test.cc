@@ -1,8 +1,7 @@
-// A study as a problem for pagmo (runner/study_problem.h): pagmo takes it as a
-// user-defined problem, and pagmo's NSGA-II on it finds the front railopt's own
-// NSGA-II finds at the same budget. Built only when pagmo is installed
-// (Debian libpagmo-dev, a test-time peer).
-#include <railopt/runner/study_problem.h>
+// A study as a problem for pagmo (include/railopt/runner/design/study_problem.h): pagmo takes it as
+// a user-defined problem, and pagmo's NSGA-II on it finds the front railopt's own NSGA-II finds at
+// the same budget. Built only when pagmo is installed (Debian libpagmo-dev, a test-time peer).
+#include <railopt/runner/design/study_problem.h>
 
 #include <gtest/gtest.h>
 

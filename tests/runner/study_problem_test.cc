@@ -1,4 +1,4 @@
-#include <railopt/runner/study_problem.h>
+#include <railopt/runner/design/study_problem.h>
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <vector>
 
 #include <railopt/core/error.h>
-#include <railopt/runner/design_evaluator.h>
+#include <railopt/runner/design/design_evaluator.h>
 
 namespace railopt::runner {
 namespace {

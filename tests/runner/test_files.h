@@ -10,7 +10,7 @@
 #include <string>
 
 #include <railopt/core/error.h>
-#include <railopt/runner/run.h>
+#include <railopt/runner/study/run.h>
 
 namespace railopt::testing {
 

@@ -12,10 +12,11 @@
 #include <vector>
 
 #include "test_files.h"
-#include <railopt/runner/model_registry.h>
-#include <railopt/runner/output.h>
-#include <railopt/runner/recorder.h>
-#include <railopt/runner/run.h>
+#include <railopt/model/model_registry.h>
+#include <railopt/runner/design/verification.h>
+#include <railopt/runner/record/recorder.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/run.h>
 
 namespace railopt {
 namespace {
@@ -101,8 +102,8 @@ class EchoModel final : public Model {
 
 void RegisterEchoModels() {
   static const bool registered = [] {
-    runner::RegisterModel("echo-linear", [] { return std::make_unique<EchoModel>(false); });
-    runner::RegisterModel("echo-time", [] { return std::make_unique<EchoModel>(true); });
+    RegisterModel("echo-linear", [] { return std::make_unique<EchoModel>(false); });
+    RegisterModel("echo-time", [] { return std::make_unique<EchoModel>(true); });
     return true;
   }();
   (void)registered;
@@ -151,8 +152,8 @@ TEST(VerifyFront, EveryDesignPassesOrFailsByTheRulesWithItsReason) {
   TempDir dir;
   const runner::StudyResult result =
       RunStudy(EchoStudy(dir, "designs = \"front\"\npaired_seeds = true\n"), Quiet());
-  ASSERT_TRUE(result.verification);
-  const auto& v = *result.verification;
+  ASSERT_TRUE(VerificationOf(result));
+  const auto& v = *VerificationOf(result);
   // 10 min of 55 s records: 11 realizations, 10.08 min.
   EXPECT_EQ(v.realizations, 11);
   EXPECT_EQ(v.max_contact_rate_per_min, 1.0);
@@ -202,22 +203,22 @@ TEST(VerifyFront, EveryDesignPassesOrFailsByTheRulesWithItsReason) {
   // fails every design that reaches the ride rule.
   const runner::StudyResult tight = RunStudy(
       EchoStudy(dir, "designs = \"front\"\npaired_seeds = true\nride_tolerance = 0.04\n"), Quiet());
-  for (const auto& d : tight.verification->verified) {
+  for (const auto& d : VerificationOf(tight)->verified) {
     if (X(d) > 0.9) continue;
     EXPECT_FALSE(d.passed);
     EXPECT_NE(std::find(d.failures.begin(), d.failures.end(), "ride"), d.failures.end()) << X(d);
     EXPECT_NE(d.failure_reason.find("4.76 % above the search's claim"), std::string::npos)
         << d.failure_reason;
   }
-  EXPECT_EQ(tight.verification->passed, 0);
+  EXPECT_EQ(VerificationOf(tight)->passed, 0);
 }
 
 TEST(VerifyFront, PairedSeedsGiveBothRunsTheSameSeedsAndCancelTheirNoise) {
   TempDir dir;
   const runner::StudyResult paired =
       RunStudy(EchoStudy(dir, "designs = \"every-2nd\"\npaired_seeds = true\n"), Quiet());
-  ASSERT_TRUE(paired.verification);
-  for (const auto& d : paired.verification->verified) {
+  ASSERT_TRUE(VerificationOf(paired));
+  for (const auto& d : VerificationOf(paired)->verified) {
     if (!d.verify.ok()) continue;
     ASSERT_TRUE(d.paired);
     EXPECT_EQ(d.paired_verify.metrics.Get("seed_used"), d.verify.metrics.Get("seed_used"));
@@ -232,7 +233,7 @@ TEST(VerifyFront, PairedSeedsGiveBothRunsTheSameSeedsAndCancelTheirNoise) {
   }
   // Without pairing, the time figure is the verify model's own, noise included.
   const runner::StudyResult plain = RunStudy(EchoStudy(dir, "designs = \"every-2nd\"\n"), Quiet());
-  for (const auto& d : plain.verification->verified) {
+  for (const auto& d : VerificationOf(plain)->verified) {
     if (!d.verify.ok()) continue;
     EXPECT_FALSE(d.paired);
     EXPECT_EQ(d.time.Get("ride_m_s2"), d.verify.metrics.Get("ride_m_s2"));
@@ -242,18 +243,18 @@ TEST(VerifyFront, PairedSeedsGiveBothRunsTheSameSeedsAndCancelTheirNoise) {
 TEST(VerifyFront, EveryNthPicksFrontDesignsZeroNTwoN) {
   TempDir dir;
   const runner::StudyResult all = RunStudy(EchoStudy(dir, "designs = \"front\"\n"), Quiet());
-  const size_t front = all.verification->verified.size();
+  const size_t front = VerificationOf(all)->verified.size();
   ASSERT_GE(front, 10u);
   for (const auto& [text, n] : {std::pair{"every-1st", 1}, {"every-3rd", 3}, {"every-4th", 4}}) {
     const runner::StudyResult some =
         RunStudy(EchoStudy(dir, "designs = \"" + std::string(text) + "\"\n"), Quiet());
-    const auto& verified = some.verification->verified;
+    const auto& verified = VerificationOf(some)->verified;
     ASSERT_EQ(verified.size(), (front + n - 1) / n) << text;
     for (size_t k = 0; k < verified.size(); ++k) {
       char role[32];
       std::snprintf(role, sizeof role, "front-%03zu", k * n);
       EXPECT_EQ(verified[k].role, role) << text;
-      EXPECT_EQ(verified[k].point, all.verification->verified[k * n].point) << text;
+      EXPECT_EQ(verified[k].point, VerificationOf(all)->verified[k * n].point) << text;
     }
   }
 }
@@ -267,7 +268,7 @@ TEST(VerifyFront, JsonAndCsvCarryEachDesignsOutcome) {
   const nlohmann::json v = runner::ToJson(result)["verification"];
   EXPECT_EQ(v["paired_seeds"], true);
   EXPECT_EQ(v["realizations"], 11);
-  EXPECT_EQ(v["passed"], result.verification->passed);
+  EXPECT_EQ(v["passed"], VerificationOf(result)->passed);
   size_t on_front = 0;
   for (const auto& d : v["verified"]) {
     for (const char* key : {"role", "inputs", "search_metrics", "verify_metrics", "time_metrics",

@@ -9,9 +9,10 @@
 #include <string>
 
 #include "test_files.h"
-#include <railopt/runner/output.h>
-#include <railopt/runner/recorder.h>
-#include <railopt/runner/run.h>
+#include <railopt/runner/design/verification.h>
+#include <railopt/runner/record/recorder.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/run.h>
 
 namespace railopt {
 namespace {
@@ -41,8 +42,8 @@ RunOptions RefineOptions(const TempDir& dir) {
 TEST(VerifyRefine, CorrectsTheSearchByTheVerifiedRatiosAndSettles) {
   TempDir dir;
   const runner::StudyResult result = RunStudy(RefinedStudy(dir, 6), RefineOptions(dir));
-  ASSERT_TRUE(result.verification);
-  const auto& v = *result.verification;
+  ASSERT_TRUE(VerificationOf(result));
+  const auto& v = *VerificationOf(result);
   ASSERT_TRUE(v.refined);
   const auto& r = v.refinement;
   EXPECT_TRUE(r.converged) << r.termination;
@@ -88,8 +89,8 @@ TEST(VerifyRefine, StopsWhenARoundsFrontHoldsNoFeasibleDesign) {
   study.replace(study.find("max = 0.3"), 9, "max = -1.0");
   const std::string path = testing::WriteOscillatorStudy(dir, "none.toml", study);
   const runner::StudyResult result = RunStudy(path, RefineOptions(dir));
-  ASSERT_TRUE(result.verification);
-  const auto& v = *result.verification;
+  ASSERT_TRUE(VerificationOf(result));
+  const auto& v = *VerificationOf(result);
   EXPECT_EQ(v.refinement.termination, "no-feasible-front");
   EXPECT_TRUE(v.verified.empty());
   EXPECT_NE(v.note.find("no feasible design"), std::string::npos) << v.note;

@@ -1,6 +1,6 @@
 // The contact rule of [verify] on designs built by hand: contacts fail a
 // design only on evidence that its rate exceeds the limit.
-#include <railopt/runner/verify_rules.h>
+#include <railopt/runner/design/verify_rules.h>
 
 #include <gtest/gtest.h>
 

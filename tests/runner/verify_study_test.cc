@@ -9,12 +9,13 @@
 
 #include "test_files.h"
 #include <railopt/analytic/oscillator_model.h>
-#include <railopt/runner/model_registry.h>
-#include <railopt/runner/output.h>
-#include <railopt/runner/recorder.h>
+#include <railopt/model/model_registry.h>
+#include <railopt/runner/design/verification.h>
+#include <railopt/runner/record/recorder.h>
 #include <railopt/runner/report/report.h>
-#include <railopt/runner/run.h>
-#include <railopt/runner/study_file.h>
+#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/run.h>
+#include <railopt/runner/study/study_file.h>
 
 namespace railopt {
 namespace {
@@ -73,8 +74,7 @@ class FragileOscillator final : public Model {
 
 void RegisterFragileOscillator() {
   static const bool registered = [] {
-    runner::RegisterModel("oscillator-fragile",
-                          [] { return std::make_unique<FragileOscillator>(); });
+    RegisterModel("oscillator-fragile", [] { return std::make_unique<FragileOscillator>(); });
     return true;
   }();
   (void)registered;
@@ -154,8 +154,8 @@ TEST(VerifyStudy, OptimizeVerifiesItsOptimumOnTheSecondModel) {
       dir, "opt.toml", OscillatorOptimize("", 10.0, 2, 300) + VerifySection("heavy.toml", "best"));
   RunOptions options = RecordedIn(dir);
   const StudyResult result = RunStudy(path, options);
-  ASSERT_TRUE(result.verification);
-  const auto& v = *result.verification;
+  ASSERT_TRUE(VerificationOf(result));
+  const auto& v = *VerificationOf(result);
   EXPECT_EQ(v.search_model, "oscillator");
   EXPECT_EQ(v.verify_model, "oscillator");
   EXPECT_EQ(v.evaluated, 1);
@@ -192,11 +192,11 @@ TEST(VerifyStudy, ParetoVerifiesEachObjectivesBestTheKneeOrTheWholeFront) {
   const auto stiffness_of = [](const VerifiedDesign& d) { return d.inputs[0].second; };
 
   const StudyResult best = run("best");
-  ASSERT_TRUE(best.verification);
+  ASSERT_TRUE(VerificationOf(best));
   size_t front_size = 0;
   while (FindCase(best, FrontName(front_size))) ++front_size;
   ASSERT_GE(front_size, 3u);
-  const auto& extremes = best.verification->verified;
+  const auto& extremes = VerificationOf(best)->verified;
   ASSERT_EQ(extremes.size(), 2u);
   EXPECT_EQ(extremes[0].role, "best rms_displacement_in");
   EXPECT_EQ(extremes[1].role, "best natural_frequency_hz");
@@ -205,8 +205,8 @@ TEST(VerifyStudy, ParetoVerifiesEachObjectivesBestTheKneeOrTheWholeFront) {
 
   // The knee: the least sum of objectives normalized over the front.
   const StudyResult knee = run("knee");
-  ASSERT_TRUE(knee.verification);
-  ASSERT_EQ(knee.verification->verified.size(), 1u);
+  ASSERT_TRUE(VerificationOf(knee));
+  ASSERT_EQ(VerificationOf(knee)->verified.size(), 1u);
   const auto objective = [&](size_t i, const char* metric) {
     return FindCase(knee, FrontName(i))->evaluation.metrics.Get(metric);
   };
@@ -220,14 +220,14 @@ TEST(VerifyStudy, ParetoVerifiesEachObjectivesBestTheKneeOrTheWholeFront) {
     }
     if (sum < least) least = sum, knee_case = FrontName(i);
   }
-  const VerifiedDesign& k = knee.verification->verified[0];
+  const VerifiedDesign& k = VerificationOf(knee)->verified[0];
   EXPECT_EQ(k.role, "knee");
   ExpectVerifiedAt(knee, k, knee_case, heavy, stiffness_of(k));
 
   const StudyResult front = run("front");
-  ASSERT_TRUE(front.verification);
-  ASSERT_EQ(front.verification->verified.size(), front_size);
-  for (const auto& d : front.verification->verified)
+  ASSERT_TRUE(VerificationOf(front));
+  ASSERT_EQ(VerificationOf(front)->verified.size(), front_size);
+  for (const auto& d : VerificationOf(front)->verified)
     ExpectVerifiedAt(front, d, d.role, heavy, stiffness_of(d));
 }
 
@@ -243,8 +243,8 @@ TEST(VerifyStudy, AFailedVerifyEvaluationIsAFailedPointAndUnknownSetKeysAreSkipp
   const std::string path = WriteOscillatorStudy(dir, "opt.toml", study);
   RunOptions options = RecordedIn(dir);
   const StudyResult result = RunStudy(path, options);
-  ASSERT_TRUE(result.verification);
-  const auto& v = *result.verification;
+  ASSERT_TRUE(VerificationOf(result));
+  const auto& v = *VerificationOf(result);
   EXPECT_EQ(v.skipped_keys, std::vector<std::string>{"excitation.force_psd"});
   ASSERT_EQ(v.verified.size(), 1u);
   EXPECT_GT(v.verified[0].inputs[0].second, 150.0);  // the optimum damping is about 200

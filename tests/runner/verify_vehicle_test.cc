@@ -6,7 +6,8 @@
 #include <string>
 
 #include "test_files.h"
-#include <railopt/runner/run.h>
+#include <railopt/runner/design/verification.h>
+#include <railopt/runner/study/run.h>
 
 namespace railopt {
 namespace {
@@ -71,8 +72,8 @@ TEST(VerifyVehicle, ACylinderOutOfTravelFailsWithTheModelsReason) {
       R"(, "actuator.dynamics" = "pneumatic", "actuator.kind" = "cylinder", "actuator.cylinder_area" = 25.0, "actuator.dead_volume" = 1.0, "actuator.line_volume_in3" = 0.0, "bumpstop.stiffness" = 0.0, "valve.bandwidth_hz" = 30.0, "track.scale" = 2.0)",
       "model = \"time.toml\"\ndesigns = \"every-3rd\"\npaired_seeds = true\nduration_min = 0.3\n");
   const runner::StudyResult result = RunStudy(path, Quiet());
-  ASSERT_TRUE(result.verification);
-  const auto& v = *result.verification;
+  ASSERT_TRUE(VerificationOf(result));
+  const auto& v = *VerificationOf(result);
   EXPECT_EQ(v.realizations, 2) << "0.3 min over records of 10 s of statistics";
   ASSERT_FALSE(v.verified.empty());
   int out_of_travel = 0;
@@ -103,10 +104,10 @@ paired_seeds = true
 duration_min = 0.25
 )");
   const runner::StudyResult result = RunStudy(path, Quiet());
-  ASSERT_TRUE(result.verification);
-  ASSERT_FALSE(result.verification->verified.empty());
-  EXPECT_EQ(result.verification->realizations, 3);
-  for (const auto& d : result.verification->verified) {
+  ASSERT_TRUE(VerificationOf(result));
+  ASSERT_FALSE(VerificationOf(result)->verified.empty());
+  EXPECT_EQ(VerificationOf(result)->realizations, 3);
+  for (const auto& d : VerificationOf(result)->verified) {
     ASSERT_TRUE(d.verify.ok()) << d.verify.reason;
     ASSERT_TRUE(d.paired);
     ASSERT_EQ(d.paired_verify.metrics.size(), d.verify.metrics.size());

@@ -13,7 +13,7 @@
 #include <thread>
 
 #include "test_files.h"
-#include <railopt/runner/recorder.h>
+#include <railopt/runner/record/recorder.h>
 #include <railopt/runner/serve/study_index.h>
 
 namespace railopt::runner::serve {

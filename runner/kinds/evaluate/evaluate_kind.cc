@@ -1,0 +1,46 @@
+// Kind "evaluate": one evaluation of a model study (include/railopt/runner/study/study_file.h).
+#include <filesystem>
+
+#include <railopt/runner/report/kind_report.h>
+#include <railopt/runner/study/study_kind.h>
+
+namespace railopt::runner {
+namespace {
+
+struct EvaluateSpec final : StudySpec {
+  explicit EvaluateSpec(ResolvedModel model) : resolved(std::move(model)) {}
+  ResolvedModel resolved;
+};
+
+class EvaluateKind final : public StudyKind {
+ public:
+  std::string_view name() const override { return "evaluate"; }
+  std::string_view description() const override { return "one evaluation of a model study"; }
+  bool is_single_evaluation() const override { return true; }
+
+  std::unique_ptr<StudySpec> Parse(const StudySource& source,
+                                   const RunOptions& options) const override {
+    const ModelStudy study = LoadModelStudy(source.path);
+    auto spec = std::make_unique<EvaluateSpec>(Resolve(study, options.overrides));
+    spec->name = study.name;
+    spec->title = study.description;
+    return spec;
+  }
+
+  StudyResult Run(const StudySpec& base, const RunOptions& options) const override {
+    const auto& spec = static_cast<const EvaluateSpec&>(base);
+    StudyResult result;
+    result.cases.push_back(EvaluateCase(spec.name, spec.resolved, options));
+    return result;
+  }
+
+  std::unique_ptr<report::KindReport> MakeReport() const override {
+    return report::MakeEvaluateReport();
+  }
+};
+
+}  // namespace
+
+RAILOPT_REGISTER_STUDY_KIND(EvaluateKind);
+
+}  // namespace railopt::runner

@@ -1,0 +1,5 @@
+# The case database of a study folder: recorder, reader, folder lock, and the
+# problem that records every evaluation.
+railopt_upper_library(railopt_record
+  SOURCES folder_lock.cc recorder.cc recorder_sqlite.cc case_reader.cc recording_problem.cc
+  DEPS railopt_cluster railopt_optim SQLite::SQLite3 Threads::Threads OpenMP::OpenMP_CXX)

@@ -1,0 +1,212 @@
+#include "recorder_sqlite.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include <railopt/core/error.h>
+
+namespace railopt::runner {
+
+EvaluationStatus StatusFromString(const std::string& text) {
+  for (auto status :
+       {EvaluationStatus::kOk, EvaluationStatus::kUnstable, EvaluationStatus::kIntegratorFailure,
+        EvaluationStatus::kNonFinite, EvaluationStatus::kInfeasibleDesign,
+        EvaluationStatus::kNotConverged, EvaluationStatus::kTimeout}) {
+    if (text == ToString(status)) return status;
+  }
+  return EvaluationStatus::kInfeasibleDesign;
+}
+
+}  // namespace railopt::runner
+
+namespace railopt::runner::recorder_detail {
+namespace {
+
+// A JSON array the recorder wrote; anything else is a damaged database.
+nlohmann::json ParseArray(const std::string& path, const std::string& text) {
+  nlohmann::json parsed = nlohmann::json::parse(text, nullptr, false);
+  if (!parsed.is_array()) Fail(path, "corrupt case database: a stored list is not a JSON array");
+  return parsed;
+}
+
+std::vector<std::pair<std::string, double>> Named(const Statement& s, const NameSets& sets,
+                                                  int id_column, int values_column) {
+  const std::int64_t id = sqlite3_column_int64(s.stmt, id_column);
+  const std::vector<double> values = Doubles(s.path_, s.ColumnText(values_column));
+  if (id < 1 || id > static_cast<std::int64_t>(sets.size()) ||
+      sets[static_cast<size_t>(id - 1)].size() != values.size()) {
+    Fail(s.path_, "corrupt case database: case " + std::to_string(sqlite3_column_int64(s.stmt, 0)) +
+                      " has " + std::to_string(values.size()) + " values for name list " +
+                      std::to_string(id));
+  }
+  std::vector<std::pair<std::string, double>> named;
+  named.reserve(values.size());
+  for (size_t i = 0; i < values.size(); ++i) {
+    named.emplace_back(sets[static_cast<size_t>(id - 1)][i], values[i]);
+  }
+  return named;
+}
+
+}  // namespace
+
+std::string QuotedIdentifier(const std::string& name) {
+  std::string quoted = "\"";
+  for (char ch : name) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return quoted + "\"";
+}
+
+std::vector<double> Doubles(const std::string& path, const std::string& text) {
+  if (text.empty()) return {};
+  std::vector<double> out;
+  for (const nlohmann::json& value : ParseArray(path, text)) {
+    if (!value.is_null() && !value.is_number())
+      Fail(path, "corrupt case database: a stored number is not a number");
+    out.push_back(value.is_null() ? std::numeric_limits<double>::quiet_NaN() : value.get<double>());
+  }
+  return out;
+}
+
+[[noreturn]] void Fail(const std::string& path, const std::string& what) {
+  throw UserError(SourceLocation{path, 0}, "", what);
+}
+
+void Exec(sqlite3* db, const std::string& path, const std::string& sql) {
+  char* message = nullptr;
+  if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
+    const std::string text = message ? message : "unknown error";
+    sqlite3_free(message);
+    Fail(path, "case database error: " + text + " (in: " + sql.substr(0, 60) + ")");
+  }
+}
+
+sqlite3* OpenDatabase(const std::string& path, int flags) {
+  sqlite3* db = nullptr;
+  // Serialized: the writer thread checkpoints while SetState() may write.
+  if (sqlite3_open_v2(path.c_str(), &db, flags | SQLITE_OPEN_FULLMUTEX, nullptr) != SQLITE_OK) {
+    const std::string message = db ? sqlite3_errmsg(db) : "cannot open";
+    sqlite3_close(db);
+    Fail(path, "cannot open case database: " + message);
+  }
+  sqlite3_busy_timeout(db, 10000);
+  return db;
+}
+
+sqlite3* OpenDatabaseToRead(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::exists(path + "-wal", error))
+    return OpenDatabase(path, SQLITE_OPEN_READONLY);
+  // A URI file name: the path percent-encoded where a URI would read it
+  // otherwise ('%', '?', '#').
+  std::string uri = "file:";
+  for (const char c : path) {
+    if (c == '%' || c == '?' || c == '#') {
+      char escaped[4];
+      std::snprintf(escaped, sizeof escaped, "%%%02X", static_cast<unsigned char>(c));
+      uri += escaped;
+    } else {
+      uri += c;
+    }
+  }
+  return OpenDatabase(uri + "?immutable=1", SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
+}
+
+// Checks that `db` is a railopt case database of a schema this code reads.
+void CheckSchema(sqlite3* db, const std::string& path) {
+  sqlite3_stmt* stmt = nullptr;
+  const int rc = sqlite3_prepare_v2(
+      db, "SELECT value FROM railopt_meta WHERE key = 'schema_version'", -1, &stmt, nullptr);
+  if (rc != SQLITE_OK) {
+    const std::string message = sqlite3_errmsg(db);
+    sqlite3_finalize(stmt);
+    if (message.find("not a database") != std::string::npos ||
+        message.find("malformed") != std::string::npos) {
+      Fail(path, "not a case database (the file is corrupt or not SQLite): " + message);
+    }
+    Fail(path, "not a railopt case database (" + message + ")");
+  }
+  int version = 0;
+  const int step = sqlite3_step(stmt);
+  if (step == SQLITE_ROW) version = sqlite3_column_int(stmt, 0);
+  sqlite3_finalize(stmt);
+  if (step != SQLITE_ROW || version == 0) {
+    Fail(path, std::string("not a railopt case database, or a damaged one (no schema version: ") +
+                   sqlite3_errstr(step) + ")");
+  }
+  if (version != kSchemaVersion) {
+    Fail(path, "case database schema version " + std::to_string(version) + ", this railopt reads " +
+                   std::to_string(kSchemaVersion));
+  }
+}
+
+// Every name list, by id (ids are 1, 2, ... in registration order).
+NameSets LoadNameSets(sqlite3* db, const std::string& path) {
+  NameSets sets;
+  Statement s(db, path, "SELECT id, names FROM name_sets ORDER BY id");
+  while (s.Next()) {
+    if (sqlite3_column_int64(s.stmt, 0) != static_cast<std::int64_t>(sets.size()) + 1) {
+      Fail(path, "corrupt case database: name_sets ids are not 1, 2, ...");
+    }
+    std::vector<std::string> names;
+    for (const nlohmann::json& name : ParseArray(path, s.ColumnText(1))) {
+      if (!name.is_string()) Fail(path, "corrupt case database: a stored name is not text");
+      names.push_back(name.get<std::string>());
+    }
+    sets.push_back(std::move(names));
+  }
+  return sets;
+}
+
+// A case's values (JSON array in `values_column`) paired with the names of the
+// list in `id_column`.
+RecordedCase CaseFromRow(const Statement& s, const NameSets& sets) {
+  RecordedCase c;
+  c.id = sqlite3_column_int64(s.stmt, 0);
+  c.point = Doubles(s.path_, s.ColumnText(1));
+  c.inputs = Named(s, sets, 2, 3);
+  c.status = StatusFromString(s.ColumnText(4));
+  c.reason = s.ColumnText(5);
+  for (auto& [name, value] : Named(s, sets, 6, 7)) c.metrics.Add(std::move(name), value);
+  c.objective = sqlite3_column_double(s.stmt, 8);
+  c.objectives = Doubles(s.path_, s.ColumnText(9));
+  c.constraints = Doubles(s.path_, s.ColumnText(10));
+  c.equalities = Doubles(s.path_, s.ColumnText(11));
+  c.wall_time_s = sqlite3_column_double(s.stmt, 12);
+  c.thread = sqlite3_column_int(s.stmt, 13);
+  return c;
+}
+
+RecorderMetadata ReadMetadata(sqlite3* db, const std::string& path) {
+  RecorderMetadata m;
+  Statement s(db, path, "SELECT key, value FROM railopt_meta");
+  while (s.Next()) {
+    const std::string key = s.ColumnText(0), value = s.ColumnText(1);
+    if (key == "study_path") m.study_path = value;
+    if (key == "study_text") m.study_text = value;
+    if (key == "study_hash") m.study_hash = value;
+    if (key == "code_version") m.code_version = value;
+    if (key == "kind") m.kind = value;
+    if (key == "overrides") m.overrides = value;
+    if (key == "seed") m.seed = std::strtoull(value.c_str(), nullptr, 10);
+    if (key == "threads") m.threads = std::atoi(value.c_str());
+  }
+  if (m.study_path.empty() || m.study_hash.empty()) {
+    // Created, but its study never recorded (the creating run failed at once):
+    // nothing was evaluated into it.
+    Fail(path,
+         "holds no recorded study (its creation did not complete); "
+         "start the study again with `railopt run ... --overwrite`");
+  }
+  return m;
+}
+
+std::optional<std::string> ReadState(sqlite3* db, const std::string& path, const std::string& key) {
+  Statement s(db, path, "SELECT value FROM railopt_state WHERE key = ?");
+  s.Text(1, key);
+  if (s.Next()) return s.ColumnText(0);
+  return std::nullopt;
+}
+
+}  // namespace railopt::runner::recorder_detail
