@@ -88,7 +88,7 @@ void BM_GainOptimization(benchmark::State& state) {
   long evaluations = 0;
   for (auto _ : state) {
     const auto result = runner::RunStudy(Source("studies/optimize-gains.toml"), options);
-    evaluations = result.summary["evaluations"].get<long>();
+    evaluations = (*result.summary)["evaluations"].get<long>();
   }
   state.counters["evaluations"] = static_cast<double>(evaluations);
 }
@@ -154,8 +154,8 @@ void BM_VehicleParetoStudy20k(benchmark::State& state) {
   const double cpu_before = ProcessCpuSeconds();
   for (auto _ : state) {
     const auto result = runner::RunStudy(study, options);
-    hypervolume = result.summary["hypervolume"].get<double>();
-    if (record) recorder = result.summary["recorder"];
+    hypervolume = (*result.summary)["hypervolume"].get<double>();
+    if (record) recorder = (*result.summary)["recorder"];
   }
   state.counters["hypervolume"] = hypervolume;
   if (record) {

@@ -1,6 +1,6 @@
 # The runner's base: values as JSON writes them, and the code version.
 railopt_upper_library(railopt_runner_base
-  SOURCES json_values.cc version.cc
+  SOURCES json_values.cc json_value.cc version.cc
   DEPS railopt_model nlohmann_json::nlohmann_json)
 # The code version recorded with every study and printed by --version: the
 # git revision is read at every build (cmake/GitRevision.cmake rewrites the

@@ -145,7 +145,7 @@ void StudyRecording::Finish(StudyResult* result) {
                                      ? "interrupted"
                                      : (monitor->budget_spent ? "budget-spent" : "complete"));
     result->record = recorder->statistics();
-    nlohmann::json summary = result->summary;
+    nlohmann::json summary = *result->summary;
     summary["recorder"] = RecordJson(*result->record);
     summary["stopped"] = stopped;
     recorder->SetState("summary", summary.dump());

@@ -1,6 +1,6 @@
 # The study kinds, one folder each: its parse, run, text and report section, and
 # its registration line (RAILOPT_REGISTER_STUDY_KIND). A folder with a
-# CMakeLists.txt is a kind; railopt_kinds links them all.
+# CMakeLists.txt is a kind (no list to edit); railopt_kinds links them all.
 # railopt_kind(NAME SOURCES ... DEPS ...): the kind library railopt_kind_NAME,
 # linked whole (its registration line is referenced by nothing).
 function(railopt_kind name)
@@ -10,8 +10,15 @@ function(railopt_kind name)
   set_property(GLOBAL APPEND PROPERTY RAILOPT_KINDS railopt_kind_${name})
 endfunction()
 
-# In dependency order (identify reads ride-test's measured spectra).
-foreach(kind evaluate reproduce optimize sweep pareto sensitivity ride_test profile identify)
+# Every folder here with a CMakeLists.txt, those another kind builds on first
+# (identify reads ride-test's measured spectra), then the rest by name.
+file(GLOB folders RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+list(TRANSFORM folders REPLACE "/CMakeLists.txt$" "")
+list(SORT folders)
+set(first ride_test)
+list(REMOVE_ITEM folders ${first})
+foreach(kind ${first} ${folders})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/CMakeLists.txt)
     add_subdirectory(${kind})
   endif()

@@ -76,7 +76,7 @@ nlohmann::json RecordJson(const CaseRecorder::Statistics& statistics) {
 
 // The kind's summary with the recorder's outcome.
 static nlohmann::json KindSummary(const StudyResult& result) {
-  nlohmann::json summary = result.summary;
+  nlohmann::json summary = *result.summary;
   if (result.record) summary["recorder"] = RecordJson(*result.record);
   if (!result.recorder_error.empty()) summary["recorder_error"] = result.recorder_error;
   return summary;

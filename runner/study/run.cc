@@ -77,3 +77,5 @@ StudyResult RunStudy(const std::string& path, const RunOptions& options) {
   result.wall_time_s = Seconds(start);
   return result;
 }
+
+}  // namespace railopt::runner

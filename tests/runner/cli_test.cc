@@ -316,7 +316,7 @@ TEST(Cli, TheTextSummaryShortensALongEntry) {
   ASSERT_NE(result.kind, nullptr);
   nlohmann::json rows = nlohmann::json::array();
   for (int i = 0; i < 100; ++i) rows.push_back({{"design", i}, {"error_pct", 0.01 * i}});
-  result.summary["step_check"] = {{"key", "sim.dt"}, {"passed", true}, {"rows", rows}};
+  (*result.summary)["step_check"] = {{"key", "sim.dt"}, {"passed", true}, {"rows", rows}};
   const std::string text = runner::HumanReport(result);
   const size_t at = text.find("step_check: ");
   ASSERT_NE(at, std::string::npos) << text;

@@ -139,9 +139,9 @@ TEST(IdentifyStudy, SectionTwoFourStudyFitsConicityAndPrimaryStiffnessAtBothSpee
     std::printf("fitted %s = %s\n", key.c_str(), ToString(value).c_str());
   for (const auto& [key, value] : fit.evaluation.metrics.items())
     std::printf("  %s = %.6g\n", key.c_str(), value);
-  std::printf("warnings: %s\n", result.summary["warnings"].dump().c_str());
-  std::printf("runs: %s\n", result.summary["runs"].dump().c_str());
-  EXPECT_TRUE(result.summary["converged"].get<bool>()) << result.summary.dump(2);
+  std::printf("warnings: %s\n", (*result.summary)["warnings"].dump().c_str());
+  std::printf("runs: %s\n", (*result.summary)["runs"].dump().c_str());
+  EXPECT_TRUE((*result.summary)["converged"].get<bool>()) << result.summary->dump(2);
 
   // The contract: --json's first case has the fitted values as inputs, and
   // K.std_error, final_cost, iterations as metrics.

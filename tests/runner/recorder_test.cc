@@ -324,7 +324,7 @@ TEST(Resume, ReplaysRecordedEvaluationsAndGivesTheSameResult) {
   EXPECT_THROW(RunStudy(path, options), UserError);
   options.resume = true;
   const auto again = RunStudy(path, options);
-  EXPECT_EQ(again.summary["replayed_evaluations"], 1600);
+  EXPECT_EQ((*again.summary)["replayed_evaluations"], 1600);
   ASSERT_EQ(first.cases.size(), again.cases.size());
   for (size_t i = 0; i < first.cases.size(); ++i) {
     EXPECT_EQ(first.cases[i].evaluation.ok(), again.cases[i].evaluation.ok());

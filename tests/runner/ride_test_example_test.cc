@@ -162,8 +162,8 @@ TEST(RideTestExample, PsdFilesOfARideTestFeedAnIdentifyStudy) {
   const StudyResult from_history = RunStudy(kExample + "/identify.toml", options);
   EXPECT_NEAR(from_psd.cases[0].evaluation.metrics.Get("final_cost"),
               from_history.cases[0].evaluation.metrics.Get("final_cost"), 1e-6);
-  EXPECT_NEAR(from_psd.summary["runs"][0]["edof"].get<double>(),
-              from_history.summary["runs"][0]["edof"].get<double>(), 1e-5);
+  EXPECT_NEAR((*from_psd.summary)["runs"][0]["edof"].get<double>(),
+              (*from_history.summary)["runs"][0]["edof"].get<double>(), 1e-5);
 }
 
 TEST(RideTestExample, IdentifyFromTimeHistoriesRecoversTheSecondarySuspension) {
@@ -185,11 +185,11 @@ TEST(RideTestExample, IdentifyFromTimeHistoriesRecoversTheSecondarySuspension) {
     EXPECT_LT(std::abs(fitted - value), 3.0 * se) << key << " se " << se;
   }
   // The time histories' PSDs carry the Welch dof (0.2 Hz, 50 % overlap, 59 segments).
-  const auto& runs = result.summary["runs"];
+  const auto& runs = (*result.summary)["runs"];
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_NEAR(runs[0]["edof"].get<double>(), 36.0 * 59 * 59 / (19.0 * 59 - 1), 0.5);
   // fit.starts = 3: every start's final cost, the best one's the fit's.
-  const auto& starts = result.summary["starts"];
+  const auto& starts = (*result.summary)["starts"];
   ASSERT_EQ(starts.size(), 3u);
   double least = 1e300;
   for (const auto& s : starts) {

@@ -76,7 +76,7 @@ TEST(VerifyRefine, CorrectsTheSearchByTheVerifiedRatiosAndSettles) {
   // The summary counts every round's search.
   long total = 0;
   for (const auto& round : r.rounds) total += round.search_evaluations;
-  EXPECT_EQ(result.summary["evaluations"].get<long>(), total);
+  EXPECT_EQ((*result.summary)["evaluations"].get<long>(), total);
   EXPECT_NE(runner::HumanReport(result).find("refinement: converged"), std::string::npos);
 }
 

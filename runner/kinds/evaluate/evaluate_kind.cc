@@ -12,7 +12,7 @@ struct EvaluateSpec final : StudySpec {
   ResolvedModel resolved;
 };
 
-class EvaluateKind final : public StudyKind {
+class EvaluateKind final : public TypedStudyKind<EvaluateSpec> {
  public:
   std::string_view name() const override { return "evaluate"; }
   std::string_view description() const override { return "one evaluation of a model study"; }
@@ -27,8 +27,7 @@ class EvaluateKind final : public StudyKind {
     return spec;
   }
 
-  StudyResult Run(const StudySpec& base, const RunOptions& options) const override {
-    const auto& spec = static_cast<const EvaluateSpec&>(base);
+  StudyResult RunSpec(const EvaluateSpec& spec, const RunOptions& options) const override {
     StudyResult result;
     result.cases.push_back(EvaluateCase(spec.name, spec.resolved, options));
     return result;

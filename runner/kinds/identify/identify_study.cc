@@ -600,7 +600,7 @@ StudyResult RunIdentify(const std::string& path, const RunOptions& options) {
   result.title = setup.title;
   result.cases.push_back(FitCase(summary, std::string(setup.model->name())));
   result.summary = FitSummary(summary, setup.runs, setup.fit_options);
-  if (starts) result.summary["starts"] = StartsJson(*starts, setup.parameters);
+  if (starts) (*result.summary)["starts"] = StartsJson(*starts, setup.parameters);
   result.goal_met = summary.converged;
   return result;
 }

@@ -68,7 +68,7 @@ struct OptimizeSummary {
   }
 };
 
-class OptimizeKind final : public StudyKind {
+class OptimizeKind final : public TypedStudyKind<OptimizeSpec> {
  public:
   std::string_view name() const override { return "optimize"; }
   std::string_view description() const override {
@@ -106,8 +106,7 @@ class OptimizeKind final : public StudyKind {
     return spec;
   }
 
-  StudyResult Run(const StudySpec& base, const RunOptions& options) const override {
-    const auto& spec = static_cast<const OptimizeSpec&>(base);
+  StudyResult RunSpec(const OptimizeSpec& spec, const RunOptions& options) const override {
     const DesignStudy& design = spec.study;
     const ResolvedModel resolved = Resolve(design.model_study, design.set);
     const std::string model_name(resolved.model->name());
@@ -134,7 +133,7 @@ class OptimizeKind final : public StudyKind {
     summary.replayed_evaluations = recording.monitor->replayed.load();
     summary.termination = StopReason(*recording.monitor, optim::ToString(run.termination));
     result.summary = summary.ToJson();
-    if (!step_check.is_null()) result.summary["step_check"] = step_check;
+    if (!step_check.is_null()) (*result.summary)["step_check"] = step_check;
     if (spec.verify) {
       // An optimize study has one answer: "best" and "front" both verify it.
       std::vector<DesignToVerify> designs;

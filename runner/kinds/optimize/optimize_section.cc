@@ -100,7 +100,8 @@ void ConstraintTradeoffs(Page* page, const StudyFolder& f, const std::vector<Cho
                  .size = Size::kWide,
                  .caption = "Trade-off between the objective's metric and a constrained metric; "
                             "the dashed line is the constraint bound.",
-                 .references = {bound}},
+                 .references = {bound},
+                 .zoom = std::nullopt},
                 chosen);
     }
   }

@@ -231,7 +231,7 @@ void CheckRefineBudget(const ParetoSpec& spec) {
   }
 }
 
-class ParetoKind final : public StudyKind {
+class ParetoKind final : public TypedStudyKind<ParetoSpec> {
  public:
   std::string_view name() const override { return "pareto"; }
   std::string_view description() const override {
@@ -262,8 +262,7 @@ class ParetoKind final : public StudyKind {
     return spec;
   }
 
-  StudyResult Run(const StudySpec& base, const RunOptions& options) const override {
-    const auto& spec = static_cast<const ParetoSpec&>(base);
+  StudyResult RunSpec(const ParetoSpec& spec, const RunOptions& options) const override {
     const DesignStudy& design = spec.study;
     ResolvedModel resolved = Resolve(design.model_study, design.set);
     const std::string model_name(resolved.model->name());
@@ -301,7 +300,7 @@ class ParetoKind final : public StudyKind {
     summary.replayed_evaluations = recording.monitor->replayed.load();
     summary.termination = StopReason(*recording.monitor, optim::ToString(summary.run.termination));
     result.summary = summary.ToJson();
-    if (!step_check.is_null()) result.summary["step_check"] = step_check;
+    if (!step_check.is_null()) (*result.summary)["step_check"] = step_check;
     if (spec.verify && !spec.verify->refine) {
       VerifyDesigns(*spec.verify, design,
                     FrontDesignsToVerify(summary.run.front, design.objectives, *spec.verify),

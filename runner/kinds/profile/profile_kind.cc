@@ -7,7 +7,7 @@
 namespace railopt::runner {
 namespace {
 
-class ProfileKind final : public StudyKind {
+class ProfileKind final : public TypedStudyKind<ProfileSpec> {
  public:
   std::string_view name() const override { return "profile"; }
   std::string_view description() const override {
@@ -19,8 +19,8 @@ class ProfileKind final : public StudyKind {
     return ParseProfileStudy(source, options);
   }
 
-  StudyResult Run(const StudySpec& spec, const RunOptions& /*options*/) const override {
-    return RunProfileStudy(static_cast<const ProfileSpec&>(spec));
+  StudyResult RunSpec(const ProfileSpec& spec, const RunOptions& /*options*/) const override {
+    return RunProfileStudy(spec);
   }
 
   std::unique_ptr<report::KindReport> MakeReport() const override {

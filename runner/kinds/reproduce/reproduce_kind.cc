@@ -188,7 +188,7 @@ double CaseMetric(const std::vector<CaseResult>& cases, const std::string& name,
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-class ReproduceKind final : public StudyKind {
+class ReproduceKind final : public TypedStudyKind<ReproduceSpec> {
  public:
   std::string_view name() const override { return "reproduce"; }
   std::string_view description() const override {
@@ -226,8 +226,7 @@ class ReproduceKind final : public StudyKind {
     return spec;
   }
 
-  StudyResult Run(const StudySpec& base, const RunOptions& options) const override {
-    const auto& spec = static_cast<const ReproduceSpec&>(base);
+  StudyResult RunSpec(const ReproduceSpec& spec, const RunOptions& options) const override {
     StudyResult result;
     auto rows = std::make_shared<ReproduceResult>();
     rows->report_file = spec.report_file;

@@ -8,7 +8,7 @@
 namespace railopt::runner {
 namespace {
 
-class RideTestKind final : public StudyKind {
+class RideTestKind final : public TypedStudyKind<RideTestSpec> {
  public:
   std::string_view name() const override { return "ride-test"; }
   std::string_view description() const override {
@@ -20,8 +20,8 @@ class RideTestKind final : public StudyKind {
     return ParseRideTest(source, options);
   }
 
-  StudyResult Run(const StudySpec& spec, const RunOptions& options) const override {
-    return RunRideTest(static_cast<const RideTestSpec&>(spec), options);
+  StudyResult RunSpec(const RideTestSpec& spec, const RunOptions& options) const override {
+    return RunRideTest(spec, options);
   }
 
   std::unique_ptr<report::KindReport> MakeReport() const override {

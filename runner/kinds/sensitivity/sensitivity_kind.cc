@@ -15,7 +15,7 @@
 namespace railopt::runner {
 namespace {
 
-class SensitivityKind final : public StudyKind {
+class SensitivityKind final : public TypedStudyKind<SensitivitySpec> {
  public:
   std::string_view name() const override { return "sensitivity"; }
   std::string_view description() const override {
@@ -33,8 +33,7 @@ class SensitivityKind final : public StudyKind {
     return spec;
   }
 
-  StudyResult Run(const StudySpec& base, const RunOptions& options) const override {
-    const auto& spec = static_cast<const SensitivitySpec&>(base);
+  StudyResult RunSpec(const SensitivitySpec& spec, const RunOptions& options) const override {
     const DesignStudy& design = spec.study;
     const auto start = std::chrono::steady_clock::now();
     const ResolvedModel resolved = Resolve(design.model_study, design.set);

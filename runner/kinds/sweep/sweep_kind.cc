@@ -88,7 +88,7 @@ void ParseSampling(const std::string& path, const toml::table& root, SweepSpec* 
   }
 }
 
-class SweepKind final : public StudyKind {
+class SweepKind final : public TypedStudyKind<SweepSpec> {
  public:
   std::string_view name() const override { return "sweep"; }
   std::string_view description() const override {
@@ -109,8 +109,7 @@ class SweepKind final : public StudyKind {
     return spec;
   }
 
-  StudyResult Run(const StudySpec& base, const RunOptions& options) const override {
-    const auto& spec = static_cast<const SweepSpec&>(base);
+  StudyResult RunSpec(const SweepSpec& spec, const RunOptions& options) const override {
     const DesignStudy& design = spec.study;
     const ResolvedModel resolved = Resolve(design.model_study, design.set);
     const std::string model_name(resolved.model->name());

@@ -5,7 +5,7 @@
 
 #include <functional>
 #include <memory>
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <railopt/model/model.h>
+#include <railopt/runner/base/json_value.h>
 #include <railopt/runner/record/recorder.h>
 #include <railopt/runner/study/study_file.h>
 
@@ -78,7 +79,7 @@ struct StudyResult {
   // Kind-specific entries of the JSON "summary" (optimize: evaluations,
   // termination, constraint violation, ...), as the kind's typed summary
   // serialized them (runner/kinds/).
-  nlohmann::json summary = nlohmann::json::object();
+  JsonValue summary;  // an object
   // Design studies with --out: the case database's statistics, and why the
   // recorder stopped if it did (a full disk, a folder removed under it).
   std::optional<CaseRecorder::Statistics> record;

@@ -76,6 +76,19 @@ class StudyKind {
   virtual std::unique_ptr<report::KindReport> MakeReport() const = 0;
 };
 
+// A kind whose run takes its own spec type. Parse made the spec, so Run turns
+// it into that type here, once, for every kind.
+template <class Spec>
+class TypedStudyKind : public StudyKind {
+ public:
+  StudyResult Run(const StudySpec& spec, const RunOptions& options) const final {
+    return RunSpec(static_cast<const Spec&>(spec), options);
+  }
+
+ protected:
+  virtual StudyResult RunSpec(const Spec& spec, const RunOptions& options) const = 0;
+};
+
 // Adds a kind to the registry; false when a kind of that name is there
 // already. Called at static initialization by a kind's registration line:
 //   RAILOPT_REGISTER_STUDY_KIND(MyKind);
