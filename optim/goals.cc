@@ -36,6 +36,28 @@ void Goals::Score(const Metrics& metrics, FitnessResult* result) const {
   for (const auto& c : constraints) result->constraints.push_back(c.Value(metrics.Get(c.metric)));
 }
 
+std::string Goals::FirstAbsentMetric(const Metrics& metrics) const {
+  auto absent = [&metrics](const std::string& metric) {
+    const double* value = metrics.Find(metric);
+    return value != nullptr && Metrics::IsAbsent(*value);
+  };
+  for (const auto& term : objective) {
+    if (absent(term.metric)) return term.metric;
+  }
+  for (const auto& metric : objective_metrics) {
+    if (absent(metric)) return metric;
+  }
+  for (const auto& c : constraints) {
+    if (absent(c.metric)) return c.metric;
+  }
+  return "";
+}
+
+FitnessResult Goals::AbsentGoal(const std::string& metric) {
+  return FitnessResult::Failed(EvaluationStatus::kInfeasibleDesign,
+                               "metric " + metric + " of the goals is not computed at this design");
+}
+
 void CheckObjectiveMetrics(const std::vector<std::string>& metrics, const SourceLocation& where) {
   if (metrics.size() < 2 || metrics.size() > 3) {
     throw UserError(where, "objectives.metrics", "give 2 or 3 metrics to minimize together");

@@ -48,6 +48,12 @@ struct Goals {
   // The objective (objectives, for a multi-objective problem) and constraint
   // values of `metrics`, which holds every metric the goals name.
   void Score(const Metrics& metrics, FitnessResult* result) const;
+  // The first metric the goals name that `metrics` leaves absent (not
+  // computed at this design, Metrics::AddAbsent), or "": a design whose goal
+  // is not computed cannot be scored.
+  std::string FirstAbsentMetric(const Metrics& metrics) const;
+  // The failed result of a design whose goal `metric` is absent.
+  static FitnessResult AbsentGoal(const std::string& metric);
 };
 
 // The metrics of a multi-objective problem: 2 or 3, none twice (UserError at

@@ -203,6 +203,8 @@ FitnessResult ModelProblem::Fitness(const std::vector<double>& u) const {
   if (!evaluation.metrics.AllFinite(&bad)) {
     return FitnessResult::Failed(EvaluationStatus::kNonFinite, "metric " + bad + " is not finite");
   }
+  if (const std::string absent = goals_.FirstAbsentMetric(evaluation.metrics); !absent.empty())
+    return Goals::AbsentGoal(absent);
   FitnessResult result;
   goals_.Score(evaluation.metrics, &result);
   result.metrics = std::move(evaluation.metrics);

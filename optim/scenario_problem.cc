@@ -58,6 +58,8 @@ std::vector<FitnessResult> ScenarioProblem::BatchFitness(
   for (size_t d = 0; d < points.size(); ++d) {
     FitnessResult design = aggregation_.Aggregate(
         std::span<const FitnessResult>(pairs).subspan(d * scenarios, scenarios));
+    const std::string absent = design.ok ? goals_.FirstAbsentMetric(design.metrics) : "";
+    if (!absent.empty()) design = Goals::AbsentGoal(absent);
     if (design.ok) goals_.Score(design.metrics, &design);
     results.push_back(std::move(design));
   }

@@ -161,16 +161,23 @@ FitnessResult ScenarioAggregation::Aggregate(std::span<const FitnessResult> per_
     const std::string& name = model_metrics_[m];
     double largest = -std::numeric_limits<double>::infinity();
     double smallest = std::numeric_limits<double>::infinity(), weighted = 0.0;
+    bool absent = false;  // in a scenario: then max, min and mean are not known either
     for (size_t s = 0; s < per_scenario.size(); ++s) {
       const double value = MetricValue(per_scenario[s].metrics, m, name);
-      result.metrics.Add((*names_)[result.metrics.size()], value);
+      result.metrics.AddRecorded((*names_)[result.metrics.size()], value);
+      absent = absent || Metrics::IsAbsent(value);
       largest = std::max(largest, value);
       smallest = std::min(smallest, value);
       weighted += weights_[s] * value;
     }
-    result.metrics.Add((*names_)[result.metrics.size()], largest);
-    result.metrics.Add((*names_)[result.metrics.size()], smallest);
-    result.metrics.Add((*names_)[result.metrics.size()], weighted / weight_sum_);
+    for (const double aggregate : {largest, smallest, weighted / weight_sum_}) {
+      const std::string& aggregate_name = (*names_)[result.metrics.size()];
+      if (absent) {
+        result.metrics.AddAbsent(aggregate_name);
+      } else {
+        result.metrics.Add(aggregate_name, aggregate);
+      }
+    }
   }
   result.wall_time_s = wall_time_s;
   return result;

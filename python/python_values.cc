@@ -1,10 +1,25 @@
 #include "python_values.h"
 
+#include <limits>
+
 #include <railopt/core/error.h>
 
 namespace py = pybind11;
 
 namespace railopt::python {
+namespace {
+
+// A "metrics" object: null there is an absent metric, NaN as evaluate() gives it.
+py::dict MetricsToPython(const nlohmann::json& metrics) {
+  py::dict dict;
+  for (const auto& [key, item] : metrics.items()) {
+    dict[py::str(key)] =
+        item.is_null() ? py::float_(std::numeric_limits<double>::quiet_NaN()) : ToPython(item);
+  }
+  return dict;
+}
+
+}  // namespace
 
 py::object ToPython(const nlohmann::json& value) {
   switch (value.type()) {
@@ -27,7 +42,10 @@ py::object ToPython(const nlohmann::json& value) {
     }
     case nlohmann::json::value_t::object: {
       py::dict dict;
-      for (const auto& [key, item] : value.items()) dict[py::str(key)] = ToPython(item);
+      for (const auto& [key, item] : value.items()) {
+        dict[py::str(key)] =
+            key == "metrics" && item.is_object() ? MetricsToPython(item) : ToPython(item);
+      }
       return dict;
     }
     default:

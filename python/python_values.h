@@ -12,7 +12,8 @@
 
 namespace railopt::python {
 
-// null -> None, numbers -> int/float, objects -> dict (in the document's order).
+// null -> None, numbers -> int/float, objects -> dict (in the document's order);
+// in a "metrics" object null (an absent metric) -> NaN.
 pybind11::object ToPython(const nlohmann::json& value);
 
 // {"control.cv": 9000.0, "control.law": "local", "track.speed": "60 mph"}: a

@@ -6,7 +6,7 @@ railopt_upper_library(railopt_runner
           study_overrides.cc study_search.cc version.cc json_values.cc listings.cc design_evaluator.cc study_problem.cc study_command.cc cluster.cc cluster_dispatch.cc distributed.cc recorder.cc recorder_sqlite.cc folder_lock.cc input_files.cc case_reader.cc recording_problem.cc study_kind.cc
           study_scenarios.cc sensitivity_study.cc kinds/sensitivity_kind.cc
           verification.cc verification_text.cc verify_study.cc verify_parse.cc verify_rules.cc
-          refinement.cc
+          refinement.cc computed_metrics.cc
           kinds/evaluate_kind.cc kinds/reproduce_kind.cc kinds/optimize_kind.cc
           kinds/sweep_kind.cc kinds/pareto_kind.cc kinds/ride_test_kind.cc kinds/profile_kind.cc
           data_entries.cc welch_section.cc ride_test_study.cc ride_test_case.cc profile_study.cc

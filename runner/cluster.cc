@@ -109,10 +109,10 @@ optim::FitnessResult ResultFrom(const Json& entry,
   const auto values = entry.at("values").get<std::vector<double>>();
   if (entry.contains("names")) {
     const auto own = entry["names"].get<std::vector<std::string>>();
-    for (size_t i = 0; i < values.size(); ++i) f.metrics.Add(own[i], values[i]);
+    for (size_t i = 0; i < values.size(); ++i) f.metrics.AddRecorded(own[i], values[i]);
   } else {
     f.metrics = Metrics(names);
-    for (size_t i = 0; i < values.size(); ++i) f.metrics.Add((*names)[i], values[i]);
+    for (size_t i = 0; i < values.size(); ++i) f.metrics.AddRecorded((*names)[i], values[i]);
   }
   f.wall_time_s = entry.at("wall_s");
   f.worker = worker;

@@ -323,7 +323,7 @@ void WriteOutputs(const StudyResult& result, const std::string& directory,
     for (const auto& name : names) {
       const double* value = c.evaluation.metrics.Find(name);
       csv << ",";
-      if (value) csv << *value;
+      if (value && !Metrics::IsAbsent(*value)) csv << *value;  // absent: an empty cell
     }
     csv << "\n";
   }
@@ -373,7 +373,8 @@ std::vector<std::string> CaseCells(const RecordedCase& c, const std::vector<std:
   }
   for (const auto& key : metrics) {
     const double* v = c.metrics.Find(key);
-    row.push_back(v ? number(*v) : "");
+    // An absent metric: an empty CSV cell, "n/a" in the table.
+    row.push_back(!v || (csv && Metrics::IsAbsent(*v)) ? "" : number(*v));
   }
   std::string reason = c.reason;
   if (!csv) std::replace(reason.begin(), reason.end(), '\n', ' ');  // one line per case

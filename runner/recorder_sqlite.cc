@@ -168,7 +168,7 @@ RecordedCase CaseFromRow(const Statement& s, const NameSets& sets) {
   c.inputs = Named(s, sets, 2, 3);
   c.status = StatusFromString(s.ColumnText(4));
   c.reason = s.ColumnText(5);
-  for (auto& [name, value] : Named(s, sets, 6, 7)) c.metrics.Add(std::move(name), value);
+  for (auto& [name, value] : Named(s, sets, 6, 7)) c.metrics.AddRecorded(name, value);
   c.objective = sqlite3_column_double(s.stmt, 8);
   c.objectives = Doubles(s.path_, s.ColumnText(9));
   c.constraints = Doubles(s.path_, s.ColumnText(10));

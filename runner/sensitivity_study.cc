@@ -97,8 +97,9 @@ std::vector<optim::Correlation> ParseCorrelations(const std::string& path, const
   return correlations;
 }
 
-void ParseMethod(const std::string& path, const toml::table& root, const Model& model,
+void ParseMethod(const std::string& path, const toml::table& root, const ResolvedModel& resolved,
                  SensitivitySpec* spec) {
+  const Model& model = *resolved.model;
   const auto* s = root["sensitivity"].as_table();
   if (s == nullptr)
     throw UserError(SourceLocation{path, 0}, "sensitivity", "missing [sensitivity]");
@@ -154,6 +155,8 @@ void ParseMethod(const std::string& path, const toml::table& root, const Model& 
                         "model '" + std::string(model.name()) + "' has no metric " +
                             (name ? "'" + name->get() + "'" : std::string("of that type")));
       }
+      RequireComputedMetric(model, resolved.parameters, name->get(), "sensitivity output",
+                            Where(path, entry), c + "metrics");
       spec->metrics.push_back(name->get());
     }
   }
@@ -235,7 +238,7 @@ void ParseSensitivity(const StudySource& source, const toml::table& root, const 
   const ResolvedModel resolved = Resolve(spec->study.model_study, spec->study.set);
   spec->study.space.Validate(resolved.model->schema());  // known real keys, once each
   CheckSupports(*spec, resolved.model->schema());
-  ParseMethod(path, root, *resolved.model, spec);
+  ParseMethod(path, root, resolved, spec);
 }
 
 SensitivityPoints MakeSensitivityPoints(const SensitivitySpec& spec) {

@@ -25,7 +25,8 @@ std::vector<std::string> DefaultMetrics(const DesignStudy& design) {
 }
 
 std::vector<std::string> MetricList(const std::string& path, const toml::table& table,
-                                    const Model& model, const DesignStudy& design) {
+                                    const ResolvedModel& resolved, const DesignStudy& design) {
+  const Model& model = *resolved.model;
   const toml::node* node = table.get("metrics");
   if (node == nullptr) return DefaultMetrics(design);
   const auto* list = node->as_array();
@@ -41,6 +42,8 @@ std::vector<std::string> MetricList(const std::string& path, const toml::table& 
           Where(path, entry), "step_check.metrics",
           "model '" + std::string(model.name()) + "' has no metric '" + name.value_or("?") + "'");
     }
+    RequireComputedMetric(model, resolved.parameters, *name, "[step_check] metric",
+                          Where(path, entry), "step_check.metrics");
     metrics.push_back(*name);
   }
   return metrics;
@@ -75,7 +78,7 @@ std::optional<StepCheckSpec> ParseStepCheck(const std::string& path, const toml:
     throw UserError(Where(path, *table->get("max_error_pct")), "step_check.max_error_pct",
                     "expected a bound > 0 (percent)");
   }
-  spec.metrics = MetricList(path, *table, *resolved.model, design);
+  spec.metrics = MetricList(path, *table, resolved, design);
   return spec;
 }
 

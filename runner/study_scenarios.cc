@@ -4,6 +4,7 @@
 
 #include <railopt/optim/model_problem.h>
 #include <railopt/optim/scenario_problem.h>
+#include <railopt/runner/computed_metrics.h>
 #include <railopt/runner/design_study.h>
 #include <railopt/runner/toml_util.h>
 
@@ -95,7 +96,8 @@ std::unique_ptr<optim::Problem> MakeDesignProblem(const DesignStudy& design,
                                                  goals.constraints, objectives_where);
     }
     // Without goals (a sweep) the objective is irrelevant: the first metric.
-    if (goals.empty()) goals.objective = {{resolved.model->metric_names().front(), 1.0, 1.0, {}}};
+    // (One it computes: a design whose goal is absent fails.)
+    if (goals.empty()) goals.objective = {{FirstComputedMetric(resolved), 1.0, 1.0, {}}};
     return std::make_unique<optim::ModelProblem>(resolved.model->Clone(), resolved.parameters,
                                                  design.space, goals.objective, goals.constraints);
   }

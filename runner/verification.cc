@@ -25,7 +25,7 @@ double NumberAt(const nlohmann::json& json, const char* key, double fallback = k
 Metrics MetricsOf(const nlohmann::json& json) {
   Metrics metrics;
   if (!json.is_object()) return metrics;
-  for (const auto& [name, value] : json.items()) metrics.Add(name, NumberOf(value));
+  for (const auto& [name, value] : json.items()) metrics.AddRecorded(name, NumberOf(value));
   return metrics;
 }
 

@@ -238,6 +238,31 @@ void ParseRideAndContacts(const std::string& path, const toml::table& table,
   }
 }
 
+// The ride metrics are computed by both models as the study configures them
+// (the verify model with the record's realizations).
+void RequireComputedRideMetrics(const std::string& path, const toml::table& table,
+                                const ResolvedModel& search, const ResolvedModel& verify,
+                                const VerifyRules& rules) {
+  const toml::node* node = table.get("ride_metrics");
+  const SourceLocation where = node ? Where(path, *node) : Where(path, table);
+  for (const auto& metric : rules.ride_metrics) {
+    for (const ResolvedModel* model : {&search, &verify}) {
+      RequireComputedMetric(*model->model, model->parameters, metric, "[verify] ride metric", where,
+                            "verify.ride_metrics", "model " + std::string(model->model->name()));
+    }
+  }
+}
+
+// The verify model's metrics its configuration computes: those a refinement
+// can correct.
+std::vector<std::string> ComputedMetrics(const ResolvedModel& resolved) {
+  std::vector<std::string> names;
+  for (const auto& name : resolved.model->metric_names()) {
+    if (resolved.model->ComputesMetric(resolved.parameters, name, nullptr)) names.push_back(name);
+  }
+  return names;
+}
+
 }  // namespace
 
 namespace {
@@ -331,8 +356,9 @@ std::optional<VerifySpec> ParseVerify(const std::string& path, const toml::table
   const std::vector<std::string> verify_metrics = plain.model->metric_names();
   ParsePaired(path, *table, design, schema, search.model->schema(), &spec);
   ParseRideAndContacts(path, *table, design, verify_metrics, search.model->metric_names(), &spec);
-  ParseRefine(path, *table, design, has_front, verify_metrics, &spec);
-  Resolve(spec.model_study, spec.set);
+  const ResolvedModel verify = Resolve(spec.model_study, spec.set);
+  RequireComputedRideMetrics(path, *table, search, verify, spec.rules);
+  ParseRefine(path, *table, design, has_front, ComputedMetrics(verify), &spec);
   return spec;
 }
 

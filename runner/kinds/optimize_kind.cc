@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include <railopt/optim/optimizer.h>
+#include <railopt/runner/computed_metrics.h>
 #include <railopt/runner/design_study.h>
 #include <railopt/runner/output.h>
 #include <railopt/runner/report/kind_report.h>
@@ -90,6 +91,8 @@ class OptimizeKind final : public StudyKind {
       throw UserError(SourceLocation{path, 0}, "objective", "missing [objective]");
     spec->study.terms = ParseObjectiveTerms(path, *objective);
     spec->study.constraints = ParseConstraints(path, root);
+    RequireComputedGoals(spec->study, Resolve(spec->study.model_study, spec->study.set),
+                         {spec->study.terms, spec->study.constraints, {}});
     spec->optimizer = ParseOptimizer(path, root);
     spec->optimizer.threads = options.threads;
     std::string error;

@@ -9,6 +9,7 @@
 #include <railopt/optim/epsilon_constraint.h>
 #include <railopt/optim/nsga2.h>
 #include <railopt/optim/optimizer.h>
+#include <railopt/runner/computed_metrics.h>
 #include <railopt/runner/design_study.h>
 #include <railopt/runner/output.h>
 #include <railopt/runner/refinement.h>
@@ -254,6 +255,9 @@ class ParetoKind final : public StudyKind {
     if (const auto* weighted = root["objective"].as_table()) {
       spec->study.terms = ParseObjectiveTerms(path, *weighted);
     }
+    RequireComputedGoals(spec->study, Resolve(spec->study.model_study, spec->study.set),
+                         {spec->study.terms, spec->study.constraints, spec->study.objectives},
+                         spec->objectives_where);
     spec->verify = ParseVerify(path, root, spec->study, true, spec->reference);
     CheckRefineBudget(*spec);
     spec->step_check = ParseStepCheck(path, root, spec->study);

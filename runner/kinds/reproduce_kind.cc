@@ -78,6 +78,8 @@ Expectation ParseExpectation(const std::string& path, const toml::node& node,
                     "model '" + std::string(plan.resolved.model->name()) + "' has no metric '" +
                         e.metric + "'");
   }
+  RequireComputedMetric(*plan.resolved.model, plan.resolved.parameters, e.metric, "expected figure",
+                        Where(path, *row), context + "metric", "case '" + plan.name + "'");
   e.thesis = GetNumber(path, *row, "thesis", context, true);
   e.tolerance_pct = GetNumber(path, *row, "tolerance_pct", context, true);
   e.source = GetString(path, *row, "source", context, true);
@@ -141,6 +143,9 @@ void CheckReferences(const std::string& path, const ReproduceSpec& spec) {
       throw UserError(SourceLocation{path, 0}, key,
                       "reference case '" + e.reference_case + "' has no metric '" + e.metric + "'");
     }
+    RequireComputedMetric(*reference->resolved.model, reference->resolved.parameters, e.metric,
+                          "reference figure", SourceLocation{path, 0}, key,
+                          "case '" + e.reference_case + "'");
   }
 }
 

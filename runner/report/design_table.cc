@@ -4,6 +4,15 @@ namespace railopt::runner::report {
 
 std::string Cell(double v) { return "<td class=\"num\">" + Esc(Fmt(v, 4)) + "</td>"; }
 
+std::string MetricCell(const double* value) {
+  if (value != nullptr && Metrics::IsAbsent(*value)) return "<td class=\"num\">n/a</td>";
+  return Cell(value ? *value : kNaN);
+}
+
+std::string MetricCell(const Design& d, const std::string& metric) {
+  return d.ok ? MetricCell(d.metrics.Find(metric)) : Cell(kNaN);
+}
+
 void DesignTable(Page* page, const StudyFolder& f, const std::vector<Design>& rows,
                  const std::vector<std::string>& roles) {
   const bool objective = f.kind_report->objective_column();
@@ -31,7 +40,7 @@ void DesignTable(Page* page, const StudyFolder& f, const std::vector<Design>& ro
         << "</td>";
     for (const auto& v : f.variables) out << Cell(d.Input(v.key));
     if (objective) out << Cell(d.objective);
-    for (const auto& m : f.key_metrics) out << Cell(d.Metric(m));
+    for (const auto& m : f.key_metrics) out << MetricCell(d, m);
     out << "</tr>\n";
   }
   out << "</table></div>\n";

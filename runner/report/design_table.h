@@ -12,6 +12,11 @@ namespace railopt::runner::report {
 
 // A number cell.
 std::string Cell(double v);
+// A metric's cell: "n/a" for a metric the evaluation left absent (its
+// configuration does not compute it), "–" for none (nullptr: no such metric).
+std::string MetricCell(const double* value);
+// The same for a design; a failed design has no metrics ("–").
+std::string MetricCell(const Design& d, const std::string& metric);
 
 // One row per design; `roles` (when not empty) in a column after the name.
 void DesignTable(Page* page, const StudyFolder& f, const std::vector<Design>& rows,

@@ -34,7 +34,7 @@ void CasesSection(Page* page, const StudyFolder& f) {
         << "</p>\n<table><tr><th>metric</th><th>value</th><th>unit</th></tr>\n";
     for (const auto& [name, value] : d.metrics.items()) {
       const NamePart part = SplitUnit(name);
-      out << "<tr><td><code>" << Esc(name) << "</code></td>" << Cell(value) << "<td>"
+      out << "<tr><td><code>" << Esc(name) << "</code></td>" << MetricCell(&value) << "<td>"
           << Esc(part.unit) << "</td></tr>\n";
     }
     out << "</table>\n";
@@ -47,7 +47,7 @@ void CasesSection(Page* page, const StudyFolder& f) {
   for (const auto& d : f.result_cases) {
     out << "<tr><td>" << Esc(d.name) << "</td><td class=\"" << (d.ok ? "good" : "bad") << "\">"
         << Esc(d.status) << "</td>";
-    for (size_t i = 0; i < shown; ++i) out << Cell(d.Metric(metrics[i]));
+    for (size_t i = 0; i < shown; ++i) out << MetricCell(d, metrics[i]);
     out << "</tr>\n";
   }
   out << "</table></div>\n";

@@ -36,6 +36,9 @@ CloudSeries EvaluationSeries(const StudyFolder& f, const Cloud& cloud) {
                            .line_width = 1.2}};
   for (const auto& d : f.all) {
     const double x = cloud.x_of(d), y = cloud.y_of(d);
+    // A metric the design's configuration does not compute: no point, and no
+    // failure either.
+    if (d.ok && Metrics::IsAbsent(y)) continue;
     if (!d.ok || !std::isfinite(y)) {
       if (std::isfinite(x)) {
         c.failed.x.push_back(x);
@@ -133,7 +136,11 @@ std::string DesignTooltip(const Design& d, const std::vector<std::string>& metri
   for (const auto& [k, v] : d.inputs) t << "\n" << k << " = " << Fmt(v, 5);
   for (const auto& m : metrics) {
     const double v = d.Metric(m);
-    if (std::isfinite(v)) t << "\n" << m << " = " << Fmt(v, 5);
+    if (std::isfinite(v)) {
+      t << "\n" << m << " = " << Fmt(v, 5);
+    } else if (d.ok && d.metrics.Find(m) != nullptr) {
+      t << "\n" << m << " = n/a";  // absent: not computed by the design's configuration
+    }
   }
   return t.str();
 }

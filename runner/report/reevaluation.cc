@@ -66,7 +66,9 @@ void Reevaluate(StudyFolder* f, const ModelStudy& model, Chosen* chosen) {
           now == nullptr && in && in->scenario == f->spectra_scenario) {
         now = result.evaluation.metrics.Find(in->metric);  // NAME@first scenario
       }
-      if (now == nullptr || !std::isfinite(value)) continue;
+      // Absent now (an old database recorded 0 for a metric not computed): no
+      // change of the model.
+      if (now == nullptr || !std::isfinite(value) || Metrics::IsAbsent(*now)) continue;
       const double diff = std::fabs(*now - value) / std::max(std::fabs(value), 1e-12);
       if (diff > worst) worst = diff, worst_name = name;
     }

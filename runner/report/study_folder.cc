@@ -54,7 +54,7 @@ Design FromJsonCase(const nlohmann::json& c) {
   }
   if (c.contains("metrics") && c["metrics"].is_object()) {
     for (const auto& [key, value] : c["metrics"].items()) {
-      d.metrics.Add(key, value.is_number() ? value.get<double>() : kNaN);
+      d.metrics.AddRecorded(key, value.is_number() ? value.get<double>() : kNaN);  // null: absent
     }
   }
   return d;
@@ -117,8 +117,10 @@ void DefineKeyMetrics(StudyFolder* f) {
       "avg_power_kw",      "rms_accel_g",         "rms_stroke_in",       "avg_flow_lbm_s",
       "rms_force_lb",      "rms_displacement_in", "rms_velocity_in_s",   "natural_frequency_hz"};
   std::set<std::string> present;
-  for (const auto& d : f->all) {
-    for (const auto& [name, value] : d.metrics.items()) present.insert(name);
+  for (const auto& d : f->all) {  // a headline metric no design computes is left out
+    for (const auto& [name, value] : d.metrics.items()) {
+      if (!Metrics::IsAbsent(value)) present.insert(name);
+    }
   }
   for (const auto& m : kHeadline) {
     if (present.count(m) && keys.size() < 6) add(m);
@@ -126,7 +128,7 @@ void DefineKeyMetrics(StudyFolder* f) {
   if (keys.empty()) {
     for (const auto& d : f->all) {
       for (const auto& [name, value] : d.metrics.items()) {
-        if (keys.size() < 4) add(name);
+        if (keys.size() < 4 && !Metrics::IsAbsent(value)) add(name);
       }
       if (!keys.empty()) break;
     }

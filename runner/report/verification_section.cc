@@ -170,10 +170,9 @@ void AllMetrics(std::ostream& out, const Verification& v) {
       const double* search = d.search.Find(name);
       const double* verify = d.verify.metrics.Find(name);
       const double* time = d.time.Find(name);
-      out << "<tr><td>" << Esc(name) << "</td>" << Cell(search ? *search : kNaN)
-          << Cell(verify ? *verify : kNaN)
-          << DifferenceCell(search ? *search : kNaN, verify ? *verify : kNaN)
-          << Cell(time ? *time : kNaN) << "</tr>\n";
+      out << "<tr><td>" << Esc(name) << "</td>" << MetricCell(search) << MetricCell(verify)
+          << DifferenceCell(search ? *search : kNaN, verify ? *verify : kNaN) << MetricCell(time)
+          << "</tr>\n";
     }
     out << "</table></div>\n";
   }

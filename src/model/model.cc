@@ -1,6 +1,7 @@
 #include <railopt/model/model.h>
 
 #include <cmath>
+#include <limits>
 
 namespace railopt {
 
@@ -44,6 +45,7 @@ const std::string& Metrics::name(size_t i) const {
 void Metrics::Add(std::string_view name, double value) {
   const size_t i = values_.size();
   // The expected list has no repeats, so following it needs no duplicate check.
+  if (!std::isfinite(value) && first_not_finite_ == kNone) first_not_finite_ = i;
   if (own_names_.empty() && expected_ != nullptr && i < expected_->size() &&
       (*expected_)[i] == name) {
     values_.push_back(value);
@@ -53,6 +55,21 @@ void Metrics::Add(std::string_view name, double value) {
   if (own_names_.empty() && i > 0) own_names_.assign(expected_->begin(), expected_->begin() + i);
   own_names_.emplace_back(name);
   values_.push_back(value);
+}
+
+void Metrics::AddAbsent(std::string_view name) {
+  // Add() would take the NaN for a computed value that is not finite.
+  const size_t first_not_finite = first_not_finite_;
+  Add(name, std::numeric_limits<double>::quiet_NaN());
+  first_not_finite_ = first_not_finite;
+}
+
+void Metrics::AddRecorded(std::string_view name, double value) {
+  if (IsAbsent(value)) {
+    AddAbsent(name);
+  } else {
+    Add(name, value);
+  }
 }
 
 const double* Metrics::Find(std::string_view name) const {
@@ -69,13 +86,9 @@ double Metrics::Get(std::string_view name) const {
 }
 
 bool Metrics::AllFinite(std::string* first_bad) const {
-  for (size_t i = 0; i < values_.size(); ++i) {
-    if (!std::isfinite(values_[i])) {
-      if (first_bad) *first_bad = name(i);
-      return false;
-    }
-  }
-  return true;
+  if (first_not_finite_ == kNone) return true;
+  if (first_bad) *first_bad = name(first_not_finite_);
+  return false;
 }
 
 Evaluation Evaluation::Failure(EvaluationStatus status, std::string reason) {
@@ -86,6 +99,22 @@ Evaluation Evaluation::Failure(EvaluationStatus status, std::string reason) {
 }
 
 void Model::Validate(const ParameterSet& /*parameters*/) const {}
+
+bool Model::ComputesMetric(const ParameterSet&, std::string_view, MetricRequirement*) const {
+  return true;
+}
+
+void RequireComputedMetric(const Model& model, const ParameterSet& parameters,
+                           const std::string& metric, std::string_view role,
+                           const SourceLocation& where, const std::string& key,
+                           std::string_view context) {
+  MetricRequirement needed;
+  if (model.ComputesMetric(parameters, metric, &needed)) return;
+  std::string message = std::string(role) + " `" + metric + "`";
+  if (!context.empty()) message += " (" + std::string(context) + ")";
+  throw UserError(where, key,
+                  message + " is not computed by this configuration: set " + needed.setting);
+}
 
 bool Model::MetricGradients(const ParameterSet&, const std::vector<std::string>&,
                             const std::vector<std::string>&,

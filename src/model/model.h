@@ -10,6 +10,7 @@
 // owns), never in shared mutable members (cf. Drake System/Context).
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -60,6 +61,13 @@ struct Table {
 // batch of results (on the thread that gathers them, after the parallel
 // loop) frees one block per result. An Add() that departs from the list is
 // still correct: from there on the names are owned.
+//
+// A declared metric that an evaluation's configuration does not compute (the
+// critical speed when its search is off, the air flow of an ideal actuator)
+// is absent: AddAbsent() keeps its slot with NaN as its value, which the
+// outputs write as null (JSON), an empty cell (CSV), "n/a" (text, HTML) and
+// NaN (Python). A computed value that is not finite fails the evaluation
+// instead (AllFinite()), so in a successful evaluation NaN means absent.
 class Metrics {
  public:
   using NameList = std::vector<std::string>;
@@ -69,6 +77,13 @@ class Metrics {
   static std::shared_ptr<const NameList> MakeNameList(NameList names);
 
   void Add(std::string_view name, double value);
+  // A declared metric this evaluation does not compute (NaN in its slot).
+  void AddAbsent(std::string_view name);
+  // A value copied from the metrics of a successful evaluation, or read back
+  // from its record (a case database, a result sent between processes): NaN
+  // there is absent.
+  void AddRecorded(std::string_view name, double value);
+  static bool IsAbsent(double value) { return std::isnan(value); }
   size_t size() const { return values_.size(); }
   const std::string& name(size_t i) const;
   double value(size_t i) const { return values_[i]; }
@@ -108,14 +123,18 @@ class Metrics {
   // nullptr if absent.
   const double* Find(std::string_view name) const;
   double Get(std::string_view name) const;  // checks presence (internal invariant)
+  // Every value Add()ed is finite (an absent metric has no value to check);
+  // else the first that is not, in *first_bad.
   bool AllFinite(std::string* first_bad) const;
 
  private:
+  static constexpr size_t kNone = static_cast<size_t>(-1);
   // The first values_.size() names are expected_'s while own_names_ is empty;
   // after a departure own_names_ holds them all.
   std::shared_ptr<const NameList> expected_;
   NameList own_names_;
   std::vector<double> values_;
+  size_t first_not_finite_ = kNone;  // the first Add() of a value that is not finite
 };
 
 struct Evaluation {
@@ -126,6 +145,14 @@ struct Evaluation {
   bool ok() const { return status == EvaluationStatus::kOk; }
 
   static Evaluation Failure(EvaluationStatus status, std::string reason);
+};
+
+// What would make a model compute a metric that a parameter set leaves
+// absent: the key, and the setting of it that computes the metric, as a
+// study file writes it ("solver.compute_critical_speed = true").
+struct MetricRequirement {
+  std::string key;
+  std::string setting;
 };
 
 struct EvaluationOptions {
@@ -143,6 +170,14 @@ class Model {
   // Names of the metrics Evaluate() reports (known before evaluating, so that an
   // objective naming an unknown metric is rejected before the first evaluation).
   virtual std::vector<std::string> metric_names() const = 0;
+
+  // Whether Evaluate() computes the declared `metric` for `parameters`, known
+  // before evaluating: false for a metric this configuration leaves absent
+  // (Metrics::AddAbsent), with what would compute it in *needed (may be
+  // null). An evaluation can still leave a metric absent that depends on its
+  // result (a mode the car does not have). Default: every declared metric.
+  virtual bool ComputesMetric(const ParameterSet& parameters, std::string_view metric,
+                              MetricRequirement* needed) const;
 
   // Checks parameters against each other (a single parameter's range is already
   // checked by ParameterSet); throws UserError naming the key. Called once per
@@ -174,5 +209,14 @@ class Model {
 
   virtual std::unique_ptr<Model> Clone() const = 0;
 };
+
+// UserError at `where`, key `key`, when `model` does not compute `metric`
+// for `parameters`: "ROLE `METRIC` is not computed by this configuration:
+// set SETTING" (ROLE: "objective", "constraint", ...; `context` is added in
+// parentheses after the metric when not empty, e.g. a scenario's name).
+void RequireComputedMetric(const Model& model, const ParameterSet& parameters,
+                           const std::string& metric, std::string_view role,
+                           const SourceLocation& where, const std::string& key,
+                           std::string_view context = {});
 
 }  // namespace railopt

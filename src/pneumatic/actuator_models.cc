@@ -151,6 +151,12 @@ class StrokeDisturbanceModel final : public ValveActuatorModel {
             "integrator_rejected_steps_count",
             "rhs_evaluations_count"};
   }
+  bool ComputesMetric(const ParameterSet& p, std::string_view metric,
+                      MetricRequirement* needed) const override {
+    if (metric != "equivalent_damping_lb_s_ft" || p.Real("stroke.amplitude") > 0.0) return true;
+    if (needed) *needed = {"stroke.amplitude", "stroke.amplitude > 0"};
+    return false;
+  }
   std::unique_ptr<Model> Clone() const override {
     return std::make_unique<StrokeDisturbanceModel>();
   }
@@ -174,9 +180,13 @@ class StrokeDisturbanceModel final : public ValveActuatorModel {
     m->Add("peak_flow_lbm_s", r.supply_flow.PeakAbs());
     m->Add("avg_flow_lbm_s", r.supply_flow.Mean());
     // Force nearly proportional to, and 180 deg out of phase with, the velocity
-    // (section 4.5b): the ratio of peaks is an equivalent damping, lb-s/ft.
-    m->Add("equivalent_damping_lb_s_ft",
-           o.stroke_velocity > 0.0 ? r.force.PeakAbs() / o.stroke_velocity * 12.0 : 0.0);
+    // (section 4.5b): the ratio of peaks is an equivalent damping, lb-s/ft;
+    // absent without a stroke.
+    if (o.stroke_velocity > 0.0) {
+      m->Add("equivalent_damping_lb_s_ft", r.force.PeakAbs() / o.stroke_velocity * 12.0);
+    } else {
+      m->AddAbsent("equivalent_damping_lb_s_ft");
+    }
     return true;
   }
 };

@@ -1,9 +1,12 @@
 // Model "airmass": AIRMASS.FOR's single-mass vehicle (section 4.5c) behind the
 // Model interface, with the keys and metrics its study files and reproduction
 // tables are written against.
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <numbers>
 #include <string>
+#include <string_view>
 
 #include <railopt/core/error.h>
 #include <railopt/core/units.h>
@@ -47,6 +50,21 @@ const char* const kMetricNames[] = {"rms_displacement_in",
                                     "integrator_steps_count",
                                     "integrator_rejected_steps_count",
                                     "rhs_evaluations_count"};
+
+// The valve, air and chamber figures: absent for the passive and ideal
+// actuators, which have none.
+const std::string_view kAirMetricNames[] = {"rms_aeff_in2",
+                                            "peak_aeff_in2",
+                                            "avg_flow_lbm_s",
+                                            "peak_flow_lbm_s",
+                                            "avg_flow_cfm",
+                                            "avg_flow_cfm_per_car",
+                                            "mean_pressure_a_psia",
+                                            "mean_pressure_b_psia",
+                                            "power_isothermal_hp_per_car",
+                                            "power_adiabatic_hp_per_car",
+                                            "power_isothermal_kw_per_car",
+                                            "power_adiabatic_kw_per_car"};
 
 // The declared metric list, shared by every evaluation's Metrics (they report
 // it in this order).
@@ -114,6 +132,17 @@ class AirmassModel final : public Model {
   const ParameterSchema& schema() const override { return schema_; }
   ThreadSafety thread_safety() const override { return ThreadSafety::kConstant; }
   std::vector<std::string> metric_names() const override { return *MetricNames(); }
+  bool ComputesMetric(const ParameterSet& p, std::string_view metric,
+                      MetricRequirement* needed) const override {
+    const std::string& mode = p.Choice("actuator.mode");
+    if (mode == "pneumatic" || mode == "pneumatic-linear" ||
+        std::find(std::begin(kAirMetricNames), std::end(kAirMetricNames), metric) ==
+            std::end(kAirMetricNames))
+      return true;
+    if (needed)
+      *needed = {"actuator.mode", "actuator.mode = \"pneumatic\" or \"pneumatic-linear\""};
+    return false;
+  }
   void Validate(const ParameterSet& p) const override {
     internal::ValidateCommon(p);
     if (p.Choice("actuator.mode") == "ideal" &&
@@ -159,6 +188,13 @@ class AirmassModel final : public Model {
     Evaluation e;
     e.metrics = Metrics(MetricNames());  // reported in the declared order
     Metrics& m = e.metrics;
+    auto add_air = [&m, air = o.mode == ActuatorMode::kPneumatic](const char* name, double value) {
+      if (air) {
+        m.Add(name, value);
+      } else {
+        m.AddAbsent(name);
+      }
+    };
     m.Add("rms_displacement_in", r.carbody_displacement.Rms());
     m.Add("mean_displacement_in", r.carbody_displacement.Mean());
     m.Add("peak_displacement_in", r.carbody_displacement.PeakAbs());
@@ -171,28 +207,28 @@ class AirmassModel final : public Model {
     m.Add("mean_force_lb", r.force.Mean());
     m.Add("peak_force_lb", r.settled_force.PeakAbs());
     m.Add("rms_desired_force_lb", r.desired_force.Rms());
-    m.Add("rms_aeff_in2", r.area.Rms());
-    m.Add("peak_aeff_in2", r.settled_area.PeakAbs());
+    add_air("rms_aeff_in2", r.area.Rms());
+    add_air("peak_aeff_in2", r.settled_area.PeakAbs());
     const double flow = r.supply_flow.Mean();
-    m.Add("avg_flow_lbm_s", flow);
-    m.Add("peak_flow_lbm_s", r.settled_flow.PeakAbs());
+    add_air("avg_flow_lbm_s", flow);
+    add_air("peak_flow_lbm_s", r.settled_flow.PeakAbs());
     const double trucks = static_cast<double>(p.Integer("vehicle.trucks_per_car"));
     const double cfm =
         FreeAirFlowCfm(flow, o.gas.R, o.supply.temperature, o.supply.exhaust_pressure);
-    m.Add("avg_flow_cfm", cfm);
-    m.Add("avg_flow_cfm_per_car", cfm * trucks);
+    add_air("avg_flow_cfm", cfm);
+    add_air("avg_flow_cfm_per_car", cfm * trucks);
     m.Add("rms_accel_g", r.accel.Rms());
     m.Add("peak_accel_g", r.settled_accel.PeakAbs());
-    m.Add("mean_pressure_a_psia", r.pressure_a.Mean());
-    m.Add("mean_pressure_b_psia", r.pressure_b.Mean());
+    add_air("mean_pressure_a_psia", r.pressure_a.Mean());
+    add_air("mean_pressure_b_psia", r.pressure_b.Mean());
     // eqs 4.4.16-4.4.18: compressor from ambient (P_e, T_s) to P_s, per car.
     const CompressorPower power = CompressorPowerOf(flow, trucks, o.gas, o.supply);
     const double hp_iso = power.isothermal_hp, hp_adi = power.adiabatic_hp;
-    m.Add("power_isothermal_hp_per_car", hp_iso);
-    m.Add("power_adiabatic_hp_per_car", hp_adi);
+    add_air("power_isothermal_hp_per_car", hp_iso);
+    add_air("power_adiabatic_hp_per_car", hp_adi);
     const double kw_per_hp = units::kInLbfPerSecPerHp / units::kInLbfPerSecPerKw;
-    m.Add("power_isothermal_kw_per_car", hp_iso * kw_per_hp);
-    m.Add("power_adiabatic_kw_per_car", hp_adi * kw_per_hp);
+    add_air("power_isothermal_kw_per_car", hp_iso * kw_per_hp);
+    add_air("power_adiabatic_kw_per_car", hp_adi * kw_per_hp);
     internal::AddIntegratorMetrics(r.integration, &m);
     std::string bad;
     if (!m.AllFinite(&bad))

@@ -97,7 +97,12 @@ void AddStrokeLimitMetrics(const DesignLimits& limits, const std::array<StrokeSt
                            double travel_limit_in, Metrics* mt) {
   const double offset = limits.curving_offset_in;
   mt->Add("bumpstop_contact_rate_per_min", CarRatePerMin(s, limits.clearance_in, offset));
-  mt->Add("travel_limit_crossing_rate_per_min", CarRatePerMin(s, travel_limit_in, offset));
+  // No travel limit (an actuator other than pneumatic): no crossings to count.
+  if (std::isfinite(travel_limit_in)) {
+    mt->Add("travel_limit_crossing_rate_per_min", CarRatePerMin(s, travel_limit_in, offset));
+  } else {
+    mt->AddAbsent("travel_limit_crossing_rate_per_min");
+  }
   const double peak = std::max(DavenportExpectedPeak(s[0], limits.exposure_s),
                                DavenportExpectedPeak(s[1], limits.exposure_s)) +
                       offset;

@@ -64,7 +64,7 @@ double TravelLimitIn(const pneumatic::ActuatorGeometry& geometry);
 // The stroke metrics, in the declared order of kVehicleMetrics:
 // bumpstop_contact_rate_per_min, travel_limit_crossing_rate_per_min,
 // peak_stroke_in, peak_stroke_clearance_ratio (peak over the clearance). `travel_limit_in` is
-// infinite without a pneumatic actuator.
+// infinite without a pneumatic actuator, which leaves the crossing rate absent.
 void AddStrokeLimitMetrics(const DesignLimits& limits, const std::array<StrokeStatistics, 2>& s,
                            double travel_limit_in, Metrics* metrics);
 

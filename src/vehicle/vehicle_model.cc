@@ -210,7 +210,7 @@ void AddSolverSchema(ParameterSchema* s) {
              .Range(2.0, 10000.0));
   s->Add(ParameterSpec::Flag("solver.compute_critical_speed", true,
                              "search the critical speed (~18 eigenvalue solves, ~1 ms); false: "
-                             "critical_speed_mph is 0, meaning not computed"));
+                             "critical_speed_mph is absent (not computed)"));
   // The search scans up from 10 mph (CriticalSpeedOptions::v_min_mph): an end
   // at or below it leaves nothing to search.
   s->Add(ParameterSpec::Real("solver.critical_v_max_mph", "mph", 1000.0, "",
@@ -349,18 +349,21 @@ const std::string& RequiredPath(const ParameterSet& ps, const std::string& path_
   return path;
 }
 
-// The actuator figures of an ideal, lag or measured actuator: its -3 dB
-// bandwidth (0 for the ideal one: unlimited) and no valve, flow or power.
+// The actuator figures of an ideal, lag or measured actuator: a lag's -3 dB
+// bandwidth (absent for the ideal and measured ones) and no valve, flow or power.
 void AddActuatorMetrics(const Actuator& actuator, Metrics* mt) {
   const bool lag = actuator.kind == Actuator::Kind::kLag1 || actuator.kind == Actuator::Kind::kLag2;
-  mt->Add("actuator_bandwidth_hz", lag ? pneumatic::MinusThreeDecibelHz([&](double f) {
-            return std::abs(actuator.Response(2.0 * kPi * f));
-          })
-                                       : 0.0);
-  // The rest of the actuator figures, in their declared order, are 0.
+  if (lag) {
+    mt->Add("actuator_bandwidth_hz", pneumatic::MinusThreeDecibelHz([&](double f) {
+              return std::abs(actuator.Response(2.0 * kPi * f));
+            }));
+  } else {
+    mt->AddAbsent("actuator_bandwidth_hz");
+  }
+  // The rest of the actuator figures, in their declared order, are absent.
   const auto first = std::find(std::begin(kVehicleMetrics), std::end(kVehicleMetrics),
                                std::string_view("actuator_bandwidth_hz"));
-  for (auto name = first + 1; name != std::end(kVehicleMetrics); ++name) mt->Add(*name, 0.0);
+  for (auto name = first + 1; name != std::end(kVehicleMetrics); ++name) mt->AddAbsent(*name);
 }
 
 // The effective conicity of wheelrail.profile_file (eq 2.3.1) over
@@ -652,10 +655,8 @@ void AddMotionMetrics(const std::vector<double>& f, const VehicleSpectra& s, Met
   mt.Add("avg_power_kw", power_ft_lb_s * 12.0 / units::kInLbfPerSecPerKw);
 }
 
-// The critical speed (0: not computed), of a pneumatic car at its converged
-// valve gain.
+// The critical speed, of a pneumatic car at its converged valve gain.
 double CriticalSpeedMph(const VehicleDesign& d, const PneumaticCarSolution& pn) {
-  if (!d.compute_critical_speed) return 0.0;
   VehicleDesign at_gain = d;
   if (d.pneumatic) at_gain.actuator = pn.actuator;
   const CriticalSpeedResult cr = DesignCriticalSpeed(at_gain);
@@ -781,7 +782,11 @@ Evaluation VehicleModel::EvaluateDesign(const VehicleDesign& d, const Evaluation
   Metrics& mt = ev.metrics;
   AddMotionMetrics(f, s, &mt);
   mt.Add("spectral_abscissa_1_s", abscissa);
-  mt.Add("critical_speed_mph", CriticalSpeedMph(d, pn));
+  if (d.compute_critical_speed) {
+    mt.Add("critical_speed_mph", CriticalSpeedMph(d, pn));
+  } else {
+    mt.AddAbsent("critical_speed_mph");
+  }
   ride::Spectrum front, rear;
   AddRideMetrics(f, s, &front, &rear, &mt);
   AddStrokeLimitMetrics(d.limits, strokes, travel_limit_in, &mt);
@@ -960,7 +965,7 @@ namespace {
 bool CarbodyDof(int dof) { return dof == kYc || dof == kPsiC || dof == kPhiC; }
 
 // The lowest listed mode whose dominant DOF satisfies `pick`: its natural
-// frequency and damping ratio, or 0, 0 when there is none.
+// frequency and damping ratio, absent when there is none.
 template <typename Pick>
 void AddFirstModeOf(const std::vector<Mode>& modes, Pick pick, const std::string& prefix,
                     Evaluation* ev) {
@@ -971,8 +976,13 @@ void AddFirstModeOf(const std::vector<Mode>& modes, Pick pick, const std::string
       break;
     }
   }
-  ev->metrics.Add(prefix + "_frequency_hz", found ? found->natural_frequency_hz : 0.0);
-  ev->metrics.Add(prefix + "_damping_ratio", found ? found->damping_ratio : 0.0);
+  if (found == nullptr) {
+    ev->metrics.AddAbsent(prefix + "_frequency_hz");
+    ev->metrics.AddAbsent(prefix + "_damping_ratio");
+    return;
+  }
+  ev->metrics.Add(prefix + "_frequency_hz", found->natural_frequency_hz);
+  ev->metrics.Add(prefix + "_damping_ratio", found->damping_ratio);
 }
 
 }  // namespace
@@ -1006,12 +1016,12 @@ Evaluation ModesModel::Evaluate(const ParameterSet& ps, const EvaluationOptions&
   }
   const std::vector<Mode>& modes = *found;
   Evaluation ev;
-  double vcrit = 0.0;
   if (d.compute_critical_speed) {
     const CriticalSpeedResult cr = DesignCriticalSpeed(d);
-    vcrit = cr.found ? cr.speed_mph : d.critical.v_max_mph;
+    ev.metrics.Add("critical_speed_mph", cr.found ? cr.speed_mph : d.critical.v_max_mph);
+  } else {
+    ev.metrics.AddAbsent("critical_speed_mph");
   }
-  ev.metrics.Add("critical_speed_mph", vcrit);
   ev.metrics.Add("spectral_abscissa_1_s", DesignSpectralAbscissa(d));
   ev.metrics.Add("num_modes", static_cast<double>(modes.size()));
   // Figure 2.4.2's two families: kinematic (truck/wheelset-dominated) modes
@@ -1026,14 +1036,16 @@ Evaluation ModesModel::Evaluate(const ParameterSet& ps, const EvaluationOptions&
                "damping_ratio", "dominant_dof_index",   "dominant_energy_share"};
   t.data.assign(t.columns.size(), {});
   for (int i = 0; i < kMaxModes; ++i) {
-    const bool have = i < static_cast<int>(modes.size());
     const std::string p = "mode_" + std::to_string(i + 1);
-    // Absent modes report 0 (num_modes says how many are real).
-    ev.metrics.Add(p + "_frequency_hz",
-                   have ? modes[static_cast<size_t>(i)].natural_frequency_hz : 0.0);
-    ev.metrics.Add(p + "_damping_ratio", have ? modes[static_cast<size_t>(i)].damping_ratio : 0.0);
-    ev.metrics.Add(p + "_dominant_dof",
-                   have ? static_cast<double>(modes[static_cast<size_t>(i)].dominant_dof) : -1.0);
+    if (i >= static_cast<int>(modes.size())) {  // num_modes says how many are real
+      for (const char* figure : {"_frequency_hz", "_damping_ratio", "_dominant_dof"})
+        ev.metrics.AddAbsent(p + figure);
+      continue;
+    }
+    const Mode& mode = modes[static_cast<size_t>(i)];
+    ev.metrics.Add(p + "_frequency_hz", mode.natural_frequency_hz);
+    ev.metrics.Add(p + "_damping_ratio", mode.damping_ratio);
+    ev.metrics.Add(p + "_dominant_dof", static_cast<double>(mode.dominant_dof));
   }
   for (size_t i = 0; i < modes.size(); ++i) {
     t.data[0].push_back(static_cast<double>(i + 1));

@@ -142,6 +142,11 @@ class VehicleModel final : public VehicleSchemaModel<VehicleModel> {
   std::string_view name() const override { return "vehicle"; }
   std::string_view description() const override;
   std::vector<std::string> metric_names() const override;
+  // The critical speed with solver.compute_critical_speed, the bandwidth of a
+  // lag or pneumatic actuator, the valve, air and chamber figures of a
+  // pneumatic one (vehicle/metric_requirements.cc).
+  bool ComputesMetric(const ParameterSet& parameters, std::string_view metric,
+                      MetricRequirement* needed) const override;
   Evaluation Evaluate(const ParameterSet& parameters,
                       const EvaluationOptions& options) const override;
 
@@ -177,12 +182,16 @@ class VehicleModel final : public VehicleSchemaModel<VehicleModel> {
 
 class ModesModel final : public VehicleSchemaModel<ModesModel> {
  public:
-  static constexpr int kMaxModes = 16;  // metrics mode_1 .. mode_16 (0 when absent)
+  static constexpr int kMaxModes = 16;  // metrics mode_1 .. mode_16 (absent past num_modes)
   // The schema: VehicleSchema() and modes.f_max_hz.
   ModesModel();
   std::string_view name() const override { return "modes"; }
   std::string_view description() const override;
   std::vector<std::string> metric_names() const override;
+  // The critical speed with solver.compute_critical_speed (the modes past
+  // num_modes are absent too, but that depends on the car, not the keys).
+  bool ComputesMetric(const ParameterSet& parameters, std::string_view metric,
+                      MetricRequirement* needed) const override;
   Evaluation Evaluate(const ParameterSet& parameters,
                       const EvaluationOptions& options) const override;
 };

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <optional>
 
 #include <railopt/core/error.h>
 #include <railopt/pneumatic/linear_actuator_keys.h>
@@ -26,6 +27,7 @@ struct EnsembleMetric {
   const char* name;
   bool rms;
   double (*of)(const Result&);
+  bool pneumatic = false;  // a valve or air figure: absent without a pneumatic actuator
 };
 
 const EnsembleMetric kEnsembleMetrics[] = {
@@ -45,13 +47,14 @@ const EnsembleMetric kEnsembleMetrics[] = {
     {"iso2631_wd_rms_front_m_s2", true, [](const Result& r) { return r.wd_rms_m_s2[0]; }},
     {"iso2631_wd_rms_rear_m_s2", true, [](const Result& r) { return r.wd_rms_m_s2[1]; }},
     {"rms_front_valve_area_in2", true,
-     [](const Result& r) { return r.valve_area_in2[0].RootMeanSquare(); }},
+     [](const Result& r) { return r.valve_area_in2[0].RootMeanSquare(); }, true},
     {"rms_rear_valve_area_in2", true,
-     [](const Result& r) { return r.valve_area_in2[1].RootMeanSquare(); }},
+     [](const Result& r) { return r.valve_area_in2[1].RootMeanSquare(); }, true},
     {"avg_flow_lbm_s", false,
      [](const Result& r) {
        return 0.5 * (r.supply_flow_lbm_s[0].Mean() + r.supply_flow_lbm_s[1].Mean());
-     }},
+     },
+     true},
 };
 
 // Rice's contact rate on the ensemble's own moments, with its standard error.
@@ -226,9 +229,17 @@ std::vector<Result> RunEnsemble(const TimeDomainCar& car, const track::TrackInpu
   return runs;
 }
 
-// Pooled value and standard error of one metric over the runs.
-void AddEnsembleMetric(const EnsembleMetric& m, const std::vector<Result>& runs, Metrics* out,
-                       std::vector<std::pair<std::string, double>>* errors) {
+// Pooled value and standard error of one metric over the runs (nullopt: the
+// standard error is absent).
+using StandardErrors = std::vector<std::pair<std::string, std::optional<double>>>;
+void AddEnsembleMetric(const EnsembleMetric& m, const std::vector<Result>& runs, bool pneumatic,
+                       Metrics* out, StandardErrors* errors) {
+  const std::string error_name = std::string(m.name) + ".std_error";
+  if (m.pneumatic && !pneumatic) {
+    out->AddAbsent(m.name);
+    errors->emplace_back(error_name, std::nullopt);
+    return;
+  }
   const double n = static_cast<double>(runs.size());
   double sum = 0.0, sum2 = 0.0, pooled = 0.0;
   for (const Result& r : runs) {
@@ -238,9 +249,12 @@ void AddEnsembleMetric(const EnsembleMetric& m, const std::vector<Result>& runs,
   }
   pooled = m.rms ? std::sqrt(sum2 / n) : sum / n;
   out->Add(m.name, pooled);
-  if (runs.size() < 2) return;  // a standard error needs two: absent, not 0
+  if (runs.size() < 2) {  // a standard error needs two: absent, not 0
+    errors->emplace_back(error_name, std::nullopt);
+    return;
+  }
   const double variance = std::max(0.0, (sum2 - sum * sum / n) / (n - 1.0));
-  errors->emplace_back(std::string(m.name) + ".std_error", std::sqrt(variance / n));
+  errors->emplace_back(error_name, std::sqrt(variance / n));
 }
 
 }  // namespace
@@ -269,14 +283,17 @@ double AddEnsembleContactRate(const VehicleTimeDesign& d, const std::vector<Resu
 void AddEnsembleFigures(const VehicleTimeDesign& d, const TimeDomainCar& car,
                         const std::vector<Result>& runs, double avg_flow, Metrics* m,
                         double* contact_rate_error) {
-  pneumatic::CompressorPower power;
   if (d.pneumatic) {
     constexpr double kTrucksPerCar = 2.0;
     const pneumatic::TruckActuatorOptions& o = d.pneumatic->truck[0];
-    power = pneumatic::CompressorPowerOf(avg_flow, kTrucksPerCar, o.gas, o.supply);
+    const pneumatic::CompressorPower power =
+        pneumatic::CompressorPowerOf(avg_flow, kTrucksPerCar, o.gas, o.supply);
+    m->Add("compressor_power_hp", power.adiabatic_hp);
+    m->Add("power_isothermal_hp_per_car", power.isothermal_hp);
+  } else {
+    m->AddAbsent("compressor_power_hp");
+    m->AddAbsent("power_isothermal_hp_per_car");
   }
-  m->Add("compressor_power_hp", power.adiabatic_hp);
-  m->Add("power_isothermal_hp_per_car", power.isothermal_hp);
   double stroke_front = 0, stroke_rear = 0, force = 0, flow = 0, contacts = 0, saturated = 0;
   double samples = 0, steps = 0, rhs = 0;
   for (const Result& r : runs) {
@@ -300,11 +317,17 @@ void AddEnsembleFigures(const VehicleTimeDesign& d, const TimeDomainCar& car,
   m->Add("bumpstop_contacts_per_min", contacts / (n * minutes_kept));
   *contact_rate_error = AddEnsembleContactRate(d, runs, m);
   m->Add("peak_actuator_force_lb", force);
-  m->Add("peak_flow_lbm_s", flow);
-  m->Add("valve_saturation_fraction",
-         d.pneumatic && d.pneumatic->truck[0].valve.kind == pneumatic::ValveKind::kSpool
-             ? saturated / samples
-             : 0.0);
+  if (d.pneumatic) {
+    m->Add("peak_flow_lbm_s", flow);
+  } else {
+    m->AddAbsent("peak_flow_lbm_s");
+  }
+  // A bang-bang valve has no area command to saturate.
+  if (d.pneumatic && d.pneumatic->truck[0].valve.kind == pneumatic::ValveKind::kSpool) {
+    m->Add("valve_saturation_fraction", saturated / samples);
+  } else {
+    m->AddAbsent("valve_saturation_fraction");
+  }
   m->Add("integrator_steps_count", steps / n);
   m->Add("rhs_evaluations_count", rhs / n);
   m->Add("linear_part_spectral_radius_1_s", car.LinearPartSpectralRadius());
@@ -334,13 +357,24 @@ Evaluation VehicleTimeModel::EvaluateDesign(const VehicleTimeDesign& d,
   }
   Evaluation ev;
   ev.metrics = Metrics(TimeMetricNames());
-  std::vector<std::pair<std::string, double>> errors;
-  for (const EnsembleMetric& m : kEnsembleMetrics) AddEnsembleMetric(m, runs, &ev.metrics, &errors);
+  StandardErrors errors;
+  for (const EnsembleMetric& m : kEnsembleMetrics)
+    AddEnsembleMetric(m, runs, d.pneumatic.has_value(), &ev.metrics, &errors);
   double contact_rate_error = 0.0;
   AddEnsembleFigures(d, *car, runs, ev.metrics.Get("avg_flow_lbm_s"), &ev.metrics,
                      &contact_rate_error);
-  for (const auto& [name, value] : errors) ev.metrics.Add(name, value);
-  if (std::isfinite(contact_rate_error)) ev.metrics.Add(kContactRateError, contact_rate_error);
+  for (const auto& [name, value] : errors) {
+    if (value) {
+      ev.metrics.Add(name, *value);
+    } else {
+      ev.metrics.AddAbsent(name);
+    }
+  }
+  if (runs.size() < 2) {
+    ev.metrics.AddAbsent(kContactRateError);  // NaN: one realization has no spread
+  } else {
+    ev.metrics.Add(kContactRateError, contact_rate_error);
+  }
   if (options.record_tables) {
     Table trace;
     trace.name = "trace";

@@ -35,6 +35,11 @@ class VehicleTimeModel final : public VehicleSchemaModel<VehicleTimeModel> {
   std::string_view name() const override { return "vehicle-time"; }
   std::string_view description() const override;
   std::vector<std::string> metric_names() const override;
+  // The valve and air figures with a pneumatic actuator (valve saturation with
+  // its spool valve), the standard errors from two realizations
+  // (vehicle/metric_requirements.cc).
+  bool ComputesMetric(const ParameterSet& parameters, std::string_view metric,
+                      MetricRequirement* needed) const override;
   void Validate(const ParameterSet& parameters) const override;
   Evaluation Evaluate(const ParameterSet& parameters,
                       const EvaluationOptions& options) const override;

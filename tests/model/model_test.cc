@@ -89,6 +89,103 @@ TEST(MetricsTest, AllFiniteNamesTheFirstBadMetric) {
   EXPECT_EQ(bad, "rms_rear_stroke_in");
 }
 
+TEST(MetricsTest, AnAbsentMetricKeepsItsSlotAsNaNAndIsNoNonFiniteValue) {
+  Metrics m(ThreeNames());
+  m.Add("rms_front_accel_g", 0.05);
+  m.AddAbsent("rms_rear_stroke_in");
+  m.Add("power_kw", 1.0);
+  EXPECT_TRUE(m.shares_names());  // the slot follows the declared list
+  ASSERT_NE(m.Find("rms_rear_stroke_in"), nullptr);
+  EXPECT_TRUE(std::isnan(m.Get("rms_rear_stroke_in")));
+  EXPECT_TRUE(Metrics::IsAbsent(m.value(1)));
+  EXPECT_FALSE(Metrics::IsAbsent(m.value(0)));
+  std::string bad = "unchanged";
+  EXPECT_TRUE(m.AllFinite(&bad));
+  EXPECT_EQ(bad, "unchanged");
+}
+
+TEST(MetricsTest, AComputedNaNAfterAnAbsentMetricStillFails) {
+  Metrics m(ThreeNames());
+  m.AddAbsent("rms_front_accel_g");
+  m.Add("rms_rear_stroke_in", std::numeric_limits<double>::quiet_NaN());
+  m.Add("power_kw", std::numeric_limits<double>::infinity());
+  std::string bad;
+  EXPECT_FALSE(m.AllFinite(&bad));
+  EXPECT_EQ(bad, "rms_rear_stroke_in");  // the first computed one, not the absent one
+  Metrics copy = m;                      // the verdict travels with the values
+  EXPECT_FALSE(copy.AllFinite(nullptr));
+}
+
+TEST(MetricsTest, ARecordedNaNReadsBackAsAbsent) {
+  Metrics m;
+  m.AddRecorded("critical_speed_mph", std::numeric_limits<double>::quiet_NaN());
+  m.AddRecorded("rms_front_accel_g", 0.05);
+  m.AddRecorded("avg_flow_lbm_s", 0.0);  // an old database's 0 stays a number
+  EXPECT_TRUE(m.AllFinite(nullptr));
+  EXPECT_TRUE(Metrics::IsAbsent(m.Get("critical_speed_mph")));
+  EXPECT_EQ(m.Get("avg_flow_lbm_s"), 0.0);
+}
+
+// A model computing "b_g" only when flag "compute_b" is set.
+class FlaggedModel final : public Model {
+ public:
+  FlaggedModel() { schema_.Add(ParameterSpec::Flag("compute_b", false, "compute b_g")); }
+  std::string_view name() const override { return "flagged"; }
+  std::string_view description() const override { return "test"; }
+  const ParameterSchema& schema() const override { return schema_; }
+  ThreadSafety thread_safety() const override { return ThreadSafety::kConstant; }
+  std::vector<std::string> metric_names() const override { return {"a_g", "b_g"}; }
+  bool ComputesMetric(const ParameterSet& p, std::string_view metric,
+                      MetricRequirement* needed) const override {
+    if (metric != "b_g" || p.Flag("compute_b")) return true;
+    if (needed) *needed = {"compute_b", "compute_b = true"};
+    return false;
+  }
+  Evaluation Evaluate(const ParameterSet&, const EvaluationOptions&) const override { return {}; }
+  std::unique_ptr<Model> Clone() const override { return std::make_unique<FlaggedModel>(); }
+
+ private:
+  ParameterSchema schema_;
+};
+
+TEST(ModelTest, EveryDeclaredMetricIsComputedByDefault) {
+  class Plain final : public Model {
+   public:
+    std::string_view name() const override { return "plain"; }
+    std::string_view description() const override { return "test"; }
+    const ParameterSchema& schema() const override { return schema_; }
+    ThreadSafety thread_safety() const override { return ThreadSafety::kConstant; }
+    std::vector<std::string> metric_names() const override { return {"a_g"}; }
+    Evaluation Evaluate(const ParameterSet&, const EvaluationOptions&) const override { return {}; }
+    std::unique_ptr<Model> Clone() const override { return std::make_unique<Plain>(); }
+
+   private:
+    ParameterSchema schema_;
+  } plain;
+  const ParameterSet parameters(&plain.schema());
+  EXPECT_TRUE(plain.ComputesMetric(parameters, "a_g", nullptr));
+  EXPECT_NO_THROW(RequireComputedMetric(plain, parameters, "a_g", "objective", {}, "metric"));
+}
+
+TEST(ModelTest, ANotComputedMetricIsRefusedNamingItAndTheKeyThatComputesIt) {
+  const FlaggedModel model;
+  ParameterSet parameters(&model.schema());
+  EXPECT_NO_THROW(RequireComputedMetric(model, parameters, "a_g", "objective", {}, "metric"));
+  try {
+    RequireComputedMetric(model, parameters, "b_g", "constraint", SourceLocation{"study.toml", 7},
+                          "metric", "scenario 'x'");
+    FAIL() << "no UserError";
+  } catch (const UserError& error) {
+    EXPECT_EQ(error.key(), "metric");
+    EXPECT_EQ(error.where().line, 7);
+    EXPECT_EQ(error.message(),
+              "constraint `b_g` (scenario 'x') is not computed by this configuration: set "
+              "compute_b = true");
+  }
+  parameters.Set("compute_b", true, SourceLocation{"study.toml", 2});
+  EXPECT_NO_THROW(RequireComputedMetric(model, parameters, "b_g", "constraint", {}, "metric"));
+}
+
 TEST(MetricsDeathTest, AMetricReportedTwiceIsAnInternalError) {
   EXPECT_DEATH(
       {

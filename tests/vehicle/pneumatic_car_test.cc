@@ -343,14 +343,14 @@ TEST(PneumaticCarTest, MeanFlowRisesWithChamberVolumeAndACylinderCutsIt) {
   EXPECT_LT(q_cyl, 0.6 * q_air);  // section 5.5: about 65 % less
 }
 
-TEST(PneumaticCarTest, IdealAndLagActuatorsReportNoFlow) {
+TEST(PneumaticCarTest, IdealAndLagActuatorsLeaveTheFlowAbsent) {
   VehicleModel model;
   ParameterSet ps = ThesisPneumaticCar(model);
   ps.Set("actuator.dynamics", std::string("lag1"), kHere);
   ps.Set("actuator.bandwidth_hz", 3.0, kHere);
   const Metrics m = Evaluate(model, ps);
-  EXPECT_EQ(m.Get("avg_flow_lbm_s"), 0.0);
-  EXPECT_EQ(m.Get("compressor_power_hp"), 0.0);
+  EXPECT_TRUE(Metrics::IsAbsent(m.Get("avg_flow_lbm_s")));
+  EXPECT_TRUE(Metrics::IsAbsent(m.Get("compressor_power_hp")));
   EXPECT_NEAR(m.Get("actuator_bandwidth_hz"), 3.0, 1e-6);
 }
 

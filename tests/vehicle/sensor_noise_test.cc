@@ -175,7 +175,13 @@ TEST(SensorNoise, OffLeavesBothModelsAsTheyWere) {
     const Metrics a = Evaluated(*model, values);
     const Metrics b = Evaluated(*model, With(values, {{"sensor.accel_noise_g", 0.0}}));
     ASSERT_EQ(a.size(), b.size());
-    for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a.value(i), b.value(i)) << a.name(i);
+    for (size_t i = 0; i < a.size(); ++i) {
+      if (Metrics::IsAbsent(a.value(i))) {  // the same metrics absent
+        EXPECT_TRUE(Metrics::IsAbsent(b.value(i))) << a.name(i);
+      } else {
+        EXPECT_EQ(a.value(i), b.value(i)) << a.name(i);
+      }
+    }
   }
 }
 

@@ -174,8 +174,11 @@ TEST(VehicleTime, OneRealizationHasNoStandardErrors) {
   const Metrics time = EvaluateOk(VehicleTimeModel(), values);
   EXPECT_GT(time.Get("rms_front_accel_g"), 0.0);
   EXPECT_GT(time.Get("bumpstop_contact_rate_per_min"), -1.0);
-  for (const auto& [name, value] : time.items())
-    EXPECT_EQ(name.find(".std_error"), std::string::npos) << name << " = " << value;
+  for (const auto& [name, value] : time.items()) {
+    if (name.find(".std_error") != std::string::npos) {
+      EXPECT_TRUE(Metrics::IsAbsent(value)) << name << " = " << value;
+    }
+  }
 }
 
 TEST(VehicleTime, BumpStopsLimitTheStrokeAndAreCounted) {
@@ -212,7 +215,7 @@ TEST(VehicleTime, BangBangValvesRun) {
   values.push_back({"valve.dead_zone", 50.0});
   const Metrics m = EvaluateOk(VehicleTimeModel(), values);
   EXPECT_GT(m.Get("avg_flow_lbm_s"), 0.0);
-  EXPECT_EQ(m.Get("valve_saturation_fraction"), 0.0);  // a spool's figure only
+  EXPECT_TRUE(Metrics::IsAbsent(m.Get("valve_saturation_fraction")));  // a spool's figure only
 }
 
 // Pressure feedback (section 5.4: (P_a - P_b) A_po instead of a load cell)
