@@ -26,6 +26,8 @@ const char* const kDashboardScript = R"JS(
     if (a !== 0 && (a >= 1e6 || a < 1e-3)) return v.toExponential(3);
     return String(+v.toPrecision(digits || 4));
   }
+  // A recorded metric: null is one the case's configuration does not compute.
+  function metric(v, digits) { return v === null ? "n/a" : num(v, digits); }
   function duration(s) {
     if (s === null || s === undefined || !isFinite(s)) return "\u2013";
     s = Math.max(0, Math.round(s));
@@ -197,7 +199,7 @@ const char* const kDashboardScript = R"JS(
     doc.cases.forEach(function (c) {
       var values = [String(c.id), c.status];
       names.slice(2).forEach(function (n) {
-        values.push(num(n in c.inputs ? c.inputs[n] : c.metrics[n], 5));
+        values.push(n in c.inputs ? num(c.inputs[n], 5) : metric(c.metrics[n], 5));
       });
       var tr = row(t, values);
       tr.className = "case";
@@ -214,7 +216,8 @@ const char* const kDashboardScript = R"JS(
       [["inputs", c.inputs], ["metrics", c.metrics]].forEach(function (part) {
         box.appendChild(el("h3", part[0]));
         var t = el("table", null, "list");
-        Object.keys(part[1]).forEach(function (k) { row(t, [k, num(part[1][k], 6)]); });
+        var shown = part[0] === "metrics" ? metric : num;
+        Object.keys(part[1]).forEach(function (k) { row(t, [k, shown(part[1][k], 6)]); });
         box.appendChild(t);
       });
       box.appendChild(el("p", "wall time " + num(c.wall_time_s, 3) + " s, thread " + c.thread, "ro"));

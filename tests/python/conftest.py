@@ -1,5 +1,6 @@
 """Shared fixtures: the CLI built beside the package, the source tree, a model."""
 import json
+import math
 import os
 import subprocess
 
@@ -23,6 +24,17 @@ def cli(*args, check=True):
 
 def cli_json(*args):
     return json.loads(cli(*args, "--json")[1])
+
+
+def nan_as_none(value):
+    """`value` with each NaN (an absent metric in Python) as None (as JSON has it), nested."""
+    if isinstance(value, float) and math.isnan(value):
+        return None
+    if isinstance(value, dict):
+        return {k: nan_as_none(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [nan_as_none(v) for v in value]
+    return value
 
 
 # The local controller's two gains as a design study's variables, over

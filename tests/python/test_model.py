@@ -14,6 +14,12 @@ def same_number(a, b):
     return (a is None and math.isnan(b)) or a == b
 
 
+def same_metrics(a, b):
+    """Equal, an absent metric (NaN) equal to an absent one."""
+    return list(a) == list(b) and all(
+        a[k] == b[k] or (math.isnan(a[k]) and math.isnan(b[k])) for k in a)
+
+
 def test_evaluate_equals_the_cli_run_of_the_same_design(vehicle):
     result = vehicle.evaluate(DESIGN)
     document = cli_json("run", study("vehicle.toml"), "--set", "control.law=local",
@@ -57,7 +63,7 @@ def test_one_designs_values_do_not_reach_the_next(vehicle):
     vehicle.evaluate({"control.cv": 1000.0, "operation.speed_mph": 60.0})
     after = vehicle.evaluate({})
     assert after.inputs == alone.inputs
-    assert after.metrics == alone.metrics
+    assert same_metrics(after.metrics, alone.metrics)
 
 
 def test_tables_are_numpy_structured_arrays(vehicle):

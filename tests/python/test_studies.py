@@ -1,6 +1,6 @@
 """run_study and read_cases: recorded as the CLI records."""
 import railopt
-from conftest import cli, cli_json, write_gain_study
+from conftest import cli, cli_json, nan_as_none, write_gain_study
 
 def small_sweep(tmp_path):
     return write_gain_study(tmp_path, "sweep", '[sweep]\nmethod = "grid"\n', levels=(5, 4))
@@ -28,7 +28,8 @@ def test_run_study_records_what_the_cli_records(tmp_path):
     theirs = by_inputs(cli_json("cases", str(tmp_path / "cli"))["cases"])
     assert len(mine) == len(theirs) == 20
     for a, b in zip(mine, theirs):
-        assert (a["inputs"], a["status"], a["metrics"]) == (b["inputs"], b["status"], b["metrics"])
+        assert (a["inputs"], a["status"], nan_as_none(a["metrics"])) == (
+            b["inputs"], b["status"], b["metrics"])
     assert (tmp_path / "py" / "cases.sqlite").exists() and (tmp_path / "py" / "sweep.json").exists()
 
 
@@ -49,7 +50,7 @@ def test_resume_study_completes_a_finished_study_unchanged(tmp_path):
     before = railopt.read_cases(tmp_path / "s", frame=False)
     summary = railopt.resume_study(tmp_path / "s")
     assert summary["exit_code"] == 0
-    assert railopt.read_cases(tmp_path / "s", frame=False) == before
+    assert nan_as_none(railopt.read_cases(tmp_path / "s", frame=False)) == nan_as_none(before)
 
 
 def test_a_bad_study_raises_user_error(tmp_path):

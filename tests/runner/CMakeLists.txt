@@ -11,7 +11,7 @@ set(sources study_file_test.cc cli_test.cc cluster_test.cc cases_csv_test.cc
             verify_front_test.cc verify_refine_test.cc verify_rules_test.cc)
 if(TARGET railopt_vehicle)
   list(APPEND sources step_check_test.cc gain_search_test.cc verify_vehicle_test.cc
-       study_problem_test.cc)
+       study_problem_test.cc absent_goals_test.cc)
   # pagmo2 (Debian libpagmo-dev) is a test-time peer: its NSGA-II on a study
   # as a problem (runner/study_problem.h). Without it that test is left out.
   find_package(pagmo CONFIG QUIET)

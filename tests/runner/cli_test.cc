@@ -1,5 +1,6 @@
 // End-to-end: the railopt binary as users' scripts call it.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -324,6 +326,148 @@ TEST(Cli, TheTextSummaryShortensALongEntry) {
   EXPECT_LT(line.size(), 200u) << line;
   EXPECT_NE(line.find("rows: (100 entries: --json)"), std::string::npos) << line;
   EXPECT_NE(line.find("key: \"sim.dt\""), std::string::npos) << line;
+}
+
+// studies/vehicle.toml, with a.b=c settings for --set.
+std::string VehicleRun(const std::vector<std::string>& sets) {
+  std::string command = "run " + std::string(RAILOPT_SOURCE_DIR) + "/studies/vehicle.toml";
+  for (const auto& s : sets) command += " --set " + s;
+  return command;
+}
+
+// The cell of `column` in row `row` (1: the first after the header) of a CSV
+// without quoted commas.
+std::string CsvCell(const std::string& csv, size_t row, const std::string& column) {
+  std::istringstream lines(csv);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(lines, line);) {
+    std::vector<std::string> cells;
+    std::istringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(cells);
+  }
+  const auto& header = rows.at(0);
+  const auto at = std::find(header.begin(), header.end(), column);
+  EXPECT_NE(at, header.end()) << column;
+  const auto index = static_cast<size_t>(at - header.begin());
+  return index < rows.at(row).size() ? rows.at(row)[index] : "";
+}
+
+// Not computed by the configuration: null in JSON, an empty CSV cell, "n/a" in
+// the text and the HTML report; the configuration that computes it gives numbers.
+TEST(Cli, AMetricTheConfigurationDoesNotComputeIsNullEmptyAndNotApplicable) {
+  TempDir dir;
+  const std::vector<std::string> absent = {"critical_speed_mph", "actuator_bandwidth_hz",
+                                           "avg_flow_lbm_s", "compressor_power_hp"};
+  const std::string ideal =
+      VehicleRun({"control.law=local", "solver.compute_critical_speed=false"});
+  const auto run = RunCli(ideal + " --json --quiet --out " + dir.path() + "/e", dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto metrics = nlohmann::json::parse(run.out)["cases"][0]["metrics"];
+  for (const auto& m : absent) EXPECT_TRUE(metrics.at(m).is_null()) << m;
+  EXPECT_GT(metrics.at("rms_front_accel_g").get<double>(), 0.0);
+  const std::string csv = railopt::testing::ReadText(dir.path() + "/e/vehicle-metrics.csv");
+  for (const auto& m : absent) EXPECT_EQ(CsvCell(csv, 1, m), "") << m;
+  EXPECT_NE(CsvCell(csv, 1, "rms_front_accel_g"), "");
+  const auto text = RunCli(ideal + " --quiet", dir);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  for (const auto& m : absent) {
+    const std::regex row("\\n  " + m + " +n/a\\n");
+    EXPECT_TRUE(std::regex_search(text.out, row)) << m << "\n" << text.out;
+  }
+  ASSERT_EQ(RunCli("report " + dir.path() + "/e", dir).exit_code, 0);
+  const std::string html = railopt::testing::ReadText(dir.path() + "/e/report.html");
+  EXPECT_NE(html.find("<code>critical_speed_mph</code></td><td class=\"num\">n/a</td>"),
+            std::string::npos);
+
+  const auto computed = RunCli(VehicleRun({"control.law=local", "actuator.dynamics=pneumatic",
+                                           "solver.compute_critical_speed=true"}) +
+                                   " --json --quiet",
+                               dir);
+  ASSERT_EQ(computed.exit_code, 0) << computed.err;
+  const auto numbers = nlohmann::json::parse(computed.out)["cases"][0]["metrics"];
+  for (const auto& m : absent) EXPECT_GT(numbers.at(m).get<double>(), 0.0) << m;
+}
+
+// A pareto study against compressor power with an ideal actuator would
+// optimize a constant: refused when parsed (exit 2, nothing run or written),
+// naming the metric and the key that computes it.
+TEST(Cli, AGoalOnAMetricTheConfigurationDoesNotComputeExitsWithTwo) {
+  TempDir dir;
+  auto head = [](const std::string& kind) {
+    return "[study]\nkind = \"" + kind + "\"\nmodel = \"" + std::string(RAILOPT_SOURCE_DIR) +
+           "/studies/vehicle.toml\"\nset = { \"control.law\" = \"local\", " +
+           "\"solver.compute_critical_speed\" = false }\n[[variables]]\nkey = " +
+           "\"control.cv\"\nlower = 0.0\nupper = 30000.0\n";
+  };
+  const auto pareto =
+      dir.Write("pareto.toml", head("pareto") +
+                                   "[objectives]\nmetrics = [\"iso2631_wd_rms_front_m_s2\", "
+                                   "\"compressor_power_hp\"]\n");
+  const auto refused = RunCli("run " + pareto + " --json --out " + dir.path() + "/p", dir);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_TRUE(refused.out.empty()) << refused.out;
+  EXPECT_NE(refused.err.find("pareto.toml"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("objective `compressor_power_hp` is not computed by this "
+                             "configuration: set actuator.dynamics = \"pneumatic\""),
+            std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() + "/p"));
+  const auto optimize = dir.Write(
+      "optimize.toml", head("optimize") +
+                           "[objective]\nterms = [{ metric = \"rms_front_accel_g\" }]\n"
+                           "[[constraints]]\nmetric = \"critical_speed_mph\"\nmin = 132.0\n"
+                           "[optimizer]\nmax_evaluations = 3\n");
+  const auto constraint = RunCli("run " + optimize, dir);
+  EXPECT_EQ(constraint.exit_code, 2);
+  EXPECT_NE(constraint.err.find("constraint `critical_speed_mph` is not computed by this "
+                                "configuration: set solver.compute_critical_speed = true"),
+            std::string::npos)
+      << constraint.err;
+  // With the key set, the same study runs.
+  EXPECT_EQ(RunCli("run " + optimize + " --quiet --set solver.compute_critical_speed=true", dir)
+                .exit_code,
+            0);
+}
+
+// A sweep's recorded cases: an absent metric is an empty CSV cell and "n/a" in
+// the table, while a failed case keeps its status and reason. A database an
+// older railopt wrote, with 0 where the metric was not computed, still reads,
+// reports and resumes.
+TEST(Cli, RecordedCasesLeaveAbsentMetricsEmptyAndOldDatabasesWithZeroStillRead) {
+  TempDir dir;
+  const auto path = dir.Write(
+      "sweep.toml", "[study]\nkind = \"sweep\"\nmodel = \"" + std::string(RAILOPT_SOURCE_DIR) +
+                        "/studies/vehicle.toml\"\nset = { \"solver.compute_critical_speed\" = "
+                        "false }\n[[variables]]\nkey = \"operation.speed_mph\"\nlower = 100.0\n"
+                        "upper = 400.0\nlevels = 2\n");  // 400 mph: above the critical speed
+  const std::string out = dir.path() + "/s";
+  ASSERT_EQ(RunCli("run " + path + " --quiet --out " + out, dir).exit_code, 0);
+  const auto csv = RunCli("cases " + out + " --csv", dir);
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  EXPECT_EQ(CsvCell(csv.out, 1, "status"), "ok");
+  EXPECT_EQ(CsvCell(csv.out, 1, "critical_speed_mph"), "");
+  EXPECT_NE(CsvCell(csv.out, 1, "rms_front_accel_g"), "");
+  EXPECT_EQ(CsvCell(csv.out, 2, "status"), "unstable");
+  EXPECT_NE(CsvCell(csv.out, 2, "reason"), "");
+  const auto table = RunCli("cases " + out, dir);
+  EXPECT_NE(table.out.find("n/a"), std::string::npos) << table.out;
+
+  // What an older railopt recorded: 0 in place of every absent metric.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((out + "/cases.sqlite").c_str(), &db), SQLITE_OK);
+  EXPECT_EQ(sqlite3_exec(db, "UPDATE cases SET metrics = replace(metrics, 'null', '0')", nullptr,
+                         nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  const auto old = RunCli("cases " + out + " --csv", dir);
+  ASSERT_EQ(old.exit_code, 0) << old.err;
+  EXPECT_EQ(CsvCell(old.out, 1, "critical_speed_mph"), "0");
+  EXPECT_EQ(RunCli("report " + out, dir).exit_code, 0);
+  const auto resumed = RunCli("resume " + out + " --json --quiet", dir);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(nlohmann::json::parse(resumed.out)["summary"]["replayed_evaluations"], 2);
 }
 
 }  // namespace

@@ -111,7 +111,11 @@ duration_min = 0.25
     ASSERT_TRUE(d.paired);
     ASSERT_EQ(d.paired_verify.metrics.size(), d.verify.metrics.size());
     for (const auto& [name, value] : d.verify.metrics.items()) {
-      EXPECT_EQ(d.paired_verify.metrics.Get(name), value) << name;
+      if (Metrics::IsAbsent(value)) {  // an ideal car has no air: absent in both
+        EXPECT_TRUE(Metrics::IsAbsent(d.paired_verify.metrics.Get(name))) << name;
+      } else {
+        EXPECT_EQ(d.paired_verify.metrics.Get(name), value) << name;
+      }
     }
     // The time figure is then the frequency model's own ideal figure.
     EXPECT_DOUBLE_EQ(d.time.Get("iso2631_wd_rms_front_m_s2"),
