@@ -9,6 +9,8 @@
 #include <iterator>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include <railopt/vehicle/vehicle_model.h>
 #include <railopt/vehicle/vehicle_time_model.h>
@@ -17,32 +19,15 @@ namespace railopt::vehicle {
 namespace {
 
 // The frequency-domain car's figures of its pneumatic actuator: the travel
-// limit, the linearized loop, the valve, the air and the chambers.
-constexpr std::string_view kLinearizedActuatorMetrics[] = {
-    "travel_limit_crossing_rate_per_min",
-    "actuator_stroke_damping_lb_s_ft",
-    "actuator_loop_damping_ratio",
-    "rms_valve_area_in2",
-    "rms_front_valve_area_in2",
-    "rms_rear_valve_area_in2",
-    "valve_saturation_fraction",
-    "valve_equivalent_gain",
-    "equivalent_linearization_iterations",
-    "avg_flow_lbm_s",
-    "free_air_cfm",
-    "compressor_power_hp",
-    "power_isothermal_hp_per_car",
-    "power_adiabatic_hp_per_car",
-    "chamber_mean_pressure_psia",
-    "rms_chamber_pressure_difference_psi",
-    "actuator_gain_margin_db",
-    "actuator_phase_margin_deg",
-    "chamber_capacity_error_ratio",
-    "linearization_validity",
-    "min_chamber_pressure_margin_psi",
-    "free_air_cfm_per_car",
-    "free_air_supply_fraction",
-};
+// limit's crossings, and those that follow actuator_bandwidth_hz in the
+// declared list (the linearized loop, the valve, the air and the chambers),
+// which vehicle_model.cc reports absent in that order for another actuator.
+bool LinearizedActuatorMetric(const Model& model, std::string_view metric) {
+  if (metric == "travel_limit_crossing_rate_per_min") return true;
+  const std::vector<std::string> names = model.metric_names();
+  const auto bandwidth = std::find(names.begin(), names.end(), "actuator_bandwidth_hz");
+  return bandwidth != names.end() && std::find(bandwidth + 1, names.end(), metric) != names.end();
+}
 
 // The time-domain car's valve and air figures (with their standard errors).
 constexpr std::string_view kTimeActuatorMetrics[] = {
@@ -58,9 +43,9 @@ constexpr std::string_view kTimeActuatorMetrics[] = {
     "valve_saturation_fraction",
 };
 
-template <size_t N>
-bool IsListed(const std::string_view (&list)[N], std::string_view metric) {
-  return std::find(std::begin(list), std::end(list), metric) != std::end(list);
+bool IsTimeActuatorMetric(std::string_view metric) {
+  return std::find(std::begin(kTimeActuatorMetrics), std::end(kTimeActuatorMetrics), metric) !=
+         std::end(kTimeActuatorMetrics);
 }
 
 // False, with what would compute the metric.
@@ -97,7 +82,7 @@ bool VehicleModel::ComputesMetric(const ParameterSet& parameters, std::string_vi
   if (metric == "actuator_bandwidth_hz" && (dynamics == "ideal" || dynamics == "measured"))
     return NotComputed(needed, "actuator.dynamics",
                        "actuator.dynamics = \"lag1\", \"lag2\" or \"pneumatic\"");
-  if (IsListed(kLinearizedActuatorMetrics, metric) && !PneumaticActuator(parameters))
+  if (LinearizedActuatorMetric(*this, metric) && !PneumaticActuator(parameters))
     return NeedsPneumaticActuator(needed);
   return true;
 }
@@ -109,7 +94,7 @@ bool ModesModel::ComputesMetric(const ParameterSet& parameters, std::string_view
 
 bool VehicleTimeModel::ComputesMetric(const ParameterSet& parameters, std::string_view metric,
                                       MetricRequirement* needed) const {
-  if (IsListed(kTimeActuatorMetrics, metric) && !PneumaticActuator(parameters))
+  if (IsTimeActuatorMetric(metric) && !PneumaticActuator(parameters))
     return NeedsPneumaticActuator(needed);
   // A bang-bang valve has no area command to saturate.
   if (metric == "valve_saturation_fraction" && parameters.Choice("valve.kind") != "spool")

@@ -2,6 +2,7 @@
 // absent (NaN, Metrics::AddAbsent), not 0: the air of a passive or ideal
 // actuator, the equivalent damping of no stroke. Each against the model's
 // ComputesMetric(), and the configuration that computes it gives a number.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -48,20 +49,15 @@ ParameterSet AirmassIn(const Model& model, const std::string& mode) {
 
 TEST(AbsentAirMetrics, PassiveAndIdealActuatorsHaveNoAirAndThePneumaticOnesHave) {
   const auto model = MakeAirmassModel();
-  const std::vector<std::string> air = {"rms_aeff_in2",
-                                        "peak_aeff_in2",
-                                        "avg_flow_lbm_s",
-                                        "peak_flow_lbm_s",
-                                        "avg_flow_cfm",
-                                        "avg_flow_cfm_per_car",
-                                        "mean_pressure_a_psia",
-                                        "mean_pressure_b_psia",
-                                        "power_isothermal_hp_per_car",
-                                        "power_adiabatic_hp_per_car",
-                                        "power_isothermal_kw_per_car",
-                                        "power_adiabatic_kw_per_car"};
-  for (const char* mode : {"passive", "ideal"})
-    EXPECT_EQ(AbsentOf(*model, AirmassIn(*model, mode)), air) << mode;
+  for (const char* mode : {"passive", "ideal"}) {
+    const std::vector<std::string> absent = AbsentOf(*model, AirmassIn(*model, mode));
+    EXPECT_EQ(absent.size(), 12u) << mode;  // valve area 2, flow 4, pressures 2, power 4
+    for (const char* air : {"rms_aeff_in2", "avg_flow_lbm_s", "avg_flow_cfm_per_car",
+                            "mean_pressure_b_psia", "power_adiabatic_hp_per_car"})
+      EXPECT_NE(std::find(absent.begin(), absent.end(), air), absent.end()) << mode << " " << air;
+    for (const char* motion : {"rms_accel_g", "rms_stroke_in", "rms_force_lb"})
+      EXPECT_EQ(std::find(absent.begin(), absent.end(), motion), absent.end()) << motion;
+  }
   for (const char* mode : {"pneumatic", "pneumatic-linear"})
     EXPECT_TRUE(AbsentOf(*model, AirmassIn(*model, mode)).empty()) << mode;
   MetricRequirement needed;

@@ -335,9 +335,8 @@ std::string VehicleRun(const std::vector<std::string>& sets) {
   return command;
 }
 
-// The cell of `column` in row `row` (1: the first after the header) of a CSV
-// without quoted commas.
-std::string CsvCell(const std::string& csv, size_t row, const std::string& column) {
+// The rows of a CSV without quoted commas, the header first.
+std::vector<std::vector<std::string>> CsvRows(const std::string& csv) {
   std::istringstream lines(csv);
   std::vector<std::vector<std::string>> rows;
   for (std::string line; std::getline(lines, line);) {
@@ -347,11 +346,31 @@ std::string CsvCell(const std::string& csv, size_t row, const std::string& colum
     if (!line.empty() && line.back() == ',') cells.emplace_back();
     rows.push_back(cells);
   }
+  return rows;
+}
+
+size_t CsvColumn(const std::vector<std::vector<std::string>>& rows, const std::string& column) {
   const auto& header = rows.at(0);
   const auto at = std::find(header.begin(), header.end(), column);
   EXPECT_NE(at, header.end()) << column;
-  const auto index = static_cast<size_t>(at - header.begin());
+  return static_cast<size_t>(at - header.begin());
+}
+
+// The cell of `column` in row `row` (1: the first after the header).
+std::string CsvCell(const std::string& csv, size_t row, const std::string& column) {
+  const auto rows = CsvRows(csv);
+  const size_t index = CsvColumn(rows, column);
   return index < rows.at(row).size() ? rows.at(row)[index] : "";
+}
+
+// The row whose `column` holds `value` (0: none).
+size_t CsvRowWhere(const std::string& csv, const std::string& column, const std::string& value) {
+  const auto rows = CsvRows(csv);
+  const size_t index = CsvColumn(rows, column);
+  for (size_t r = 1; r < rows.size(); ++r)
+    if (index < rows[r].size() && rows[r][index] == value) return r;
+  ADD_FAILURE() << "no row with " << column << " = " << value;
+  return 0;
 }
 
 // Not computed by the configuration: null in JSON, an empty CSV cell, "n/a" in
@@ -446,11 +465,15 @@ TEST(Cli, RecordedCasesLeaveAbsentMetricsEmptyAndOldDatabasesWithZeroStillRead) 
   ASSERT_EQ(RunCli("run " + path + " --quiet --out " + out, dir).exit_code, 0);
   const auto csv = RunCli("cases " + out + " --csv", dir);
   ASSERT_EQ(csv.exit_code, 0) << csv.err;
-  EXPECT_EQ(CsvCell(csv.out, 1, "status"), "ok");
-  EXPECT_EQ(CsvCell(csv.out, 1, "critical_speed_mph"), "");
-  EXPECT_NE(CsvCell(csv.out, 1, "rms_front_accel_g"), "");
-  EXPECT_EQ(CsvCell(csv.out, 2, "status"), "unstable");
-  EXPECT_NE(CsvCell(csv.out, 2, "reason"), "");
+  // The threads record the two cases in either order.
+  const size_t ok = CsvRowWhere(csv.out, "operation.speed_mph", "100");
+  const size_t unstable = CsvRowWhere(csv.out, "operation.speed_mph", "400");
+  ASSERT_TRUE(ok > 0 && unstable > 0);
+  EXPECT_EQ(CsvCell(csv.out, ok, "status"), "ok");
+  EXPECT_EQ(CsvCell(csv.out, ok, "critical_speed_mph"), "");
+  EXPECT_NE(CsvCell(csv.out, ok, "rms_front_accel_g"), "");
+  EXPECT_EQ(CsvCell(csv.out, unstable, "status"), "unstable");
+  EXPECT_NE(CsvCell(csv.out, unstable, "reason"), "");
   const auto table = RunCli("cases " + out, dir);
   EXPECT_NE(table.out.find("n/a"), std::string::npos) << table.out;
 
@@ -463,7 +486,7 @@ TEST(Cli, RecordedCasesLeaveAbsentMetricsEmptyAndOldDatabasesWithZeroStillRead) 
   sqlite3_close(db);
   const auto old = RunCli("cases " + out + " --csv", dir);
   ASSERT_EQ(old.exit_code, 0) << old.err;
-  EXPECT_EQ(CsvCell(old.out, 1, "critical_speed_mph"), "0");
+  EXPECT_EQ(CsvCell(old.out, ok, "critical_speed_mph"), "0");
   EXPECT_EQ(RunCli("report " + out, dir).exit_code, 0);
   const auto resumed = RunCli("resume " + out + " --json --quiet", dir);
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
