@@ -10,6 +10,12 @@ railopt_add_domains(core model analytic ode pneumatic track ride vehicle signal
                     ALWAYS optim identify runner serve apps robustness)
 add_test(NAME layering COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering PROPERTIES LABELS "unit")
+# The code's shape outside tests/ (scripts/code_metrics.py): no file over 600
+# lines, no function over 80; and the script's self-test on known sources.
+add_test(NAME code_shape COMMAND ${PROJECT_SOURCE_DIR}/scripts/code_metrics.py --check
+         --max-file-lines 600 --max-function-lines 80 ${PROJECT_SOURCE_DIR})
+add_test(NAME code_shape_self_test COMMAND ${PROJECT_SOURCE_DIR}/scripts/code_metrics.py --self-test)
+set_tests_properties(code_shape code_shape_self_test PROPERTIES LABELS "unit")
 if(TARGET railopt_pneumatic AND TARGET railopt_vehicle)
   add_test(NAME reproduction_reports
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproduction_reports_test.sh $<TARGET_FILE:railopt> ${PROJECT_SOURCE_DIR})
