@@ -35,7 +35,8 @@ endforeach()
 
 # Study kind "identify": Ceres fits of a model's output PSDs (identify/).
 if(TARGET railopt_identify)
-  target_sources(railopt_runner PRIVATE identify_study.cc identify_multistart.cc kinds/identify_kind.cc)
+  target_sources(railopt_runner PRIVATE identify_study.cc identify_study_data.cc
+    identify_multistart.cc kinds/identify_kind.cc)
   target_link_libraries(railopt_runner PUBLIC railopt_identify)
   target_compile_definitions(railopt_runner PRIVATE HAVE_RAILOPT_IDENTIFY=1)
 endif()
