@@ -264,42 +264,38 @@ size_t KneeIndex(const std::vector<std::vector<double>>& objectives) {
   return knee;
 }
 
-ParetoFront ParetoFront::FromEvaluations(const std::vector<std::vector<double>>& points,
-                                         const std::vector<FitnessResult>& results,
-                                         double tolerance) {
-  RAILOPT_CHECK(points.size() == results.size(), "points and results of different sizes");
+namespace {
+
+// The points a front is built from: the feasible ones (*feasible), or when
+// there is none, the least-violating usable points.
+std::vector<size_t> FrontCandidates(const std::vector<FitnessResult>& results, double tolerance,
+                                    bool* feasible) {
   std::vector<size_t> candidates;
   for (size_t i = 0; i < results.size(); ++i) {
     if (IsFeasible(results[i], tolerance)) candidates.push_back(i);
   }
-  ParetoFront front;
-  front.feasible = !candidates.empty();
-  if (candidates.empty()) {
-    // No feasible point: the least-violating usable points stand in.
-    double least = kInf;
-    for (size_t i = 0; i < results.size(); ++i) {
-      if (Usable(results[i])) least = std::min(least, TotalViolation(results[i], tolerance));
-    }
-    for (size_t i = 0; i < results.size(); ++i) {
-      if (Usable(results[i]) && TotalViolation(results[i], tolerance) == least) {
-        candidates.push_back(i);
-      }
+  *feasible = !candidates.empty();
+  if (*feasible) return candidates;
+  double least = kInf;
+  for (size_t i = 0; i < results.size(); ++i) {
+    if (Usable(results[i])) least = std::min(least, TotalViolation(results[i], tolerance));
+  }
+  for (size_t i = 0; i < results.size(); ++i) {
+    if (Usable(results[i]) && TotalViolation(results[i], tolerance) == least) {
+      candidates.push_back(i);
     }
   }
-  // In lexicographic order a point can only be dominated by (or equal to) one
-  // before it, so one pass builds the front. With 2 or 3 objectives, "some
-  // earlier point is <= in objectives 2..m" is a query on the staircase of the
-  // earlier points' (f2, f3): O(N log N). More objectives: against every kept
-  // point, O(N F).
-  std::sort(candidates.begin(), candidates.end(), [&results](size_t a, size_t b) {
-    if (LexLess(results[a].objectives, results[b].objectives)) return true;
-    if (LexLess(results[b].objectives, results[a].objectives)) return false;
-    return a < b;
-  });
-  const size_t m = candidates.empty() ? 0 : results[candidates[0]].objectives.size();
-  for (size_t i : candidates) {
-    RAILOPT_CHECK(results[i].objectives.size() == m, "evaluations with different objective counts");
-  }
+  return candidates;
+}
+
+// The non-dominated candidates (sorted lexicographically by their m
+// objectives), each objective vector once. A point can only be dominated by
+// (or equal to) one before it, so one pass builds the front. With 2 or 3
+// objectives, "some earlier point is <= in objectives 2..m" is a query on the
+// staircase of the earlier points' (f2, f3): O(N log N). More objectives:
+// against every kept point, O(N F).
+std::vector<size_t> NondominatedInLexOrder(const std::vector<FitnessResult>& results,
+                                           const std::vector<size_t>& candidates, size_t m) {
   std::vector<size_t> kept;
   if (m == 2) {
     double lowest = kInf;  // lowest f2 of the earlier points
@@ -338,7 +334,27 @@ ParetoFront ParetoFront::FromEvaluations(const std::vector<std::vector<double>>&
       if (!beaten) kept.push_back(i);
     }
   }
-  for (size_t i : kept) {
+  return kept;
+}
+
+}  // namespace
+
+ParetoFront ParetoFront::FromEvaluations(const std::vector<std::vector<double>>& points,
+                                         const std::vector<FitnessResult>& results,
+                                         double tolerance) {
+  RAILOPT_CHECK(points.size() == results.size(), "points and results of different sizes");
+  ParetoFront front;
+  std::vector<size_t> candidates = FrontCandidates(results, tolerance, &front.feasible);
+  std::sort(candidates.begin(), candidates.end(), [&results](size_t a, size_t b) {
+    if (LexLess(results[a].objectives, results[b].objectives)) return true;
+    if (LexLess(results[b].objectives, results[a].objectives)) return false;
+    return a < b;
+  });
+  const size_t m = candidates.empty() ? 0 : results[candidates[0]].objectives.size();
+  for (size_t i : candidates) {
+    RAILOPT_CHECK(results[i].objectives.size() == m, "evaluations with different objective counts");
+  }
+  for (size_t i : NondominatedInLexOrder(results, candidates, m)) {
     front.points.push_back(points[i]);
     front.objectives.push_back(results[i].objectives);
     front.results.push_back(results[i]);

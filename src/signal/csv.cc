@@ -131,6 +131,86 @@ std::optional<ColumnName> SplitColumnName(std::string_view header, std::string* 
   return out;
 }
 
+namespace {
+
+// A comment line: `# key = value` is the table's metadata (a key once); any
+// other comment is skipped.
+void ReadCommentLine(std::string_view line, const std::string& file, int line_number,
+                     CsvTable* table) {
+  const std::string_view body = Trim(line.substr(1));
+  const size_t equals = body.find('=');
+  if (equals == std::string_view::npos) return;
+  const std::string key = Lower(Trim(body.substr(0, equals)));
+  const std::string value(Trim(body.substr(equals + 1)));
+  if (key.empty() || key.find(' ') != std::string::npos) return;
+  if (table->metadata.count(key)) {
+    throw CsvError(file, line_number, 0, "",
+                   "metadata '" + key + "' given twice (first on line " +
+                       std::to_string(table->metadata_lines[key]) + ")");
+  }
+  table->metadata[key] = value;
+  table->metadata_lines[key] = line_number;
+}
+
+// The header: column names, none empty, none twice.
+void ReadHeaderLine(const std::vector<std::string_view>& cells, const std::string& file,
+                    int line_number, CsvTable* table) {
+  table->header_line = line_number;
+  for (size_t c = 0; c < cells.size(); ++c) {
+    const std::string name(cells[c]);
+    if (name.empty()) {
+      throw CsvError(file, line_number, static_cast<int>(c + 1), "",
+                     "empty column name in the header");
+    }
+    for (size_t previous = 0; previous < c; ++previous) {
+      if (table->header[previous] == name) {
+        throw CsvError(file, line_number, static_cast<int>(c + 1), name,
+                       "duplicate column name (also column " + std::to_string(previous + 1) + ")");
+      }
+    }
+    table->header.push_back(name);
+  }
+  table->columns.assign(table->header.size(), {});
+}
+
+// One cell of a data row: a finite number (a leading '+' allowed).
+double ReadCell(std::string_view written, const std::string& file, int line_number, int column,
+                const std::string& column_name) {
+  std::string_view cell = written;
+  if (cell.empty()) throw CsvError(file, line_number, column, column_name, "empty cell");
+  if (cell.front() == '+') cell.remove_prefix(1);
+  double value = 0.0;
+  const auto [end_ptr, status] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
+  if (status != std::errc() || end_ptr != cell.data() + cell.size()) {
+    throw CsvError(file, line_number, column, column_name,
+                   "'" + std::string(written) + "' is not a number");
+  }
+  if (std::isnan(value)) throw CsvError(file, line_number, column, column_name, "NaN cell");
+  if (!std::isfinite(value)) {
+    throw CsvError(file, line_number, column, column_name,
+                   "infinite cell '" + std::string(written) + "'");
+  }
+  return value;
+}
+
+// A data row: as many cells as the header has columns.
+void ReadDataRow(const std::vector<std::string_view>& cells, const std::string& file,
+                 int line_number, CsvTable* table) {
+  if (cells.size() != table->header.size()) {
+    throw CsvError(file, line_number, 0, "",
+                   "ragged row: " + std::to_string(cells.size()) + " cells, the header (line " +
+                       std::to_string(table->header_line) + ") has " +
+                       std::to_string(table->header.size()));
+  }
+  for (size_t c = 0; c < cells.size(); ++c) {
+    table->columns[c].push_back(
+        ReadCell(cells[c], file, line_number, static_cast<int>(c + 1), table->header[c]));
+  }
+  table->lines.push_back(line_number);
+}
+
+}  // namespace
+
 CsvTable ParseCsvTable(std::string_view text, const std::string& file) {
   CsvTable table;
   table.file = file;
@@ -147,74 +227,16 @@ CsvTable ParseCsvTable(std::string_view text, const std::string& file) {
     const std::string_view line = Trim(raw);
     if (line.empty()) continue;
     if (line.front() == '#') {
-      const std::string_view body = Trim(line.substr(1));
-      const size_t equals = body.find('=');
-      if (equals != std::string_view::npos) {
-        const std::string key = Lower(Trim(body.substr(0, equals)));
-        const std::string value(Trim(body.substr(equals + 1)));
-        if (!key.empty() && key.find(' ') == std::string::npos) {
-          if (table.metadata.count(key)) {
-            throw CsvError(file, line_number, 0, "",
-                           "metadata '" + key + "' given twice (first on line " +
-                               std::to_string(table.metadata_lines[key]) + ")");
-          }
-          table.metadata[key] = value;
-          table.metadata_lines[key] = line_number;
-        }
-      }
+      ReadCommentLine(line, file, line_number, &table);
       continue;
     }
     const std::vector<std::string_view> cells = SplitCells(line);
     if (!have_header) {
       have_header = true;
-      table.header_line = line_number;
-      for (size_t c = 0; c < cells.size(); ++c) {
-        const std::string name(cells[c]);
-        if (name.empty()) {
-          throw CsvError(file, line_number, static_cast<int>(c + 1), "",
-                         "empty column name in the header");
-        }
-        for (size_t previous = 0; previous < c; ++previous) {
-          if (table.header[previous] == name) {
-            throw CsvError(
-                file, line_number, static_cast<int>(c + 1), name,
-                "duplicate column name (also column " + std::to_string(previous + 1) + ")");
-          }
-        }
-        table.header.push_back(name);
-      }
-      table.columns.assign(table.header.size(), {});
-      continue;
+      ReadHeaderLine(cells, file, line_number, &table);
+    } else {
+      ReadDataRow(cells, file, line_number, &table);
     }
-    if (cells.size() != table.header.size()) {
-      throw CsvError(file, line_number, 0, "",
-                     "ragged row: " + std::to_string(cells.size()) + " cells, the header (line " +
-                         std::to_string(table.header_line) + ") has " +
-                         std::to_string(table.header.size()));
-    }
-    for (size_t c = 0; c < cells.size(); ++c) {
-      const int column = static_cast<int>(c + 1);
-      std::string_view cell = cells[c];
-      if (cell.empty()) {
-        throw CsvError(file, line_number, column, table.header[c], "empty cell");
-      }
-      if (cell.front() == '+') cell.remove_prefix(1);
-      double value = 0.0;
-      const auto [end_ptr, status] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
-      if (status != std::errc() || end_ptr != cell.data() + cell.size()) {
-        throw CsvError(file, line_number, column, table.header[c],
-                       "'" + std::string(cells[c]) + "' is not a number");
-      }
-      if (std::isnan(value)) {
-        throw CsvError(file, line_number, column, table.header[c], "NaN cell");
-      }
-      if (!std::isfinite(value)) {
-        throw CsvError(file, line_number, column, table.header[c],
-                       "infinite cell '" + std::string(cells[c]) + "'");
-      }
-      table.columns[c].push_back(value);
-    }
-    table.lines.push_back(line_number);
   }
   if (!have_header) throw CsvError(file, 0, 0, "", "no header line (file empty or all comments)");
   return table;

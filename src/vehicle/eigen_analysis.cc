@@ -265,41 +265,35 @@ bool CriticalSpeedOptions::IsValid(std::string* error) const {
   return true;
 }
 
-CriticalSpeedResult FindCriticalSpeedOfAbscissa(const std::function<double(double)>& abscissa_at,
-                                                const CriticalSpeedOptions& o) {
-  std::string why;
-  RAILOPT_CHECK(o.IsValid(&why), why);
-  const double mph = units::kInPerSecPerMph;
-  CriticalSpeedResult r;
-  auto abscissa = [&](double v_mph) {
-    core::CheckDeadline();
-    ++r.evaluations;
-    return abscissa_at(v_mph * mph);
-  };
-  double lo = o.v_min_mph;
-  double a_lo = abscissa(lo);
-  if (a_lo > 0.0) {
-    r.found = true;
-    r.unstable_at_min = true;
-    r.speed_mph = lo;
-    return r;
-  }
-  // Bracket: geometric scan (the lowest unstable speed is wanted, so an
-  // instability window above v_min must not be stepped over; `growth` bounds
-  // the narrowest window that can be missed).
-  double hi = lo, a_hi = a_lo;
+namespace {
+
+// Bracket: geometric scan up from a stable [*lo, *a_lo] (the lowest unstable
+// speed is wanted, so an instability window above v_min must not be stepped
+// over; `growth` bounds the narrowest window that can be missed). False when
+// the car is stable up to v_max; else [*lo, *hi] holds the crossing, *lo
+// stable (a <= 0) and *hi unstable (a > 0).
+template <class Abscissa>
+bool BracketCrossing(Abscissa& abscissa, const CriticalSpeedOptions& o, double* lo, double* a_lo,
+                     double* hi, double* a_hi) {
+  *hi = *lo;
+  *a_hi = *a_lo;
   for (;;) {
-    lo = hi;
-    a_lo = a_hi;
-    if (lo >= o.v_max_mph) return r;  // stable throughout
-    hi = std::min(lo * o.growth, o.v_max_mph);
-    a_hi = abscissa(hi);
-    if (a_hi > 0.0) break;
+    *lo = *hi;
+    *a_lo = *a_hi;
+    if (*lo >= o.v_max_mph) return false;  // stable throughout
+    *hi = std::min(*lo * o.growth, o.v_max_mph);
+    *a_hi = abscissa(*hi);
+    if (*a_hi > 0.0) return true;
   }
-  // Brent's method on [lo (stable, a <= 0), hi (unstable, a > 0)]. b is the
-  // latest iterate, c the end of the bracket opposite to b, a the previous b.
-  // It stops when the bracket [b, c] is narrower than the tolerance, so the
-  // result (its unstable end) is within the tolerance of the crossing.
+}
+
+// Brent's method on [lo (stable, a <= 0), hi (unstable, a > 0)]. b is the
+// latest iterate, c the end of the bracket opposite to b, a the previous b.
+// It stops when the bracket [b, c] is narrower than the tolerance, so the
+// result (its unstable end, returned) is within the tolerance of the crossing.
+template <class Abscissa>
+double BrentCrossing(Abscissa& abscissa, const CriticalSpeedOptions& o, double lo, double a_lo,
+                     double hi, double a_hi) {
   double a = lo, fa = a_lo, b = hi, fb = a_hi, c = a, fc = fa;
   double d = b - a, e = d;
   for (int iter = 0; iter < 200; ++iter) {
@@ -352,8 +346,34 @@ CriticalSpeedResult FindCriticalSpeedOfAbscissa(const std::function<double(doubl
     b += std::abs(d) > tol1 ? d : (xm > 0.0 ? tol1 : -tol1);
     fb = abscissa(b);
   }
+  return fb > 0.0 ? b : c;  // the unstable end
+}
+
+}  // namespace
+
+CriticalSpeedResult FindCriticalSpeedOfAbscissa(const std::function<double(double)>& abscissa_at,
+                                                const CriticalSpeedOptions& o) {
+  std::string why;
+  RAILOPT_CHECK(o.IsValid(&why), why);
+  const double mph = units::kInPerSecPerMph;
+  CriticalSpeedResult r;
+  auto abscissa = [&](double v_mph) {
+    core::CheckDeadline();
+    ++r.evaluations;
+    return abscissa_at(v_mph * mph);
+  };
+  double lo = o.v_min_mph;
+  double a_lo = abscissa(lo);
+  if (a_lo > 0.0) {
+    r.found = true;
+    r.unstable_at_min = true;
+    r.speed_mph = lo;
+    return r;
+  }
+  double hi = 0.0, a_hi = 0.0;
+  if (!BracketCrossing(abscissa, o, &lo, &a_lo, &hi, &a_hi)) return r;
   r.found = true;
-  r.speed_mph = fb > 0.0 ? b : c;  // the unstable end
+  r.speed_mph = BrentCrossing(abscissa, o, lo, a_lo, hi, a_hi);
   return r;
 }
 

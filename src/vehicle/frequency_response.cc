@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <complex>
+#include <vector>
 
 #include <railopt/core/deadline.h>
 #include <railopt/core/error.h>
@@ -55,6 +56,152 @@ std::vector<double> FrequencyGrid::Build() const {
 
 namespace {
 
+using CGain = Eigen::Matrix<Cx, kChannels, kDof>;
+using CInputs = Eigen::Matrix<Cx, kDof, 2>;  // one column per track input kind
+
+// The frequency-independent parts of eq 3.4.5's direct solve, formed once
+// outside the frequency loop.
+struct DirectSolveParts {
+  DirectSolveParts(const LateralMatrices& m, const ControlGains& g,
+                   const std::vector<ControlGains>* dgains) {
+    const Mat15 dkm = m.D * g.km, dkc = m.D * g.kc, dkk = m.D * g.kk;
+    const size_t np = dgains ? dgains->size() : 0;
+    // With derivatives asked the actuator response is needed even at zero
+    // gains (Z is unchanged: TF times a zero matrix).
+    active = !g.IsZero() || np > 0;
+    dx_d = m.D.cast<Cx>();
+    dkm_x.resize(np);
+    dkc_x.resize(np);
+    dkk_x.resize(np);
+    for (size_t j = 0; j < np; ++j) {
+      dkm_x[j] = (*dgains)[j].km.cast<Cx>();
+      dkc_x[j] = (*dgains)[j].kc.cast<Cx>();
+      dkk_x[j] = (*dgains)[j].kk.cast<Cx>();
+    }
+    row_accel[kFrontAccel] = m.passenger[0];
+    row_accel[kRearAccel] = m.passenger[1];
+    row_accel[kCgAccel] = Vec15::Unit(kYc);
+    row_accel[kYawAccel] = Vec15::Unit(kPsiC);
+    row_accel[kRollAccel] = Vec15::Unit(kPhiC);
+    kx = m.K.cast<Cx>();
+    cx = m.C.cast<Cx>();
+    mx = m.M.cast<Cx>();
+    dkmx = dkm.cast<Cx>();
+    dkcx = dkc.cast<Cx>();
+    dkkx = dkk.cast<Cx>();
+  }
+
+  // Z(jw) of eq 3.4.5, with TF on the acceleration feedback too when causal.
+  void DynamicStiffness(double w, Cx tf, Cx tfm, CMat15* z) const {
+    const Cx jw(0.0, w);
+    if (active) {
+      *z = (kx - tf * dkkx) + jw * (cx - tf * dkcx) - (w * w) * (mx - tfm * dkmx);
+    } else {
+      *z = kx + jw * cx - (w * w) * mx;
+    }
+  }
+
+  bool active = false;
+  CMat15 kx, cx, mx;        // K, C, M
+  CMat15 dkmx, dkcx, dkkx;  // D Km, D Kc, D Kk
+  // Output rows acting on x (x'' = -w^2 x, x' = jw x).
+  Vec15 row_accel[5];
+  // dZ/dp_j = D (dG_j terms) has rank <= kChannels: dZ x is formed as D (dG x).
+  Eigen::Matrix<Cx, kDof, kChannels> dx_d;
+  std::vector<CGain> dkm_x, dkc_x, dkk_x;
+};
+
+// The track inputs' right-hand sides of eq 3.4.5 (one column per input kind)
+// and their direct feed into the strokes (stroke_u[kind][truck]), the
+// wheelset delays as phase factors.
+void TrackRightHandSides(const LateralMatrices& m, double w, CInputs* rhs, Cx stroke_u[2][2]) {
+  const Cx jw(0.0, w);
+  Cx ph[4];
+  for (int j = 0; j < 4; ++j) ph[j] = std::polar(1.0, -w * m.delay_s[static_cast<size_t>(j)]);
+  rhs->setZero();
+  for (int kind = 0; kind < 2; ++kind) stroke_u[kind][0] = stroke_u[kind][1] = 0.0;
+  for (int j = 0; j < 4; ++j) {
+    for (int kind = 0; kind < 2; ++kind) {
+      const int col = 4 * kind + j;
+      rhs->col(kind) += ph[j] * (m.BK.col(col).cast<Cx>() + jw * m.BC.col(col).cast<Cx>() -
+                                 (w * w) * m.BM.col(col).cast<Cx>());
+      for (int k = 0; k < 2; ++k)
+        stroke_u[kind][k] += ph[j] * m.stroke_u[static_cast<size_t>(k)](col);
+    }
+  }
+}
+
+// The outputs y (kNumOutputs) of one input's response xc: accelerations,
+// strokes and their rates, actuator forces. `stroke_feed`: the input's direct
+// feed into the two strokes; `noise`: the channel a command noise enters on
+// (through `noise_gain`), -1 for a track input.
+template <class Column>
+void DirectOutputs(const DirectSolveParts& p, const LateralMatrices& m, const ControlGains& g,
+                   double w, Cx tf, Cx tfm, const Column& xc, const Cx* stroke_feed, int noise,
+                   const Eigen::Matrix<Cx, 2, 2>& noise_gain, Cx* y) {
+  const Cx jw(0.0, w);
+  for (int o = 0; o < 5; ++o) y[o] = -(w * w) * p.row_accel[o].cast<Cx>().dot(xc);
+  for (int k = 0; k < 2; ++k) {
+    const Cx st = m.stroke_x[static_cast<size_t>(k)].cast<Cx>().dot(xc) + stroke_feed[k];
+    y[kFrontStroke + k] = st;
+    y[kFrontStrokeRate + k] = jw * st;
+    if (p.active) {
+      // .dot conjugates its (real) first argument: a plain sum.
+      const Cx cmd_lag = g.kk.row(k).transpose().cast<Cx>().dot(xc) +
+                         jw * g.kc.row(k).transpose().cast<Cx>().dot(xc);
+      const Cx cmd_acc = -(w * w) * g.km.row(k).transpose().cast<Cx>().dot(xc);
+      y[kFrontForce + k] = tf * cmd_lag + tfm * cmd_acc;
+      if (noise == k) y[kFrontForce + k] += noise_gain(k, k);
+    } else {
+      y[kFrontForce + k] = 0.0;
+    }
+  }
+}
+
+// d PSD / d p_j at frequency index i of each gain derivative dgains[j]:
+// Z is affine in the gains (eq 3.4.5), so dZ/dp = D (-TF dKk - jw TF dKc +
+// w^2 TFm dKm) and dx = -Z^-1 dZ x; y_all: the track inputs' outputs at x.
+void AddGainDerivativePsds(const DirectSolveParts& p, const LateralMatrices& m,
+                           const ControlGains& g, const std::vector<ControlGains>& dgains, double w,
+                           Cx tf, Cx tfm, const Eigen::PartialPivLU<CMat15>& lu, const CInputs& x,
+                           const Cx y_all[2][kNumOutputs], const double* s, size_t i,
+                           std::vector<OutputPsdArray>* dpsd) {
+  const Cx jw(0.0, w);
+  Eigen::Matrix<Cx, kChannels, 2> dgx;
+  CInputs dx;
+  for (size_t j = 0; j < dgains.size(); ++j) {
+    const ControlGains& dg = dgains[j];
+    dgx.noalias() = (-tf) * (p.dkk_x[j] * x) + (-jw * tf) * (p.dkc_x[j] * x) +
+                    ((w * w) * tfm) * (p.dkm_x[j] * x);
+    dx.noalias() = -lu.solve(p.dx_d * dgx);
+    for (int kind = 0; kind < 2; ++kind) {
+      const auto xc = x.col(kind);
+      const auto dxc = dx.col(kind);
+      const Cx* y = y_all[kind];
+      Cx dy[kNumOutputs];
+      for (int o = 0; o < 5; ++o) dy[o] = -(w * w) * p.row_accel[o].cast<Cx>().dot(dxc);
+      for (int k = 0; k < 2; ++k) {
+        // stroke_u does not depend on the gains.
+        const Cx dst = m.stroke_x[static_cast<size_t>(k)].cast<Cx>().dot(dxc);
+        dy[kFrontStroke + k] = dst;
+        dy[kFrontStrokeRate + k] = jw * dst;
+        // f = TF (Kk + jw Kc) x + TFm (-w^2 Km) x: product rule in (G, x).
+        const Cx dcmd_lag = g.kk.row(k).transpose().cast<Cx>().dot(dxc) +
+                            jw * g.kc.row(k).transpose().cast<Cx>().dot(dxc) +
+                            dg.kk.row(k).transpose().cast<Cx>().dot(xc) +
+                            jw * dg.kc.row(k).transpose().cast<Cx>().dot(xc);
+        const Cx dcmd_acc = -(w * w) * (g.km.row(k).transpose().cast<Cx>().dot(dxc) +
+                                        dg.km.row(k).transpose().cast<Cx>().dot(xc));
+        dy[kFrontForce + k] = tf * dcmd_lag + tfm * dcmd_acc;
+      }
+      for (int o = 0; o < kNumOutputs; ++o) {
+        const double dh2 = 2.0 * (std::conj(y[o]) * dy[o]).real();
+        (*dpsd)[j][static_cast<size_t>(o)][i] += dh2 * s[kind];
+      }
+    }
+  }
+}
+
 // The reference: eq 3.4.5 solved by a complex LU at every frequency.
 void ComputeOutputPsdsDirect(const LateralMatrices& m, const ControlGains& g, const Actuator& act,
                              const track::TrackInput& track, const std::vector<double>& f_hz,
@@ -65,77 +212,33 @@ void ComputeOutputPsdsDirect(const LateralMatrices& m, const ControlGains& g, co
   out->frequency_hz = f_hz;
   for (auto& v : out->psd) v.assign(nf, 0.0);
   out->finite = true;
-
-  // Constant parts, outside the frequency loop.
-  const Mat15 dkm = m.D * g.km, dkc = m.D * g.kc, dkk = m.D * g.kk;
-  const size_t np = dgains ? dgains->size() : 0;
-  // With derivatives asked the actuator response is needed even at zero gains
-  // (Z is unchanged: TF times a zero matrix).
-  const bool active = !g.IsZero() || np > 0;
+  const DirectSolveParts p(m, g, dgains);
   if (dpsd) {
-    dpsd->assign(np, OutputPsdArray{});
+    dpsd->assign(dgains ? dgains->size() : 0, OutputPsdArray{});
     for (auto& a : *dpsd)
       for (auto& v : a) v.assign(nf, 0.0);
   }
-  // dZ/dp_j = D (dG_j terms) has rank <= kChannels: dZ x is formed as D (dG x).
-  const Eigen::Matrix<Cx, kDof, kChannels> dx_d = m.D.cast<Cx>();
-  Eigen::Matrix<Cx, kChannels, 2> dgx;
-  using CGain = Eigen::Matrix<Cx, kChannels, kDof>;
-  std::vector<CGain> dkm_x(np), dkc_x(np), dkk_x(np);
-  for (size_t j = 0; j < np; ++j) {
-    dkm_x[j] = (*dgains)[j].km.cast<Cx>();
-    dkc_x[j] = (*dgains)[j].kc.cast<Cx>();
-    dkk_x[j] = (*dgains)[j].kk.cast<Cx>();
-  }
-  Eigen::Matrix<Cx, kDof, 2> dx;
   const bool lag_acc = act.lag_acceleration_feedback;
-  // Output rows acting on x (x'' = -w^2 x, x' = jw x).
-  Vec15 row_accel[5];
-  row_accel[kFrontAccel] = m.passenger[0];
-  row_accel[kRearAccel] = m.passenger[1];
-  row_accel[kCgAccel] = Vec15::Unit(kYc);
-  row_accel[kYawAccel] = Vec15::Unit(kPsiC);
-  row_accel[kRollAccel] = Vec15::Unit(kPhiC);
-
-  const CMat15 kx = m.K.cast<Cx>(), cx = m.C.cast<Cx>(), mx = m.M.cast<Cx>();
-  const CMat15 dkmx = dkm.cast<Cx>(), dkcx = dkc.cast<Cx>(), dkkx = dkk.cast<Cx>();
+  const Cx no_feed[2] = {0.0, 0.0};  // a command noise has no direct stroke feed
   CMat15 z;
-  Eigen::Matrix<Cx, kDof, 2> rhs, x, x_noise;
+  CInputs rhs, x, x_noise;
   Eigen::PartialPivLU<CMat15> lu;
   for (size_t i = 0; i < nf; ++i) {
     core::CheckDeadline();
     const double w = kTwoPi * f_hz[i];
-    const Cx jw(0.0, w);
     Cx tf(1.0, 0.0), tfm(1.0, 0.0);
-    if (active) {
+    if (p.active) {
       tf = act.Response(w);
       tfm = lag_acc ? tf : Cx(1.0, 0.0);
     }
-    // eq 3.4.5 (with TF on the acceleration feedback too when causal).
-    if (active) {
-      z = (kx - tf * dkkx) + jw * (cx - tf * dkcx) - (w * w) * (mx - tfm * dkmx);
-    } else {
-      z = kx + jw * cx - (w * w) * mx;
-    }
-    // Input vectors, the wheelset delays as phase factors.
-    Cx ph[4];
-    for (int j = 0; j < 4; ++j) ph[j] = std::polar(1.0, -w * m.delay_s[static_cast<size_t>(j)]);
-    rhs.setZero();
-    Cx stroke_u[2][2] = {{0.0, 0.0}, {0.0, 0.0}};  // [truck][input kind]
-    for (int j = 0; j < 4; ++j) {
-      for (int kind = 0; kind < 2; ++kind) {
-        const int col = 4 * kind + j;
-        rhs.col(kind) += ph[j] * (m.BK.col(col).cast<Cx>() + jw * m.BC.col(col).cast<Cx>() -
-                                  (w * w) * m.BM.col(col).cast<Cx>());
-        for (int k = 0; k < 2; ++k)
-          stroke_u[k][kind] += ph[j] * m.stroke_u[static_cast<size_t>(k)](col);
-      }
-    }
+    p.DynamicStiffness(w, tf, tfm, &z);
+    Cx stroke_u[2][2];  // [input kind][truck]
+    TrackRightHandSides(m, w, &rhs, stroke_u);
     lu.compute(z);
     x.noalias() = lu.solve(rhs);
     // A command noise on channel k enters as Km x'' does: the force D_k TFm nu.
     // (On a channel the controller uses, as in BuildClosedLoop.)
-    const bool noisy = active && noise_psd > 0.0;
+    const bool noisy = p.active && noise_psd > 0.0;
     Eigen::Matrix<Cx, 2, 2> noise_gain = Eigen::Matrix<Cx, 2, 2>::Zero();
     for (int k = 0; k < 2; ++k) noise_gain(k, k) = g.ChannelUsed(k) ? tfm : Cx(0.0);
     if (noisy) x_noise.noalias() = lu.solve(m.D.leftCols(2).cast<Cx>() * noise_gain);
@@ -148,23 +251,8 @@ void ComputeOutputPsdsDirect(const LateralMatrices& m, const ControlGains& g, co
       const auto xc = noise < 0 ? x.col(kind) : x_noise.col(noise);
       Cx y_noise[kNumOutputs];
       Cx* y = noise < 0 ? y_all[kind] : y_noise;
-      for (int o = 0; o < 5; ++o) y[o] = -(w * w) * row_accel[o].cast<Cx>().dot(xc);
-      for (int k = 0; k < 2; ++k) {
-        const Cx st = m.stroke_x[static_cast<size_t>(k)].cast<Cx>().dot(xc) +
-                      (noise < 0 ? stroke_u[k][kind] : Cx(0.0));
-        y[kFrontStroke + k] = st;
-        y[kFrontStrokeRate + k] = jw * st;
-        if (active) {
-          // .dot conjugates its (real) first argument: a plain sum.
-          const Cx cmd_lag = g.kk.row(k).transpose().cast<Cx>().dot(xc) +
-                             jw * g.kc.row(k).transpose().cast<Cx>().dot(xc);
-          const Cx cmd_acc = -(w * w) * g.km.row(k).transpose().cast<Cx>().dot(xc);
-          y[kFrontForce + k] = tf * cmd_lag + tfm * cmd_acc;
-          if (noise == k) y[kFrontForce + k] += noise_gain(k, k);
-        } else {
-          y[kFrontForce + k] = 0.0;
-        }
-      }
+      DirectOutputs(p, m, g, w, tf, tfm, xc, noise < 0 ? stroke_u[kind] : no_feed, noise,
+                    noise_gain, y);
       for (int o = 0; o < kNumOutputs; ++o) {
         const double h2 = std::norm(y[o]);
         out->psd[static_cast<size_t>(o)][i] += h2 * s[kind];
@@ -172,40 +260,7 @@ void ComputeOutputPsdsDirect(const LateralMatrices& m, const ControlGains& g, co
     }
     if (!std::isfinite(out->psd[kFrontAccel][i]) || !std::isfinite(out->psd[kFrontStroke][i]))
       out->finite = false;
-
-    // Derivatives: Z is affine in the gains (eq 3.4.5), so
-    // dZ/dp = D (-TF dKk - jw TF dKc + w^2 TFm dKm) and dx = -Z^-1 dZ x.
-    for (size_t j = 0; j < np; ++j) {
-      const ControlGains& dg = (*dgains)[j];
-      dgx.noalias() =
-          (-tf) * (dkk_x[j] * x) + (-jw * tf) * (dkc_x[j] * x) + ((w * w) * tfm) * (dkm_x[j] * x);
-      dx.noalias() = -lu.solve(dx_d * dgx);
-      for (int kind = 0; kind < 2; ++kind) {
-        const auto xc = x.col(kind);
-        const auto dxc = dx.col(kind);
-        const Cx* y = y_all[kind];
-        Cx dy[kNumOutputs];
-        for (int o = 0; o < 5; ++o) dy[o] = -(w * w) * row_accel[o].cast<Cx>().dot(dxc);
-        for (int k = 0; k < 2; ++k) {
-          // stroke_u does not depend on the gains.
-          const Cx dst = m.stroke_x[static_cast<size_t>(k)].cast<Cx>().dot(dxc);
-          dy[kFrontStroke + k] = dst;
-          dy[kFrontStrokeRate + k] = jw * dst;
-          // f = TF (Kk + jw Kc) x + TFm (-w^2 Km) x: product rule in (G, x).
-          const Cx dcmd_lag = g.kk.row(k).transpose().cast<Cx>().dot(dxc) +
-                              jw * g.kc.row(k).transpose().cast<Cx>().dot(dxc) +
-                              dg.kk.row(k).transpose().cast<Cx>().dot(xc) +
-                              jw * dg.kc.row(k).transpose().cast<Cx>().dot(xc);
-          const Cx dcmd_acc = -(w * w) * (g.km.row(k).transpose().cast<Cx>().dot(dxc) +
-                                          dg.km.row(k).transpose().cast<Cx>().dot(xc));
-          dy[kFrontForce + k] = tf * dcmd_lag + tfm * dcmd_acc;
-        }
-        for (int o = 0; o < kNumOutputs; ++o) {
-          const double dh2 = 2.0 * (std::conj(y[o]) * dy[o]).real();
-          (*dpsd)[j][static_cast<size_t>(o)][i] += dh2 * s[kind];
-        }
-      }
-    }
+    if (dgains) AddGainDerivativePsds(p, m, g, *dgains, w, tf, tfm, lu, x, y_all, s, i, dpsd);
   }
 }
 

@@ -288,87 +288,105 @@ bool FrancisQr(Eigen::MatrixXd* h_ptr, Eigen::MatrixXd* z_ptr, Eigen::VectorXcd*
   return true;
 }
 
+using SchurCx = std::complex<double>;
+
+// |re| + |im| (no hypot on this path) as the size of a component or pivot.
+double ComponentSize(SchurCx v) { return std::abs(v.real()) + std::abs(v.imag()); }
+
+// A pivot no smaller than `small`.
+SchurCx GuardPivot(SchurCx v, double small) {
+  return ComponentSize(v) < small ? SchurCx(small, 0.0) : v;
+}
+
+// num / den written out: std::complex division guards inf/nan through a
+// library call, once per component here.
+SchurCx DivideWrittenOut(SchurCx num, SchurCx den) {
+  const double inv = 1.0 / (den.real() * den.real() + den.imag() * den.imag());
+  return SchurCx((num.real() * den.real() + num.imag() * den.imag()) * inv,
+                 (num.imag() * den.real() - num.real() * den.imag()) * inv);
+}
+
+// The eigenvector's components in its own block: 1 for a 1x1 block at
+// `last`, else a null vector of the 2x2 block [a b; c d] - lambda I.
+void OwnBlockComponents(const Eigen::MatrixXd& t, Eigen::Index first, Eigen::Index last,
+                        SchurCx lambda, Eigen::VectorXcd* x) {
+  if (first == last) {
+    (*x)(last) = 1.0;
+    return;
+  }
+  const SchurCx a = t(first, first) - lambda, b = t(first, last);
+  const SchurCx c = t(last, first), d = t(last, last) - lambda;
+  if (std::abs(b) + std::abs(a) >= std::abs(c) + std::abs(d)) {
+    (*x)(first) = b;
+    (*x)(last) = -a;
+  } else {
+    (*x)(first) = -d;
+    (*x)(last) = c;
+  }
+}
+
+// Rows i-1, i of the back-substitution, through the 2x2 diagonal block
+// there: (T_block - lambda I) [y0; y1] = r. Gaussian elimination with complete
+// pivoting (as LAPACK's dlaln2): a block whose eigenvalues are close to lambda
+// (the front and rear truck modes) makes the system nearly singular, and
+// Cramer's rule would lose the backward stability there.
+void SolveShiftedBlock(const Eigen::MatrixXd& t, Eigen::Index i, SchurCx lambda, double small,
+                       SchurCx r[2], SchurCx* y_first, SchurCx* y_second) {
+  SchurCx m[2][2] = {{t(i - 1, i - 1) - lambda, t(i - 1, i)}, {t(i, i - 1), t(i, i) - lambda}};
+  int pr = 0, pc = 0;
+  double best = -1.0;
+  for (int u = 0; u < 2; ++u)
+    for (int v = 0; v < 2; ++v) {
+      const double size = ComponentSize(m[u][v]);
+      if (size > best) {
+        best = size;
+        pr = u;
+        pc = v;
+      }
+    }
+  if (pr == 1) {
+    std::swap(m[0], m[1]);
+    std::swap(r[0], r[1]);
+  }
+  if (pc == 1) {
+    std::swap(m[0][0], m[0][1]);
+    std::swap(m[1][0], m[1][1]);
+  }
+  const SchurCx pivot = GuardPivot(m[0][0], small);
+  const SchurCx l = DivideWrittenOut(m[1][0], pivot);
+  const SchurCx u22 = GuardPivot(m[1][1] - l * m[0][1], small);
+  const SchurCx y1 = DivideWrittenOut(r[1] - l * r[0], u22);
+  const SchurCx y0 = DivideWrittenOut(r[0] - m[0][1] * y1, pivot);
+  *y_first = pc == 1 ? y1 : y0;
+  *y_second = pc == 1 ? y0 : y1;
+}
+
 // Eigenvector of the quasi-triangular T for its eigenvalue lambda whose block
 // ends at row `last` (a 1x1 block at `last`, or the 2x2 block last-1..last),
 // by back-substitution: x(j) = 0 below the block.
 void SchurEigenvector(const Eigen::MatrixXd& t, Eigen::Index first, Eigen::Index last,
-                      std::complex<double> lambda, double small, Eigen::VectorXcd* x_ptr) {
-  using Cx = std::complex<double>;
+                      SchurCx lambda, double small, Eigen::VectorXcd* x_ptr) {
   Eigen::VectorXcd& x = *x_ptr;
   x.setZero();
-  // |re| + |im| (no hypot on this path) as the size of a pivot.
-  auto guard = [small](Cx v) {
-    return std::abs(v.real()) + std::abs(v.imag()) < small ? Cx(small, 0.0) : v;
-  };
-  // a / b written out: std::complex division guards inf/nan through a library
-  // call, once per component here.
-  auto divide = [](Cx num, Cx den) {
-    const double inv = 1.0 / (den.real() * den.real() + den.imag() * den.imag());
-    return Cx((num.real() * den.real() + num.imag() * den.imag()) * inv,
-              (num.imag() * den.real() - num.real() * den.imag()) * inv);
-  };
   double big = 1.0;  // bound on the |re| + |im| of the components so far
-  if (first == last) {
-    x(last) = 1.0;
-  } else {  // null vector of the 2x2 block [a b; c d] - lambda I
-    const Cx a = t(first, first) - lambda, b = t(first, last);
-    const Cx c = t(last, first), d = t(last, last) - lambda;
-    if (std::abs(b) + std::abs(a) >= std::abs(c) + std::abs(d)) {
-      x(first) = b;
-      x(last) = -a;
-    } else {
-      x(first) = -d;
-      x(last) = c;
-    }
-  }
+  OwnBlockComponents(t, first, last, lambda, &x);
   for (Eigen::Index i = first - 1; i >= 0;) {
     const bool pair = i > 0 && t(i, i - 1) != 0.0;
     if (!pair) {
-      Cx sum = 0.0;
+      SchurCx sum = 0.0;
       for (Eigen::Index j = i + 1; j <= last; ++j) sum += t(i, j) * x(j);
-      x(i) = divide(-sum, guard(t(i, i) - lambda));
-      big = std::max(big, std::abs(x(i).real()) + std::abs(x(i).imag()));
+      x(i) = DivideWrittenOut(-sum, GuardPivot(t(i, i) - lambda, small));
+      big = std::max(big, ComponentSize(x(i)));
       --i;
     } else {  // 2x2 diagonal block rows i-1, i
-      Cx s0 = 0.0, s1 = 0.0;
+      SchurCx s0 = 0.0, s1 = 0.0;
       for (Eigen::Index j = i + 1; j <= last; ++j) {
         s0 += t(i - 1, j) * x(j);
         s1 += t(i, j) * x(j);
       }
-      // Gaussian elimination with complete pivoting (as LAPACK's dlaln2): a
-      // block whose eigenvalues are close to lambda (the front and rear truck
-      // modes) makes the system nearly singular, and Cramer's rule would lose
-      // the backward stability there.
-      Cx m[2][2] = {{t(i - 1, i - 1) - lambda, t(i - 1, i)}, {t(i, i - 1), t(i, i) - lambda}};
-      Cx r[2] = {-s0, -s1};
-      int pr = 0, pc = 0;
-      double best = -1.0;
-      for (int u = 0; u < 2; ++u)
-        for (int v = 0; v < 2; ++v) {
-          const double size = std::abs(m[u][v].real()) + std::abs(m[u][v].imag());
-          if (size > best) {
-            best = size;
-            pr = u;
-            pc = v;
-          }
-        }
-      if (pr == 1) {
-        std::swap(m[0], m[1]);
-        std::swap(r[0], r[1]);
-      }
-      if (pc == 1) {
-        std::swap(m[0][0], m[0][1]);
-        std::swap(m[1][0], m[1][1]);
-      }
-      const Cx pivot = guard(m[0][0]);
-      const Cx l = divide(m[1][0], pivot);
-      const Cx u22 = guard(m[1][1] - l * m[0][1]);
-      const Cx y1 = divide(r[1] - l * r[0], u22);
-      const Cx y0 = divide(r[0] - m[0][1] * y1, pivot);
-      x(i - 1) = pc == 1 ? y1 : y0;
-      x(i) = pc == 1 ? y0 : y1;
-      big = std::max({big, std::abs(x(i - 1).real()) + std::abs(x(i - 1).imag()),
-                      std::abs(x(i).real()) + std::abs(x(i).imag())});
+      SchurCx r[2] = {-s0, -s1};
+      SolveShiftedBlock(t, i, lambda, small, r, &x(i - 1), &x(i));
+      big = std::max({big, ComponentSize(x(i - 1)), ComponentSize(x(i))});
       i -= 2;
     }
     // Rescale if the components grow (near-equal eigenvalues): keeps them finite.
