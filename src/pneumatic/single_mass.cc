@@ -173,87 +173,18 @@ class SampledAdapter {
   Held held_;
 };
 
-// One sample's statistics, settled peaks and trace row from the held
-// (block-20) quantities, as AIRMASS.FOR; false, with the reason in the
-// result, when the pneumatic actuator leaves its feasible states. Fed as
-// blocks (one count, vectorized update), unpacked into the result by Finish().
-template <std::size_t N>
-class SingleMassRecorder {
- public:
-  SingleMassRecorder(const SingleMassOptions& options, double stroke_limit,
-                     SingleMassResult* result)
-      : options_(options),
-        g_(options.gas.g),
-        lbm_per_weight_(units::kStandardGravity / options.gas.g),  // lbf/s of weight -> lbm/s
-        stroke_limit_(stroke_limit),
-        result_(result) {}
-
-  bool operator()(double t, const ode::State<N>& y, const Held& h) {
-    const double stroke = y[0] - h.yt;
-    if (options_.mode == ActuatorMode::kPneumatic && !Feasible(t, y, stroke)) return false;
-    const double flow = h.flows.supply * lbm_per_weight_;
-    const double accel_g = h.accel / g_;
-    stats_.Add({y[0], h.yt, stroke, y[1] - h.vt, h.force, h.desired, h.flows.area, flow, accel_g,
-                y[2], y[3]});
-    if (t >= options_.peak_after) settled_.Add({stroke, h.force, h.flows.area, flow, accel_g});
-    if (options_.record_trace) {
-      const double row[] = {t,
-                            h.yt,
-                            y[0],
-                            y[1],
-                            stroke,
-                            y[2],
-                            y[3],
-                            h.force,
-                            h.desired,
-                            h.flows.area,
-                            h.flows.supply * lbm_per_weight_,
-                            h.accel / g_};
-      Trace& trace = result_->trace;
-      for (size_t c = 0; c < trace.columns.size(); ++c) trace.data[c].push_back(row[c]);
-    }
-    return true;
-  }
-
-  void Finish() { FinishSingleMassResult(stats_, settled_, result_); }
-
- private:
-  // The stroke leaves chamber volume and both pressures stay positive.
-  bool Feasible(double t, const ode::State<N>& y, double stroke) {
-    if (std::abs(stroke) >= stroke_limit_) {
-      result_->ok = false;
-      result_->infeasible = true;
-      result_->reason = "stroke " + std::to_string(stroke) + " in at t = " + std::to_string(t) +
-                        " s leaves no chamber volume";
-      return false;
-    }
-    if (!(y[2] > 0.0) || !(y[3] > 0.0)) {
-      result_->ok = false;
-      result_->reason = "chamber pressure not positive at t = " + std::to_string(t) + " s";
-      return false;
-    }
-    return true;
-  }
-
-  const SingleMassOptions& options_;
-  const double g_, lbm_per_weight_, stroke_limit_;
-  SingleMassResult* result_;
-  RunningStatsBlock<11> stats_;  // the order of FinishSingleMassResult's unpacking
-  PeakBlock<5> settled_;
-};
-
 // The run of the N-state model from y by options.integrator: AIRMASS.FOR's
 // DYSYS RK4 with the once-per-step block held, or the continuous model under
-// RK4 or the adaptive integrator. Every sample goes through `record`.
-template <std::size_t N>
-ode::IntegrationSummary IntegrateSingleMass(const SingleMassOptions& options, SingleMass<N>* model,
-                                            long steps, SingleMassRecorder<N>& record,
-                                            ode::State<N>* y) {
+// RK4 or the adaptive integrator. Every sample goes through
+// `record(t, y, held)` (false stops the run).
+template <std::size_t N, class Record>
+ode::IntegrationSummary IntegrateSingleMass(const SingleMassOptions& options, SingleMass<N>& model,
+                                            long steps, Record& record, ode::State<N>* y) {
   using State = ode::State<N>;
   switch (options.integrator) {
     case IntegratorKind::kDysysRk4: {
       TruckInputGrid grid(options.input, 0.0, options.dt);
-      SampledAdapter<N> adapter(model, &grid, options.dt);
+      SampledAdapter<N> adapter(&model, &grid, options.dt);
       return ode::IntegrateSampledRk4<N>(
           adapter, *y, 0.0, options.dt, steps,
           [&](long, double t, const State& x) { return record(t, x, adapter.held()); });
@@ -268,14 +199,14 @@ ode::IntegrationSummary IntegrateSingleMass(const SingleMassOptions& options, Si
   auto rhs = [&](double t, const State& x, State& dxdt) {
     double yt, vt;
     options.input.Evaluate(t, &yt, &vt);
-    model->Compute(t, x, yt, vt, /*update_valve=*/false, &stage);
-    model->Derivative(stage, x, dxdt);
+    model.Compute(t, x, yt, vt, /*update_valve=*/false, &stage);
+    model.Derivative(stage, x, dxdt);
   };
   auto observe = [&](long, double t, const State& x) {
     Held h;
     double yt, vt;
     options.input.Evaluate(t, &yt, &vt);
-    model->Compute(t, x, yt, vt, /*update_valve=*/true, &h);
+    model.Compute(t, x, yt, vt, /*update_valve=*/true, &h);
     return record(t, x, h);
   };
   if (options.integrator == IntegratorKind::kRk4)
@@ -289,15 +220,64 @@ ode::IntegrationSummary IntegrateSingleMass(const SingleMassOptions& options, Si
 // The run with N states (4, or 5 with the spool's first-order response).
 template <std::size_t N>
 SingleMassResult Simulate(const SingleMassOptions& options) {
+  using State = ode::State<N>;
   SingleMassResult result;
   SingleMass<N> model(options);
+  const double g = options.gas.g;
+  const double lbm_per_weight = units::kStandardGravity / g;  // lbf/s of weight -> lbm/s
   const long steps = std::lround(options.duration / options.dt);
-  if (options.record_trace) StartSingleMassTrace(steps, &result.trace);
-  SingleMassRecorder<N> record(options, model.actuator().StrokeLimit(), &result);
-  ode::State<N> y{};  // y_c = v_c = 0 (and the spool area s(0) = 0)
+  const double stroke_limit = model.actuator().StrokeLimit();
+
+  Trace& trace = result.trace;
+  if (options.record_trace) StartSingleMassTrace(steps, &trace);
+
+  // Statistics of one sample from the held (block-20) quantities, as AIRMASS.FOR.
+  // Fed as blocks (one count, vectorized update), unpacked into `result` at the end.
+  RunningStatsBlock<11> stats;  // the order of the unpacking below
+  PeakBlock<5> settled;
+  auto record = [&](double t, const State& y, const Held& h) -> bool {
+    const double stroke = y[0] - h.yt;
+    if (options.mode == ActuatorMode::kPneumatic) {
+      if (std::abs(stroke) >= stroke_limit) {
+        result.ok = false;
+        result.infeasible = true;
+        result.reason = "stroke " + std::to_string(stroke) + " in at t = " + std::to_string(t) +
+                        " s leaves no chamber volume";
+        return false;
+      }
+      if (!(y[2] > 0.0) || !(y[3] > 0.0)) {
+        result.ok = false;
+        result.reason = "chamber pressure not positive at t = " + std::to_string(t) + " s";
+        return false;
+      }
+    }
+    const double flow = h.flows.supply * lbm_per_weight;
+    const double accel_g = h.accel / g;
+    stats.Add({y[0], h.yt, stroke, y[1] - h.vt, h.force, h.desired, h.flows.area, flow, accel_g,
+               y[2], y[3]});
+    if (t >= options.peak_after) settled.Add({stroke, h.force, h.flows.area, flow, accel_g});
+    if (options.record_trace) {
+      const double row[] = {t,
+                            h.yt,
+                            y[0],
+                            y[1],
+                            stroke,
+                            y[2],
+                            y[3],
+                            h.force,
+                            h.desired,
+                            h.flows.area,
+                            h.flows.supply * lbm_per_weight,
+                            h.accel / g};
+      for (size_t c = 0; c < trace.columns.size(); ++c) trace.data[c].push_back(row[c]);
+    }
+    return true;
+  };
+
+  State y{};  // y_c = v_c = 0 (and the spool area s(0) = 0)
   y[2] = y[3] = options.initial_pressure;
-  result.integration = IntegrateSingleMass<N>(options, &model, steps, record, &y);
-  record.Finish();
+  result.integration = IntegrateSingleMass<N>(options, model, steps, record, &y);
+  FinishSingleMassResult(stats, settled, &result);
   return result;
 }
 
