@@ -173,6 +173,50 @@ class SampledAdapter {
   Held held_;
 };
 
+// The run of the N-state model from y by options.integrator: AIRMASS.FOR's
+// DYSYS RK4 with the once-per-step block held, or the continuous model under
+// RK4 or the adaptive integrator. Every sample goes through
+// `record(t, y, held)` (false stops the run).
+template <std::size_t N, class Record>
+ode::IntegrationSummary IntegrateSingleMass(const SingleMassOptions& options, SingleMass<N>& model,
+                                            long steps, Record& record, ode::State<N>* y) {
+  using State = ode::State<N>;
+  switch (options.integrator) {
+    case IntegratorKind::kDysysRk4: {
+      TruckInputGrid grid(options.input, 0.0, options.dt);
+      SampledAdapter<N> adapter(&model, &grid, options.dt);
+      return ode::IntegrateSampledRk4<N>(
+          adapter, *y, 0.0, options.dt, steps,
+          [&](long, double t, const State& x) { return record(t, x, adapter.held()); });
+    }
+    case IntegratorKind::kRk4:
+    case IntegratorKind::kAdaptive:
+      break;
+  }
+  // Continuous model: everything, valve included, is recomputed at each stage;
+  // the bang-bang state advances only at the samples (a digital controller).
+  Held stage;
+  auto rhs = [&](double t, const State& x, State& dxdt) {
+    double yt, vt;
+    options.input.Evaluate(t, &yt, &vt);
+    model.Compute(t, x, yt, vt, /*update_valve=*/false, &stage);
+    model.Derivative(stage, x, dxdt);
+  };
+  auto observe = [&](long, double t, const State& x) {
+    Held h;
+    double yt, vt;
+    options.input.Evaluate(t, &yt, &vt);
+    model.Compute(t, x, yt, vt, /*update_valve=*/true, &h);
+    return record(t, x, h);
+  };
+  if (options.integrator == IntegratorKind::kRk4)
+    return ode::IntegrateRk4<N>(rhs, *y, 0.0, options.dt, steps, observe);
+  const bool discrete =
+      options.mode == ActuatorMode::kPneumatic && options.valve.kind == ValveKind::kBangBang;
+  return ode::IntegrateAdaptive<N>(rhs, *y, 0.0, options.dt, steps, options.adaptive, discrete,
+                                   observe);
+}
+
 // The run with N states (4, or 5 with the spool's first-order response).
 template <std::size_t N>
 SingleMassResult Simulate(const SingleMassOptions& options) {
@@ -232,44 +276,7 @@ SingleMassResult Simulate(const SingleMassOptions& options) {
 
   State y{};  // y_c = v_c = 0 (and the spool area s(0) = 0)
   y[2] = y[3] = options.initial_pressure;
-  switch (options.integrator) {
-    case IntegratorKind::kDysysRk4: {
-      TruckInputGrid grid(options.input, 0.0, options.dt);
-      SampledAdapter<N> adapter(&model, &grid, options.dt);
-      result.integration = ode::IntegrateSampledRk4<N>(
-          adapter, y, 0.0, options.dt, steps,
-          [&](long, double t, const State& x) { return record(t, x, adapter.held()); });
-      break;
-    }
-    case IntegratorKind::kRk4:
-    case IntegratorKind::kAdaptive: {
-      // Continuous model: everything, valve included, is recomputed at each stage;
-      // the bang-bang state advances only at the samples (a digital controller).
-      Held stage;
-      auto rhs = [&](double t, const State& x, State& dxdt) {
-        double yt, vt;
-        options.input.Evaluate(t, &yt, &vt);
-        model.Compute(t, x, yt, vt, /*update_valve=*/false, &stage);
-        model.Derivative(stage, x, dxdt);
-      };
-      auto observe = [&](long, double t, const State& x) {
-        Held h;
-        double yt, vt;
-        options.input.Evaluate(t, &yt, &vt);
-        model.Compute(t, x, yt, vt, /*update_valve=*/true, &h);
-        return record(t, x, h);
-      };
-      if (options.integrator == IntegratorKind::kRk4) {
-        result.integration = ode::IntegrateRk4<N>(rhs, y, 0.0, options.dt, steps, observe);
-      } else {
-        const bool discrete =
-            options.mode == ActuatorMode::kPneumatic && options.valve.kind == ValveKind::kBangBang;
-        result.integration = ode::IntegrateAdaptive<N>(rhs, y, 0.0, options.dt, steps,
-                                                       options.adaptive, discrete, observe);
-      }
-      break;
-    }
-  }
+  result.integration = IntegrateSingleMass<N>(options, model, steps, record, &y);
   FinishSingleMassResult(stats, settled, &result);
   return result;
 }

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include <railopt/vehicle/modes_model.h>
 #include <railopt/vehicle/vehicle_model.h>
 #include <railopt/vehicle/vehicle_time_model.h>
 

@@ -1,5 +1,6 @@
 // The vehicle models in the model registry (include/railopt/model/model_registry.h).
 #include <railopt/model/model_registry.h>
+#include <railopt/vehicle/modes_model.h>
 #include <railopt/vehicle/vehicle_model.h>
 #include <railopt/vehicle/vehicle_time_model.h>
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <railopt/vehicle/modes_model.h>
 #include <railopt/vehicle/vehicle_model.h>
 #include <railopt/vehicle/vehicle_time_model.h>
 

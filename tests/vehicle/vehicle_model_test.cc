@@ -1,3 +1,4 @@
+#include <railopt/vehicle/modes_model.h>
 #include <railopt/vehicle/vehicle_model.h>
 
 #include <cmath>

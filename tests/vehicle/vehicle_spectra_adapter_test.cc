@@ -10,6 +10,7 @@
 
 #include <railopt/analytic/oscillator_model.h>
 #include <railopt/core/error.h>
+#include <railopt/vehicle/modes_model.h>
 #include <railopt/vehicle/vehicle_model.h>
 
 namespace railopt::vehicle {

@@ -18,6 +18,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
 
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
@@ -28,32 +30,58 @@
 
 namespace railopt::ode {
 
+namespace detail {
+
+namespace odeint = boost::numeric::odeint;
+
+template <size_t N>
+using ControlledDopri5 = odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State<N>>>;
+
+// The controlled Dormand-Prince 5(4) stepper of the options' tolerances and
+// largest step.
+template <size_t N>
+ControlledDopri5<N> MakeControlledDopri5(const AdaptiveOptions& options) {
+  using Controlled = ControlledDopri5<N>;
+  using Checker = typename Controlled::error_checker_type;
+  using Adjuster = typename Controlled::step_adjuster_type;
+  return Controlled(Checker(options.atol, options.rtol), Adjuster(options.max_dt),
+                    typename Controlled::stepper_type());
+}
+
+// The summary of a run that ends at t.
+inline IntegrationSummary Finished(IntegrationSummary* summary, Termination termination, double t,
+                                   std::string message) {
+  summary->termination = termination;
+  summary->t_final = t;
+  summary->message = std::move(message);
+  if (summary->accepted_steps == 0) summary->min_step = 0.0;
+  return *summary;
+}
+
+// An accepted step of `taken` seconds in the step statistics.
+inline void CountAcceptedStep(double taken, IntegrationSummary* summary) {
+  ++summary->accepted_steps;
+  summary->min_step = std::min(summary->min_step, taken);
+  summary->max_step = std::max(summary->max_step, taken);
+}
+
+}  // namespace detail
+
 template <size_t N, class Rhs, class Observer>
 IntegrationSummary IntegrateAdaptive(Rhs& rhs, State<N>& y, double t0, double sample_dt,
                                      long samples, const AdaptiveOptions& options,
                                      bool stop_at_samples, Observer&& observer) {
-  namespace odeint = boost::numeric::odeint;
-  using Stepper = odeint::runge_kutta_dopri5<State<N>>;
-  using Controlled = odeint::controlled_runge_kutta<Stepper>;
-  using Checker = typename Controlled::error_checker_type;
-  using Adjuster = typename Controlled::step_adjuster_type;
-
   IntegrationSummary summary;
   summary.min_step = std::numeric_limits<double>::infinity();
   auto sys = [&rhs, &summary](const State<N>& x, State<N>& dxdt, double t) {
     ++summary.rhs_evaluations;
     rhs(t, x, dxdt);
   };
-  Controlled controlled(Checker(options.atol, options.rtol), Adjuster(options.max_dt), Stepper());
+  detail::ControlledDopri5<N> controlled = detail::MakeControlledDopri5<N>(options);
   auto sample_time = [&](long i) { return t0 + static_cast<double>(i) * sample_dt; };
   const double t_end = sample_time(samples);
-
   auto finish = [&summary](Termination termination, double t, std::string message) {
-    summary.termination = termination;
-    summary.t_final = t;
-    summary.message = std::move(message);
-    if (summary.accepted_steps == 0) summary.min_step = 0.0;
-    return summary;
+    return detail::Finished(&summary, termination, t, std::move(message));
   };
 
   double t = t0;
@@ -70,10 +98,10 @@ IntegrationSummary IntegrateAdaptive(Rhs& rhs, State<N>& y, double t0, double sa
     double trial = std::min(dt, target - t);
     const bool truncated = trial < dt;
     double t_old = t;
-    odeint::controlled_step_result result =
+    detail::odeint::controlled_step_result result =
         controlled.try_step(sys, y, dxdt, t, x_new, dxdt_new, trial);
     ++attempts;
-    if (result == odeint::fail) {
+    if (result == detail::odeint::fail) {
       ++summary.rejected_steps;
       dt = trial;
       if (!std::isfinite(dt) || dt < options.min_dt) {
@@ -81,10 +109,7 @@ IntegrationSummary IntegrateAdaptive(Rhs& rhs, State<N>& y, double t0, double sa
                       "step " + std::to_string(dt) + " s at t = " + std::to_string(t) + " s");
       }
     } else {
-      const double taken = t - t_old;
-      ++summary.accepted_steps;
-      summary.min_step = std::min(summary.min_step, taken);
-      summary.max_step = std::max(summary.max_step, taken);
+      detail::CountAcceptedStep(t - t_old, &summary);
       if (!AllFinite(x_new) || !AllFinite(dxdt_new)) {
         return finish(Termination::kNonFinite, t,
                       "state not finite after the step to t = " + std::to_string(t) + " s");
@@ -107,9 +132,7 @@ IntegrationSummary IntegrateAdaptive(Rhs& rhs, State<N>& y, double t0, double sa
           controlled.stepper().calc_state(ts, x_sample, y, dxdt, t_old, x_new, dxdt_new, t);
           if (next == samples) x_sample = x_new;
           ++summary.samples;
-          if (!observer(next, ts, x_sample)) {
-            return finish(Termination::kStoppedByObserver, ts, "");
-          }
+          if (!observer(next, ts, x_sample)) return finish(Termination::kStoppedByObserver, ts, "");
           ++next;
         }
         y = x_new;
