@@ -261,6 +261,12 @@ const std::string& ParameterSet::Choice(std::string_view key) const {
   return std::get<std::string>(value);
 }
 
+const std::vector<std::string>& ParameterSet::DeclaredChoices(std::string_view key) const {
+  const ParameterSpec& spec = schema_->specs()[IndexOf(key)];
+  RAILOPT_CHECK(spec.kind == ParameterSpec::Kind::kChoice, std::string(key) + " is not a choice");
+  return spec.choices;
+}
+
 const std::string& ParameterSet::Path(std::string_view key) const {
   const auto& value = values_[IndexOf(key)];
   RAILOPT_CHECK(std::holds_alternative<std::string>(value), std::string(key) + " is not a path");

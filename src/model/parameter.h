@@ -9,9 +9,11 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
+#include <railopt/core/enum_names.h>
 #include <railopt/core/error.h>
 
 namespace railopt {
@@ -50,6 +52,14 @@ struct ParameterSpec {
   static ParameterSpec Integer(std::string key, std::int64_t default_value, std::string symbol,
                                std::string description);
   static ParameterSpec Flag(std::string key, bool default_value, std::string description);
+  // A choice among the names of enum E, in its table's order (the top of this file).
+  template <NamedEnum E>
+  static ParameterSpec Choice(std::string key, E default_value, std::string description) {
+    const auto names = EnumNames(default_value);
+    return Choice(std::move(key), EnumNameList(names), EnumToName(names, default_value),
+                  std::move(description));
+  }
+  // A choice among plain strings (a key not read as an enum).
   static ParameterSpec Choice(std::string key, std::vector<std::string> choices,
                               std::string default_value, std::string description);
   static ParameterSpec Path(std::string key, std::string description);
@@ -98,7 +108,12 @@ class ParameterSet {
   double Internal(std::string_view key) const;
   std::int64_t Integer(std::string_view key) const;
   bool Flag(std::string_view key) const;
+  // A choice key's value as its name (for messages and listings).
   const std::string& Choice(std::string_view key) const;
+  // A choice key's value as the enum it was declared with (ParameterSpec::Choice<E>).
+  // A key declared with other names is a bug, caught on its first read.
+  template <NamedEnum E>
+  E Choice(std::string_view key) const;
   const std::string& Path(std::string_view key) const;  // "" when not set
   const ParameterValue& Value(std::string_view key) const;
   // Where the value came from; empty file for a default.
@@ -108,11 +123,23 @@ class ParameterSet {
 
  private:
   size_t IndexOf(std::string_view key) const;
+  const std::vector<std::string>& DeclaredChoices(std::string_view key) const;
   double RealAt(size_t index, std::string_view key) const;  // key: for the message only
 
   const ParameterSchema* schema_;
   std::vector<ParameterValue> values_;
   std::vector<SourceLocation> sources_;
 };
+
+template <NamedEnum E>
+E ParameterSet::Choice(std::string_view key) const {
+  const std::span<const EnumName<E>> names = EnumNames(E{});
+  const std::vector<std::string>& declared = DeclaredChoices(key);
+  bool same = declared.size() == names.size();
+  for (size_t i = 0; same && i < names.size(); ++i) same = declared[i] == names[i].name;
+  RAILOPT_CHECK(same,
+                std::string(key) + " is not declared with the names of the enum it is read as");
+  return *EnumFromName(names, Choice(key));
+}
 
 }  // namespace railopt

@@ -30,17 +30,25 @@
 // state stops it with kNonFinite. The stepping loop does not allocate.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
 #include <Eigen/Dense>
 
 #include <railopt/core/deadline.h>
+#include <railopt/core/enum_names.h>
 #include <railopt/ode/integration.h>
 
 namespace railopt::ode {
 
 enum class LinearPartMethod { kLawsonRk4, kRk4 };
+// The names a study file gives them (vehicle-time's sim.integrator).
+inline constexpr EnumName<LinearPartMethod> kLinearPartMethodNames[] = {
+    {LinearPartMethod::kLawsonRk4, "exponential-rk4"}, {LinearPartMethod::kRk4, "rk4"}};
+constexpr std::span<const EnumName<LinearPartMethod>> EnumNames(LinearPartMethod) {
+  return kLinearPartMethodNames;
+}
 
 // The step's operators, built once and shared (const) by any number of runs.
 class LinearPartRk4 {

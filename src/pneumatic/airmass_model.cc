@@ -58,8 +58,7 @@ const std::shared_ptr<const Metrics::NameList>& MetricNames() {
 
 ParameterSchema BuildSchema() {
   ParameterSchema s;
-  s.Add(Spec::Choice("actuator.mode", {"passive", "ideal", "pneumatic", "pneumatic-linear"},
-                     "pneumatic",
+  s.Add(Spec::Choice("actuator.mode", internal::AirmassMode::kPneumatic,
                      "actuator model (section 4.5c, Table 4.5.4); pneumatic-linear: the pneumatic "
                      "actuator linearized about its operating point at small signal (spool valve, "
                      "no saturation; src/pneumatic/linear_single_mass.h)"));
@@ -116,18 +115,19 @@ class AirmassModel final : public Model {
   std::vector<std::string> metric_names() const override { return *MetricNames(); }
   void Validate(const ParameterSet& p) const override {
     internal::ValidateCommon(p);
-    if (p.Choice("actuator.mode") == "ideal" &&
+    const internal::AirmassMode mode = p.Choice<internal::AirmassMode>("actuator.mode");
+    if (mode == internal::AirmassMode::kIdeal &&
         std::abs(1.0 - p.Internal("control.ca") / p.Internal("vehicle.mc")) < 1e-9) {
       throw UserError(p.Source("control.ca"), "control.ca",
                       "equal to the mass: the ideal force loop is singular");
     }
-    if (p.Choice("actuator.mode") == "pneumatic-linear") {
-      if (p.Choice("valve.kind") != "spool") {
+    if (mode == internal::AirmassMode::kPneumaticLinear) {
+      if (p.Choice<ValveKind>("valve.kind") != ValveKind::kSpool) {
         throw UserError(p.Source("valve.kind"), "valve.kind",
                         "actuator.mode pneumatic-linear needs a spool valve");
       }
-      const std::string& failure = p.Choice("failure");
-      if (failure != "none" && failure != "zero-command") {
+      const Failure failure = internal::ReadFailure(p);
+      if (failure != Failure::kNone && failure != Failure::kZeroCommand) {
         throw UserError(p.Source("failure"), "failure",
                         "actuator.mode pneumatic-linear has no failure state but zero-command");
       }
@@ -135,7 +135,7 @@ class AirmassModel final : public Model {
       // stability limit as the nonlinear spool (internal::ValidateCommon).
       const double omega_dt =
           2.0 * std::numbers::pi * p.Internal("valve.bandwidth_hz") * p.Internal("sim.dt");
-      if (p.Choice("sim.integrator") != "adaptive" && omega_dt > 2.785) {
+      if (internal::ReadIntegrator(p) != IntegratorKind::kAdaptive && omega_dt > 2.785) {
         throw UserError(p.Source("valve.bandwidth_hz"), "valve.bandwidth_hz",
                         "2 pi f_v sim.dt = " + std::to_string(omega_dt) +
                             " exceeds 2.785, the fixed-step RK4's stability limit for the "
@@ -150,7 +150,8 @@ class AirmassModel final : public Model {
   Evaluation Evaluate(const ParameterSet& p, const EvaluationOptions& eo) const override {
     SingleMassOptions o = Options(p);
     o.record_trace = eo.record_tables;
-    const bool linear = p.Choice("actuator.mode") == "pneumatic-linear";
+    const bool linear =
+        p.Choice<internal::AirmassMode>("actuator.mode") == internal::AirmassMode::kPneumaticLinear;
     std::string error;
     if (!(linear ? IsValidLinearSingleMass(o, &error) : o.IsValid(&error)))
       return Evaluation::Failure(EvaluationStatus::kInfeasibleDesign, error);
@@ -204,12 +205,20 @@ class AirmassModel final : public Model {
 
   SingleMassOptions Options(const ParameterSet& p) const {
     SingleMassOptions o;
-    const std::string& mode = p.Choice("actuator.mode");
     // "pneumatic-linear" reads as the pneumatic mode (the actuator keys all apply);
     // Evaluate runs it with SimulateLinearSingleMass.
-    o.mode = mode == "passive" ? ActuatorMode::kPassive
-             : mode == "ideal" ? ActuatorMode::kIdeal
-                               : ActuatorMode::kPneumatic;
+    switch (p.Choice<internal::AirmassMode>("actuator.mode")) {
+      case internal::AirmassMode::kPassive:
+        o.mode = ActuatorMode::kPassive;
+        break;
+      case internal::AirmassMode::kIdeal:
+        o.mode = ActuatorMode::kIdeal;
+        break;
+      case internal::AirmassMode::kPneumatic:
+      case internal::AirmassMode::kPneumaticLinear:
+        o.mode = ActuatorMode::kPneumatic;
+        break;
+    }
     o.mass = p.Internal("vehicle.mc");
     o.stiffness = p.Internal("vehicle.ksy");
     o.damping = p.Internal("vehicle.csy");

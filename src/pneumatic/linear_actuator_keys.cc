@@ -25,10 +25,10 @@ void ValidateLinearActuator(const ParameterSet& p) {
   auto check = [&p](bool ok, const std::string& key, const std::string& message) {
     if (!ok) throw UserError(p.Source(key), key, message);
   };
-  check(p.Choice("valve.kind") == "spool", "valve.kind",
+  check(p.Choice<ValveKind>("valve.kind") == ValveKind::kSpool, "valve.kind",
         "the linearized actuator needs a spool valve (a bang-bang valve has no small-signal "
         "form; use the airmass model)");
-  check(p.Choice("failure") == "none", "failure",
+  check(internal::ReadFailure(p) == Failure::kNone, "failure",
         "failure states are not linear; use the airmass model");
   internal::ValidateSupplyAndChambers(p);
 }
@@ -41,7 +41,8 @@ TruckActuatorOptions ReadTruckActuator(const ParameterSet& p) {
 
 void ValidateTruckActuator(const ParameterSet& p) {
   internal::ValidateSupplyAndChambers(p);
-  if (p.Internal("valve.bandwidth_hz") > 0.0 && p.Choice("valve.kind") != "spool")
+  if (p.Internal("valve.bandwidth_hz") > 0.0 &&
+      p.Choice<ValveKind>("valve.kind") != ValveKind::kSpool)
     throw UserError(p.Source("valve.bandwidth_hz"), "valve.bandwidth_hz",
                     "applies only to valve.kind = \"spool\" (a bang-bang valve's speed is "
                     "valve.switch_time); set it to 0");

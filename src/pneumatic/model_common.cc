@@ -38,7 +38,7 @@ void AddSupplySchema(ParameterSchema* s) {
 }
 
 void AddActuatorSchema(ParameterSchema* s) {
-  s->Add(Spec::Choice("actuator.kind", {"airspring", "cylinder"}, "airspring",
+  s->Add(Spec::Choice("actuator.kind", ActuatorKind::kAirspring,
                       "airspring pair (eqs 4.5.6-4.5.7) or constant-bore cylinder (section 5.5)"));
   s->Add(Spec::Real("actuator.kf", "in^2/lbf", 0.0003, "k_f",
                     "force-loop gain: valve area = k_f (F_des - F_meas) (section 4.5b)")
@@ -69,12 +69,12 @@ void AddActuatorSchema(ParameterSchema* s) {
   s->Add(Spec::Real("actuator.initial_pressure", "psia", 117.2, "P_ai,bi",
                     "initial pressure of both chambers (Table 4.5.1; eq 4.5.4)")
              .Positive());
-  s->Add(Spec::Choice("actuator.force_feedback", {"load-cell", "pressure"}, "load-cell",
+  s->Add(Spec::Choice("actuator.force_feedback", ForceFeedback::kLoadCell,
                       "measured force: load cell, or (P_a - P_b) A_po (section 5.4)"));
 }
 
 void AddValveSchema(ParameterSchema* s, double default_max_area) {
-  s->Add(Spec::Choice("valve.kind", {"spool", "bang-bang"}, "spool",
+  s->Add(Spec::Choice("valve.kind", ValveKind::kSpool,
                       "linear spool valve (4.5b) or solenoid bang-bang valve (5.3)"));
   s->Add(Spec::Real("valve.max_area", "in^2", default_max_area, "A_max",
                     "saturation / full-open effective area c_d A (Figure 5.2.1)")
@@ -82,7 +82,7 @@ void AddValveSchema(ParameterSchema* s, double default_max_area) {
   s->Add(Spec::Real("valve.switch_time", "s", 0.0, "",
                     "bang-bang: state may change once per switch time; 0 = every step (5.3)")
              .NonNegative());
-  s->Add(Spec::Choice("valve.switch_mode", {"clocked", "dwell"}, "clocked",
+  s->Add(Spec::Choice("valve.switch_mode", ValveSwitchMode::kClocked,
                       "bang-bang: changes only at multiples of the switch time, or after a "
                       "minimum dwell since the last change (docs/pneumatic.md)"));
   s->Add(Spec::Real("valve.dead_zone", "lbf", 0.0, "",
@@ -92,14 +92,12 @@ void AddValveSchema(ParameterSchema* s, double default_max_area) {
                     "spool valve's first-order response corner frequency; 0 = instantaneous "
                     "(infinite bandwidth)")
              .NonNegative());
-  s->Add(Spec::Choice("valve.flow_model", {"thesis", "iso6358"}, "thesis",
+  s->Add(Spec::Choice("valve.flow_model", FlowModel::kThesis,
                       "orifice flow: eqs 4.4.10-4.4.12, or ISO 6358 with C matched to the area"));
   s->Add(
       Spec::Real("valve.iso_critical_ratio", "", 0.528, "b", "ISO 6358 critical pressure ratio b")
           .Range(0.0, 0.999));
-  s->Add(Spec::Choice("failure",
-                      {"none", "closed", "supply", "atmosphere", "split", "zero-command"}, "none",
-                      "failure state of section 5.6"));
+  s->Add(Spec::Choice("failure", Failure::kNone, "failure state of section 5.6"));
 }
 
 void AddSimSchema(ParameterSchema* s, double duration, double dt) {
@@ -107,7 +105,7 @@ void AddSimSchema(ParameterSchema* s, double duration, double dt) {
   s->Add(Spec::Real("sim.dt", "s", dt, "DT",
                     "RK4 step, or the sample interval of the adaptive integrator")
              .Positive());
-  s->Add(Spec::Choice("sim.integrator", {"adaptive", "dysys-rk4", "rk4"}, "adaptive",
+  s->Add(Spec::Choice("sim.integrator", IntegratorKind::kAdaptive,
                       "Dormand-Prince 5(4); DYSYS' sampled RK4; continuous fixed-step RK4"));
   s->Add(Spec::Real("sim.rtol", "", 1.0e-6, "", "adaptive: relative tolerance").Range(1e-14, 0.1));
   s->Add(Spec::Real("sim.atol", "", 1.0e-8, "", "adaptive: absolute tolerance (state units)")
@@ -135,8 +133,7 @@ SupplyConditions ReadSupply(const ParameterSet& p) {
 
 ActuatorGeometry ReadGeometry(const ParameterSet& p) {
   ActuatorGeometry g;
-  g.kind =
-      p.Choice("actuator.kind") == "cylinder" ? ActuatorKind::kCylinder : ActuatorKind::kAirspring;
+  g.kind = p.Choice<ActuatorKind>("actuator.kind");
   g.nominal_volume = p.Internal("actuator.nominal_volume");
   g.volume_gain = p.Internal("actuator.avo");
   g.nominal_area = p.Internal("actuator.apo");
@@ -149,38 +146,25 @@ ActuatorGeometry ReadGeometry(const ParameterSet& p) {
 
 ValveOptions ReadValve(const ParameterSet& p) {
   ValveOptions v;
-  v.kind = p.Choice("valve.kind") == "bang-bang" ? ValveKind::kBangBang : ValveKind::kSpool;
+  v.kind = p.Choice<ValveKind>("valve.kind");
   v.max_area = p.Internal("valve.max_area");
   v.switch_time = p.Internal("valve.switch_time");
-  v.clocked = p.Choice("valve.switch_mode") == "clocked";
+  v.clocked = p.Choice<ValveSwitchMode>("valve.switch_mode") == ValveSwitchMode::kClocked;
   v.dead_zone = p.Internal("valve.dead_zone");
-  v.flow_model =
-      p.Choice("valve.flow_model") == "iso6358" ? FlowModel::kIso6358 : FlowModel::kThesis;
+  v.flow_model = p.Choice<FlowModel>("valve.flow_model");
   v.iso_critical_ratio = p.Real("valve.iso_critical_ratio");
   v.bandwidth_hz = p.Internal("valve.bandwidth_hz");
   return v;
 }
 
-Failure ReadFailure(const ParameterSet& p) {
-  const std::string& f = p.Choice("failure");
-  if (f == "closed") return Failure::kClosed;
-  if (f == "supply") return Failure::kSupply;
-  if (f == "atmosphere") return Failure::kAtmosphere;
-  if (f == "split") return Failure::kSplit;
-  if (f == "zero-command") return Failure::kZeroCommand;
-  return Failure::kNone;
-}
+Failure ReadFailure(const ParameterSet& p) { return p.Choice<Failure>("failure"); }
 
 ForceFeedback ReadFeedback(const ParameterSet& p) {
-  return p.Choice("actuator.force_feedback") == "pressure" ? ForceFeedback::kPressure
-                                                           : ForceFeedback::kLoadCell;
+  return p.Choice<ForceFeedback>("actuator.force_feedback");
 }
 
 IntegratorKind ReadIntegrator(const ParameterSet& p) {
-  const std::string& i = p.Choice("sim.integrator");
-  if (i == "dysys-rk4") return IntegratorKind::kDysysRk4;
-  if (i == "rk4") return IntegratorKind::kRk4;
-  return IntegratorKind::kAdaptive;
+  return p.Choice<IntegratorKind>("sim.integrator");
 }
 
 ode::AdaptiveOptions ReadAdaptive(const ParameterSet& p) {
@@ -199,7 +183,7 @@ void ValidateSupplyAndChambers(const ParameterSet& p) {
   };
   check(p.Real("supply.pressure") > p.Real("supply.exhaust_pressure"), "supply.pressure",
         "must exceed supply.exhaust_pressure");
-  if (p.Choice("actuator.kind") == "cylinder") {
+  if (p.Choice<ActuatorKind>("actuator.kind") == ActuatorKind::kCylinder) {
     check(p.Real("actuator.dead_volume") > 0.0, "actuator.dead_volume",
           "a cylinder needs a dead volume > 0");
   } else {
@@ -218,16 +202,15 @@ void ValidateCommon(const ParameterSet& p) {
   // The spool's first-order response (docs/pneumatic.md, "Valve bandwidth").
   const double bandwidth = p.Internal("valve.bandwidth_hz");
   if (bandwidth > 0.0) {
-    check(p.Choice("valve.kind") == "spool", "valve.bandwidth_hz",
+    check(p.Choice<ValveKind>("valve.kind") == ValveKind::kSpool, "valve.bandwidth_hz",
           "applies only to valve.kind = \"spool\" (a bang-bang valve's speed is "
           "valve.switch_time); set it to 0");
     // A fixed-step RK4 integrates the spool's ds/dt = -2 pi f_v s + ... stably only
     // for 2 pi f_v dt <= 2.785 (RK4's real-axis stability limit); beyond it the
     // spool area diverges. The adaptive integrator chooses its own step.
-    const std::string& integrator = p.Choice("sim.integrator");
-    const bool lag_simulated =
-        p.schema().Find("actuator.mode") == nullptr || p.Choice("actuator.mode") == "pneumatic";
-    if (lag_simulated && (integrator == "dysys-rk4" || integrator == "rk4")) {
+    const bool lag_simulated = p.schema().Find("actuator.mode") == nullptr ||
+                               p.Choice<AirmassMode>("actuator.mode") == AirmassMode::kPneumatic;
+    if (lag_simulated && ReadIntegrator(p) != IntegratorKind::kAdaptive) {
       const double omega_dt = 2.0 * std::numbers::pi * bandwidth * p.Internal("sim.dt");
       check(omega_dt <= kRk4StabilityLimit, "valve.bandwidth_hz",
             "2 pi f_v sim.dt = " + std::to_string(omega_dt) +

@@ -3,13 +3,76 @@
 // integration, and their conversion from the key's unit to the internal system.
 #pragma once
 
+#include <span>
 #include <string>
 
+#include <railopt/core/enum_names.h>
 #include <railopt/model/model.h>
 #include <railopt/pneumatic/single_mass.h>
 #include <railopt/pneumatic/valve_actuator.h>
 
+// The study-file names of the choice keys' enums (core/enum_names.h), in the
+// order `railopt keys` lists them.
+namespace railopt::pneumatic {
+
+inline constexpr EnumName<ActuatorKind> kActuatorKindNames[] = {
+    {ActuatorKind::kAirspring, "airspring"}, {ActuatorKind::kCylinder, "cylinder"}};
+constexpr std::span<const EnumName<ActuatorKind>> EnumNames(ActuatorKind) {
+  return kActuatorKindNames;
+}
+
+inline constexpr EnumName<ForceFeedback> kForceFeedbackNames[] = {
+    {ForceFeedback::kLoadCell, "load-cell"}, {ForceFeedback::kPressure, "pressure"}};
+constexpr std::span<const EnumName<ForceFeedback>> EnumNames(ForceFeedback) {
+  return kForceFeedbackNames;
+}
+
+inline constexpr EnumName<ValveKind> kValveKindNames[] = {{ValveKind::kSpool, "spool"},
+                                                          {ValveKind::kBangBang, "bang-bang"}};
+constexpr std::span<const EnumName<ValveKind>> EnumNames(ValveKind) { return kValveKindNames; }
+
+inline constexpr EnumName<FlowModel> kFlowModelNames[] = {{FlowModel::kThesis, "thesis"},
+                                                          {FlowModel::kIso6358, "iso6358"}};
+constexpr std::span<const EnumName<FlowModel>> EnumNames(FlowModel) { return kFlowModelNames; }
+
+inline constexpr EnumName<Failure> kFailureNames[] = {
+    {Failure::kNone, "none"},     {Failure::kClosed, "closed"},
+    {Failure::kSupply, "supply"}, {Failure::kAtmosphere, "atmosphere"},
+    {Failure::kSplit, "split"},   {Failure::kZeroCommand, "zero-command"}};
+constexpr std::span<const EnumName<Failure>> EnumNames(Failure) { return kFailureNames; }
+
+inline constexpr EnumName<IntegratorKind> kIntegratorKindNames[] = {
+    {IntegratorKind::kAdaptive, "adaptive"},
+    {IntegratorKind::kDysysRk4, "dysys-rk4"},
+    {IntegratorKind::kRk4, "rk4"}};
+constexpr std::span<const EnumName<IntegratorKind>> EnumNames(IntegratorKind) {
+  return kIntegratorKindNames;
+}
+
+}  // namespace railopt::pneumatic
+
 namespace railopt::pneumatic::internal {
+
+// valve.switch_mode: a bang-bang valve clocked at multiples of its switch time,
+// or free to change after a minimum dwell (ValveOptions::clocked).
+enum class ValveSwitchMode { kClocked, kDwell };
+inline constexpr EnumName<ValveSwitchMode> kValveSwitchModeNames[] = {
+    {ValveSwitchMode::kClocked, "clocked"}, {ValveSwitchMode::kDwell, "dwell"}};
+constexpr std::span<const EnumName<ValveSwitchMode>> EnumNames(ValveSwitchMode) {
+  return kValveSwitchModeNames;
+}
+
+// The airmass model's actuator.mode: SingleMassOptions::mode, and the linearized
+// pneumatic actuator (which reads as kPneumatic otherwise).
+enum class AirmassMode { kPassive, kIdeal, kPneumatic, kPneumaticLinear };
+inline constexpr EnumName<AirmassMode> kAirmassModeNames[] = {
+    {AirmassMode::kPassive, "passive"},
+    {AirmassMode::kIdeal, "ideal"},
+    {AirmassMode::kPneumatic, "pneumatic"},
+    {AirmassMode::kPneumaticLinear, "pneumatic-linear"}};
+constexpr std::span<const EnumName<AirmassMode>> EnumNames(AirmassMode) {
+  return kAirmassModeNames;
+}
 
 void AddGasSchema(ParameterSchema* schema);
 void AddSupplySchema(ParameterSchema* schema);

@@ -13,6 +13,15 @@ namespace {
 
 using Spec = ParameterSpec;
 
+// sizing.hydraulic_power_pressure: the pressure a unit of hydraulic flow is
+// worth, the drop P_s - P_i of eq 5.5.5 or the absolute supply pressure.
+enum class HydraulicPowerPressure { kDrop, kSupply };
+constexpr EnumName<HydraulicPowerPressure> kHydraulicPowerPressureNames[] = {
+    {HydraulicPowerPressure::kDrop, "drop"}, {HydraulicPowerPressure::kSupply, "supply"}};
+constexpr std::span<const EnumName<HydraulicPowerPressure>> EnumNames(HydraulicPowerPressure) {
+  return kHydraulicPowerPressureNames;
+}
+
 class SizingModel final : public Model {
  public:
   SizingModel() {
@@ -58,7 +67,7 @@ class SizingModel final : public Model {
     s.Add(Spec::Real("sizing.hydraulic.bulk_modulus", "psi", 60.0, "beta",
                      "section 3.5 bulk modulus (as printed, ~60 psi)")
               .Positive());
-    s.Add(Spec::Choice("sizing.hydraulic_power_pressure", {"drop", "supply"}, "drop",
+    s.Add(Spec::Choice("sizing.hydraulic_power_pressure", HydraulicPowerPressure::kDrop,
                        "hydraulic power per unit flow: P_s - P_i (eq 5.5.5) or P_s absolute"));
   }
   std::string_view name() const override { return "pneumatic-sizing"; }
@@ -146,7 +155,10 @@ class SizingModel final : public Model {
                                    Metrics* m) {
     const double iso = PowerCoefficientIsothermal(pv, pe, ps);
     const double adi = PowerCoefficientAdiabatic(k, pv, pe, ps);
-    const double hyd = p.Choice("sizing.hydraulic_power_pressure") == "supply" ? ps : ps - pe;
+    const double hyd = p.Choice<HydraulicPowerPressure>("sizing.hydraulic_power_pressure") ==
+                               HydraulicPowerPressure::kSupply
+                           ? ps
+                           : ps - pe;
     m->Add("power_coefficient_isothermal_psi", iso);
     m->Add("power_coefficient_adiabatic_psi", adi);
     m->Add("power_coefficient_hydraulic_psi", hyd);

@@ -11,9 +11,11 @@
 #pragma once
 
 #include <complex>
+#include <span>
 #include <string>
 #include <vector>
 
+#include <railopt/core/enum_names.h>
 #include <railopt/vehicle/lateral_model.h>
 #include <railopt/vehicle/sensor_chain.h>
 
@@ -126,5 +128,16 @@ struct Actuator {
   void OwnStateSpace(Eigen::MatrixXd* a, Eigen::VectorXd* b, Eigen::RowVectorXd* c,
                      double* d) const;
 };
+
+// actuator.dynamics: the names of Actuator::Kind in a study file.
+inline constexpr EnumName<Actuator::Kind> kActuatorDynamicsNames[] = {
+    {Actuator::Kind::kIdeal, "ideal"},
+    {Actuator::Kind::kLag1, "lag1"},
+    {Actuator::Kind::kLag2, "lag2"},
+    {Actuator::Kind::kMeasured, "measured"},
+    {Actuator::Kind::kPneumatic, "pneumatic"}};
+constexpr std::span<const EnumName<Actuator::Kind>> EnumNames(Actuator::Kind) {
+  return kActuatorDynamicsNames;
+}
 
 }  // namespace railopt::vehicle

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <span>
 
 #include <railopt/core/error.h>
 #include <railopt/pneumatic/linear_actuator_keys.h>
@@ -18,6 +19,14 @@ namespace {
 
 using Spec = ParameterSpec;
 using Result = TimeDomainCarResult;
+
+// failure.truck: the trucks whose pneumatic actuator is in the `failure` state.
+enum class FailedTrucks { kBoth, kFront, kRear };
+constexpr EnumName<FailedTrucks> kFailedTrucksNames[] = {
+    {FailedTrucks::kBoth, "both"}, {FailedTrucks::kFront, "front"}, {FailedTrucks::kRear, "rear"}};
+constexpr std::span<const EnumName<FailedTrucks>> EnumNames(FailedTrucks) {
+  return kFailedTrucksNames;
+}
 
 // A metric with a value per realization: rms metrics are pooled (the root of
 // the mean of the mean squares), means averaged; both with the standard error
@@ -103,12 +112,12 @@ void AddTimeSchema(ParameterSchema* s) {
   s->Add(
       Spec::Real("sim.warmup", "s", 5.0, "", "start-up transient discarded before the statistics")
           .NonNegative());
-  s->Add(Spec::Choice("sim.integrator", {"exponential-rk4", "rk4"}, "exponential-rk4",
+  s->Add(Spec::Choice("sim.integrator", ode::LinearPartMethod::kLawsonRk4,
                       "exponential-rk4: the car's linear part exact by its matrix exponential, "
                       "the rest by RK4 stages (Lawson); rk4: classic RK4 on everything "
                       "(reference; docs/vehicle-time.md)"));
   s->Add(Spec::Integer("sim.substeps", 1, "", "integrator steps per output sample").Range(1, 1000));
-  s->Add(Spec::Choice("failure.truck", {"both", "front", "rear"}, "both",
+  s->Add(Spec::Choice("failure.truck", FailedTrucks::kBoth,
                       "the trucks whose pneumatic actuator is in the `failure` state"));
 }
 
@@ -145,8 +154,8 @@ std::vector<std::string> VehicleTimeModel::metric_names() const { return *TimeMe
 
 void VehicleTimeModel::Validate(const ParameterSet& p) const {
   ValidateVehicleParameters(p, PneumaticForm::kNonlinear);
-  const std::string& dynamics = p.Choice("actuator.dynamics");
-  if (dynamics == "measured")
+  const Actuator::Kind dynamics = p.Choice<Actuator::Kind>("actuator.dynamics");
+  if (dynamics == Actuator::Kind::kMeasured)
     throw UserError(p.Source("actuator.dynamics"), "actuator.dynamics",
                     "a measured frequency response has no time-domain form; use ideal, lag1, "
                     "lag2 or pneumatic");
@@ -163,7 +172,7 @@ void VehicleTimeModel::Validate(const ParameterSet& p) const {
   // stability limit 2.785 bounds 2 pi f_v h (h = sim.dt / sim.substeps).
   const double step = p.Internal("sim.dt") / static_cast<double>(p.Integer("sim.substeps"));
   const double omega_h = 2.0 * std::numbers::pi * p.Internal("valve.bandwidth_hz") * step;
-  if (dynamics == "pneumatic" && omega_h > 2.785)
+  if (dynamics == Actuator::Kind::kPneumatic && omega_h > 2.785)
     throw UserError(p.Source("valve.bandwidth_hz"), "valve.bandwidth_hz",
                     "2 pi f_v h = " + std::to_string(omega_h) +
                         " exceeds 2.785, RK4's stability limit for the spool: raise "
@@ -173,14 +182,15 @@ void VehicleTimeModel::Validate(const ParameterSet& p) const {
 VehicleTimeDesign TimeDesignFromParameters(const ParameterSet& p) {
   VehicleTimeDesign d;
   d.car = DesignFromParameters(p, PneumaticForm::kNonlinear);
-  if (p.Choice("actuator.dynamics") == "pneumatic") {
+  if (p.Choice<Actuator::Kind>("actuator.dynamics") == Actuator::Kind::kPneumatic) {
     pneumatic::TruckActuatorOptions options = pneumatic::ReadTruckActuator(p);
     AddLineVolume(p, &options.geometry);
-    const std::string& failed = p.Choice("failure.truck");
+    const FailedTrucks failed = p.Choice<FailedTrucks>("failure.truck");
     PneumaticTrucks trucks;
     for (int k = 0; k < 2; ++k) {
       trucks.truck[k] = options;
-      const bool fails = failed == "both" || (failed == "front") == (k == 0);
+      const bool fails =
+          failed == FailedTrucks::kBoth || (failed == FailedTrucks::kFront) == (k == 0);
       if (!fails) trucks.truck[k].failure = pneumatic::Failure::kNone;
     }
     d.pneumatic = trucks;
@@ -189,8 +199,7 @@ VehicleTimeDesign TimeDesignFromParameters(const ParameterSet& p) {
   d.sim.dt_s = p.Internal("sim.dt");
   d.sim.warmup_s = p.Internal("sim.warmup");
   d.sim.substeps = static_cast<int>(p.Integer("sim.substeps"));
-  d.sim.integrator = p.Choice("sim.integrator") == "rk4" ? ode::LinearPartMethod::kRk4
-                                                         : ode::LinearPartMethod::kLawsonRk4;
+  d.sim.integrator = p.Choice<ode::LinearPartMethod>("sim.integrator");
   d.sim.bumpstops.clearance_in = d.car.limits.clearance_in;
   d.sim.bumpstops.stiffness_lbf_per_in = d.car.limits.stop_stiffness_lbf_per_in;
   d.sim.trace_accel_noise_g = p.Real("sensor.accel_noise_g");

@@ -5,13 +5,27 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <railopt/core/units.h>
 
 namespace railopt {
 namespace {
+
+// A choice key's enum, its names in the order a schema lists them.
+enum class Law { kPassive, kLocal, kModal };
+constexpr EnumName<Law> kLawNames[] = {
+    {Law::kPassive, "passive"}, {Law::kLocal, "local"}, {Law::kModal, "modal"}};
+constexpr std::span<const EnumName<Law>> EnumNames(Law) { return kLawNames; }
+
+// Another enum with a table of its own (read against the wrong key below).
+enum class Side { kFront, kRear };
+constexpr EnumName<Side> kSideNames[] = {{Side::kFront, "front"}, {Side::kRear, "rear"}};
+constexpr std::span<const EnumName<Side>> EnumNames(Side) { return kSideNames; }
 
 ParameterSchema Schema() {
   ParameterSchema s;
@@ -20,6 +34,7 @@ ParameterSchema Schema() {
   s.Add(ParameterSpec::Real("track.scale", "", 1.0, "", "roughness factor"));
   s.Add(ParameterSpec::Real("odd.unit", "furlong/fortnight", 1.0, "", "a unit railopt lacks"));
   s.Add(ParameterSpec::Integer("track.class", 6, "", "FRA class"));
+  s.Add(ParameterSpec::Choice("control.law", Law::kLocal, "the ride controller"));
   return s;
 }
 
@@ -57,6 +72,53 @@ TEST(ParameterSetDeathTest, InternalOfAnUnknownUnitIsAnInternalError) {
   EXPECT_EQ(p.Real("odd.unit"), 1.0);
   EXPECT_DEATH(p.Internal("odd.unit"), "furlong/fortnight");
   EXPECT_DEATH(p.Internal("absent.key"), "undeclared parameter absent.key");
+}
+
+// The typed declaration lists the enum's names in its table's order, with the
+// default's name; the read gives the enum back, whatever value was set.
+TEST(ParameterSetTest, AChoiceKeyIsDeclaredAndReadAsItsEnum) {
+  const ParameterSchema schema = Schema();
+  const ParameterSpec& spec = *schema.Find("control.law");
+  EXPECT_EQ(spec.kind, ParameterSpec::Kind::kChoice);
+  EXPECT_EQ(spec.choices, (std::vector<std::string>{"passive", "local", "modal"}));
+  EXPECT_EQ(std::get<std::string>(spec.default_value), "local");
+  ParameterSet p(&schema);
+  EXPECT_EQ(p.Choice<Law>("control.law"), Law::kLocal);
+  p.Set("control.law", std::string("modal"), SourceLocation{"study.toml", 4});
+  EXPECT_EQ(p.Choice<Law>("control.law"), Law::kModal);
+  EXPECT_EQ(p.Choice("control.law"), "modal");
+}
+
+// A value outside the table is the user's error, naming the file, line, key
+// and every allowed name, from the same table.
+TEST(ParameterSetTest, ABadChoiceNamesTheKeyAndTheTablesNames) {
+  const ParameterSchema schema = Schema();
+  ParameterSet p(&schema);
+  try {
+    p.Set("control.law", std::string("modl"), SourceLocation{"study.toml", 7});
+    FAIL() << "no UserError";
+  } catch (const UserError& error) {
+    EXPECT_EQ(error.key(), "control.law");
+    EXPECT_EQ(error.where().line, 7);
+    EXPECT_EQ(error.message(), "'modl' is not one of passive|local|modal");
+  }
+  EXPECT_EQ(p.Choice<Law>("control.law"), Law::kLocal);  // unchanged
+}
+
+// Reading a key as an enum whose names it was not declared with is a bug in
+// the model, found on the first read whatever the value.
+TEST(ParameterSetDeathTest, AChoiceReadAsAnotherEnumIsAnInternalError) {
+  const ParameterSchema schema = Schema();
+  const ParameterSet p(&schema);
+  EXPECT_DEATH(p.Choice<Side>("control.law"), "control.law is not declared with the names");
+  EXPECT_DEATH(p.Choice<Law>("track.class"), "track.class is not a choice");
+}
+
+TEST(EnumNamesTest, NamesAndValuesConvertBothWays) {
+  EXPECT_STREQ(EnumToName(kLawNames, Law::kModal), "modal");
+  EXPECT_EQ(EnumFromName(kLawNames, "passive"), Law::kPassive);
+  EXPECT_EQ(EnumFromName(kLawNames, "Passive"), std::nullopt);  // names are exact
+  EXPECT_EQ(EnumNameList(EnumNames(Side{})), (std::vector<std::string>{"front", "rear"}));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -37,12 +38,19 @@ using testing::TempDir;
 //     bumpstop_contact_rate_per_min = 2 x +- 0.05; seed_used,
 //     realizations_used, minutes_used echo the track record; the pneumatic
 //     actuator at x > 0.9 empties a chamber (an infeasible design).
+// Their actuator.dynamics, the two of the car's a test needs.
+enum class EchoDynamics { kIdeal, kPneumatic };
+constexpr EnumName<EchoDynamics> kEchoDynamicsNames[] = {{EchoDynamics::kIdeal, "ideal"},
+                                                         {EchoDynamics::kPneumatic, "pneumatic"}};
+constexpr std::span<const EnumName<EchoDynamics>> EnumNames(EchoDynamics) {
+  return kEchoDynamicsNames;
+}
+
 class EchoModel final : public Model {
  public:
   explicit EchoModel(bool time) : time_(time) {
     schema_.Add(ParameterSpec::Real("design.x", "-", 0.5, "x", "the design").Range(0.0, 1.0));
-    schema_.Add(ParameterSpec::Choice("actuator.dynamics", {"ideal", "pneumatic"}, "pneumatic",
-                                      "actuator"));
+    schema_.Add(ParameterSpec::Choice("actuator.dynamics", EchoDynamics::kPneumatic, "actuator"));
     if (!time) return;
     schema_.Add(ParameterSpec::Integer("track.seed", 1, "", "first seed"));
     schema_.Add(ParameterSpec::Integer("track.realizations", 4, "", "realizations"));
@@ -66,7 +74,7 @@ class EchoModel final : public Model {
   }
   Evaluation Evaluate(const ParameterSet& p, const EvaluationOptions&) const override {
     const double x = p.Real("design.x");
-    const bool pneumatic = p.Choice("actuator.dynamics") == "pneumatic";
+    const bool pneumatic = p.Choice<EchoDynamics>("actuator.dynamics") == EchoDynamics::kPneumatic;
     Evaluation e;
     if (!time_) {
       e.metrics.Add("ride_m_s2", (1.0 - 0.5 * x) * (pneumatic ? 1.05 : 1.0));
