@@ -53,7 +53,7 @@ std::vector<FitnessResult> BatchEvaluator::Evaluate(const std::vector<std::vecto
 
 bool BatchEvaluator::AnySkipped(const std::vector<FitnessResult>& results) {
   return std::any_of(results.begin(), results.end(),
-                     [](const FitnessResult& r) { return !r.evaluated; });
+                     [](const FitnessResult& r) { return !r.evaluated(); });
 }
 
 }  // namespace railopt::optim

@@ -6,7 +6,7 @@
 //
 // Before each point it asks the problem's ShouldStop(); from the first true on
 // it evaluates no further point of the batch and returns
-// FitnessResult::NotEvaluated() (evaluated = false) for each point it skipped.
+// FitnessResult::NotEvaluated() (not evaluated()) for each point it skipped.
 // Points already running finish.
 #pragma once
 

@@ -24,7 +24,7 @@ CorrectedProblem::CorrectedProblem(std::unique_ptr<Problem> wrapped,
 }
 
 void CorrectedProblem::Correct(const std::vector<double>& u, FitnessResult* r) const {
-  if (!r->ok) return;
+  if (!r->ok()) return;
   for (const auto& c : corrections_) {
     const double* value = r->metrics.Find(c.metric);
     if (value == nullptr) continue;

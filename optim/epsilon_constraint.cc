@@ -44,7 +44,7 @@ class EpsilonSubproblem final : public Problem {
   size_t equality_constraint_count() const override { return inner_.equality_constraint_count(); }
   FitnessResult Fitness(const std::vector<double>& x) const override {
     FitnessResult r = inner_.Fitness(x);
-    if (!r.ok) return r;
+    if (!r.ok()) return r;
     RAILOPT_CHECK(r.objectives.size() == inner_.objective_count(),
                   "a multi-objective problem must fill objective_count() objectives");
     r.objective = r.objectives[minimized_];
@@ -127,7 +127,7 @@ bool AnyStopped(const std::vector<Run>& runs) {
 // (appended last) removed.
 FitnessResult Original(const FitnessResult& best, size_t constraint_count) {
   FitnessResult r = best;
-  if (r.ok) r.constraints.resize(constraint_count);
+  if (r.ok()) r.constraints.resize(constraint_count);
   return r;
 }
 
@@ -145,7 +145,7 @@ Payoff PayoffTable(const std::vector<Run>& anchors, size_t own_constraints, doub
   payoff.high.assign(m, -std::numeric_limits<double>::infinity());
   for (const Run& run : anchors) {
     const FitnessResult& best = run.summary.best;
-    if (!best.ok || !Original(best, own_constraints).Feasible(tolerance)) {
+    if (!best.ok() || !Original(best, own_constraints).Feasible(tolerance)) {
       payoff.ok = false;
       continue;
     }
@@ -201,7 +201,7 @@ FrontRuns CollectFront(const std::vector<Run>& anchors, const std::vector<Run>& 
       summary->failed_evaluations += run.summary.failed_evaluations;
       if (!run.summary.stopped) ++front.finished;
       if (runs == &subproblems && !run.summary.stopped) ++summary->generations;
-      if (run.summary.best_x.empty() || !run.summary.best.evaluated) continue;
+      if (run.summary.best_x.empty() || !run.summary.best.evaluated()) continue;
       if (!run.bounds.empty() && !run.summary.found_feasible) {
         ++front.unattainable;
         continue;

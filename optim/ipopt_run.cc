@@ -56,20 +56,20 @@ class UnitBoxNlp final : public Ipopt::TNLP {
   }
   bool eval_f(Index n, const Number* x, bool, Number& obj_value) override {
     const auto& f = context_->Evaluate(std::vector<double>(x, x + n));
-    if (!f.ok) return false;
+    if (!f.ok()) return false;
     obj_value = f.objective;
     return true;
   }
   bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
     const std::vector<double> z(x, x + n);
-    if (!context_->Evaluate(z).ok) return false;
+    if (!context_->Evaluate(z).ok()) return false;
     std::vector<double> exact;
     if (context_->ExactGradient(z, &exact, nullptr)) {
       for (Index i = 0; i < n; ++i) grad_f[i] = exact[static_cast<size_t>(i)];
       return true;
     }
     const auto gradient = context_->ObjectiveGradient(z, [](const FitnessResult& r) {
-      return r.ok ? r.objective : std::numeric_limits<double>::quiet_NaN();
+      return r.ok() ? r.objective : std::numeric_limits<double>::quiet_NaN();
     });
     if (context_->stopped()) return false;  // the stencil was cut short
     for (Index i = 0; i < n; ++i) {
@@ -80,7 +80,7 @@ class UnitBoxNlp final : public Ipopt::TNLP {
   }
   bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
     const auto& f = context_->Evaluate(std::vector<double>(x, x + n));
-    if (!f.ok) return false;
+    if (!f.ok()) return false;
     for (Index i = 0; i < m; ++i) g[i] = Row(f, static_cast<size_t>(i));
     return true;
   }
@@ -97,7 +97,7 @@ class UnitBoxNlp final : public Ipopt::TNLP {
       return true;
     }
     const std::vector<double> z(x, x + n);
-    if (!context_->Evaluate(z).ok) return false;
+    if (!context_->Evaluate(z).ok()) return false;
     auto jacobian = context_->ConstraintJacobian(z);
     for (auto& row : context_->EqualityJacobian(z)) jacobian.push_back(std::move(row));
     if (context_->stopped()) return false;
@@ -132,28 +132,27 @@ class UnitBoxNlp final : public Ipopt::TNLP {
   size_t m_ineq_;
 };
 
-const char* StatusName(Ipopt::ApplicationReturnStatus status) {
+RunTermination IpoptTermination(Ipopt::ApplicationReturnStatus status) {
   switch (status) {
     case Ipopt::Solve_Succeeded:
-      return "success";
+      return RunTermination::kSuccess;
     case Ipopt::Solved_To_Acceptable_Level:
-      return "ftol-reached";
+      return RunTermination::kFtolReached;
     case Ipopt::Infeasible_Problem_Detected:
-      return "infeasible-problem";
+      return RunTermination::kInfeasibleProblem;
     case Ipopt::Search_Direction_Becomes_Too_Small:
-      return "xtol-reached";
+      return RunTermination::kXtolReached;
     case Ipopt::User_Requested_Stop:
-      return "budget-exhausted";
     case Ipopt::Maximum_Iterations_Exceeded:
-      return "budget-exhausted";
+      return RunTermination::kBudgetExhausted;
     case Ipopt::Restoration_Failed:
-      return "restoration-failed";
+      return RunTermination::kRestorationFailed;
     case Ipopt::Error_In_Step_Computation:
-      return "step-computation-error";
+      return RunTermination::kStepComputationError;
     case Ipopt::Invalid_Number_Detected:
-      return "invalid-number";
+      return RunTermination::kInvalidNumber;
     default:
-      return "failure";
+      return RunTermination::kFailure;
   }
 }
 
@@ -177,13 +176,13 @@ StartSummary RunIpopt(const Problem& instance, const std::vector<double>& lower,
   summary.index = start_index;
   Ipopt::ApplicationReturnStatus status = app->Initialize();
   if (context.StopRequested()) {
-    summary.result = "stopped";  // not started
+    summary.termination = RunTermination::kStopped;  // not started
   } else if (status == Ipopt::Solve_Succeeded) {
     status = app->OptimizeTNLP(nlp);
     // However Ipopt reacted to the skipped points, the stop request ended the run.
-    summary.result = context.stopped() ? "stopped" : StatusName(status);
+    summary.termination = context.stopped() ? RunTermination::kStopped : IpoptTermination(status);
   } else {
-    summary.result = "ipopt-initialization-failed";
+    summary.termination = RunTermination::kInitializationFailed;
   }
   summary.initial_x = context.ToProblem(z0);
   summary.best_x = context.ToProblem(context.best_z().empty() ? z0 : context.best_z());

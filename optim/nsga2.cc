@@ -71,7 +71,7 @@ std::vector<Individual> Survive(std::vector<Individual> pool, size_t keep, doubl
   for (const auto& member : pool) {
     results.push_back(member.fitness);
     // Failed (or non-finite) evaluations carry no objectives: crowding 0.
-    bool usable = member.fitness.ok;
+    bool usable = member.fitness.ok();
     for (double f : member.fitness.objectives) usable = usable && std::isfinite(f);
     objectives.push_back(usable ? member.fitness.objectives : std::vector<double>{});
   }
@@ -198,7 +198,7 @@ std::vector<Individual> Join(std::vector<Individual> pool, std::vector<std::vect
                              std::vector<FitnessResult> results) {
   pool.reserve(pool.size() + units.size());
   for (size_t i = 0; i < units.size(); ++i) {
-    if (!results[i].evaluated) continue;
+    if (!results[i].evaluated()) continue;
     Individual member;
     member.u = std::move(units[i]);
     member.fitness = std::move(results[i]);
@@ -238,7 +238,7 @@ class GenerationEvaluator {
   // One generation's points (unit box), in order. A child that repeats one of
   // `parents` (or an earlier child of this batch) takes that result; the rest
   // are computed as one batch. Points skipped on a stop request come back with
-  // evaluated = false and are not counted.
+  // evaluated() false and are not counted.
   std::vector<FitnessResult> Evaluate(const std::vector<std::vector<double>>& units,
                                       const std::vector<Individual>& parents);
 
@@ -304,7 +304,7 @@ std::vector<FitnessResult> GenerationEvaluator::Evaluate(
   for (size_t slot : computed_slots) points.push_back(xs[slot]);
   auto computed = evaluator_.Evaluate(points);
   for (size_t f = 0; f < computed.size(); ++f) {
-    if (computed[f].ok) {
+    if (computed[f].ok()) {
       RAILOPT_CHECK(computed[f].objectives.size() == objectives_,
                     "a multi-objective problem must fill objective_count() objectives");
     }
@@ -312,12 +312,12 @@ std::vector<FitnessResult> GenerationEvaluator::Evaluate(
   }
   for (const auto& [slot, first] : repeats) {
     results[slot] = results[first];
-    if (results[slot].evaluated) ++summary_->repeated_evaluations;
+    if (results[slot].evaluated()) ++summary_->repeated_evaluations;
   }
   for (size_t j = 0; j < results.size(); ++j) {
-    if (!results[j].evaluated) continue;
+    if (!results[j].evaluated()) continue;
     ++summary_->evaluations;
-    if (!results[j].ok) ++summary_->failed_evaluations;
+    if (!results[j].ok()) ++summary_->failed_evaluations;
     if (options_.archive) {
       archive_points_.push_back(xs[j]);
       archive_results_.push_back(results[j]);

@@ -8,6 +8,7 @@
 #include <nlopt.hpp>
 #include <sstream>
 
+#include <railopt/core/enum_names.h>
 #include <railopt/optim/batch_evaluator.h>
 #include <railopt/optim/design_space.h>
 #include <railopt/optim/ipopt_run.h>
@@ -44,7 +45,7 @@ double NloptObjective(unsigned n, const double* z, double* gradient, void* data)
   const FitnessResult& f = run->context->Evaluate(point);
   StopIfRequested(*run->context);
   auto value = [run](const FitnessResult& r) {
-    if (!r.ok) return kFailedObjective;
+    if (!r.ok()) return kFailedObjective;
     double v = r.objective;
     if (run->penalize_inequalities) {
       for (double g : r.constraints) v += run->penalty * std::pow(std::max(0.0, g), 2);
@@ -58,7 +59,7 @@ double NloptObjective(unsigned n, const double* z, double* gradient, void* data)
   if (gradient != nullptr) {
     std::vector<double> df;
     std::vector<std::vector<double>> dg;
-    if (f.ok && !run->penalize_equalities && run->context->ExactGradient(point, &df, &dg)) {
+    if (f.ok() && !run->penalize_equalities && run->context->ExactGradient(point, &df, &dg)) {
       // Exact gradient of the objective plus, where the algorithm needs it, of
       // the quadratic penalty 2 rho max(0, g) dg.
       if (run->penalize_inequalities) {
@@ -83,7 +84,7 @@ void NloptConstraints(unsigned m, double* result, unsigned n, const double* z, d
   std::vector<double> point(z, z + n);
   const FitnessResult& f = run->context->Evaluate(point);
   StopIfRequested(*run->context);
-  for (unsigned i = 0; i < m; ++i) result[i] = f.ok ? f.constraints[i] : kFailedConstraint;
+  for (unsigned i = 0; i < m; ++i) result[i] = f.ok() ? f.constraints[i] : kFailedConstraint;
   if (gradient != nullptr) {
     const auto jacobian = run->context->ConstraintJacobian(point);
     for (unsigned i = 0; i < m; ++i) {
@@ -99,7 +100,7 @@ void NloptEqualities(unsigned m, double* result, unsigned n, const double* z, do
   std::vector<double> point(z, z + n);
   const FitnessResult& f = run->context->Evaluate(point);
   StopIfRequested(*run->context);
-  for (unsigned i = 0; i < m; ++i) result[i] = f.ok ? f.equalities[i] : kFailedConstraint;
+  for (unsigned i = 0; i < m; ++i) result[i] = f.ok() ? f.equalities[i] : kFailedConstraint;
   if (gradient != nullptr) {
     const auto jacobian = run->context->EqualityJacobian(point);
     for (unsigned i = 0; i < m; ++i) {
@@ -109,32 +110,32 @@ void NloptEqualities(unsigned m, double* result, unsigned n, const double* z, do
   EndIfSpent(*run->context);
 }
 
-const char* NloptResultName(nlopt::result result) {
+RunTermination NloptTermination(nlopt::result result) {
   switch (result) {
     case nlopt::SUCCESS:
-      return "success";
+      return RunTermination::kSuccess;
     case nlopt::STOPVAL_REACHED:
-      return "stopval-reached";
+      return RunTermination::kStopvalReached;
     case nlopt::FTOL_REACHED:
-      return "ftol-reached";
+      return RunTermination::kFtolReached;
     case nlopt::XTOL_REACHED:
-      return "xtol-reached";
+      return RunTermination::kXtolReached;
     case nlopt::MAXEVAL_REACHED:
-      return "maxeval-reached";
+      return RunTermination::kMaxevalReached;
     case nlopt::MAXTIME_REACHED:
-      return "maxtime-reached";
+      return RunTermination::kMaxtimeReached;
     case nlopt::FAILURE:
-      return "failure";
+      return RunTermination::kFailure;
     case nlopt::INVALID_ARGS:
-      return "invalid-args";
+      return RunTermination::kInvalidArgs;
     case nlopt::OUT_OF_MEMORY:
-      return "out-of-memory";
+      return RunTermination::kOutOfMemory;
     case nlopt::ROUNDOFF_LIMITED:
-      return "roundoff-limited";
+      return RunTermination::kRoundoffLimited;
     case nlopt::FORCED_STOP:
-      return "budget-exhausted";
+      return RunTermination::kBudgetExhausted;
     default:
-      return "unknown";
+      return RunTermination::kUnknown;
   }
 }
 
@@ -194,13 +195,15 @@ StartSummary RunNlopt(nlopt::algorithm algorithm, const Problem& instance,
   StartSummary summary;
   summary.index = start_index;
   try {
-    summary.result = NloptResultName(opt.optimize(z, value));
+    summary.termination = NloptTermination(opt.optimize(z, value));
   } catch (const nlopt::forced_stop&) {
-    summary.result = context.stopped() ? "stopped" : "budget-exhausted";
+    summary.termination =
+        context.stopped() ? RunTermination::kStopped : RunTermination::kBudgetExhausted;
   } catch (const nlopt::roundoff_limited&) {
-    summary.result = "roundoff-limited";
+    summary.termination = RunTermination::kRoundoffLimited;
   } catch (const std::runtime_error& error) {
-    summary.result = std::string("failure: ") + error.what();
+    summary.termination = RunTermination::kFailure;
+    summary.failure = error.what();
   }
   summary.initial_x = context.ToProblem(z0);
   // Stopped before its first evaluation: the start point, not evaluated.
@@ -211,27 +214,49 @@ StartSummary RunNlopt(nlopt::algorithm algorithm, const Problem& instance,
   return summary;
 }
 
-bool Converged(const std::string& result) {
-  return result == "success" || result == "ftol-reached" || result == "xtol-reached" ||
-         result == "stopval-reached";
-}
+constexpr EnumName<TerminationType> kTerminationTypeNames[] = {
+    {TerminationType::kConverged, "converged"},
+    {TerminationType::kBudgetExhausted, "budget-exhausted"},
+    {TerminationType::kNoFeasiblePoint, "no-feasible-point"},
+    {TerminationType::kFailure, "failure"},
+    {TerminationType::kStopped, "stopped"}};
+
+constexpr EnumName<RunTermination> kRunTerminationNames[] = {
+    {RunTermination::kSuccess, "success"},
+    {RunTermination::kStopvalReached, "stopval-reached"},
+    {RunTermination::kFtolReached, "ftol-reached"},
+    {RunTermination::kXtolReached, "xtol-reached"},
+    {RunTermination::kMaxevalReached, "maxeval-reached"},
+    {RunTermination::kMaxtimeReached, "maxtime-reached"},
+    {RunTermination::kBudgetExhausted, "budget-exhausted"},
+    {RunTermination::kStopped, "stopped"},
+    {RunTermination::kRoundoffLimited, "roundoff-limited"},
+    {RunTermination::kInfeasibleProblem, "infeasible-problem"},
+    {RunTermination::kRestorationFailed, "restoration-failed"},
+    {RunTermination::kStepComputationError, "step-computation-error"},
+    {RunTermination::kInvalidNumber, "invalid-number"},
+    {RunTermination::kInvalidArgs, "invalid-args"},
+    {RunTermination::kOutOfMemory, "out-of-memory"},
+    {RunTermination::kInitializationFailed, "ipopt-initialization-failed"},
+    {RunTermination::kFailure, "failure"},
+    {RunTermination::kUnknown, "unknown"}};
 
 }  // namespace
 
-const char* ToString(TerminationType type) {
-  switch (type) {
-    case TerminationType::kConverged:
-      return "converged";
-    case TerminationType::kBudgetExhausted:
-      return "budget-exhausted";
-    case TerminationType::kNoFeasiblePoint:
-      return "no-feasible-point";
-    case TerminationType::kFailure:
-      return "failure";
-    case TerminationType::kStopped:
-      return "stopped";
-  }
-  return "unknown";
+const char* ToString(TerminationType type) { return EnumToName(kTerminationTypeNames, type); }
+
+const char* ToString(RunTermination termination) {
+  return EnumToName(kRunTerminationNames, termination);
+}
+
+bool Converged(RunTermination termination) {
+  return termination == RunTermination::kSuccess || termination == RunTermination::kFtolReached ||
+         termination == RunTermination::kXtolReached ||
+         termination == RunTermination::kStopvalReached;
+}
+
+std::string StartSummary::TerminationText() const {
+  return failure.empty() ? ToString(termination) : ToString(termination) + (": " + failure);
 }
 
 bool OptimizerOptions::IsValid(std::string* error) const {
@@ -260,8 +285,8 @@ bool Better(const FitnessResult& a, const FitnessResult& b, double tolerance) {
   const bool fa = a.Feasible(tolerance), fb = b.Feasible(tolerance);
   if (fa != fb) return fa;
   if (fa) return a.objective < b.objective;
-  if (a.ok != b.ok) return a.ok;
-  if (a.evaluated != b.evaluated) return a.evaluated;  // a failure beats a skipped point
+  if (a.ok() != b.ok()) return a.ok();
+  if (a.evaluated() != b.evaluated()) return a.evaluated();  // a failure beats a skipped point
   return a.Violation() < b.Violation();
 }
 
@@ -303,8 +328,8 @@ OptimizationSummary Minimize(const Problem& problem, const OptimizerOptions& opt
   for (const auto& run : summary.starts) {
     summary.evaluations += run.evaluations;
     summary.failed_evaluations += run.failed_evaluations;
-    any_converged = any_converged || Converged(run.result);
-    summary.stopped = summary.stopped || run.result == "stopped";
+    any_converged = any_converged || Converged(run.termination);
+    summary.stopped = summary.stopped || run.termination == RunTermination::kStopped;
     if (summary.best_x.empty() || Better(run.best, summary.best, options.constraint_tolerance)) {
       summary.best = run.best;
       summary.best_x = run.best_x;
@@ -313,7 +338,7 @@ OptimizationSummary Minimize(const Problem& problem, const OptimizerOptions& opt
   summary.found_feasible = summary.best.Feasible(options.constraint_tolerance);
   if (!summary.found_feasible) {
     summary.termination = TerminationType::kNoFeasiblePoint;
-    summary.message = summary.best.ok ? "best point violates a constraint"
+    summary.message = summary.best.ok() ? "best point violates a constraint"
                       : summary.evaluations == 0
                           ? "stopped on request before the first evaluation"
                           : "every evaluation failed: " + summary.best.reason;
@@ -336,7 +361,7 @@ std::string OptimizationSummary::BriefReport() const {
   std::ostringstream out;
   out << algorithm << ": " << ToString(termination) << " after " << evaluations << " evaluations ("
       << failed_evaluations << " failed) in " << wall_time_s << " s";
-  if (best.ok) out << "; best objective " << best.objective << ", violation " << best.Violation();
+  if (best.ok()) out << "; best objective " << best.objective << ", violation " << best.Violation();
   return out.str();
 }
 
@@ -344,9 +369,10 @@ std::string OptimizationSummary::FullReport() const {
   std::ostringstream out;
   out << BriefReport() << "\n" << message << "\n";
   for (const auto& run : starts) {
-    out << "  start " << run.index << ": " << run.result << ", " << run.evaluations
+    out << "  start " << run.index << ": " << run.TerminationText() << ", " << run.evaluations
         << " evaluations, objective "
-        << (run.best.ok ? run.best.objective : std::numeric_limits<double>::quiet_NaN()) << ", x =";
+        << (run.best.ok() ? run.best.objective : std::numeric_limits<double>::quiet_NaN())
+        << ", x =";
     for (double x : run.best_x) out << " " << x;
     out << "\n";
   }

@@ -39,6 +39,7 @@ struct OptimizerOptions {
   bool IsValid(std::string* error) const;
 };
 
+// How Minimize ended, over all its starts.
 enum class TerminationType {
   kConverged,        // a run met its tolerances and a feasible point was found
   kBudgetExhausted,  // max_evaluations reached; best feasible point reported
@@ -46,7 +47,36 @@ enum class TerminationType {
   kFailure,          // the algorithm itself failed (bad options, roundoff)
   kStopped,          // the problem's stop request ended a run early; best feasible point reported
 };
+// The summary's termination names: "converged", "budget-exhausted",
+// "no-feasible-point", "failure", "stopped".
 const char* ToString(TerminationType type);
+
+// How one run (one start) ended: NLopt's or Ipopt's own return code, one enum
+// for both.
+enum class RunTermination {
+  kSuccess,
+  kStopvalReached,
+  kFtolReached,  // NLopt's, or Ipopt's Solved_To_Acceptable_Level
+  kXtolReached,  // NLopt's, or Ipopt's Search_Direction_Becomes_Too_Small
+  kMaxevalReached,
+  kMaxtimeReached,
+  kBudgetExhausted,  // the run's share of max_evaluations was spent
+  kStopped,          // the problem's stop request ended (or kept from starting) the run
+  kRoundoffLimited,
+  kInfeasibleProblem,
+  kRestorationFailed,
+  kStepComputationError,
+  kInvalidNumber,
+  kInvalidArgs,
+  kOutOfMemory,
+  kInitializationFailed,  // Ipopt did not initialize
+  kFailure,
+  kUnknown,  // an NLopt code railopt does not know
+};
+// Names as NLopt's codes read in lower case ("ftol-reached", "stopped", ...).
+const char* ToString(RunTermination termination);
+// success, stopval, ftol or xtol reached: the run met its tolerances.
+bool Converged(RunTermination termination);
 
 struct StartSummary {
   int index = 0;
@@ -55,7 +85,11 @@ struct StartSummary {
   FitnessResult best;
   int evaluations = 0;
   int failed_evaluations = 0;
-  std::string result;  // the algorithm's own termination code; "stopped" on a stop request
+  RunTermination termination = RunTermination::kFailure;
+  std::string failure;  // kFailure from an exception: its message
+
+  // The termination as the run's report line shows it ("failure: <message>").
+  std::string TerminationText() const;
 };
 
 struct OptimizationSummary {

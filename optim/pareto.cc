@@ -15,11 +15,17 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+constexpr EnumName<ParetoTermination> kParetoTerminationNames[] = {
+    {ParetoTermination::kBudgetExhausted, "budget-exhausted"},
+    {ParetoTermination::kCompleted, "completed"},
+    {ParetoTermination::kStopped, "stopped"},
+    {ParetoTermination::kNoFeasiblePoint, "no-feasible-point"}};
+
 // An evaluation that can take part in objective comparisons: it did not fail and
 // every objective is a number. A model that reports ok with a NaN objective is
 // treated like a failed evaluation rather than poisoning the sort.
 bool Usable(const FitnessResult& r) {
-  if (!r.ok) return false;
+  if (!r.ok()) return false;
   for (double f : r.objectives) {
     if (!std::isfinite(f)) return false;
   }
@@ -62,7 +68,7 @@ bool Dominates(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 double TotalViolation(const FitnessResult& r, double tolerance) {
-  if (!r.ok) return kInf;
+  if (!r.ok()) return kInf;
   double total = 0.0;
   for (double g : r.constraints) {
     if (!(g <= tolerance)) total += std::isnan(g) ? kInf : g;
@@ -346,18 +352,10 @@ ParetoFront ParetoFront::FromEvaluations(const std::vector<std::vector<double>>&
   return front;
 }
 
+const char* ToString(ParetoMethod method) { return EnumToName(kParetoMethodNames, method); }
+
 const char* ToString(ParetoTermination termination) {
-  switch (termination) {
-    case ParetoTermination::kBudgetExhausted:
-      return "budget-exhausted";
-    case ParetoTermination::kCompleted:
-      return "completed";
-    case ParetoTermination::kStopped:
-      return "stopped";
-    case ParetoTermination::kNoFeasiblePoint:
-      return "no-feasible-point";
-  }
-  return "unknown";
+  return EnumToName(kParetoTerminationNames, termination);
 }
 
 std::string CheckReferencePoint(const std::vector<double>& reference, size_t objectives) {

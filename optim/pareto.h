@@ -6,9 +6,11 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
 #include <string>
 #include <vector>
 
+#include <railopt/core/enum_names.h>
 #include <railopt/optim/problem.h>
 
 namespace railopt::optim {
@@ -25,7 +27,7 @@ double TotalViolation(const FitnessResult& r, double tolerance);
 // Deb's constrained domination (Deb, Pratap, Agarwal, Meyarivan 2002, sec. VI):
 // a feasible point dominates an infeasible one; between infeasible points the
 // lower total violation dominates; between feasible points Dominates() on the
-// objectives decides. A failed evaluation (ok = false) is worse than every
+// objectives decides. A failed evaluation (not ok()) is worse than every
 // evaluation that did not fail, and two failed evaluations do not dominate each
 // other. `tolerance` is the constraint tolerance of FitnessResult::Feasible.
 bool ConstrainedDominates(const FitnessResult& a, const FitnessResult& b, double tolerance);
@@ -88,12 +90,24 @@ struct ParetoFront {
 // front.
 size_t KneeIndex(const std::vector<std::vector<double>>& objectives);
 
+// How a front is searched: a pareto study's [optimizer] method (read by its
+// names table, core/enum_names.h) and its summary's "method".
+enum class ParetoMethod { kNsga2, kEpsilon };
+inline constexpr EnumName<ParetoMethod> kParetoMethodNames[] = {
+    {ParetoMethod::kNsga2, "nsga2"}, {ParetoMethod::kEpsilon, "epsilon"}};
+constexpr std::span<const EnumName<ParetoMethod>> EnumNames(ParetoMethod) {
+  return kParetoMethodNames;
+}
+const char* ToString(ParetoMethod method);
+
 enum class ParetoTermination {
   kBudgetExhausted,  // the evaluation budget was spent (NSGA-II's normal end)
   kCompleted,        // every subproblem was solved (epsilon-constraint)
   kStopped,          // the caller's stop request (wall time, Ctrl-C) ended the run early
   kNoFeasiblePoint,  // no evaluated point satisfied the constraints
 };
+// The summary's termination names: "budget-exhausted", "completed", "stopped",
+// "no-feasible-point".
 const char* ToString(ParetoTermination termination);
 
 // The outcome of a multi-objective run, whichever method produced it.
@@ -108,7 +122,7 @@ struct ParetoSummary {
   // evaluation (NSGA-II: Nsga2Options::reuse_repeated_designs); counted in
   // `evaluations`, not computed again.
   int repeated_evaluations = 0;
-  int failed_evaluations = 0;  // ok = false
+  int failed_evaluations = 0;  // not ok(): failed (skipped points are not evaluations)
   int generations = 0;         // NSGA-II generations (initial population included); subproblems
   double wall_time_s = 0.0;
   ParetoFront front;

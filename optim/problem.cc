@@ -7,16 +7,26 @@
 namespace railopt::optim {
 
 double FitnessResult::Violation() const {
-  if (!ok) return std::numeric_limits<double>::infinity();
+  if (!ok()) return std::numeric_limits<double>::infinity();
   double worst = 0.0;
   for (double g : constraints) worst = std::max(worst, g);
   for (double h : equalities) worst = std::max(worst, std::fabs(h));
   return worst;
 }
 
+EvaluationStatus FitnessResult::RecordedStatus() const {
+  return evaluated() ? status : EvaluationStatus::kInfeasibleDesign;
+}
+
+Evaluation FitnessResult::ToEvaluation() const {
+  if (!ok()) return Evaluation::Failure(RecordedStatus(), reason);
+  Evaluation evaluation;
+  evaluation.metrics = metrics;
+  return evaluation;
+}
+
 FitnessResult FitnessResult::Failed(EvaluationStatus status, std::string reason) {
   FitnessResult result;
-  result.ok = false;
   result.status = status;
   result.reason = std::move(reason);
   result.objective = std::numeric_limits<double>::quiet_NaN();
@@ -24,9 +34,7 @@ FitnessResult FitnessResult::Failed(EvaluationStatus status, std::string reason)
 }
 
 FitnessResult FitnessResult::NotEvaluated() {
-  FitnessResult result = Failed(EvaluationStatus::kInfeasibleDesign, "study stopped");
-  result.evaluated = false;
-  return result;
+  return Failed(EvaluationStatus::kNotEvaluated, "study stopped");
 }
 
 std::vector<FitnessResult> Problem::BatchFitness(const std::vector<std::vector<double>>& points,

@@ -1,8 +1,8 @@
 // The optimizer layer's view of a design problem (pagmo2's shape): any type with
 // a fitness and bounds. Minimize objective(x) subject to constraints(x) <= 0 and
 // lower <= x <= upper. A failed evaluation (unstable design, integrator failure,
-// NaN) is a FitnessResult with ok = false and its reason: drivers treat it as an
-// infeasible point, never as a crash.
+// NaN) is a FitnessResult with a failure status and its reason: drivers treat it
+// as an infeasible point, never as a crash.
 //
 // Stopping: every driver (Minimize's NLopt and Ipopt runs, the batch evaluator,
 // NSGA-II, the epsilon-constraint method) asks Problem::ShouldStop() before it
@@ -22,31 +22,37 @@
 namespace railopt::optim {
 
 struct FitnessResult {
-  bool ok = true;
-  std::string reason;  // why the evaluation failed
+  // The outcome: kOk; a failure (unstable design, integrator failure, ...) with
+  // its reason; or kNotEvaluated, a point skipped because the run was stopped,
+  // which drivers neither count nor keep (ok() is false, so that code unaware
+  // of stops sees an unusable point).
   EvaluationStatus status = EvaluationStatus::kOk;
+  std::string reason;               // why the evaluation failed
   double objective = 0.0;           // to minimize (single-objective problems)
   std::vector<double> objectives;   // to minimize together (objective_count() >= 2)
   std::vector<double> constraints;  // feasible when every entry <= 0
   std::vector<double> equalities;   // feasible when every entry == 0 (within tolerance)
   Metrics metrics;                  // everything the model reported (model problems)
-  // false: the point was skipped because the run was stopped (ok is false too,
-  // so that code unaware of stops sees an unusable point). Drivers neither count
-  // nor keep such a point.
-  bool evaluated = true;
   // When the evaluation ran elsewhere (a distributed study's worker): its wall
   // time there and the worker's rank; -1: in the calling thread, which measures.
   double wall_time_s = -1.0;
   int worker = -1;
 
+  bool ok() const { return status == EvaluationStatus::kOk; }
+  bool evaluated() const { return status != EvaluationStatus::kNotEvaluated; }
   // Largest positive constraint value or |equality| (0 when feasible); +inf for
   // a failed point.
   double Violation() const;
-  bool Feasible(double tolerance = 1e-9) const { return ok && Violation() <= tolerance; }
+  bool Feasible(double tolerance = 1e-9) const { return ok() && Violation() <= tolerance; }
+  // The status a case records. A skipped point is recorded as stopped studies
+  // have always recorded it: an infeasible design, with the reason "study
+  // stopped" (the recorded outputs keep their shape).
+  EvaluationStatus RecordedStatus() const;
+  // The evaluation a case records: the metrics, or the failure (RecordedStatus).
+  Evaluation ToEvaluation() const;
   static FitnessResult Failed(EvaluationStatus status, std::string reason);
-  // A point not evaluated because the run was stopped: evaluated = false, and
-  // the status and reason ("study stopped") a stopped study has always shown
-  // for such a point.
+  // A point not evaluated because the run was stopped (kNotEvaluated, "study
+  // stopped").
   static FitnessResult NotEvaluated();
 };
 

@@ -31,12 +31,12 @@ std::vector<double> RunContext::ToProblem(const std::vector<double>& z) const {
 }
 
 void RunContext::Record(const std::vector<double>& z, const FitnessResult& result) {
-  if (!result.evaluated) {
+  if (!result.evaluated()) {
     stopped_ = true;  // skipped by the batch evaluator on the stop request
     return;
   }
   ++evaluations_;
-  if (!result.ok) ++failed_;
+  if (!result.ok()) ++failed_;
   if (best_z_.empty() || Better(result, best_, options_.constraint_tolerance)) {
     best_ = result;
     best_z_ = z;
@@ -152,13 +152,13 @@ std::vector<std::vector<double>> RunContext::ConstraintJacobian(const std::vecto
   std::vector<std::vector<double>> exact;
   if (ExactGradient(z, nullptr, &exact)) return exact;
   return Jacobian(z, instance_.constraint_count(), [](const FitnessResult& r, size_t i) {
-    return r.ok ? r.constraints[i] : kFailedConstraint;
+    return r.ok() ? r.constraints[i] : kFailedConstraint;
   });
 }
 
 std::vector<std::vector<double>> RunContext::EqualityJacobian(const std::vector<double>& z) {
   return Jacobian(z, instance_.equality_constraint_count(), [](const FitnessResult& r, size_t i) {
-    return r.ok ? r.equalities[i] : kFailedConstraint;
+    return r.ok() ? r.equalities[i] : kFailedConstraint;
   });
 }
 

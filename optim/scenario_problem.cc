@@ -58,7 +58,7 @@ std::vector<FitnessResult> ScenarioProblem::BatchFitness(
   for (size_t d = 0; d < points.size(); ++d) {
     FitnessResult design = aggregation_.Aggregate(
         std::span<const FitnessResult>(pairs).subspan(d * scenarios, scenarios));
-    if (design.ok) goals_.Score(design.metrics, &design);
+    if (design.ok()) goals_.Score(design.metrics, &design);
     results.push_back(std::move(design));
   }
   return results;

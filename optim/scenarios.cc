@@ -149,8 +149,8 @@ FitnessResult ScenarioAggregation::Aggregate(std::span<const FitnessResult> per_
   double wall_time_s = -1.0;
   for (size_t s = 0; s < per_scenario.size(); ++s) {
     const FitnessResult& r = per_scenario[s];
-    if (!r.evaluated) return FitnessResult::NotEvaluated();
-    if (!r.ok) {
+    if (!r.evaluated()) return FitnessResult::NotEvaluated();
+    if (!r.ok()) {
       return FitnessResult::Failed(r.status, "scenario '" + scenarios_[s] + "': " + r.reason);
     }
     if (r.wall_time_s >= 0.0) wall_time_s = std::max(wall_time_s, 0.0) + r.wall_time_s;

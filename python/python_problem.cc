@@ -74,7 +74,7 @@ py::dict ProblemEvaluate(const StudyProblem& problem, const PointArray& x) {
     values[py::str(problem.space().variables()[i].key)] = physical[i];
   }
   py::dict entry;
-  entry["status"] = ToString(result.status);
+  entry["status"] = ToString(result.RecordedStatus());
   entry["reason"] = result.reason;
   entry["fitness"] = ToArray(problem.FitnessVector(result));
   entry["values"] = values;

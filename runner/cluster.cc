@@ -74,9 +74,7 @@ optim::ModelProblemDefinition DefinitionFrom(const Json& json) {
 }
 
 Json ResultJson(const optim::FitnessResult& f, double wall_s, const Metrics::NameList& names) {
-  Json entry = {{"ok", f.ok},
-                {"evaluated", f.evaluated},
-                {"status", static_cast<int>(f.status)},
+  Json entry = {{"status", static_cast<int>(f.status)},
                 {"objective", f.objective},
                 {"objectives", f.objectives},
                 {"constraints", f.constraints},
@@ -97,8 +95,6 @@ Json ResultJson(const optim::FitnessResult& f, double wall_s, const Metrics::Nam
 optim::FitnessResult ResultFrom(const Json& entry,
                                 const std::shared_ptr<const Metrics::NameList>& names, int worker) {
   optim::FitnessResult f;
-  f.ok = entry.at("ok");
-  f.evaluated = entry.at("evaluated");
   f.status = static_cast<EvaluationStatus>(entry.at("status").get<int>());
   f.reason = entry.value("reason", "");
   // NaN travels as CBOR's NaN (a float), so the doubles are exact.

@@ -116,7 +116,7 @@ StudyRecording OpenRecording(const StudySpec& spec, const RunOptions& options, s
   recording.recorder = options.resume
                            ? ReopenRecorder(spec, options.out_dir, options.show_progress, &monitor)
                            : CreateRecorder(spec, options, seed);
-  recording.recorder->SetState("status", "running");
+  recording.recorder->SetState("status", ToString(StudyStatus::kRunning));
   // This run's start, the cases recorded before it and its budgets: the rate
   // and ETA `railopt serve` shows (docs/dashboard.md).
   const double now_s =
@@ -130,20 +130,24 @@ StudyRecording OpenRecording(const StudySpec& spec, const RunOptions& options, s
   return recording;
 }
 
+std::optional<StudyStatus> RunnerStop(const StudyMonitor& monitor) {
+  if (StopRequested()) return StudyStatus::kInterrupted;
+  if (monitor.budget_spent) return StudyStatus::kBudgetSpent;
+  return std::nullopt;
+}
+
 std::string StopReason(const StudyMonitor& monitor, const std::string& driver_termination) {
-  if (StopRequested()) return "interrupted";
-  if (monitor.budget_spent) return "wall-time-budget";
-  return driver_termination;
+  const std::optional<StudyStatus> stop = RunnerStop(monitor);
+  return stop ? StopTermination(*stop) : driver_termination;
 }
 
 void StudyRecording::Finish(StudyResult* result) {
   if (!recorder) return;
   try {
     recorder->Flush();
-    const bool stopped = monitor->budget_spent || StopRequested();
-    recorder->SetState("status", StopRequested()
-                                     ? "interrupted"
-                                     : (monitor->budget_spent ? "budget-spent" : "complete"));
+    const std::optional<StudyStatus> stop = RunnerStop(*monitor);
+    const bool stopped = stop.has_value();
+    recorder->SetState("status", ToString(stop.value_or(StudyStatus::kComplete)));
     result->record = recorder->statistics();
     nlohmann::json summary = result->summary;
     summary["recorder"] = RecordJson(*result->record);
@@ -209,11 +213,7 @@ CaseResult DesignCase(const std::string& name, const optim::DesignSpace& space,
   c.model_name = model_name;
   for (size_t i = 0; i < space.size(); ++i)
     c.inputs.emplace_back(space.variables()[i].key, values[i]);
-  if (fitness.ok) {
-    c.evaluation.metrics = fitness.metrics;
-  } else {
-    c.evaluation = Evaluation::Failure(fitness.status, fitness.reason);
-  }
+  c.evaluation = fitness.ToEvaluation();
   return c;
 }
 

@@ -5,6 +5,7 @@
 
 #include <toml++/toml.h>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -64,9 +65,12 @@ struct StudyRecording {
 StudyRecording OpenRecording(const StudySpec& spec, const RunOptions& options, std::uint64_t seed,
                              long expected_total);
 
+// How the runner stopped a study (kInterrupted on a signal, kBudgetSpent when
+// its wall-time budget passed); none when it did not.
+std::optional<StudyStatus> RunnerStop(const StudyMonitor& monitor);
 // The termination a design study reports: the runner's stop reason
-// ("wall-time-budget", "interrupted") where it stopped the driver, else the
-// driver's own.
+// (StopTermination: "interrupted", "wall-time-budget") where it stopped the
+// driver, else the driver's own.
 std::string StopReason(const StudyMonitor& monitor, const std::string& driver_termination);
 
 // [objective] terms = [...] and [[constraints]] of optimize and pareto studies.

@@ -273,7 +273,8 @@ std::string KeysListing(const ResolvedModel& resolved) {
   size_t key_width = 4, value_width = 6, unit_width = 5, range_width = 6;
   for (const auto& spec : resolved.model->schema().specs()) {
     key_width = std::max(key_width, spec.key.size());
-    value_width = std::max(value_width, ToString(resolved.parameters.Value(spec.key)).size());
+    value_width =
+        std::max(value_width, railopt::ToString(resolved.parameters.Value(spec.key)).size());
     unit_width = std::max(unit_width, spec.unit.size());
     range_width = std::max(range_width, spec.RangeText().size());
   }
@@ -288,7 +289,7 @@ std::string KeysListing(const ResolvedModel& resolved) {
   for (const auto& spec : resolved.model->schema().specs()) {
     const auto& where = resolved.parameters.Source(spec.key);
     cell(spec.key, key_width);
-    cell(ToString(resolved.parameters.Value(spec.key)), value_width);
+    cell(railopt::ToString(resolved.parameters.Value(spec.key)), value_width);
     cell(spec.unit.empty() ? "-" : spec.unit, unit_width);
     cell(spec.RangeText(), range_width);
     out << (where.file.empty() ? "default" : where.ToString()) << "; " << spec.description;

@@ -25,6 +25,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <unordered_map>
 #include <vector>
@@ -266,6 +267,17 @@ std::string ContentHash(const std::string& text);
 // The status a recorded status text names (ToString(EvaluationStatus)); an
 // unknown text reads as an infeasible design.
 EvaluationStatus StatusFromString(const std::string& text);
+
+// A study's status, its database's state "status": running while it runs (or
+// after it was killed), then how it ended. Recorded as "running", "complete",
+// "interrupted" (a signal stopped it) and "budget-spent" (its wall-time budget).
+enum class StudyStatus { kRunning, kComplete, kInterrupted, kBudgetSpent };
+const char* ToString(StudyStatus status);
+// The status a recorded text names; none for a text railopt does not write.
+std::optional<StudyStatus> ParseStudyStatus(std::string_view text);
+// The termination a stopped study's summary reports (kInterrupted:
+// "interrupted", kBudgetSpent: "wall-time-budget"); a bug for another status.
+const char* StopTermination(StudyStatus status);
 std::string DatabasePath(const std::string& directory);
 
 }  // namespace railopt::runner

@@ -11,13 +11,36 @@
 namespace railopt::runner {
 
 EvaluationStatus StatusFromString(const std::string& text) {
-  for (auto status :
-       {EvaluationStatus::kOk, EvaluationStatus::kUnstable, EvaluationStatus::kIntegratorFailure,
-        EvaluationStatus::kNonFinite, EvaluationStatus::kInfeasibleDesign,
-        EvaluationStatus::kNotConverged, EvaluationStatus::kTimeout}) {
-    if (text == ToString(status)) return status;
+  return ParseEvaluationStatus(text).value_or(EvaluationStatus::kInfeasibleDesign);
+}
+
+namespace {
+
+constexpr EnumName<StudyStatus> kStudyStatusNames[] = {{StudyStatus::kRunning, "running"},
+                                                       {StudyStatus::kComplete, "complete"},
+                                                       {StudyStatus::kInterrupted, "interrupted"},
+                                                       {StudyStatus::kBudgetSpent, "budget-spent"}};
+
+}  // namespace
+
+const char* ToString(StudyStatus status) { return EnumToName(kStudyStatusNames, status); }
+
+std::optional<StudyStatus> ParseStudyStatus(std::string_view text) {
+  return EnumFromName(kStudyStatusNames, text);
+}
+
+const char* StopTermination(StudyStatus status) {
+  switch (status) {
+    case StudyStatus::kInterrupted:
+      return "interrupted";
+    case StudyStatus::kBudgetSpent:
+      return "wall-time-budget";
+    case StudyStatus::kRunning:
+    case StudyStatus::kComplete:
+      break;
   }
-  return EvaluationStatus::kInfeasibleDesign;
+  RAILOPT_CHECK(false, std::string("a study ") + ToString(status) + " was not stopped");
+  return "";
 }
 
 }  // namespace railopt::runner

@@ -138,7 +138,6 @@ std::string PointKey(const std::vector<double>& x) {
 
 optim::FitnessResult FromRecord(const RecordedCase& record) {
   optim::FitnessResult f;
-  f.ok = record.status == EvaluationStatus::kOk;
   f.status = record.status;
   f.reason = record.reason;
   f.objective = record.objective;
@@ -239,7 +238,7 @@ optim::FitnessResult RecordingProblem::Fitness(const std::vector<double>& x) con
   optim::FitnessResult f;
   if (Replayed(x, &f)) return f;
   f = TimedFitness(inner(), x, monitor_);
-  if (!f.evaluated) return f;
+  if (!f.evaluated()) return f;
   Store(x, f, f.wall_time_s, f.worker >= 0 ? f.worker : omp_get_thread_num());
   return f;
 }
@@ -257,7 +256,7 @@ std::vector<optim::FitnessResult> RecordingProblem::BatchFitness(
   auto computed = inner().BatchFitness(missing, stop);
   for (size_t j = 0; j < computed.size(); ++j) {
     optim::FitnessResult& f = computed[j];
-    if (f.evaluated) Store(missing[j], f, std::max(f.wall_time_s, 0.0), std::max(f.worker, 0));
+    if (f.evaluated()) Store(missing[j], f, std::max(f.wall_time_s, 0.0), std::max(f.worker, 0));
     results[slots[j]] = std::move(f);
   }
   return results;
@@ -266,7 +265,7 @@ std::vector<optim::FitnessResult> RecordingProblem::BatchFitness(
 void RecordingProblem::Store(const std::vector<double>& x, optim::FitnessResult& f, double wall,
                              int thread) const {
   ++monitor_->evaluated;
-  if (!f.ok) ++monitor_->failed;
+  if (!f.ok()) ++monitor_->failed;
   UpdateBest(monitor_, f, inner().objective_count());
   if (monitor_->recorder != nullptr) {
     // This thread's record, refilled in place: its vectors and strings keep
@@ -281,7 +280,7 @@ void RecordingProblem::Store(const std::vector<double>& x, optim::FitnessResult&
       record.inputs[i].first = variable.key;
       record.inputs[i].second = variable.FromUnit(x[i]);
     }
-    record.status = f.ok ? EvaluationStatus::kOk : f.status;
+    record.status = f.status;
     record.reason = f.reason;
     record.objective = f.objective;
     record.objectives.assign(f.objectives.begin(), f.objectives.end());

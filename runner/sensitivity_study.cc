@@ -164,7 +164,7 @@ std::vector<double> MetricValues(const std::vector<optim::FitnessResult>& result
                                  const std::string& metric) {
   std::vector<double> values(count, std::numeric_limits<double>::quiet_NaN());
   for (size_t p = 0; p < count; ++p) {
-    if (!results[p].ok) continue;
+    if (!results[p].ok()) continue;
     if (const double* v = results[p].metrics.Find(metric)) values[p] = *v;
   }
   return values;

@@ -116,7 +116,7 @@ StepCheckResult RunStepCheck(const StepCheckSpec& spec, const DesignStudy& desig
   const auto at_half = optim::BatchEvaluator(*fine, threads).Evaluate(points);
   result.designs = points.size();
   for (size_t d = 0; d < points.size(); ++d) {
-    if (!at_step[d].ok || !at_half[d].ok) {
+    if (!at_step[d].ok() || !at_half[d].ok()) {
       ++result.failed_designs;
       continue;
     }

@@ -146,7 +146,7 @@ std::vector<optim::FitnessResult> StudyProblem::Evaluate(
 std::vector<double> StudyProblem::FitnessVector(const optim::FitnessResult& result) const {
   std::vector<double> f;
   f.reserve(get_nobj() + get_nic());
-  if (!result.ok) {
+  if (!result.ok()) {
     f.assign(get_nobj(), optim::kFailedObjective);
     f.resize(get_nobj() + get_nic(), optim::kFailedConstraint);
     return f;

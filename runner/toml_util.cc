@@ -76,6 +76,15 @@ double GetNumber(const std::string& file, const toml::table& table, const std::s
   return *value;
 }
 
+std::string QuotedAlternatives(const std::vector<std::string>& names) {
+  std::string text;
+  for (size_t i = 0; i < names.size(); ++i) {
+    text += i == 0 ? "" : (i + 1 == names.size() ? " or " : ", ");
+    text += "\"" + names[i] + "\"";
+  }
+  return text;
+}
+
 std::int64_t GetInteger(const std::string& file, const toml::table& table, const std::string& key,
                         const std::string& context, bool required, std::int64_t fallback) {
   const toml::node* node = Required(file, table, key, context, required);

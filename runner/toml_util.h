@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include <railopt/core/enum_names.h>
 #include <railopt/core/error.h>
 #include <railopt/runner/study_file.h>
 
@@ -27,6 +28,8 @@ double GetNumber(const std::string& file, const toml::table& table, const std::s
                  const std::string& context, bool required, double fallback = 0.0);
 std::int64_t GetInteger(const std::string& file, const toml::table& table, const std::string& key,
                         const std::string& context, bool required, std::int64_t fallback = 0);
+// "a", "b" or "c": the allowed names in an error message.
+std::string QuotedAlternatives(const std::vector<std::string>& names);
 // A string key that must name one of `choices` ({name, value} pairs): the
 // value of the name given, or of `fallback` when the key is absent. Otherwise a
 // UserError at the key: expected "a", "b" or "c", got "x".
@@ -35,16 +38,26 @@ T GetChoice(const std::string& file, const toml::table& table, const std::string
             const std::string& context, const std::string& fallback,
             std::initializer_list<std::pair<const char*, T>> choices) {
   const std::string given = GetString(file, table, key, context, false, fallback);
-  std::string expected;
-  size_t index = 0;
+  std::vector<std::string> names;
   for (const auto& [name, value] : choices) {
     if (given == name) return value;
-    expected += (index == 0 ? "" : (index + 1 == choices.size() ? " or " : ", "));
-    expected += std::string("\"") + name + "\"";
-    ++index;
+    names.emplace_back(name);
   }
   throw UserError(Where(file, *table.get(key)), context + key,
-                  "expected " + expected + ", got \"" + given + "\"");
+                  "expected " + QuotedAlternatives(names) + ", got \"" + given + "\"");
+}
+// The same for an enum with a names table (core/enum_names.h): one of its
+// names, `fallback` when the key is absent.
+template <NamedEnum E>
+E GetChoice(const std::string& file, const toml::table& table, const std::string& key,
+            const std::string& context, E fallback) {
+  const auto names = EnumNames(fallback);
+  const std::string given =
+      GetString(file, table, key, context, false, EnumToName(names, fallback));
+  if (const auto value = EnumFromName(names, given)) return *value;
+  throw UserError(
+      Where(file, *table.get(key)), context + key,
+      "expected " + QuotedAlternatives(EnumNameList(names)) + ", got \"" + given + "\"");
 }
 // A number, boolean or string leaf as a ParameterValue (NaN and other types refused).
 ParameterValue LeafValue(const std::string& file, const std::string& key, const toml::node& node);

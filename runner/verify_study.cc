@@ -86,13 +86,6 @@ std::vector<optim::FitnessResult> EvaluateBatch(
   return results;
 }
 
-Evaluation EvaluationOf(const optim::FitnessResult& r) {
-  if (!r.ok) return Evaluation::Failure(r.status, r.reason);
-  Evaluation e;
-  e.metrics = r.metrics;
-  return e;
-}
-
 // The verified designs from the verify batch's results (before the paired runs).
 std::vector<VerifiedDesign> DesignsOf(const DesignStudy& design,
                                       const std::vector<DesignToVerify>& designs,
@@ -108,8 +101,8 @@ std::vector<VerifiedDesign> DesignsOf(const DesignStudy& design,
     for (size_t k = 0; k < values.size(); ++k)
       d.inputs.emplace_back(design.space.variables()[k].key, values[k]);
     d.search = designs[i].search.metrics;
-    d.evaluated = results[i].evaluated;
-    d.verify = EvaluationOf(results[i]);
+    d.evaluated = results[i].evaluated();
+    d.verify = results[i].ToEvaluation();
     verified.push_back(std::move(d));
   }
   return verified;
@@ -139,9 +132,9 @@ void EvaluatePaired(const VerifySpec& spec, const DesignStudy& design, const Ver
   for (size_t k = 0; k < index.size(); ++k) {
     VerifiedDesign& d = round->designs[index[k]];
     d.paired = true;
-    d.paired_verify = EvaluationOf(time[k]);
-    d.paired_search = EvaluationOf(search[k]);
-    if (!time[k].evaluated || !search[k].evaluated) d.evaluated = false;
+    d.paired_verify = time[k].ToEvaluation();
+    d.paired_search = search[k].ToEvaluation();
+    if (!time[k].evaluated() || !search[k].evaluated()) d.evaluated = false;
   }
   round->evaluated += verify_count.evaluated;
   round->replayed += verify_count.replayed;

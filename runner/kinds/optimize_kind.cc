@@ -60,7 +60,7 @@ struct OptimizeSummary {
             {"termination", termination},
             {"message", run.message},
             {"algorithm", run.algorithm},
-            {"objective", run.best.ok ? nlohmann::json(run.best.objective) : nlohmann::json()},
+            {"objective", run.best.ok() ? nlohmann::json(run.best.objective) : nlohmann::json()},
             {"constraint_violation",
              std::isfinite(violation) ? nlohmann::json(violation) : nlohmann::json()},
             {"optimizer_wall_time_s", run.wall_time_s},

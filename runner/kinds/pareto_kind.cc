@@ -23,7 +23,7 @@ namespace railopt::runner {
 namespace {
 
 struct ParetoSpec final : DesignStudySpec {
-  std::string method = "nsga2";
+  optim::ParetoMethod method = optim::ParetoMethod::kNsga2;
   optim::Nsga2Options nsga2;
   optim::EpsilonConstraintOptions epsilon;
   std::vector<double> reference;
@@ -35,7 +35,7 @@ struct ParetoSpec final : DesignStudySpec {
 // The typed summary of a pareto study, serialized here only.
 struct ParetoStudySummary {
   optim::ParetoSummary run;
-  std::string method;
+  optim::ParetoMethod method = optim::ParetoMethod::kNsga2;
   std::vector<std::string> objectives;
   std::vector<double> reference_point;
   std::optional<std::vector<double>> weighted_objectives;  // the weighted optimum's metrics
@@ -48,7 +48,7 @@ struct ParetoStudySummary {
         {"failed_evaluations", run.failed_evaluations},
         {"repeated_evaluations", run.repeated_evaluations},
         {"replayed_evaluations", replayed_evaluations},
-        {"method", method},
+        {"method", optim::ToString(method)},
         {"algorithm", run.algorithm},
         {"termination", termination},
         {"message", run.message},
@@ -138,7 +138,7 @@ void ParseOptimizer(const std::string& path, const toml::table& root, const RunO
               {"method", "population", "max_evaluations", "seed", "crossover_probability",
                "crossover_eta", "mutation_probability", "mutation_eta", "archive", "algorithm",
                "levels", "starts", "constraint_tolerance"});
-    spec->method = GetString(path, *o, "method", "optimizer.", false, spec->method);
+    spec->method = GetChoice(path, *o, "method", "optimizer.", spec->method);
     ParseNsga2(path, *o, &spec->nsga2);
     auto& epsilon = spec->epsilon;
     epsilon.subproblem.algorithm =
@@ -154,15 +154,9 @@ void ParseOptimizer(const std::string& path, const toml::table& root, const RunO
   spec->nsga2.threads = spec->epsilon.threads = options.threads;
   spec->study.constraint_tolerance = spec->nsga2.constraint_tolerance;
   std::string error;
-  if (spec->method == "nsga2") {
-    if (!spec->nsga2.IsValid(&error)) throw UserError(SourceLocation{path, 0}, "optimizer", error);
-  } else if (spec->method == "epsilon") {
-    if (!spec->epsilon.IsValid(&error))
-      throw UserError(SourceLocation{path, 0}, "optimizer", error);
-  } else {
-    throw UserError(SourceLocation{path, 0}, "optimizer.method",
-                    "expected \"nsga2\" or \"epsilon\", got \"" + spec->method + "\"");
-  }
+  const bool valid = spec->method == optim::ParetoMethod::kNsga2 ? spec->nsga2.IsValid(&error)
+                                                                 : spec->epsilon.IsValid(&error);
+  if (!valid) throw UserError(SourceLocation{path, 0}, "optimizer", error);
 }
 
 // The optimum of the weighted objective, if the study gives one: shown against
@@ -180,7 +174,7 @@ std::optional<CaseResult> WeightedOptimum(const ParetoSpec& spec, const Resolved
   const auto problem =
       MakeDesignProblem(design, resolved, {design.terms, design.constraints, {}}, options.threads);
   const auto best = optim::Minimize(*problem, single);
-  if (!best.best.ok) return std::nullopt;
+  if (!best.best.ok()) return std::nullopt;
   for (const auto& metric : design.objectives) objectives->push_back(best.best.metrics.Get(metric));
   return DesignCase("weighted", design.space, design.space.FromUnit(best.best_x), best.best,
                     std::string(resolved.model->name()));
@@ -208,7 +202,8 @@ void AddFrontCases(const optim::ParetoFront& front, const DesignStudy& design,
 RoundSearch RefinementSearch(const ParetoSpec& spec) {
   return [&spec](const optim::Problem& problem, int round,
                  const std::vector<std::vector<double>>& warm_start) {
-    if (spec.method != "nsga2") return optim::MinimizeEpsilonConstraint(problem, spec.epsilon);
+    if (spec.method == optim::ParetoMethod::kEpsilon)
+      return optim::MinimizeEpsilonConstraint(problem, spec.epsilon);
     optim::Nsga2Options options = spec.nsga2;
     options.seed = spec.nsga2.seed + static_cast<std::uint64_t>(round);
     if (spec.verify->refine_evaluations > 0)
@@ -221,7 +216,7 @@ RoundSearch RefinementSearch(const ParetoSpec& spec) {
 
 // A refinement round's budget must hold one NSGA-II population.
 void CheckRefineBudget(const ParetoSpec& spec) {
-  if (!spec.verify || !spec.verify->refine || spec.method != "nsga2") return;
+  if (!spec.verify || !spec.verify->refine || spec.method != optim::ParetoMethod::kNsga2) return;
   const long budget = spec.verify->refine_evaluations;
   if (budget > 0 && budget < spec.nsga2.population) {
     throw UserError(spec.verify->refine_where, "verify.refine_evaluations",
@@ -277,7 +272,7 @@ class ParetoKind final : public StudyKind {
     recording.monitor->progress_front.reference = spec.reference;  // hypervolume on progress lines
     RecordingProblem recorded(problem->Clone(), &design.space, recording.monitor.get());
     ParetoStudySummary summary;
-    if (spec.method == "nsga2") {
+    if (spec.method == optim::ParetoMethod::kNsga2) {
       // The recording problem carries the study's stop request (ShouldStop).
       summary.run = optim::Nsga2(recorded, spec.nsga2).Run();
     } else {

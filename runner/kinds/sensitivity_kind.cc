@@ -62,8 +62,8 @@ class SensitivityKind final : public StudyKind {
     if (!sobol) summary["levels"] = spec.levels;
     long evaluated = 0, failed = 0;
     for (const auto& r : results) {
-      evaluated += r.evaluated ? 1 : 0;
-      failed += r.evaluated && !r.ok ? 1 : 0;
+      evaluated += r.evaluated() ? 1 : 0;
+      failed += r.evaluated() && !r.ok() ? 1 : 0;
     }
     summary["evaluations"] = evaluated;
     summary["failed_evaluations"] = failed;

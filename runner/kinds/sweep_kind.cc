@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <span>
 
 #include <railopt/optim/batch_evaluator.h>
 #include <railopt/runner/design_study.h>
@@ -15,8 +16,16 @@
 namespace railopt::runner {
 namespace {
 
+// [sweep] method: every point of a grid, or a Latin hypercube's samples.
+enum class SweepMethod { kGrid, kLhs };
+constexpr EnumName<SweepMethod> kSweepMethodNames[] = {{SweepMethod::kGrid, "grid"},
+                                                       {SweepMethod::kLhs, "lhs"}};
+constexpr std::span<const EnumName<SweepMethod>> EnumNames(SweepMethod) {
+  return kSweepMethodNames;
+}
+
 struct SweepSpec final : DesignStudySpec {
-  std::string method = "grid";
+  SweepMethod method = SweepMethod::kGrid;
   std::uint64_t seed = 1;
   std::vector<std::vector<double>> points;  // unit coordinates, in evaluation order
 };
@@ -25,14 +34,14 @@ struct SweepSpec final : DesignStudySpec {
 struct SweepSummary {
   size_t evaluations = 0;
   int failed_evaluations = 0;
-  std::string method;
+  SweepMethod method = SweepMethod::kGrid;
   double sweep_wall_time_s = 0.0;
   long replayed_evaluations = 0;
 
   nlohmann::json ToJson() const {
     return {{"evaluations", evaluations},
             {"failed_evaluations", failed_evaluations},
-            {"method", method},
+            {"method", EnumToName(kSweepMethodNames, method)},
             {"sweep_wall_time_s", sweep_wall_time_s},
             {"replayed_evaluations", replayed_evaluations}};
   }
@@ -67,7 +76,7 @@ void ParseSampling(const std::string& path, const toml::table& root, SweepSpec* 
   std::int64_t seed = 1;
   if (const auto* s = root["sweep"].as_table()) {
     CheckKeys(path, *s, "sweep.", {"method", "samples", "seed"});
-    spec->method = GetString(path, *s, "method", "sweep.", false, spec->method);
+    spec->method = GetChoice(path, *s, "method", "sweep.", spec->method);
     samples = GetInteger(path, *s, "samples", "sweep.", false, samples);
     seed = GetInteger(path, *s, "seed", "sweep.", false, seed);
     if (samples < 1 || samples > kMaxSweepPoints) {
@@ -76,15 +85,12 @@ void ParseSampling(const std::string& path, const toml::table& root, SweepSpec* 
     }
   }
   spec->seed = static_cast<std::uint64_t>(seed);
-  if (spec->method == "grid") {
+  if (spec->method == SweepMethod::kGrid) {
     CheckGridSize(spec->study);
     spec->points = optim::Grid(spec->study.levels);
-  } else if (spec->method == "lhs") {
+  } else {
     spec->points =
         optim::LatinHypercube(static_cast<size_t>(samples), spec->study.space.size(), spec->seed);
-  } else {
-    throw UserError(SourceLocation{path, 0}, "sweep.method",
-                    "expected \"grid\" or \"lhs\", got \"" + spec->method + "\"");
   }
 }
 
@@ -128,7 +134,7 @@ class SweepKind final : public StudyKind {
       std::snprintf(name, sizeof name, "case-%05zu", i);
       result.cases.push_back(DesignCase(name, design.space, design.space.FromUnit(spec.points[i]),
                                         fitness[i], model_name));
-      summary.failed_evaluations += fitness[i].ok ? 0 : 1;
+      summary.failed_evaluations += fitness[i].ok() ? 0 : 1;
     }
     summary.evaluations = spec.points.size();
     summary.method = spec.method;

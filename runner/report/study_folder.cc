@@ -218,10 +218,11 @@ void ReadEvaluations(StudyFolder* f, const std::vector<RecordedCase>* cases) {
 }
 
 void StatusWarnings(StudyFolder* f) {
-  if (f->status == "running") {
+  const std::optional<StudyStatus> status = ParseStudyStatus(f->status);
+  if (status == StudyStatus::kRunning) {
     f->warnings.push_back("the study is still running (or was killed): this report shows the " +
                           std::to_string(f->all.size()) + " evaluations recorded so far");
-  } else if (f->status == "interrupted" || f->status == "budget-spent") {
+  } else if (status == StudyStatus::kInterrupted || status == StudyStatus::kBudgetSpent) {
     f->warnings.push_back("the study stopped early (" + f->status + "); `railopt resume " +
                           f->directory + "` continues it");
   }

@@ -89,10 +89,11 @@ void ReadRate(const CaseReader& reader, bool running, StudyEntry* e) {
 
 }  // namespace
 
-std::string StudyStatus(const std::string& recorded, bool lock_held) {
+std::string DashboardStatus(std::optional<StudyStatus> recorded, bool lock_held) {
   if (lock_held) return "running";
-  if (recorded == "complete") return "complete";
-  if (recorded == "interrupted" || recorded == "budget-spent") return "stopped";
+  if (recorded == StudyStatus::kComplete) return "complete";
+  if (recorded == StudyStatus::kInterrupted || recorded == StudyStatus::kBudgetSpent)
+    return "stopped";
   return "failed";
 }
 
@@ -115,9 +116,9 @@ StudyEntry ReadStudyEntry(const std::string& directory) {
     e.kind = meta.kind;
     if (!meta.study_path.empty()) e.name = fs::path(meta.study_path).stem().string();
     e.recorded_status = reader->State("status").value_or("");
-    e.status = StudyStatus(e.recorded_status, lock_held);
+    e.status = DashboardStatus(ParseStudyStatus(e.recorded_status), lock_held);
     e.evaluations = reader->LastId();
-    ReadRate(*reader, e.status == "running", &e);
+    ReadRate(*reader, lock_held, &e);
   } catch (const UserError& error) {
     e.error = error.what();
     e.status = lock_held ? "running" : "unreadable";

@@ -6,8 +6,11 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <railopt/runner/recorder.h>
 
 namespace railopt::runner::serve {
 
@@ -35,10 +38,10 @@ struct StudyEntry {
   double eta_s = kUnknown;                // running and budgeted only
 };
 
-// The status of a study whose database records `recorded` ("running",
-// "complete", "interrupted", "budget-spent") while a process does or does not
-// hold its folder's lock.
-std::string StudyStatus(const std::string& recorded, bool lock_held);
+// The status the dashboard shows (StudyEntry::status) for a study whose
+// database records `recorded` (none: absent or not a word railopt writes)
+// while a process does or does not hold its folder's lock.
+std::string DashboardStatus(std::optional<StudyStatus> recorded, bool lock_held);
 
 // The folder's id in URLs.
 std::string FolderId(const std::string& directory);

@@ -4,24 +4,24 @@
 
 namespace railopt {
 
-const char* ToString(EvaluationStatus status) {
-  switch (status) {
-    case EvaluationStatus::kOk:
-      return "ok";
-    case EvaluationStatus::kUnstable:
-      return "unstable";
-    case EvaluationStatus::kIntegratorFailure:
-      return "integrator-failure";
-    case EvaluationStatus::kNonFinite:
-      return "non-finite";
-    case EvaluationStatus::kInfeasibleDesign:
-      return "infeasible-design";
-    case EvaluationStatus::kNotConverged:
-      return "not-converged";
-    case EvaluationStatus::kTimeout:
-      return "timeout";
-  }
-  return "unknown";
+namespace {
+
+constexpr EnumName<EvaluationStatus> kEvaluationStatusNames[] = {
+    {EvaluationStatus::kOk, "ok"},
+    {EvaluationStatus::kUnstable, "unstable"},
+    {EvaluationStatus::kIntegratorFailure, "integrator-failure"},
+    {EvaluationStatus::kNonFinite, "non-finite"},
+    {EvaluationStatus::kInfeasibleDesign, "infeasible-design"},
+    {EvaluationStatus::kNotConverged, "not-converged"},
+    {EvaluationStatus::kTimeout, "timeout"},
+    {EvaluationStatus::kNotEvaluated, "not-evaluated"}};
+
+}  // namespace
+
+const char* ToString(EvaluationStatus status) { return EnumToName(kEvaluationStatusNames, status); }
+
+std::optional<EvaluationStatus> ParseEvaluationStatus(std::string_view name) {
+  return EnumFromName(kEvaluationStatusNames, name);
 }
 
 Metrics::Metrics(std::shared_ptr<const NameList> expected) : expected_(std::move(expected)) {

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -36,8 +37,15 @@ enum class EvaluationStatus {
   kInfeasibleDesign,   // parameters valid one by one but not together
   kNotConverged,       // an iterative solution (equivalent linearization) did not converge
   kTimeout,            // the study's per-evaluation time limit passed (core/deadline.h)
+  // Not a model's outcome: a point a driver skipped because its run was
+  // stopped (optim::FitnessResult::NotEvaluated()).
+  kNotEvaluated,
 };
+// The names cases, CSV and the case database carry: "ok", "unstable",
+// "integrator-failure", "non-finite", "infeasible-design", "not-converged",
+// "timeout", "not-evaluated".
 const char* ToString(EvaluationStatus status);
+std::optional<EvaluationStatus> ParseEvaluationStatus(std::string_view name);
 
 // A named column table: time traces, spectra. Column names carry units
 // ("time_s", "force_lb").

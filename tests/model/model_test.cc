@@ -1,10 +1,12 @@
-// Tests of src/model/model.*: the Metrics container (shared and owned names).
+// Tests of src/model/model.*: the Metrics container (shared and owned names)
+// and the evaluation status names.
 #include <railopt/model/model.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -98,6 +100,24 @@ TEST(MetricsDeathTest, AMetricReportedTwiceIsAnInternalError) {
       },
       "metric reported twice");
   EXPECT_DEATH(Metrics::MakeNameList({"a_g", "b_g", "a_g"}), "listed twice: a_g");
+}
+
+// The names a case, its CSV row and the case database carry: a contract, so
+// spelled out here in the enum's order; each recorded name reads back.
+TEST(EvaluationStatusTest, NamesAreTheRecordedWordsAndReadBack) {
+  std::string names;
+  for (const EvaluationStatus status :
+       {EvaluationStatus::kOk, EvaluationStatus::kUnstable, EvaluationStatus::kIntegratorFailure,
+        EvaluationStatus::kNonFinite, EvaluationStatus::kInfeasibleDesign,
+        EvaluationStatus::kNotConverged, EvaluationStatus::kTimeout,
+        EvaluationStatus::kNotEvaluated}) {
+    names += std::string(names.empty() ? "" : " ") + ToString(status);
+    EXPECT_EQ(ParseEvaluationStatus(ToString(status)), status);
+  }
+  EXPECT_EQ(names,
+            "ok unstable integrator-failure non-finite infeasible-design not-converged timeout "
+            "not-evaluated");
+  EXPECT_EQ(ParseEvaluationStatus("failed"), std::nullopt);
 }
 
 }  // namespace

@@ -196,7 +196,7 @@ TEST(EpsilonConstraint, FailedEvaluationsAreInfeasiblePoints) {
   const auto summary = MinimizeEpsilonConstraint(problem, options);
   EXPECT_GT(summary.failed_evaluations, 0) << "the test must hit the failure region";
   ASSERT_TRUE(summary.front.feasible);
-  for (const auto& r : summary.front.results) EXPECT_TRUE(r.ok);
+  for (const auto& r : summary.front.results) EXPECT_TRUE(r.ok());
   ExpectNonDominated(summary.front);
 }
 

@@ -120,12 +120,12 @@ TEST(BatchEvaluator, ResultsInInputOrderForAnyThreadCount) {
   const auto two = BatchEvaluator(*problem, 2).Evaluate(points);
   ASSERT_EQ(one.size(), two.size());
   for (size_t i = 0; i < one.size(); ++i) {
-    EXPECT_EQ(one[i].ok, two[i].ok);
-    if (one[i].ok) {
+    EXPECT_EQ(one[i].ok(), two[i].ok());
+    if (one[i].ok()) {
       EXPECT_EQ(one[i].objective, two[i].objective);
     }
   }
-  EXPECT_FALSE(one[0].ok) << "c = -100 is unstable";
+  EXPECT_FALSE(one[0].ok()) << "c = -100 is unstable";
 }
 
 }  // namespace

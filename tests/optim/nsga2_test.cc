@@ -195,7 +195,7 @@ TEST(Nsga2, FailedEvaluationsAreWorstPointsNotCrashes) {
   ASSERT_TRUE(summary.front.feasible);
   ExpectFeasibleAndNonDominated(summary.front);
   for (size_t i = 0; i < summary.front.size(); ++i) {
-    EXPECT_TRUE(summary.front.results[i].ok);
+    EXPECT_TRUE(summary.front.results[i].ok());
     const double x1 = summary.front.points[i][0];
     EXPECT_FALSE(x1 > 0.4 && x1 < 0.5) << x1;
   }

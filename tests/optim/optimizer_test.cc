@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "test_problems.h"
 
 namespace railopt::optim {
@@ -70,7 +72,7 @@ TEST(Optimizer, Hs071EveryAlgorithmFamily) {
     options.max_evaluations = c.budget;
     options.constraint_tolerance = c.tolerance;
     const auto summary = Minimize(problem, options);
-    ASSERT_TRUE(summary.best.ok) << c.algorithm << "\n" << summary.FullReport();
+    ASSERT_TRUE(summary.best.ok()) << c.algorithm << "\n" << summary.FullReport();
     EXPECT_NEAR(summary.best.objective, optimum, c.tolerance * optimum) << c.algorithm << "\n"
                                                                         << summary.FullReport();
     EXPECT_LE(summary.best.Violation(), c.tolerance) << c.algorithm;
@@ -128,6 +130,27 @@ TEST(Optimizer, InvalidOptionsAreUserErrors) {
   options.algorithm = "ipopt";
   options.starts = 0;
   EXPECT_FALSE(options.IsValid(&error));
+}
+
+// The summary's termination names are a contract (the --json "termination");
+// a run's names are NLopt's codes in lower case.
+TEST(TerminationNamesTest, SummaryAndRunTerminationNames) {
+  std::string names;
+  for (const TerminationType type :
+       {TerminationType::kConverged, TerminationType::kBudgetExhausted,
+        TerminationType::kNoFeasiblePoint, TerminationType::kFailure, TerminationType::kStopped})
+    names += std::string(names.empty() ? "" : " ") + ToString(type);
+  EXPECT_EQ(names, "converged budget-exhausted no-feasible-point failure stopped");
+  EXPECT_STREQ(ToString(RunTermination::kFtolReached), "ftol-reached");
+  EXPECT_STREQ(ToString(RunTermination::kStopped), "stopped");
+  EXPECT_STREQ(ToString(RunTermination::kInitializationFailed), "ipopt-initialization-failed");
+  EXPECT_TRUE(Converged(RunTermination::kXtolReached));
+  EXPECT_FALSE(Converged(RunTermination::kBudgetExhausted));
+  StartSummary start;
+  start.termination = RunTermination::kFailure;
+  EXPECT_EQ(start.TerminationText(), "failure");
+  start.failure = "nlopt failure";
+  EXPECT_EQ(start.TerminationText(), "failure: nlopt failure");
 }
 
 }  // namespace

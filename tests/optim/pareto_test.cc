@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 namespace railopt::optim {
 namespace {
@@ -134,7 +135,7 @@ TEST(Pareto, ConstrainedNonDominatedSortMatchesBruteForce) {
     return ConstrainedDominates(results[a], results[b], tol);
   });
   // Failed points are the last front, infeasible ones come after every feasible one.
-  for (size_t i : fronts.back()) EXPECT_FALSE(results[i].ok);
+  for (size_t i : fronts.back()) EXPECT_FALSE(results[i].ok());
   for (size_t i : fronts.front()) EXPECT_TRUE(results[i].Feasible(tol));
 }
 
@@ -271,6 +272,20 @@ TEST(Pareto, ReferencePointChecks) {
   EXPECT_NE(CheckReferencePoint({1}, 2), "");
   EXPECT_NE(CheckReferencePoint({1, kInf}, 2), "");
   EXPECT_NE(CheckReferencePoint({1, 1, 1, 1}, 4), "");
+}
+
+// The method a study file names and the summary reports, and the
+// terminations: contracts, so spelled out.
+TEST(ParetoNamesTest, MethodAndTerminationNames) {
+  EXPECT_STREQ(ToString(ParetoMethod::kNsga2), "nsga2");
+  EXPECT_STREQ(ToString(ParetoMethod::kEpsilon), "epsilon");
+  EXPECT_EQ(EnumFromName(EnumNames(ParetoMethod{}), "epsilon"), ParetoMethod::kEpsilon);
+  std::string names;
+  for (const ParetoTermination termination :
+       {ParetoTermination::kBudgetExhausted, ParetoTermination::kCompleted,
+        ParetoTermination::kStopped, ParetoTermination::kNoFeasiblePoint})
+    names += std::string(names.empty() ? "" : " ") + ToString(termination);
+  EXPECT_EQ(names, "budget-exhausted completed stopped no-feasible-point");
 }
 
 }  // namespace

@@ -52,7 +52,7 @@ Metrics PlainMetrics(double u, double mass) {
   base.Set("oscillator.mass", mass, {});
   const auto plain = ModelProblem::MetricsOnly(std::move(model), base, Damping());
   const FitnessResult f = plain->Fitness({u});
-  EXPECT_TRUE(f.ok) << f.reason;
+  EXPECT_TRUE(f.ok()) << f.reason;
   return f.metrics;
 }
 
@@ -95,7 +95,7 @@ TEST(ScenarioMetrics, AggregatesAreTheMaxMinAndWeightedMean) {
   per[1].metrics.Add("y_g", 5.0);  // another order: read by name
   per[1].metrics.Add("x_in", 6.0);
   const FitnessResult design = aggregation.Aggregate(per);
-  ASSERT_TRUE(design.ok);
+  ASSERT_TRUE(design.ok());
   EXPECT_EQ(design.metrics.Get("x_in@light"), 2.0);
   EXPECT_EQ(design.metrics.Get("x_in@heavy"), 6.0);
   EXPECT_EQ(design.metrics.Get("max(x_in)"), 6.0);
@@ -112,11 +112,11 @@ TEST(ScenarioMetrics, AFailedScenarioFailsTheDesignByItsName) {
   per[0].metrics.Add("x_in", 1.0);
   per[1] = FitnessResult::Failed(EvaluationStatus::kUnstable, "unstable at 120 mph");
   const FitnessResult failed = aggregation.Aggregate(per);
-  EXPECT_FALSE(failed.ok);
+  EXPECT_FALSE(failed.ok());
   EXPECT_EQ(failed.status, EvaluationStatus::kUnstable);
   EXPECT_EQ(failed.reason, "scenario 'heavy': unstable at 120 mph");
   per[0] = FitnessResult::NotEvaluated();
-  EXPECT_FALSE(aggregation.Aggregate(per).evaluated);
+  EXPECT_FALSE(aggregation.Aggregate(per).evaluated());
 }
 
 TEST(ScenarioMetrics, GoalsNamingAbsentMetricsAreRefusedByName) {
@@ -148,7 +148,7 @@ TEST(ScenarioProblem, EveryScenarioIsThePlainEvaluationInItsParameters) {
   EXPECT_EQ(problem->upper_bounds(), std::vector<double>{1.0});
   for (double u : {0.0, 0.3, 1.0}) {
     const FitnessResult f = problem->Fitness({u});
-    ASSERT_TRUE(f.ok) << f.reason;
+    ASSERT_TRUE(f.ok()) << f.reason;
     const Metrics light = PlainMetrics(u, 600.0), heavy = PlainMetrics(u, 2400.0);
     for (size_t m = 0; m < light.size(); ++m) {
       const std::string& name = light.name(m);
@@ -182,7 +182,7 @@ TEST(ScenarioProblem, BatchesAndThreadsDoNotChangeTheResults) {
 TEST(ScenarioProblem, AStoppedBatchLeavesItsDesignsNotEvaluated) {
   const auto problem = MassProblem({}, 2);
   const auto results = problem->BatchFitness({{0.1}, {0.2}}, [] { return true; });
-  for (const auto& r : results) EXPECT_FALSE(r.evaluated);
+  for (const auto& r : results) EXPECT_FALSE(r.evaluated());
 }
 
 // A scenario the model fails in (c <= 0: unstable) fails every design,
@@ -197,7 +197,7 @@ TEST(ScenarioProblem, AFailingScenarioFailsTheDesignByItsName) {
   ScenarioProblem problem(ModelProblem::ScenarioPairs(model->Clone(), base, stiffness, scenarios),
                           ScenarioAggregation(model->metric_names(), scenarios), {}, 2);
   const FitnessResult f = problem.Fitness({0.5});
-  EXPECT_FALSE(f.ok);
+  EXPECT_FALSE(f.ok());
   EXPECT_EQ(f.reason.rfind("scenario 'undamped': ", 0), 0u) << f.reason;
   const std::vector<Scenario> refused = {
       {"soft", 1.0, {{"oscillator.stiffness", 0.0}}, {"s.toml", 9}}};

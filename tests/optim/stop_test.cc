@@ -4,6 +4,7 @@
 // counted, and the run reports that it was stopped.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -27,8 +28,8 @@ TEST(Stop, BatchEvaluatorSkipsTheRestOfTheBatch) {
   const auto results = BatchEvaluator(problem, 1).Evaluate(points);
   ASSERT_EQ(results.size(), 50u);
   for (size_t i = 0; i < results.size(); ++i) {
-    EXPECT_EQ(results[i].evaluated, i < 10) << i;
-    EXPECT_EQ(results[i].ok, i < 10) << i;
+    EXPECT_EQ(results[i].evaluated(), i < 10) << i;
+    EXPECT_EQ(results[i].ok(), i < 10) << i;
   }
   EXPECT_EQ(results[10].reason, "study stopped");
   EXPECT_TRUE(BatchEvaluator::AnySkipped(results));
@@ -38,7 +39,7 @@ TEST(Stop, BatchEvaluatorSkipsTheRestOfTheBatch) {
   StopAfter threaded(rosenbrock, 10);
   const auto two = BatchEvaluator(threaded, 2).Evaluate(points);
   long evaluated = 0;
-  for (const auto& r : two) evaluated += r.evaluated ? 1 : 0;
+  for (const auto& r : two) evaluated += r.evaluated() ? 1 : 0;
   EXPECT_EQ(evaluated, threaded.evaluations());
   EXPECT_GE(evaluated, 10);
   EXPECT_LE(threaded.after_stop(), 1) << "only the evaluation in flight on the other thread";
@@ -70,8 +71,9 @@ TEST(Stop, NloptRunsStopBeforeTheirNextEvaluation) {
         EXPECT_EQ(problem.after_stop(), 0) << label;
         EXPECT_EQ(summary.evaluations, limit) << label;
         ASSERT_EQ(summary.starts.size(), static_cast<size_t>(starts));
-        for (const auto& run : summary.starts) EXPECT_EQ(run.result, "stopped") << label;
-        EXPECT_TRUE(summary.best.ok && summary.best.evaluated) << label;
+        for (const auto& run : summary.starts)
+          EXPECT_EQ(run.termination, RunTermination::kStopped) << label;
+        EXPECT_TRUE(summary.best.ok() && summary.best.evaluated()) << label;
         EXPECT_EQ(summary.best_x.size(), 2u);
       }
     }
@@ -87,7 +89,8 @@ TEST(Stop, IpoptStopsFromItsIntermediateCallback) {
     EXPECT_EQ(problem.evaluations(), limit);
     EXPECT_EQ(problem.after_stop(), 0) << limit;
     EXPECT_EQ(summary.evaluations, limit);
-    for (const auto& run : summary.starts) EXPECT_EQ(run.result, "stopped") << limit;
+    for (const auto& run : summary.starts)
+      EXPECT_EQ(run.termination, RunTermination::kStopped) << limit;
   }
 }
 
@@ -103,7 +106,7 @@ TEST(Stop, StoppedBeforeTheFirstEvaluation) {
   // Each start reports its start point, not evaluated.
   for (const auto& run : summary.starts) {
     EXPECT_EQ(run.best_x, run.initial_x);
-    EXPECT_FALSE(run.best.evaluated);
+    EXPECT_FALSE(run.best.evaluated());
     EXPECT_EQ(run.evaluations, 0);
   }
 }
@@ -133,6 +136,28 @@ TEST(Stop, EpsilonConstraintEndsItsRunsAndStartsNoOther) {
       EXPECT_FALSE(summary.front.empty());
     }
   }
+}
+
+// One outcome field: ok() and evaluated() follow the status; a skipped point
+// is recorded as stopped studies have always recorded it.
+TEST(FitnessResultTest, TheStatusIsTheOneOutcome) {
+  const FitnessResult good;
+  EXPECT_TRUE(good.ok());
+  EXPECT_TRUE(good.evaluated());
+  const FitnessResult failed = FitnessResult::Failed(EvaluationStatus::kUnstable, "unstable");
+  EXPECT_FALSE(failed.ok());
+  EXPECT_TRUE(failed.evaluated());
+  EXPECT_EQ(failed.RecordedStatus(), EvaluationStatus::kUnstable);
+  EXPECT_EQ(failed.Violation(), std::numeric_limits<double>::infinity());
+  const FitnessResult skipped = FitnessResult::NotEvaluated();
+  EXPECT_FALSE(skipped.ok());
+  EXPECT_FALSE(skipped.evaluated());
+  EXPECT_EQ(skipped.status, EvaluationStatus::kNotEvaluated);
+  const Evaluation recorded = skipped.ToEvaluation();
+  EXPECT_EQ(recorded.status, EvaluationStatus::kInfeasibleDesign);
+  EXPECT_EQ(recorded.reason, "study stopped");
+  EXPECT_TRUE(Better(failed, skipped, 1e-9));  // a failure beats a skipped point
+  EXPECT_FALSE(Better(skipped, failed, 1e-9));
 }
 
 }  // namespace

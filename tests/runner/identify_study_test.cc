@@ -136,7 +136,7 @@ TEST(IdentifyStudy, SectionTwoFourStudyFitsConicityAndPrimaryStiffnessAtBothSpee
   ASSERT_TRUE(fit.evaluation.ok());
   // The figures docs/identification.md quotes.
   for (const auto& [key, value] : fit.inputs)
-    std::printf("fitted %s = %s\n", key.c_str(), ToString(value).c_str());
+    std::printf("fitted %s = %s\n", key.c_str(), railopt::ToString(value).c_str());
   for (const auto& [key, value] : fit.evaluation.metrics.items())
     std::printf("  %s = %.6g\n", key.c_str(), value);
   std::printf("warnings: %s\n", result.summary["warnings"].dump().c_str());

@@ -351,5 +351,25 @@ TEST(Resume, RefusesAChangedStudyFile) {
   }
 }
 
+// The recorded study status and a stopped study's summary termination: two
+// contracts for one status (docs/recorder.md); the recorded words read back.
+TEST(StudyStatusTest, RecordedWordsAndStopTerminations) {
+  std::string names;
+  for (const StudyStatus status : {StudyStatus::kRunning, StudyStatus::kComplete,
+                                   StudyStatus::kInterrupted, StudyStatus::kBudgetSpent}) {
+    names += std::string(names.empty() ? "" : " ") + ToString(status);
+    EXPECT_EQ(ParseStudyStatus(ToString(status)), status);
+  }
+  EXPECT_EQ(names, "running complete interrupted budget-spent");
+  EXPECT_EQ(ParseStudyStatus("wall-time-budget"), std::nullopt);
+  EXPECT_EQ(ParseStudyStatus(""), std::nullopt);
+  EXPECT_STREQ(StopTermination(StudyStatus::kInterrupted), "interrupted");
+  EXPECT_STREQ(StopTermination(StudyStatus::kBudgetSpent), "wall-time-budget");
+}
+
+TEST(StudyStatusDeathTest, AStudyThatDidNotStopHasNoStopTermination) {
+  EXPECT_DEATH(StopTermination(StudyStatus::kComplete), "was not stopped");
+}
+
 }  // namespace
 }  // namespace railopt::runner

@@ -122,10 +122,12 @@ TEST(StudyIndex, RunningWhileTheFolderLockIsHeldThenCompleteOrFailed) {
   EXPECT_FALSE(FolderLockHeld(folder));
   EXPECT_EQ(ReadStudyEntry(folder).status, "failed");
   EXPECT_EQ(ReadStudyEntry(folder).recorded_status, "running");
-  EXPECT_EQ(StudyStatus("complete", false), "complete");
-  EXPECT_EQ(StudyStatus("interrupted", false), "stopped");
-  EXPECT_EQ(StudyStatus("budget-spent", false), "stopped");
-  EXPECT_EQ(StudyStatus("complete", true), "running");
+  EXPECT_EQ(DashboardStatus(ParseStudyStatus("complete"), false), "complete");
+  EXPECT_EQ(DashboardStatus(ParseStudyStatus("interrupted"), false), "stopped");
+  EXPECT_EQ(DashboardStatus(ParseStudyStatus("budget-spent"), false), "stopped");
+  EXPECT_EQ(DashboardStatus(ParseStudyStatus("complete"), true), "running");
+  EXPECT_EQ(DashboardStatus(ParseStudyStatus("running"), false), "failed");
+  EXPECT_EQ(DashboardStatus(std::nullopt, false), "failed");
 }
 
 // `text` percent-encoded for a query parameter.
