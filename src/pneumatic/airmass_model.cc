@@ -133,8 +133,9 @@ class AirmassModel final : public Model {
   std::vector<std::string> metric_names() const override { return *MetricNames(); }
   bool ComputesMetric(const ParameterSet& p, std::string_view metric,
                       MetricRequirement* needed) const override {
-    const std::string& mode = p.Choice("actuator.mode");
-    if (mode == "pneumatic" || mode == "pneumatic-linear" ||
+    const auto mode = p.Choice<internal::AirmassMode>("actuator.mode");
+    if (mode == internal::AirmassMode::kPneumatic ||
+        mode == internal::AirmassMode::kPneumaticLinear ||
         std::find(std::begin(kAirMetricNames), std::end(kAirMetricNames), metric) ==
             std::end(kAirMetricNames))
       return true;

@@ -27,10 +27,6 @@ constexpr std::span<const EnumName<ForceFeedback>> EnumNames(ForceFeedback) {
   return kForceFeedbackNames;
 }
 
-inline constexpr EnumName<ValveKind> kValveKindNames[] = {{ValveKind::kSpool, "spool"},
-                                                          {ValveKind::kBangBang, "bang-bang"}};
-constexpr std::span<const EnumName<ValveKind>> EnumNames(ValveKind) { return kValveKindNames; }
-
 inline constexpr EnumName<FlowModel> kFlowModelNames[] = {{FlowModel::kThesis, "thesis"},
                                                           {FlowModel::kIso6358, "iso6358"}};
 constexpr std::span<const EnumName<FlowModel>> EnumNames(FlowModel) { return kFlowModelNames; }

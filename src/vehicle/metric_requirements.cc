@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include <railopt/pneumatic/valve.h>
 #include <railopt/vehicle/modes_model.h>
 #include <railopt/vehicle/vehicle_model.h>
 #include <railopt/vehicle/vehicle_time_model.h>
@@ -56,7 +57,7 @@ bool NotComputed(MetricRequirement* needed, std::string key, std::string setting
 }
 
 bool PneumaticActuator(const ParameterSet& parameters) {
-  return parameters.Choice("actuator.dynamics") == "pneumatic";
+  return parameters.Choice<Actuator::Kind>("actuator.dynamics") == Actuator::Kind::kPneumatic;
 }
 
 bool NeedsPneumaticActuator(MetricRequirement* needed) {
@@ -77,10 +78,11 @@ bool CriticalSpeedComputed(const ParameterSet& parameters, std::string_view metr
 bool VehicleModel::ComputesMetric(const ParameterSet& parameters, std::string_view metric,
                                   MetricRequirement* needed) const {
   if (!CriticalSpeedComputed(parameters, metric, needed)) return false;
-  const std::string& dynamics = parameters.Choice("actuator.dynamics");
+  const Actuator::Kind dynamics = parameters.Choice<Actuator::Kind>("actuator.dynamics");
   // An ideal actuator has no bandwidth to state; a measured response's table
   // is not searched for one.
-  if (metric == "actuator_bandwidth_hz" && (dynamics == "ideal" || dynamics == "measured"))
+  if (metric == "actuator_bandwidth_hz" &&
+      (dynamics == Actuator::Kind::kIdeal || dynamics == Actuator::Kind::kMeasured))
     return NotComputed(needed, "actuator.dynamics",
                        "actuator.dynamics = \"lag1\", \"lag2\" or \"pneumatic\"");
   if (LinearizedActuatorMetric(*this, metric) && !PneumaticActuator(parameters))
@@ -98,7 +100,8 @@ bool VehicleTimeModel::ComputesMetric(const ParameterSet& parameters, std::strin
   if (IsTimeActuatorMetric(metric) && !PneumaticActuator(parameters))
     return NeedsPneumaticActuator(needed);
   // A bang-bang valve has no area command to saturate.
-  if (metric == "valve_saturation_fraction" && parameters.Choice("valve.kind") != "spool")
+  if (metric == "valve_saturation_fraction" &&
+      parameters.Choice<pneumatic::ValveKind>("valve.kind") != pneumatic::ValveKind::kSpool)
     return NotComputed(needed, "valve.kind", "valve.kind = \"spool\"");
   // A standard error needs the spread of two realizations at least.
   if (metric.ends_with(".std_error") && parameters.Integer("track.realizations") < 2)

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <railopt/core/enum_names.h>
 #include <railopt/model/model.h>
 #include <railopt/model/parameter.h>
 #include <railopt/pneumatic/linear_actuator.h>
@@ -31,10 +32,26 @@ struct VehicleKey {
 std::span<const VehicleKey> VehicleKeys();
 
 // actuator.dynamics, read once (ReadActuatorDynamics) and passed on.
-enum class ActuatorDynamics { kIdeal, kLag1, kLag2, kMeasured, kPneumatic };
-ActuatorDynamics ReadActuatorDynamics(const ParameterSet& ps);
+using ActuatorDynamics = Actuator::Kind;
+inline ActuatorDynamics ReadActuatorDynamics(const ParameterSet& ps) {
+  return ps.Choice<Actuator::Kind>("actuator.dynamics");
+}
 // The key's spelling of a choice (for messages).
-const char* ActuatorDynamicsName(ActuatorDynamics dynamics);
+inline const char* ActuatorDynamicsName(ActuatorDynamics dynamics) {
+  return EnumToName(EnumNames(dynamics), dynamics);
+}
+
+// track.kind: the FRA analytic PSDs or a measured table (eqs 3.4.6-3.4.7).
+enum class TrackKind { kFra, kMeasured };
+inline constexpr EnumName<TrackKind> kTrackKindNames[] = {{TrackKind::kFra, "fra"},
+                                                          {TrackKind::kMeasured, "measured"}};
+constexpr std::span<const EnumName<TrackKind>> EnumNames(TrackKind) { return kTrackKindNames; }
+
+// control.law: passive, or the local ride controller (section 3.2).
+enum class ControlLaw { kPassive, kLocal };
+inline constexpr EnumName<ControlLaw> kControlLawNames[] = {{ControlLaw::kPassive, "passive"},
+                                                            {ControlLaw::kLocal, "local"}};
+constexpr std::span<const EnumName<ControlLaw>> EnumNames(ControlLaw) { return kControlLawNames; }
 
 // The file a path key names, or a UserError at the key that selected it.
 const std::string& RequiredPath(const ParameterSet& ps, const std::string& path_key,

@@ -13,35 +13,6 @@
 
 namespace railopt::vehicle {
 namespace internal {
-namespace {
-
-// actuator.dynamics' choices as VehicleSchema() spells them.
-struct DynamicsChoice {
-  const char* name;
-  ActuatorDynamics dynamics;
-};
-constexpr DynamicsChoice kDynamicsChoices[] = {{"ideal", ActuatorDynamics::kIdeal},
-                                               {"lag1", ActuatorDynamics::kLag1},
-                                               {"lag2", ActuatorDynamics::kLag2},
-                                               {"measured", ActuatorDynamics::kMeasured},
-                                               {"pneumatic", ActuatorDynamics::kPneumatic}};
-
-}  // namespace
-
-ActuatorDynamics ReadActuatorDynamics(const ParameterSet& ps) {
-  const std::string& name = ps.Choice("actuator.dynamics");
-  for (const DynamicsChoice& choice : kDynamicsChoices)
-    if (name == choice.name) return choice.dynamics;
-  RAILOPT_CHECK(false, "actuator.dynamics '" + name + "' is not a choice of VehicleSchema()");
-  return ActuatorDynamics::kIdeal;
-}
-
-const char* ActuatorDynamicsName(ActuatorDynamics dynamics) {
-  for (const DynamicsChoice& choice : kDynamicsChoices)
-    if (choice.dynamics == dynamics) return choice.name;
-  return "";
-}
-
 const std::string& RequiredPath(const ParameterSet& ps, const std::string& path_key,
                                 const std::string& selector_key) {
   const std::string& path = ps.Path(path_key);
@@ -138,7 +109,7 @@ VehicleDesign DesignFromParameters(const ParameterSet& ps, PneumaticForm form) {
   d.track_class = static_cast<int>(ps.Integer("track.class"));
   d.track_scale = ps.Real("track.scale");
   d.track_min_wavelength_in = ps.Internal("track.min_wavelength_ft");
-  d.local_control = ps.Choice("control.law") == "local";
+  d.local_control = ps.Choice<internal::ControlLaw>("control.law") == internal::ControlLaw::kLocal;
   d.cv = ps.Internal("control.cv");
   d.sensor.filter_hz = ps.Real("sensor.filter_hz");
   d.sensor.filter_order = static_cast<int>(ps.Integer("sensor.filter_order"));
@@ -146,7 +117,7 @@ VehicleDesign DesignFromParameters(const ParameterSet& ps, PneumaticForm form) {
   d.sensor.delay_s = ps.Internal("control.delay_ms");
   d.accel_noise_in_s2 = ps.Real("sensor.accel_noise_g") * units::kStandardGravity;
   d.ca = ps.Internal("control.ca");
-  if (ps.Choice("track.kind") == "measured")
+  if (ps.Choice<internal::TrackKind>("track.kind") == internal::TrackKind::kMeasured)
     d.measured_track.push_back(track::TabulatedSpatialPsd::FromCsv(
         internal::RequiredPath(ps, "track.file", "track.kind")));
   ReadDesignActuator(ps, form, &d);

@@ -128,7 +128,7 @@ void AddWheelRailSchema(ParameterSchema* s) {
 
 // track.*: the FRA class or a measured PSD, its roughness and contact filter.
 void AddTrackSchema(ParameterSchema* s) {
-  s->Add(ParameterSpec::Choice("track.kind", {"fra", "measured"}, "fra",
+  s->Add(ParameterSpec::Choice("track.kind", internal::TrackKind::kFra,
                                "fra: the analytic PSDs of track.class (eqs 3.4.6-3.4.7); "
                                "measured: the spatial PSD table of track.file"));
   s->Add(ParameterSpec::Integer("track.class", 6, "", "FRA track class 1..6 (eqs 3.4.6-3.4.7)")
@@ -150,7 +150,7 @@ void AddTrackSchema(ParameterSchema* s) {
 // control.* and sensor.*: the local ride controller of section 3.2 and its
 // accelerometers' filter, noise, sampling and delay.
 void AddControlSchema(ParameterSchema* s) {
-  s->Add(ParameterSpec::Choice("control.law", {"passive", "local"}, "passive",
+  s->Add(ParameterSpec::Choice("control.law", internal::ControlLaw::kPassive,
                                "passive, or the local ride controller of section 3.2"));
   s->Add(ParameterSpec::Real("control.cv", "lb-s/ft", 9000.0, "C_v",
                              "local controller velocity gain, per truck (Table 3.4.2)"));
@@ -181,8 +181,7 @@ void AddControlSchema(ParameterSchema* s) {
 // actuator.*: the actuator dynamics of section 3.3 (the pneumatic actuator's
 // own keys are pneumatic::AddLinearActuatorSchema's).
 void AddActuatorDynamicsSchema(ParameterSchema* s) {
-  s->Add(ParameterSpec::Choice("actuator.dynamics",
-                               {"ideal", "lag1", "lag2", "measured", "pneumatic"}, "ideal",
+  s->Add(ParameterSpec::Choice("actuator.dynamics", Actuator::Kind::kIdeal,
                                "actuator dynamics of section 3.3 (a causal lag acts on the "
                                "whole command); measured: the response table of actuator.file; "
                                "pneumatic: one linearized pneumatic actuator per truck "

@@ -17,7 +17,7 @@ void ValidateVehicleParameters(const ParameterSet& ps, PneumaticForm form) {
   const bool is_pneumatic = dynamics == ActuatorDynamics::kPneumatic;
   // Measured inputs: the file must be named and must parse (UserError naming
   // the file, line and column otherwise).
-  if (ps.Choice("track.kind") == "measured")
+  if (ps.Choice<internal::TrackKind>("track.kind") == internal::TrackKind::kMeasured)
     (void)track::TabulatedSpatialPsd::FromCsv(
         internal::RequiredPath(ps, "track.file", "track.kind"));
   if (dynamics == ActuatorDynamics::kMeasured)

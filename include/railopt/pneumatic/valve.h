@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <string>
 
+#include <railopt/core/enum_names.h>
 #include <railopt/pneumatic/orifice_flow.h>
 
 namespace railopt::pneumatic {
@@ -17,6 +18,11 @@ enum class ValveKind {
   kSpool,     // linear spool: A = kf * force error, saturated at +-max_area (Figure 5.2.1)
   kBangBang,  // solenoid: A in {-max_area, 0, +max_area} (Figures 5.3.1-5.3.2)
 };
+
+// valve.kind's names (include/railopt/core/enum_names.h).
+inline constexpr EnumName<ValveKind> kValveKindNames[] = {{ValveKind::kSpool, "spool"},
+                                                          {ValveKind::kBangBang, "bang-bang"}};
+constexpr std::span<const EnumName<ValveKind>> EnumNames(ValveKind) { return kValveKindNames; }
 
 enum class FlowModel {
   kThesis,   // eqs 4.4.10-4.4.12
