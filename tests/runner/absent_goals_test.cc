@@ -151,11 +151,11 @@ terms = [{ metric = "equivalent_damping_lb_s_ft" }]
 )toml");
   const runner::StudyProblem problem(path, {}, runner::Coordinates::kPhysical, 1);
   const optim::FitnessResult none = problem.Evaluate(std::vector<double>{0.0});
-  EXPECT_FALSE(none.ok);
+  EXPECT_FALSE(none.ok());
   EXPECT_EQ(none.status, EvaluationStatus::kInfeasibleDesign);
   EXPECT_NE(none.reason.find("equivalent_damping_lb_s_ft"), std::string::npos) << none.reason;
   const optim::FitnessResult some = problem.Evaluate(std::vector<double>{0.5});
-  ASSERT_TRUE(some.ok) << some.reason;
+  ASSERT_TRUE(some.ok()) << some.reason;
   EXPECT_GT(some.objective, 0.0);
 }
 
