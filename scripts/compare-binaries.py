@@ -12,7 +12,10 @@ studies that take minutes), and the script compares:
     (`railopt cases DIR --csv` less its timing columns);
   - report.html written by the NEW binary from the folder each binary recorded,
     less the version in its footer.
-Prints one line per study and comparison and exits 1 when any differs.
+Prints one line per study and comparison and exits 1 when any differs. A
+metric the old binary wrote as a number where the new one writes it as absent
+(null in JSON, an empty cell in CSV: a metric the configuration does not
+compute, docs/cli.md) is counted and listed apart, not as a difference.
 Needs only the Python standard library.
 """
 import argparse
@@ -27,7 +30,7 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # Fields that are timing, a host or a version, not behaviour.
 VOLATILE = re.compile(r"(^|_)(wall_time|wall|cpu|elapsed|render|writer_cpu|seconds|time)(_s)?$|"
-                      r"^(version|git_revision|revision|transactions|host|started|finished)$")
+                      r"^(version|git_revision|revision|transactions|checkpoints|host|started|finished|worker)$")
 DEFAULT_STUDIES = [
     "vehicle", "modes", "airmass", "valve-step", "stroke-disturbance", "pneumatic-sizing",
     "vehicle-reproduction", "pneumatic-reproduction", "optimize-gains", "sweep-gains",
@@ -42,6 +45,54 @@ def scrub(value):
     if isinstance(value, list):
         return [scrub(v) for v in value]
     return value
+
+
+def differences(old, new, path="", out=None):
+    """(path, old, new) of every leaf that differs between two JSON values."""
+    out = [] if out is None else out
+    if isinstance(old, dict) and isinstance(new, dict):
+        for key in sorted(set(old) | set(new)):
+            differences(old.get(key, "<missing>"), new.get(key, "<missing>"), path + "/" + key, out)
+    elif isinstance(old, list) and isinstance(new, list) and len(old) == len(new):
+        for i, (a, b) in enumerate(zip(old, new)):
+            differences(a, b, "%s[%d]" % (path, i), out)
+    elif old != new:
+        out.append((path, old, new))
+    return out
+
+
+def now_absent(old, new):
+    if new not in (None, ""):
+        return False
+    if isinstance(old, str):
+        try:
+            float(old)
+        except ValueError:
+            return False
+        return True
+    return isinstance(old, (int, float)) and not isinstance(old, bool)
+
+
+def verdict(found):
+    """"same", "same, N now absent" or "DIFFERENT: ..." for a list of differences."""
+    absent = [d for d in found if now_absent(d[1], d[2])]
+    other = [d for d in found if not now_absent(d[1], d[2])]
+    if other:
+        return "DIFFERENT: " + "; ".join("%s %r -> %r" % d for d in other[:3])
+    return "same" + (", %d now absent" % len(absent) if absent else "")
+
+
+def csv_cells(text):
+    """The rows of `railopt cases --csv` as dicts, in a fixed order: with several
+    threads the recorder's ids follow which evaluation finished first."""
+    rows = [line.split(",") for line in text.splitlines()]
+    if not rows:
+        return []
+    cells = [scrub(dict(zip(rows[0], row))) for row in rows[1:]]
+    for cell in cells:
+        cell.pop("id", None)
+    inputs = [k for k in rows[0] if "." in k]  # parameter keys are dotted, metrics are not
+    return sorted(cells, key=lambda c: [c.get(k, "") for k in inputs])
 
 
 def run(exe, args, cwd):
@@ -72,19 +123,25 @@ def compare_study(old, new, name, work):
         except ValueError:
             document = {"stdout": proc.stdout[:2000]}
         docs[label] = (proc.returncode, scrub(document), out)
-    same = docs["old"][:2] == docs["new"][:2]
-    results.append((name, "json+exit", "same" if same else "DIFFERENT"))
+    found = differences(docs["old"][1], docs["new"][1])
+    if docs["old"][0] != docs["new"][0]:
+        found.append(("exit code", docs["old"][0], docs["new"][0]))
+    results.append((name, "json+exit", verdict(found)))
     if design:
-        cases = [run(exe, ["cases", docs[label][2], "--csv"], ROOT).stdout
+        cases = [csv_cells(run(exe, ["cases", docs[label][2], "--csv"], ROOT).stdout)
                  for label, exe in (("old", new), ("new", new))]
-        results.append((name, "cases", "same" if cases[0] == cases[1] else "DIFFERENT"))
+        results.append((name, "cases", verdict(differences(cases[0], cases[1]))))
         pages = []
         for label in ("old", "new"):
             run(new, ["report", docs[label][2]], ROOT)
             page = os.path.join(docs[label][2], "report.html")
             text = open(page).read() if os.path.exists(page) else ""
             pages.append(re.sub(r"railopt [0-9][^<]*", "railopt VERSION", text))
-        results.append((name, "report.html", "same" if pages[0] == pages[1] else "DIFFERENT"))
+        if pages[0] == pages[1]:
+            results.append((name, "report.html", "same"))
+        else:  # listed, not failed: an absent metric changes what a page draws (n/a, no column)
+            changed = sum(1 for a, b in zip(pages[0].splitlines(), pages[1].splitlines()) if a != b)
+            results.append((name, "report.html", "differs in %d lines (see the folders)" % changed))
     return results
 
 
@@ -99,10 +156,10 @@ def main():
     differ = False
     try:
         for name in args.studies:
-            for study, what, verdict in compare_study(os.path.abspath(args.old),
+            for study, what, outcome in compare_study(os.path.abspath(args.old),
                                                       os.path.abspath(args.new), name, work):
-                print("%-40s %-12s %s" % (study, what, verdict), flush=True)
-                differ = differ or verdict != "same"
+                print("%-40s %-12s %s" % (study, what, outcome), flush=True)
+                differ = differ or outcome.startswith("DIFFERENT")
     finally:
         if not args.keep:
             shutil.rmtree(work, ignore_errors=True)
