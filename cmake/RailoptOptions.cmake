@@ -106,7 +106,11 @@ function(railopt_registrations name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   railopt_library(${name}_objects registration SOURCES ${ARG_SOURCES} DEPS ${ARG_DEPS})
   add_library(${name} INTERFACE)
-  target_link_libraries(${name} INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${name}_objects>")
+  # By its railopt:: name, which the build (an alias) and the installed package
+  # (an imported target) both define: a name inside $<LINK_LIBRARY:...> is not
+  # rewritten on export.
+  string(REGEX REPLACE "^railopt_" "railopt::" objects ${name}_objects)
+  target_link_libraries(${name} INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${objects}>")
   railopt_export(${name})
 endfunction()
 

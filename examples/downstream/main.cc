@@ -8,6 +8,7 @@
 // applied to both studies.
 #include <cstdio>
 #include <exception>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -60,7 +61,7 @@ bool RunOptimize(const std::string& path, const std::vector<runner::Assignment>&
   const runner::StudyResult result = runner::RunStudy(path, options);
   std::printf("study %s (kind %s): %zu cases, goal %s\n", result.name.c_str(),
               result.kind_name().c_str(), result.cases.size(), result.goal_met ? "met" : "not met");
-  std::printf("summary: %s\n", result.summary.dump().c_str());
+  std::printf("summary: %s\n", result.summary->dump().c_str());
   // The optimize kind lists the best design first.
   if (!result.cases.empty()) {
     const runner::CaseResult& best = result.cases.front();
