@@ -4,8 +4,8 @@
 Usage: scripts/compare-binaries.py OLD_RAILOPT NEW_RAILOPT [--studies NAME ...]
 
 For each study of studies/ (or those named), both binaries run it with --json
-(into a study folder with --out; the default list leaves out the
-studies that take minutes), and the script compares:
+(into a study folder with --out, a design study on one thread; the
+default list leaves out the studies that take minutes), and the script compares:
   - the --json documents, once the wall times, the version stamp and the
     recorder's timing figures are removed;
   - the summaries stored in the case databases (same removals) and the cases
@@ -117,7 +117,10 @@ def compare_study(old, new, name, work):
     results, docs = [], {}
     for label, exe in (("old", old), ("new", new)):
         out = os.path.join(work, name.replace("/", "_") + "-" + label)
-        proc = run(exe, ["run", path, "--json", "--out", out, "--overwrite"], ROOT)
+        # One thread for a design study: the recorder's case ids, and so the order in
+        # which the report draws the points, follow which evaluation finished first.
+        threads = ["--threads", "1"] if design else []
+        proc = run(exe, ["run", path, "--json", "--out", out, "--overwrite"] + threads, ROOT)
         try:
             document = json.loads(proc.stdout)
         except ValueError:
@@ -136,7 +139,10 @@ def compare_study(old, new, name, work):
             run(new, ["report", docs[label][2]], ROOT)
             page = os.path.join(docs[label][2], "report.html")
             text = open(page).read() if os.path.exists(page) else ""
-            pages.append(re.sub(r"railopt [0-9][^<]*", "railopt VERSION", text))
+            text = re.sub(r"railopt [0-9][^<]*", "railopt VERSION", text)
+            # The study's timing rows (wall time, evaluations per second, their sum).
+            pages.append(re.sub(r"<tr><th>(wall time|evaluations per second|evaluation time)"
+                                r"[^<]*</th><td>[^<]*</td></tr>", "<tr>TIMING</tr>", text))
         if pages[0] == pages[1]:
             results.append((name, "report.html", "same"))
         else:  # listed, not failed: an absent metric changes what a page draws (n/a, no column)
