@@ -103,13 +103,12 @@ for top in SOURCE_TOPS:
                         continue
                     file = os.path.join("include", target)
                     if not os.path.isfile(os.path.join(root, file)):
-                        if target != "railopt/runner/version.h":
-                            problems.append("%s names no file under include/" % where)
+                        problems.append("%s names no file under include/" % where)
                         continue
                 else:
                     file = os.path.normpath(os.path.join(os.path.dirname(rel), target))
                     if not os.path.isfile(os.path.join(root, file)):
-                        continue  # a generated header (version.h) or a test's own
+                        continue  # the generated version.h (runner/base), in the build tree
                     if library_of_path(file) != own:
                         problems.append("%s: an internal header of another library" % where)
                         continue
