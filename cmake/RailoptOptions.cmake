@@ -22,6 +22,10 @@ target_compile_options(railopt_options INTERFACE
   # instruction instead of an instruction, a test and a library call on the hot
   # paths (the orifice flow, the complex solves). IEEE semantics are unchanged.
   -fno-math-errno)
+# Eigen runs no threads of its own: the engine parallelizes over evaluations
+# (batches, islands, MPI ranks), and an evaluation's matrix products are far too
+# small for threads (with OpenMP on, Eigen would split each one and spin).
+target_compile_definitions(railopt_options INTERFACE EIGEN_DONT_PARALLELIZE)
 if(RAILOPT_WERROR)
   target_compile_options(railopt_options INTERFACE -Werror)
 endif()
@@ -170,3 +174,4 @@ function(railopt_add_domains)
     endif()
   endforeach()
 endfunction()
+

@@ -89,6 +89,28 @@ if [ -x "$build/bench/runner/railopt_engine_bench" ]; then
     done
   done > "$out/recorder_pairs.txt"
 fi
+# Before and after, in the same minutes: with RAILOPT_BENCH_BASE=DIR (a folder
+# holding an earlier build's vehicle_bench, vehicle_pneumatic_bench and
+# vehicle_time_bench), the speed figures of both builds in alternating rounds on
+# the same core; the least time of each over the rounds is compared.
+base=${RAILOPT_BENCH_BASE:-}
+if [ -n "$base" ]; then
+  mkdir -p "$out/before-after"
+  for i in $(seq 1 "${RAILOPT_BENCH_BA_ROUNDS:-3}"); do
+    for side in before after; do
+      dir="$build/bench/vehicle"
+      [ "$side" = before ] && dir=$base
+      echo "== before/after round $i: $side" >&2
+      $pin "$dir/vehicle_bench" --benchmark_format=json \
+        --benchmark_filter='BM_EvaluateActiveNoCriticalSpeed$|BM_CriticalSpeed(Passive|ActiveLag1)$|BM_FrequencyLoopDirect$' \
+        > "$out/before-after/$side-vehicle-$i.json" 2> /dev/null
+      $pin "$dir/vehicle_pneumatic_bench" --benchmark_filter='StudyBox' --benchmark_format=json \
+        > "$out/before-after/$side-pneumatic-$i.json" 2> /dev/null
+      $pin "$dir/vehicle_time_bench" --benchmark_filter='BM_Realization/pneumatic:1$' \
+        --benchmark_format=json > "$out/before-after/$side-time-$i.json" 2> /dev/null
+    done
+  done
+fi
 probe_end=$(probe)
 echo "== host probe: ${probe_end:-?} us" >&2
 python3 - "$out" "${probe_start:-?}" "${probe_end:-?}" "$(date -u +%FT%TZ)" <<'PY'
@@ -203,6 +225,38 @@ if os.path.exists(pairs_path):
             lines.append(f"| recorder's own CPU (writer thread + rendering) / the run's process "
                          f"CPU, median of {len(share)} runs | {median(share):.2f} % (range "
                          f"{min(share):.2f}-{max(share):.2f} %) | (direct part of the cost) |")
+# Before and after (RAILOPT_BENCH_BASE): the least of the rounds per figure.
+ba = os.path.join(out, "before-after")
+if os.path.isdir(ba):
+    least = {}  # (side, figure) -> least value
+    def keep(side, key, value):
+        least[(side, key)] = min(least.get((side, key), float("inf")), value)
+    for path in glob.glob(os.path.join(ba, "*.json")):
+        side = os.path.basename(path).split("-")[0]
+        for b in json.load(open(path))["benchmarks"]:
+            keep(side, b["name"], b["cpu_time"])
+            if "ratio" in b:
+                keep(side, "ratio", b["ratio"])
+    figures = [
+        ("BM_FrequencyLoopDirect", "host probe (`BM_FrequencyLoopDirect`, the same work in both)", "us", ""),
+        ("BM_EvaluateActiveNoCriticalSpeed", "vehicle evaluation, no critical speed", "us", "<= 150 us"),
+        ("BM_CriticalSpeedPassive", "critical speed, passive", "us", "<= 300 us"),
+        ("BM_CriticalSpeedActiveLag1", "critical speed, active lag1", "us", "<= 300 us"),
+        ("ratio", "pneumatic car over the ideal one, study box (`BM_PneumaticOverIdealStudyBox`)", "x", "<= 1.3x"),
+        ("BM_Realization/pneumatic:1", "60 s of time-domain car, pneumatic actuators, one core", "ms", "<= 50 ms"),
+    ]
+    rounds = len(glob.glob(os.path.join(ba, "after-vehicle-*.json")))
+    lines += ["", "## Before and after", "",
+              f"The earlier build's binaries (`RAILOPT_BENCH_BASE`) and this build's, in {rounds} "
+              "alternating rounds on the same core; the least cpu time of each over the rounds "
+              "(the ratio: its least).", "",
+              "| figure | before | after | after / before | target |", "|---|---:|---:|---:|---|"]
+    for key, label, unit, target in figures:
+        b, a = least.get(("before", key)), least.get(("after", key))
+        if b is None or a is None:
+            continue
+        fmt = (lambda v: f"{v:.2f}x") if unit == "x" else (lambda v: f"{v:.4g} {unit}")
+        lines.append(f"| {label} | {fmt(b)} | {fmt(a)} | {a / b:.2f} | {target} |")
 # The hand-written history of earlier runs survives a new run.
 history = ""
 if os.path.exists("results/benchmarks.md"):

@@ -355,13 +355,27 @@ void ComputeOutputPsdsWithGainDerivatives(const LateralMatrices& m, const Contro
   ComputeOutputPsdsDirect(m, g, act, track, f_hz, out, &dgains, dpsd);
 }
 
+namespace {
+// The log steps ln(f_i / f_(i-1)) of the last grid this thread integrated on:
+// an evaluation integrates a dozen PSDs on one grid, and the logarithms were
+// most of the integral's cost. The same values as computed in place.
+const std::vector<double>& LogSteps(const std::vector<double>& f) {
+  thread_local std::vector<double> grid, steps;
+  if (grid != f) {
+    grid = f;
+    steps.assign(f.size(), 0.0);
+    for (size_t i = 1; i < f.size(); ++i) steps[i] = std::log(f[i] / f[i - 1]);
+  }
+  return steps;
+}
+}  // namespace
+
 double MeanSquareLogTrapezoid(const std::vector<double>& f, const std::vector<double>& psd) {
   RAILOPT_CHECK(f.size() == psd.size(), "grid and psd sizes differ");
+  const std::vector<double>& dl = LogSteps(f);
   double sum = 0.0;
-  for (size_t i = 1; i < f.size(); ++i) {
-    const double dl = std::log(f[i] / f[i - 1]);
-    sum += 0.5 * dl * (f[i] * psd[i] + f[i - 1] * psd[i - 1]);
-  }
+  for (size_t i = 1; i < f.size(); ++i)
+    sum += 0.5 * dl[i] * (f[i] * psd[i] + f[i - 1] * psd[i - 1]);
   return sum;
 }
 

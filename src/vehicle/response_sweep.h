@@ -47,12 +47,14 @@ struct ResponseSweep {
   // transfer[i][k]: the rows per unit injection into truck k's pressure state
   // (kappa_0 times a unit signal: PressureInjection's scale); empty until recorded.
   std::vector<std::array<TruckRows, 2>> transfer;
-  // The responses' modal coordinates (real, imaginary parts; column
-  // kinds i + kind or 2 i + truck), for FormPsds of the ModalResponse that
-  // recorded them.
-  std::array<Eigen::MatrixXd, 2> track_modes, injected_modes;
-  // The modal blocks' resolvents (real, imaginary parts; block x frequency).
-  std::array<Eigen::MatrixXd, 2> resolvents;
+  // The responses' modal coordinates, per input kind and per truck's unit
+  // injection, for FormPsds of the ModalResponse that recorded them:
+  // frequency-major (2 nf x modes: row i the real parts at frequency i, row
+  // nf + i the imaginary parts).
+  std::array<Eigen::MatrixXd, kMaxInputKinds> track_modes;
+  std::array<Eigen::MatrixXd, 2> injected_modes;
+  // The modal blocks' resolvents, frequency-major (2 nf x blocks).
+  Eigen::MatrixXd resolvent;
 };
 
 // At frequency i, for every recorded input kind: the injections u (per

@@ -87,35 +87,42 @@ class ModalResponse {
   // 7-8, force acceleration part 9-10; behind a spool lag the valve areas'
   // state parts 11-12 and acceleration parts 13-14 (the valve commands are
   // truck_rows_). Only an independent subset of them is multiplied per
-  // frequency: out_ holds its rows times S P (padded to an even count for
-  // SSE2 vectorization), combine_dependent_ gives the other rows from it.
+  // frequency: out_ holds its rows times S P (padded to an even count),
+  // combine_dependent_ gives the other rows from it.
   static constexpr int kOutRows = 11, kAreaRows = 4;
   // Every output at one frequency: Output, then ValveOutput.
   using OutputRow = std::array<std::complex<double>, int{kNumOutputs} + int{kNumValveOutputs}>;
   using Commands = std::array<std::complex<double>, 2>;  // front, rear valve command
-  // Work space of one frequency loop, sized once.
+  // The output rows' values at one frequency, sized once.
   struct Workspace {
     explicit Workspace(const ModalResponse& r);
-    Eigen::VectorXd q_re, q_im, eta_re, eta_im, y_re, y_im, z_re, z_im, dependent_re, dependent_im;
-    Eigen::VectorXd res_re, res_im;  // Resolvents at the current frequency
+    Eigen::VectorXd z_re, z_im;
   };
-  // One frequency loop: visit(i, w, phases[4], psd[kMaxInputKinds]), the
-  // phases of the wheelsets' delays and each input kind's PSD (the noise's
-  // `noise_psd`).
-  template <class Visit>
-  void Sweep(const track::TrackInput* track, const std::vector<double>& f_hz, double noise_psd,
-             Visit&& visit) const;
+  // Frequency-major work of one sweep (modal_response.cc).
+  struct Batch;
+  // The frequencies, phases of the wheelsets' delays, input PSDs (the
+  // noise's `noise_psd`) and resolvents of a sweep over f_hz.
+  void StartBatch(const track::TrackInput* track, const std::vector<double>& f_hz, double noise_psd,
+                  Batch* b) const;
+  // The same of a recorded sweep.
+  void SweepBatch(const ResponseSweep& sweep, Batch* b) const;
+  void Resolvents(Batch* b) const;
+  // b's modal inputs -> modal coordinates, at every frequency.
+  void ModesInPlace(Batch* b) const;
+  // The modal coordinates of input kind `kind` at every frequency.
+  void InputModes(int kind, Batch* b) const;
+  void OutputProducts(Batch* b) const;
+  void TruckProducts(Batch* b) const;
+  // The trucks' rows at frequency i; `feed` adds the direct feed of input
+  // kind `kind` (none for an injection).
+  TruckRows TruckRowsAt(const Batch& b, Eigen::Index i, int kind, bool feed) const;
+  // Adds the outputs at frequency i of input kind `kind` to out.
+  void AddOutputsAt(const Batch& b, Eigen::Index i, int kind, const Commands& commands,
+                    Workspace* ws, OutputPsds* out) const;
+  void AddInjectedModes(const ResponseSweep& sweep, const std::vector<InjectedResponse>& responses,
+                        int kind, Batch* b) const;
   // Output PSDs sized to f_hz and zeroed.
   void StartPsds(const std::vector<double>& f_hz, OutputPsds* out) const;
-  // Adds the outputs of the modal coordinates eta at w (frequency i, input
-  // kind `kind`, its temporal PSD s) to out.
-  void AddOutputs(size_t i, double w, const std::complex<double>* phase, int kind, double s,
-                  const Commands& commands, Workspace* ws, OutputPsds* out) const;
-  // The modal input q of input kind `kind` at w.
-  void TrackColumn(double w, const std::complex<double>* phase, int kind, Workspace* ws) const;
-  // The trucks' rows of the modal coordinates eta at w; `phase` adds the
-  // direct feed of input kind `kind`, none when null (an injection).
-  TruckRows RowsOf(double w, const std::complex<double>* phase, int kind, Workspace* ws) const;
   // The construction's steps: the modal blocks, the modal input columns, the
   // output rows in z = [x; x'; xi] space and their independent basis in modal
   // coordinates.
@@ -127,17 +134,9 @@ class ModalResponse {
                     const Eigen::MatrixXd& p);
   void BuildTruckRows(const LateralMatrices& m, const ClosedLoop& cl, const Eigen::VectorXd& scale,
                       const Eigen::MatrixXd& p);
-  void Resolvents(double w, Workspace* ws) const;
-  template <bool kRealInput>
-  void ModesOf(double w, Workspace* ws) const;
   void Outputs(double w, const std::complex<double>* phase, int kind, const Eigen::VectorXd& z_re,
                const Eigen::VectorXd& z_im, const Commands& commands,
                std::complex<double>* y) const;
-  template <int kRows>
-  void FixedAxpy(const Eigen::VectorXd& eta_re, const Eigen::VectorXd& eta_im,
-                 Eigen::VectorXd* y_re, Eigen::VectorXd* y_im) const;
-  void Axpy(const Eigen::VectorXd& eta_re, const Eigen::VectorXd& eta_im, Eigen::VectorXd* y_re,
-            Eigen::VectorXd* y_im) const;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic> out_;
   // The row of each basis element, the rows that are not in the basis and
   // their coefficients on it.
