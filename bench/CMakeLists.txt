@@ -5,3 +5,7 @@ foreach(domain pneumatic vehicle signal optim identify runner)
     add_subdirectory(${domain})
   endif()
 endforeach()
+# The peer comparisons (numpy, scipy) read the car through an exporter.
+if(TARGET railopt_vehicle)
+  add_subdirectory(peers)
+endif()
