@@ -34,6 +34,9 @@ FREQUENCY_TOLERANCE = 1e-6
 # The time-domain agreement on one track: two integrators of one ODE, each
 # converged far below it (the C++ exponential RK4 within 0.1 % at 2 ms).
 TIME_TOLERANCE = 5e-3
+# A stricter level the ratios are also given at: scipy's loosest tolerances
+# pass 0.5 % by a margin of 2-3 only.
+STRICT_TOLERANCE = 1e-4
 
 LOCAL = ["control.law=local"]
 FREQUENCY_DESIGNS = {
@@ -164,9 +167,13 @@ def cpp_benchmarks(build_dir):
 
 def measure(args):
     exporter = os.path.join(args.build_dir, "bench", "peers", "peers_export")
+    commit = subprocess.run(["git", "-C", os.path.dirname(os.path.abspath(__file__)), "rev-parse",
+                             "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     lines = ["# Peers measured side by side", "",
-             "Written by `/usr/bin/python3 bench/peers/peers.py run --build-dir %s --write ...` "
-             "(bench/peers/README.md). CPU times of one thread for every figure." % args.build_dir, ""]
+             "Written by `bash bench/peers/run.sh %s --write %s` (bench/peers/README.md) at "
+             "commit %s, %s UTC. CPU times of one thread for every figure."
+             % (args.build_dir, args.write or "FILE", commit or "?",
+                time.strftime("%Y-%m-%d %H:%M", time.gmtime())), ""]
     load = os.getloadavg()[0]
     lines += frequency_section(exporter, args.build_dir)
     lines += time_section(exporter)
@@ -243,13 +250,15 @@ def time_rows(exporter, keys, what):
                      % (method, rtol, fmt(run["rms_stroke_in"]), d,
                         "/".join(map(str, run["bumpstop_contacts"])), run["rhs_evaluations"],
                         run["lu_decompositions"], run["cpu_s"], run["cpu_s"] / cpp_s))
-        if d <= TIME_TOLERANCE and run["cpu_s"] < fastest.get(method, (1e300,))[0]:
-            fastest[method] = (run["cpu_s"], rtol)
+        for level in (TIME_TOLERANCE, STRICT_TOLERANCE):
+            if d <= level and run["cpu_s"] < fastest.get((method, level), (1e300,))[0]:
+                fastest[(method, level)] = (run["cpu_s"], rtol)
     lines.append("")
-    for method, (cpu, rtol) in fastest.items():
-        lines.append("- **scipy %s at equal accuracy** (the fastest run within %.1f %% of the C++ "
-                     "rms strokes, rtol %.0e): %.2f s, **%.0fx** the C++ integration."
-                     % (method, TIME_TOLERANCE * 100, rtol, cpu, cpu / cpp_s))
+    for (method, level), (cpu, rtol) in sorted(fastest.items(), key=lambda i: -i[0][1]):
+        lines.append("- scipy %s, the fastest run within %g %% of the C++ rms strokes%s: rtol "
+                     "%.0e, %.2f s, **%.0fx** the C++ integration."
+                     % (method, level * 100, " (the brief's equal accuracy)"
+                        if level == TIME_TOLERANCE else "", rtol, cpu, cpu / cpp_s))
     return lines + [""]
 
 
