@@ -65,7 +65,9 @@ TIME_CHECK_DESIGN = LOCAL + ["actuator.dynamics=ideal", "sim.duration=8", "sim.w
 
 
 def export(exporter, *args):
-    out = subprocess.run([exporter, *args], check=True, capture_output=True, text=True)
+    out = subprocess.run([exporter, *args], capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit("%s %s: exit %d\n%s" % (exporter, " ".join(args), out.returncode, out.stderr))
     return json.loads(out.stdout)
 
 
