@@ -23,6 +23,7 @@ import time  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree (the ctest runs it)
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import peer_frequency  # noqa: E402
 import peer_time  # noqa: E402
