@@ -3,8 +3,15 @@
 #include <fftw3.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <cstring>
 #include <map>
 #include <mutex>
+#include <utility>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include <railopt/core/error.h>
 
@@ -33,7 +40,51 @@ ComplexBuffer AllocComplex(int n) {
   return ComplexBuffer(fftw_alloc_complex(static_cast<size_t>(n)));
 }
 
+// Buffers from 2 MB up start on a huge page boundary and ask for huge pages.
+constexpr size_t kHugePage = size_t{2} << 20;
+
 }  // namespace
+
+template <class T>
+FftBuffer<T>::FftBuffer(size_t size) : size_(size) {
+  if (size == 0) return;
+  const size_t bytes = size * sizeof(T);
+  if (bytes >= kHugePage) {
+    const size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+    data_ = static_cast<T*>(std::aligned_alloc(kHugePage, rounded));
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    // Advice only: without huge pages the buffer works the same, slower to touch.
+    if (data_) madvise(data_, rounded, MADV_HUGEPAGE);
+#endif
+  } else {
+    data_ = static_cast<T*>(fftw_malloc(bytes));
+  }
+  RAILOPT_CHECK(data_ != nullptr, "FFT buffer allocation failed");
+  std::memset(static_cast<void*>(data_), 0, bytes);
+}
+
+template <class T>
+FftBuffer<T>& FftBuffer<T>::operator=(FftBuffer&& other) noexcept {
+  if (this != &other) {
+    FftBuffer gone(std::move(*this));
+    data_ = std::exchange(other.data_, nullptr);
+    size_ = std::exchange(other.size_, 0);
+  }
+  return *this;
+}
+
+template <class T>
+FftBuffer<T>::~FftBuffer() {
+  if (!data_) return;
+  if (size_ * sizeof(T) >= kHugePage) {
+    std::free(data_);
+  } else {
+    fftw_free(data_);
+  }
+}
+
+template class FftBuffer<double>;
+template class FftBuffer<std::complex<double>>;
 
 struct RealFft::Plans {
   fftw_plan forward = nullptr;
@@ -93,6 +144,22 @@ std::vector<double> RealFft::Inverse(std::span<const std::complex<double>> spect
   if (n_ % 2 == 0) in.get()[n_ / 2][1] = 0.0;
   fftw_execute_dft_c2r(plans_->inverse, in.get(), out.get());
   return std::vector<double>(out.get(), out.get() + n_);
+}
+
+void RealFft::InverseInto(std::span<std::complex<double>> spectrum, std::span<double> out) const {
+  RAILOPT_CHECK(
+      spectrum.size() == static_cast<size_t>(n_ / 2 + 1) && out.size() == static_cast<size_t>(n_),
+      "inverse FFT lengths");
+  // std::complex<double> has fftw_complex's layout (FFTW manual 4.1.1).
+  auto* in = reinterpret_cast<fftw_complex*>(spectrum.data());
+  if (fftw_alignment_of(reinterpret_cast<double*>(in)) != 0 || fftw_alignment_of(out.data()) != 0) {
+    const std::vector<double> x = Inverse(spectrum);
+    std::copy(x.begin(), x.end(), out.begin());
+    return;
+  }
+  in[0][1] = 0.0;  // as Inverse: a real signal's DC (and even-n Nyquist) term is real
+  if (n_ % 2 == 0) in[n_ / 2][1] = 0.0;
+  fftw_execute_dft_c2r(plans_->inverse, in, out.data());
 }
 
 }  // namespace railopt::signal

@@ -86,6 +86,22 @@ std::vector<double> CoefficientsToTimeHistory(std::span<const std::complex<doubl
   return RealFft::Get(samples)->Inverse(y);
 }
 
+void CoefficientsToTimeHistoryInto(std::span<const std::complex<double>> coefficients,
+                                   FftBuffer<std::complex<double>>* workspace,
+                                   std::span<double> out) {
+  const size_t bins = out.size() / 2 + 1;
+  RAILOPT_CHECK(out.size() >= 2 && workspace->size() == bins && coefficients.size() <= bins,
+                "coefficients must have at most samples / 2 + 1 values");
+  std::complex<double>* y = workspace->data();
+  std::copy(coefficients.begin(), coefficients.end(), y);
+  std::fill(y + coefficients.size(), y + bins, std::complex<double>(0.0, 0.0));
+  if (out.size() % 2 == 0) {
+    // As CoefficientsToTimeHistory: the Nyquist term is real, with the power of Y.
+    y[bins - 1] = std::abs(y[bins - 1]) * (y[bins - 1].real() < 0.0 ? -1.0 : 1.0);
+  }
+  RealFft::Get(static_cast<int>(out.size()))->InverseInto(workspace->span(), out);
+}
+
 std::vector<double> SynthesizeFromPsd(const ride::Spectrum& psd, const SynthesisOptions& options) {
   const std::vector<std::complex<double>> y = SynthesisCoefficients(psd, options);
   return CoefficientsToTimeHistory(y, options.samples);

@@ -28,7 +28,8 @@ enum Row : int {
   kNumStageRows,
   kFrontSensorAccelRow = kNumStageRows,  // and the accelerometers, in/s^2
   kRearSensorAccelRow,
-  kFrontAccelRow,  // passenger points, in/s^2
+  kNumStateRows,                   // the rows a stage reads: their z parts are formed together
+  kFrontAccelRow = kNumStateRows,  // passenger points, in/s^2
   kRearAccelRow,
   kCgAccelRow,
   kFrontForceRow,  // a rational actuator's force f0 (per truck), lbf
@@ -176,7 +177,9 @@ std::unique_ptr<TimeDomainCar::Plant> MakePlant(const VehicleDesign& d, bool pne
   if (p->noise_inputs)
     p->out_w.block(kFrontForceRow, nf + 2, 2, 2) += p->loop.noise_force.topRows(2);
   ToModalForm(p.get());
-  p->stepper.emplace(p->modal ? p->modal_a : p->loop.a, p->g, o.step_s(), o.integrator);
+  // A stage reads the car through the first kNumStateRows output rows.
+  p->stepper.emplace(p->modal ? p->modal_a : p->loop.a, p->g, p->out_z.topRows(kNumStateRows),
+                     o.step_s(), o.integrator);
   return p;
 }
 
@@ -261,20 +264,21 @@ class CarSystem {
     return p;
   }
 
-  void Inputs(long half_step, const Eigen::VectorXd& z, const Eigen::VectorXd& p, bool step_start,
-              Eigen::VectorXd* w, Eigen::VectorXd* dp) {
-    for (long j = 0; j < nf_; ++j) (*w)[j] = track_.Force(static_cast<size_t>(j), half_step);
+  // y: the stage's first kNumStateRows outputs' z parts (out_z z).
+  void Inputs(long half_step, const Eigen::Ref<const Eigen::VectorXd>& y, const Eigen::VectorXd& p,
+              bool step_start, Eigen::VectorXd* w, Eigen::VectorXd* dp) {
+    const size_t at = track_.Wrapped(half_step);
+    for (long j = 0; j < nf_; ++j) (*w)[j] = track_.ForceAt(static_cast<size_t>(j), at);
     // Each accelerometer's noise, drawn at a step's start and held over it;
     // in the controller's command as C_a n (eq 3.4.3's acceleration term).
     if (step_start && plant_.noise_step_in_s2 > 0.0)
       for (double& n : noise_) n = plant_.noise_step_in_s2 * normal_(noise_rng_);
     if (plant_.noise_inputs)
       for (int k = 0; k < 2; ++k) (*w)[nf_ + 2 + k] = plant_.ca * noise_[k];
-    stage_.noalias() = plant_.out_z.topRows(kNumStageRows) * z;
     std::array<double, 2> stroke{}, rate{};
     for (int k = 0; k < 2; ++k) {
-      stroke[k] = stage_[kFrontStrokeRow + k] + track_.Stroke(k, half_step);
-      rate[k] = stage_[kFrontStrokeRateRow + k] + track_.StrokeRate(k, half_step);
+      stroke[k] = y[kFrontStrokeRow + k] + track_.StrokeAt(k, at);
+      rate[k] = y[kFrontStrokeRateRow + k] + track_.StrokeRateAt(k, at);
       const double c = stops_.clearance_in;
       const double bump = stops_.stiffness_lbf_per_in * (stroke[k] - std::clamp(stroke[k], -c, c));
       // The carbody feels -f0: a pneumatic force F on the carbody is f0 = -F.
@@ -291,9 +295,9 @@ class CarSystem {
     if (step_start) held_w_ = *w;
     for (size_t k = 0; k < actuators_.size(); ++k) {
       const long row = static_cast<long>(k);
-      const double accel = plant_.out_z.row(kFrontSensorAccelRow + row).dot(z) +
-                           plant_.out_w.row(kFrontSensorAccelRow + row).dot(*w);
-      const double velocity = stage_[kFrontSensorVelocityRow + row];
+      const double accel =
+          y[kFrontSensorAccelRow + row] + plant_.out_w.row(kFrontSensorAccelRow + row).dot(*w);
+      const double velocity = y[kFrontSensorVelocityRow + row];
       // The local law's command f_i = C_v v + C_a a (eq 3.4.3) is -F_des on the carbody.
       double command = plant_.local ? plant_.cv * velocity + plant_.ca * accel : 0.0;
       if (plant_.local && plant_.noise_step_in_s2 > 0.0) command += plant_.ca * noise_[k];
@@ -359,7 +363,6 @@ class CarSystem {
   std::array<double, 2> noise_{};
   HeldSample held_;
   Eigen::VectorXd held_w_;
-  Eigen::VectorXd stage_ = Eigen::VectorXd(kNumStageRows);
 };
 
 }  // namespace

@@ -60,8 +60,8 @@ std::array<std::vector<Complex>, kTrackInputs> DelayedInputs(const std::vector<C
   for (int j = 0; j < 4; ++j) {
     const Complex step = std::polar(1.0, -kTwoPi * df * delay[j]);
     Complex phase = 1.0;
-    u[j].assign(a.size(), 0.0);
-    u[4 + j].assign(a.size(), 0.0);
+    u[j].assign(used, 0.0);
+    u[4 + j].assign(used, 0.0);
     for (size_t k = 0; k < used; ++k) {
       u[j][k] = Multiply(phase, a[k]);
       u[4 + j][k] = Multiply(phase, c[k]);
@@ -72,11 +72,11 @@ std::array<std::vector<Complex>, kTrackInputs> DelayedInputs(const std::vector<C
 }
 
 // The coefficients of sum_i (r0_i u_i + r1_i u_i' + r2_i u_i'') for input rows
-// r0..r2: at w_k, the factor r0_i - w^2 r2_i + j w r1_i.
+// r0..r2 on the `used` bins: at w_k, the factor r0_i - w^2 r2_i + j w r1_i.
 std::vector<Complex> Combine(const std::array<Eigen::Matrix<double, 1, kTrackInputs>, 3>& rows,
                              const std::array<std::vector<Complex>, kTrackInputs>& u, double df,
                              size_t used) {
-  std::vector<Complex> y(u[0].size(), 0.0);
+  std::vector<Complex> y(used, 0.0);
   for (int i = 0; i < kTrackInputs; ++i) {
     const double r0 = rows[0](i), r1 = rows[1](i), r2 = rows[2](i);
     if (r0 == 0.0 && r1 == 0.0 && r2 == 0.0) continue;
@@ -126,33 +126,39 @@ TrackExcitation::TrackExcitation(const LateralMatrices& m, const track::TrackInp
   // The coefficients vanish above f_max: only the bins below it are formed.
   const size_t used = std::min(a.size(), static_cast<size_t>(o.f_max_hz / df) + 2);
   const auto u = DelayedInputs(a, c, m.delay_s, df, used);
-  const int ni = static_cast<int>(n);
+  // Each signal's coefficients go through one workspace straight into its
+  // place: no buffer is allocated per signal (their page faults cost more than
+  // the transforms).
+  stride_ = (static_cast<size_t>(n) + 7) / 8 * 8;  // 64 bytes: the FFT's alignment
+  signals_ = signal::FftBuffer<double>(stride_ * (kFirstForce + force_dofs_.size()));
+  signal::FftBuffer<Complex> workspace(a.size());
+  auto transform = [&](std::span<const Complex> coefficients, size_t into) {
+    signal::CoefficientsToTimeHistoryInto(coefficients, &workspace, SignalSpan(into));
+  };
   const Eigen::Matrix<double, 1, kTrackInputs> zero =
       Eigen::Matrix<double, 1, kTrackInputs>::Zero();
-  for (int dof : force_dofs_)
-    force_.push_back(signal::CoefficientsToTimeHistory(
-        Combine({m.BK.row(dof), m.BC.row(dof), m.BM.row(dof)}, u, df, used), ni));
+  for (size_t j = 0; j < force_dofs_.size(); ++j) {
+    const int dof = force_dofs_[j];
+    transform(Combine({m.BK.row(dof), m.BC.row(dof), m.BM.row(dof)}, u, df, used), kFirstForce + j);
+  }
   for (int k = 0; k < 2; ++k) {
     const Eigen::Matrix<double, 1, kTrackInputs> row = m.stroke_u[k].transpose();
-    stroke_[k] = signal::CoefficientsToTimeHistory(Combine({row, zero, zero}, u, df, used), ni);
-    stroke_rate_[k] =
-        signal::CoefficientsToTimeHistory(Combine({zero, row, zero}, u, df, used), ni);
+    transform(Combine({row, zero, zero}, u, df, used), kStroke + static_cast<size_t>(k));
+    transform(Combine({zero, row, zero}, u, df, used), kStrokeRate + static_cast<size_t>(k));
   }
-  alignment_ = signal::CoefficientsToTimeHistory(a, ni);
-  crosslevel_ = signal::CoefficientsToTimeHistory(c, ni);
+  transform(a, kAlignment);
+  transform(c, kCrosslevel);
   FadeIn(o.ramp_s, o.interval_s);
 }
 
 void TrackExcitation::FadeIn(double ramp_s, double interval_s) {
   if (!(ramp_s > 0.0)) return;
   const long end = std::min(samples_, std::lround(ramp_s / interval_s));
-  std::vector<std::vector<double>*> signals = {&alignment_, &crosslevel_};
-  for (auto& f : force_) signals.push_back(&f);
-  for (int k = 0; k < 2; ++k) signals.insert(signals.end(), {&stroke_[k], &stroke_rate_[k]});
+  const size_t count = kFirstForce + force_dofs_.size();
   for (long i = 0; i < end; ++i) {
     const double x = static_cast<double>(i) / static_cast<double>(end);
     const double fade = 0.5 * (1.0 - std::cos(0.5 * kTwoPi * x));
-    for (std::vector<double>* signal : signals) (*signal)[static_cast<size_t>(i)] *= fade;
+    for (size_t s = 0; s < count; ++s) Signal(s)[static_cast<size_t>(i)] *= fade;
   }
 }
 

@@ -14,9 +14,11 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
+#include <railopt/signal/fft.h>
 #include <railopt/track/track_psd.h>
 #include <railopt/vehicle/lateral_model.h>
 
@@ -48,23 +50,44 @@ class TrackExcitation {
   const std::vector<int>& force_dofs() const { return force_dofs_; }
   // Sample i (periodic: any i >= 0 is taken modulo samples()) of the track
   // force on force_dofs()[j], of stroke_u[k] u and of its rate.
-  double Force(size_t j, long i) const { return force_[j][Index(i)]; }
-  double Stroke(int k, long i) const { return stroke_[k][Index(i)]; }
-  double StrokeRate(int k, long i) const { return stroke_rate_[k][Index(i)]; }
+  double Force(size_t j, long i) const { return ForceAt(j, Wrapped(i)); }
+  double Stroke(int k, long i) const { return StrokeAt(k, Wrapped(i)); }
+  double StrokeRate(int k, long i) const { return StrokeRateAt(k, Wrapped(i)); }
   // The alignment and cross-level the first wheelset sees at sample i (in).
-  double Alignment(long i) const { return alignment_[Index(i)]; }
-  double Crosslevel(long i) const { return crosslevel_[Index(i)]; }
+  double Alignment(long i) const { return Signal(kAlignment)[Wrapped(i)]; }
+  double Crosslevel(long i) const { return Signal(kCrosslevel)[Wrapped(i)]; }
+  // The same by a wrapped index (Wrapped(i)): one division for a stage's
+  // several signals.
+  size_t Wrapped(long i) const { return static_cast<size_t>(i % samples_); }
+  double ForceAt(size_t j, size_t index) const { return Signal(kFirstForce + j)[index]; }
+  double StrokeAt(int k, size_t index) const {
+    return Signal(kStroke + static_cast<size_t>(k))[index];
+  }
+  double StrokeRateAt(int k, size_t index) const {
+    return Signal(kStrokeRate + static_cast<size_t>(k))[index];
+  }
 
  private:
+  // The signals' places in the one buffer that holds them.
+  enum : size_t {
+    kAlignment = 0,
+    kCrosslevel,
+    kStroke,
+    kStrokeRate = kStroke + 2,
+    kFirstForce = kStrokeRate + 2
+  };
+  const double* Signal(size_t s) const { return signals_.data() + s * stride_; }
+  double* Signal(size_t s) { return signals_.data() + s * stride_; }
+  std::span<double> SignalSpan(size_t s) { return {Signal(s), static_cast<size_t>(samples_)}; }
+  void FadeIn(double ramp_s, double interval_s);
   long samples_ = 0;
   std::uint64_t seed_ = 0;
   double interval_s_ = 0.0;
-  size_t Index(long i) const { return static_cast<size_t>(i % samples_); }
-  void FadeIn(double ramp_s, double interval_s);
   std::vector<int> force_dofs_;
-  std::vector<std::vector<double>> force_;  // per force DOF
-  std::array<std::vector<double>, 2> stroke_, stroke_rate_;
-  std::vector<double> alignment_, crosslevel_;
+  // Every signal, one after the other at `stride_` (samples_ rounded up to
+  // the FFT's alignment), written by the transforms in place.
+  size_t stride_ = 0;
+  signal::FftBuffer<double> signals_;
 };
 
 }  // namespace railopt::vehicle

@@ -1,6 +1,9 @@
 #include <railopt/signal/synthesis.h>
 
 #include <cmath>
+#include <complex>
+#include <cstdint>
+#include <span>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -142,6 +145,43 @@ TEST(SynthesisTest, WhiteNoiseHasItsDensity) {
   double level = 0.0;
   for (size_t k = 2; k + 1 < psd.psd.size(); ++k) level += psd.psd[k];
   EXPECT_NEAR(level / static_cast<double>(psd.psd.size() - 3), 1e-6, 2e-8);
+}
+
+// The in-place path is the same transform on the same values: bit-identical
+// (EXPECT_EQ, no tolerance), for even and odd lengths, a band-limited
+// coefficient list (the rest zero) and the full one, whose even-length
+// Nyquist term takes the power of a complex coefficient as
+// CoefficientsToTimeHistory does.
+TEST(SynthesisTest, InPlaceTimeHistoryIsBitIdentical) {
+  for (const int n : {4096, 1001}) {
+    std::vector<std::complex<double>> y(static_cast<size_t>(n / 2 + 1));
+    for (size_t k = 1; k < y.size(); ++k)
+      y[k] = {std::sin(0.37 * static_cast<double>(k)), std::cos(1.3 * static_cast<double>(k))};
+    FftBuffer<std::complex<double>> workspace(y.size());
+    FftBuffer<double> out(static_cast<size_t>(n));
+    CoefficientsToTimeHistoryInto(y, &workspace, out.span());
+    const std::vector<double> full = CoefficientsToTimeHistory(y, n);
+    for (size_t t = 0; t < full.size(); ++t) ASSERT_EQ(out[t], full[t]) << n << " t " << t;
+    const size_t band = y.size() / 5;
+    std::vector<std::complex<double>> padded(y.begin(), y.begin() + static_cast<long>(band));
+    padded.resize(y.size(), 0.0);
+    CoefficientsToTimeHistoryInto(std::span(y).first(band), &workspace, out.span());
+    const std::vector<double> limited = CoefficientsToTimeHistory(padded, n);
+    for (size_t t = 0; t < limited.size(); ++t) ASSERT_EQ(out[t], limited[t]) << n << " t " << t;
+  }
+}
+
+// A buffer of 2 MB or more (the huge-page path) is zeroed and aligned for the
+// transforms as a small one.
+TEST(SynthesisTest, FftBuffersAreZeroedAndAligned) {
+  for (const size_t size : {size_t{10}, size_t{300000}}) {
+    FftBuffer<double> b(size);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(b.data()) % 16, 0u);
+    for (size_t i = 0; i < size; i += 997) EXPECT_EQ(b[i], 0.0);
+    FftBuffer<double> moved = std::move(b);
+    EXPECT_EQ(moved.size(), size);
+    EXPECT_EQ(b.data(), nullptr);
+  }
 }
 
 }  // namespace

@@ -19,11 +19,20 @@
 // obtains by a similarity transform) is exponentiated and applied block by
 // block, O(n) a product instead of O(n^2); any other A is used densely.
 //
+// The inputs depend on the state only through k output rows y = S z (k << n:
+// strokes, rates, sensors), so the Lawson stages are formed in output space:
+// with ez = E z, y2 = S E z + h/2 (S E G) w1, y3 = S E z + h/2 (S G) w2,
+// y4 = S E^2 z + h (S E G) w3, and the step
+// z+ = E^2 z + h/6 E^2 G w1 + h/3 E G (w2 + w3) + h/6 G w4: the same scheme
+// (equal up to rounding), without the three stage states of n values each.
+//
 // The system provides
-//   void Inputs(long half_step, const Eigen::VectorXd& z, const Eigen::VectorXd& p,
-//               bool step_start, Eigen::VectorXd* w, Eigen::VectorXd* dp);
-// at time half_step * h / 2 (2 i at step i's start, 2 i + 1 at its middle), and
-// the observer bool observer(long i, const Eigen::VectorXd& z, const Eigen::VectorXd& p)
+//   void Inputs(long half_step, const Eigen::Ref<const Eigen::VectorXd>& y,
+//               const Eigen::VectorXd& p, bool step_start, Eigen::VectorXd* w,
+//               Eigen::VectorXd* dp);
+// at time half_step * h / 2 (2 i at step i's start, 2 i + 1 at its middle) for
+// the stage's outputs y = S z, and the observer
+// bool observer(long i, const Eigen::VectorXd& z, const Eigen::VectorXd& p)
 // is called at every step start i = 0..steps right after that step-start
 // Inputs call (so the system's values of that call belong to the sample);
 // returning false stops the run (Termination::kStoppedByObserver). A non-finite
@@ -53,9 +62,9 @@ constexpr std::span<const EnumName<LinearPartMethod>> EnumNames(LinearPartMethod
 // The step's operators, built once and shared (const) by any number of runs.
 class LinearPartRk4 {
  public:
-  // a: n x n, g: n x r, step h > 0 (s).
-  LinearPartRk4(const Eigen::MatrixXd& a, const Eigen::MatrixXd& g, double h,
-                LinearPartMethod method);
+  // a: n x n, g: n x r, rows S: k x n, step h > 0 (s).
+  LinearPartRk4(const Eigen::MatrixXd& a, const Eigen::MatrixXd& g, const Eigen::MatrixXd& rows,
+                double h, LinearPartMethod method);
   double step() const { return h_; }
   LinearPartMethod method() const { return method_; }
   bool block_diagonal() const { return !blocks_.empty(); }
@@ -68,12 +77,20 @@ class LinearPartRk4 {
   enum Operator { kHalfStep = 0, kFullStep = 1, kMatrix = 2 };  // E, E^2, A
   // *out = op x (out and x distinct).
   void Apply(Operator op, const Eigen::VectorXd& x, Eigen::VectorXd* out) const;
+  // op X, column by column.
+  Eigen::MatrixXd ApplyToColumns(Operator op, const Eigen::MatrixXd& x) const;
+  template <class System, class Observer>
+  IntegrationSummary IntegrateRk4(System& system, Eigen::VectorXd& z, Eigen::VectorXd& p,
+                                  long steps, Observer&& observer) const;
 
   struct Block {
     int start = 0, size = 1;
     Eigen::Matrix2d op[3];  // E, E^2, A restricted to the block
   };
-  Eigen::MatrixXd g_;
+  Eigen::MatrixXd g_, rows_;
+  // Lawson's stages in output space: [S; S E; S E^2] (3k x n), S E G and S G
+  // (k x r), and [h/6 E^2 G, h/3 E G, h/6 G] (n x 3r) for the step.
+  Eigen::MatrixXd stacked_rows_, rows_eg_, rows_g_, step_inputs_;
   Eigen::MatrixXd dense_[3];  // when A is not block diagonal
   std::vector<Block> blocks_;
   double h_;
@@ -83,16 +100,67 @@ class LinearPartRk4 {
 template <class System, class Observer>
 IntegrationSummary LinearPartRk4::Integrate(System& system, Eigen::VectorXd& z, Eigen::VectorXd& p,
                                             long steps, Observer&& observer) const {
+  if (method_ == LinearPartMethod::kRk4) return IntegrateRk4(system, z, p, steps, observer);
   IntegrationSummary s;
   s.min_step = s.max_step = h_;
-  const long r = g_.cols(), n = z.size(), m = p.size();
-  Eigen::VectorXd w(r), g1(n), g2(n), g3(n), g4(n), ez(n), e2z(n), zs(n), tmp(n), acc(n);
+  const long r = g_.cols(), n = z.size(), m = p.size(), k = rows_.rows();
+  Eigen::VectorXd w1(r), w2(r), w3(r), w4(r), stacked(3 * k), y(k), e2z(n), all(3 * r);
   Eigen::VectorXd d1(m), d2(m), d3(m), d4(m), ps(m);
-  const bool lawson = method_ == LinearPartMethod::kLawsonRk4;
   const double h = h_;
   for (long i = 0;; ++i) {
     core::CheckDeadline();
-    system.Inputs(2 * i, z, p, true, &w, &d1);
+    stacked.noalias() = stacked_rows_ * z;  // S z, S E z, S E^2 z
+    system.Inputs(2 * i, stacked.head(k), p, true, &w1, &d1);
+    ++s.rhs_evaluations;
+    ++s.samples;
+    s.t_final = static_cast<double>(i) * h;
+    if (!z.allFinite() || !p.allFinite() || !w1.allFinite()) {
+      s.termination = Termination::kNonFinite;
+      s.message = "non-finite state at t = " + std::to_string(s.t_final) + " s";
+      return s;
+    }
+    if (!observer(i, z, p)) {
+      s.termination = Termination::kStoppedByObserver;
+      return s;
+    }
+    if (i == steps) return s;
+    y = stacked.segment(k, k);
+    y.noalias() += (0.5 * h) * rows_eg_ * w1;
+    ps = p + (0.5 * h) * d1;
+    system.Inputs(2 * i + 1, y, ps, false, &w2, &d2);
+    y = stacked.segment(k, k);
+    y.noalias() += (0.5 * h) * rows_g_ * w2;
+    ps = p + (0.5 * h) * d2;
+    system.Inputs(2 * i + 1, y, ps, false, &w3, &d3);
+    y = stacked.tail(k);
+    y.noalias() += h * rows_eg_ * w3;
+    ps = p + h * d3;
+    system.Inputs(2 * i + 2, y, ps, false, &w4, &d4);
+    Apply(kFullStep, z, &e2z);
+    all << w1, w2 + w3, w4;
+    z = e2z;
+    z.noalias() += step_inputs_ * all;
+    p += (h / 6.0) * (d1 + 2.0 * d2 + 2.0 * d3 + d4);
+    s.rhs_evaluations += 3;
+    ++s.accepted_steps;
+  }
+}
+
+// The classic RK4 on the whole (the reference): the stage states in full.
+template <class System, class Observer>
+IntegrationSummary LinearPartRk4::IntegrateRk4(System& system, Eigen::VectorXd& z,
+                                               Eigen::VectorXd& p, long steps,
+                                               Observer&& observer) const {
+  IntegrationSummary s;
+  s.min_step = s.max_step = h_;
+  const long r = g_.cols(), n = z.size(), m = p.size(), k = rows_.rows();
+  Eigen::VectorXd w(r), zs(n), tmp(n), acc(n), y(k);
+  Eigen::VectorXd d1(m), d2(m), d3(m), d4(m), ps(m);
+  const double h = h_;
+  for (long i = 0;; ++i) {
+    core::CheckDeadline();
+    y.noalias() = rows_ * z;
+    system.Inputs(2 * i, y, p, true, &w, &d1);
     ++s.rhs_evaluations;
     ++s.samples;
     s.t_final = static_cast<double>(i) * h;
@@ -106,55 +174,23 @@ IntegrationSummary LinearPartRk4::Integrate(System& system, Eigen::VectorXd& z, 
       return s;
     }
     if (i == steps) return s;
-    g1.noalias() = g_ * w;
-    if (lawson) {
-      Apply(kHalfStep, z, &ez);
-      tmp = z + (0.5 * h) * g1;
-      Apply(kHalfStep, tmp, &zs);
-    } else {
-      Apply(kMatrix, z, &acc);
-      acc += g1;  // k1
-      zs = z + (0.5 * h) * acc;
-    }
-    ps = p + (0.5 * h) * d1;
-    system.Inputs(2 * i + 1, zs, ps, false, &w, &d2);
-    g2.noalias() = g_ * w;
-    if (lawson) {
-      zs = ez + (0.5 * h) * g2;
-    } else {
+    Apply(kMatrix, z, &acc);
+    acc.noalias() += g_ * w;  // k1
+    zs = z + (0.5 * h) * acc;
+    const double fractions[3] = {0.5, 0.5, 1.0};
+    const long times[3] = {2 * i + 1, 2 * i + 1, 2 * i + 2};
+    Eigen::VectorXd* rates[3] = {&d2, &d3, &d4};
+    const Eigen::VectorXd* previous[3] = {&d1, &d2, &d3};
+    for (int stage = 0; stage < 3; ++stage) {
+      ps = p + (fractions[stage] * h) * *previous[stage];
+      y.noalias() = rows_ * zs;
+      system.Inputs(times[stage], y, ps, false, &w, rates[stage]);
       Apply(kMatrix, zs, &tmp);
-      tmp += g2;  // k2
-      acc += 2.0 * tmp;
-      zs = z + (0.5 * h) * tmp;
+      tmp.noalias() += g_ * w;  // k2, k3, k4
+      acc += (stage < 2 ? 2.0 : 1.0) * tmp;
+      if (stage < 2) zs = z + (fractions[stage + 1] * h) * tmp;
     }
-    ps = p + (0.5 * h) * d2;
-    system.Inputs(2 * i + 1, zs, ps, false, &w, &d3);
-    g3.noalias() = g_ * w;
-    if (lawson) {
-      Apply(kFullStep, z, &e2z);
-      Apply(kHalfStep, g3, &tmp);
-      zs = e2z + h * tmp;
-    } else {
-      Apply(kMatrix, zs, &tmp);
-      tmp += g3;  // k3
-      acc += 2.0 * tmp;
-      zs = z + h * tmp;
-    }
-    ps = p + h * d3;
-    system.Inputs(2 * i + 2, zs, ps, false, &w, &d4);
-    g4.noalias() = g_ * w;
-    if (lawson) {
-      Apply(kFullStep, g1, &tmp);
-      z = e2z + (h / 6.0) * (tmp + g4);
-      g2 += g3;
-      Apply(kHalfStep, g2, &tmp);
-      z += (h / 3.0) * tmp;
-    } else {
-      Apply(kMatrix, zs, &tmp);
-      tmp += g4;  // k4
-      acc += tmp;
-      z += (h / 6.0) * acc;
-    }
+    z += (h / 6.0) * acc;
     p += (h / 6.0) * (d1 + 2.0 * d2 + 2.0 * d3 + d4);
     s.rhs_evaluations += 3;
     ++s.accepted_steps;

@@ -10,11 +10,45 @@
 #pragma once
 
 #include <complex>
+#include <cstddef>
 #include <memory>
 #include <span>
 #include <vector>
 
 namespace railopt::signal {
+
+// A zero-initialized array of `size` values aligned for the FFTs' new-array
+// execution (RealFft::InverseInto). A large one asks for transparent huge
+// pages: a fresh buffer's first touch costs one page fault per 4 kB page
+// otherwise, which on a virtual machine costs more than the transform itself.
+template <class T>
+class FftBuffer {
+ public:
+  FftBuffer() = default;
+  explicit FftBuffer(size_t size);
+  FftBuffer(FftBuffer&& other) noexcept : data_(other.data_), size_(other.size_) {
+    other.data_ = nullptr;
+    other.size_ = 0;
+  }
+  FftBuffer& operator=(FftBuffer&& other) noexcept;
+  FftBuffer(const FftBuffer&) = delete;
+  FftBuffer& operator=(const FftBuffer&) = delete;
+  ~FftBuffer();
+
+  T* data() { return data_; }
+  const T* data() const { return data_; }
+  size_t size() const { return size_; }
+  T& operator[](size_t i) { return data_[i]; }
+  const T& operator[](size_t i) const { return data_[i]; }
+  std::span<T> span() { return {data_, size_}; }
+  std::span<const T> span() const { return {data_, size_}; }
+
+ private:
+  T* data_ = nullptr;
+  size_t size_ = 0;
+};
+extern template class FftBuffer<double>;
+extern template class FftBuffer<std::complex<double>>;
 
 class RealFft {
  public:
@@ -30,6 +64,10 @@ class RealFft {
   // n/2 + 1 values are given (unnormalized: Inverse(Forward(x)) = n x). The
   // imaginary parts of X[0] (and of X[n/2] for even n) are ignored.
   std::vector<double> Inverse(std::span<const std::complex<double>> spectrum) const;
+  // The same transform without copies: from `spectrum` (n/2 + 1 values, which
+  // it overwrites) into `out` (n values). Bit-identical to Inverse. Both
+  // should start on an FftBuffer's alignment; else they are copied first.
+  void InverseInto(std::span<std::complex<double>> spectrum, std::span<double> out) const;
 
   ~RealFft();
   RealFft(const RealFft&) = delete;

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include <railopt/ride/spectrum.h>
+#include <railopt/signal/fft.h>
 
 namespace railopt::signal {
 
@@ -59,6 +60,13 @@ std::vector<std::complex<double>> SynthesisCoefficients(const ride::Spectrum& ps
 std::vector<double> CoefficientsToTimeHistory(std::span<const std::complex<double>> coefficients,
                                               int samples,
                                               std::span<const std::complex<double>> transfer = {});
+
+// CoefficientsToTimeHistory without a transfer and without copies: the first
+// coefficients.size() <= n/2 + 1 coefficients (the rest zero) into `out` (n
+// values), through `workspace` (n/2 + 1 values, overwritten). Bit-identical.
+void CoefficientsToTimeHistoryInto(std::span<const std::complex<double>> coefficients,
+                                   FftBuffer<std::complex<double>>* workspace,
+                                   std::span<double> out);
 
 // One realization x_t, t = 0..n-1, in the unit of the PSD's square root.
 std::vector<double> SynthesizeFromPsd(const ride::Spectrum& psd, const SynthesisOptions& options);
