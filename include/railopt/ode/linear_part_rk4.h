@@ -79,6 +79,12 @@ class LinearPartRk4 {
   void Apply(Operator op, const Eigen::VectorXd& x, Eigen::VectorXd* out) const;
   // op X, column by column.
   Eigen::MatrixXd ApplyToColumns(Operator op, const Eigen::MatrixXd& x) const;
+  // Step i's start: the inputs at y = S z, the checks and the observer; false
+  // when the run ends there (*s says why, or i == steps).
+  template <class System, class Observer>
+  bool StartStep(System& system, long i, long steps, const Eigen::Ref<const Eigen::VectorXd>& y,
+                 const Eigen::VectorXd& z, const Eigen::VectorXd& p, Eigen::VectorXd* w,
+                 Eigen::VectorXd* d1, Observer& observer, IntegrationSummary* s) const;
   template <class System, class Observer>
   IntegrationSummary IntegrateRk4(System& system, Eigen::VectorXd& z, Eigen::VectorXd& p,
                                   long steps, Observer&& observer) const;
@@ -98,6 +104,27 @@ class LinearPartRk4 {
 };
 
 template <class System, class Observer>
+bool LinearPartRk4::StartStep(System& system, long i, long steps,
+                              const Eigen::Ref<const Eigen::VectorXd>& y, const Eigen::VectorXd& z,
+                              const Eigen::VectorXd& p, Eigen::VectorXd* w, Eigen::VectorXd* d1,
+                              Observer& observer, IntegrationSummary* s) const {
+  system.Inputs(2 * i, y, p, true, w, d1);
+  ++s->rhs_evaluations;
+  ++s->samples;
+  s->t_final = static_cast<double>(i) * h_;
+  if (!z.allFinite() || !p.allFinite() || !w->allFinite()) {
+    s->termination = Termination::kNonFinite;
+    s->message = "non-finite state at t = " + std::to_string(s->t_final) + " s";
+    return false;
+  }
+  if (!observer(i, z, p)) {
+    s->termination = Termination::kStoppedByObserver;
+    return false;
+  }
+  return i != steps;
+}
+
+template <class System, class Observer>
 IntegrationSummary LinearPartRk4::Integrate(System& system, Eigen::VectorXd& z, Eigen::VectorXd& p,
                                             long steps, Observer&& observer) const {
   if (method_ == LinearPartMethod::kRk4) return IntegrateRk4(system, z, p, steps, observer);
@@ -110,20 +137,7 @@ IntegrationSummary LinearPartRk4::Integrate(System& system, Eigen::VectorXd& z, 
   for (long i = 0;; ++i) {
     core::CheckDeadline();
     stacked.noalias() = stacked_rows_ * z;  // S z, S E z, S E^2 z
-    system.Inputs(2 * i, stacked.head(k), p, true, &w1, &d1);
-    ++s.rhs_evaluations;
-    ++s.samples;
-    s.t_final = static_cast<double>(i) * h;
-    if (!z.allFinite() || !p.allFinite() || !w1.allFinite()) {
-      s.termination = Termination::kNonFinite;
-      s.message = "non-finite state at t = " + std::to_string(s.t_final) + " s";
-      return s;
-    }
-    if (!observer(i, z, p)) {
-      s.termination = Termination::kStoppedByObserver;
-      return s;
-    }
-    if (i == steps) return s;
+    if (!StartStep(system, i, steps, stacked.head(k), z, p, &w1, &d1, observer, &s)) return s;
     y = stacked.segment(k, k);
     y.noalias() += (0.5 * h) * rows_eg_ * w1;
     ps = p + (0.5 * h) * d1;
@@ -160,20 +174,7 @@ IntegrationSummary LinearPartRk4::IntegrateRk4(System& system, Eigen::VectorXd& 
   for (long i = 0;; ++i) {
     core::CheckDeadline();
     y.noalias() = rows_ * z;
-    system.Inputs(2 * i, y, p, true, &w, &d1);
-    ++s.rhs_evaluations;
-    ++s.samples;
-    s.t_final = static_cast<double>(i) * h;
-    if (!z.allFinite() || !p.allFinite() || !w.allFinite()) {
-      s.termination = Termination::kNonFinite;
-      s.message = "non-finite state at t = " + std::to_string(s.t_final) + " s";
-      return s;
-    }
-    if (!observer(i, z, p)) {
-      s.termination = Termination::kStoppedByObserver;
-      return s;
-    }
-    if (i == steps) return s;
+    if (!StartStep(system, i, steps, y, z, p, &w, &d1, observer, &s)) return s;
     Apply(kMatrix, z, &acc);
     acc.noalias() += g_ * w;  // k1
     zs = z + (0.5 * h) * acc;
