@@ -55,21 +55,26 @@ ResolvedModel ResolveDesign(const DesignStudy& design) {
 namespace {
 
 // A resumed study's recorder, refused when the study file or any input file
-// changed since the run started; its recorded cases become the replay.
+// changed since the run started; its recorded cases become the replay. The
+// checks read the database first, so that a refused resume leaves it as it
+// was (opening the recorder migrates an older schema, docs/recorder.md).
 std::unique_ptr<CaseRecorder> ReopenRecorder(const StudySpec& spec, const std::string& directory,
                                              bool show_progress, StudyMonitor* monitor) {
+  {
+    const auto reader = CaseReader::Open(directory);
+    const std::string recorded_hash = reader->metadata().study_hash;
+    if (recorded_hash != ContentHash(spec.source.text)) {
+      throw UserError(SourceLocation{spec.source.path, 0}, "",
+                      "the study file changed since the run in " + directory +
+                          " started; resume needs the same file (recorded hash " + recorded_hash +
+                          ")");
+    }
+    if (const auto recorded = reader->State("input_files"); recorded && spec.design()) {
+      CheckInputFilesUnchanged(
+          *recorded, StudyInputFiles(spec.design()->model_study, spec.design()->set), directory);
+    }
+  }
   auto recorder = CaseRecorder::OpenForResume(directory);
-  const auto& meta = recorder->metadata();
-  if (meta.study_hash != ContentHash(spec.source.text)) {
-    throw UserError(SourceLocation{spec.source.path, 0}, "",
-                    "the study file changed since the run in " + directory +
-                        " started; resume needs the same file (recorded hash " + meta.study_hash +
-                        ")");
-  }
-  if (const auto recorded = recorder->State("input_files"); recorded && spec.design()) {
-    CheckInputFilesUnchanged(
-        *recorded, StudyInputFiles(spec.design()->model_study, spec.design()->set), directory);
-  }
   for (auto& c : recorder->LoadCases()) monitor->replay.emplace(PointKey(c.point), std::move(c));
   if (show_progress) {
     std::fprintf(stderr, "[railopt] resuming: %zu evaluations recorded in %s\n",

@@ -15,7 +15,7 @@ namespace railopt::runner {
 using namespace recorder_detail;
 
 std::vector<RecordedCase> CaseRecorder::LoadCases() const {
-  const NameSets sets = LoadNameSets(db_, path_);
+  const SharedNameSets sets = ShareNameSets(path_, LoadNameSets(db_, path_));
   Statement s(db_, path_, std::string("SELECT ") + kCaseColumns + " FROM cases ORDER BY id");
   std::vector<RecordedCase> cases;
   while (s.Next()) cases.push_back(CaseFromRow(s, sets));
@@ -187,7 +187,7 @@ std::vector<RecordedCase> CaseReader::Cases(const std::string& condition) const 
     BadCondition(condition, message);
   }
   sqlite3_finalize(stmt);
-  const NameSets sets = LoadNameSets(db_, path_);
+  const SharedNameSets sets = ShareNameSets(path_, LoadNameSets(db_, path_));
   Statement s(db_, path_, sql);
   std::vector<RecordedCase> cases;
   if (where.empty()) {
@@ -274,7 +274,7 @@ CasePage CaseReader::Page(const CaseQuery& query) const {
 std::vector<RecordedCase> CaseReader::CasesWithIds(const std::vector<std::int64_t>& ids) const {
   std::vector<RecordedCase> cases;
   if (ids.empty()) return cases;
-  const NameSets sets = LoadNameSets(db_, path_);
+  const SharedNameSets sets = ShareNameSets(path_, LoadNameSets(db_, path_));
   constexpr size_t kChunk = 500;  // ids in one statement's IN list
   for (size_t start = 0; start < ids.size(); start += kChunk) {
     std::string list;
@@ -303,9 +303,9 @@ std::vector<CaseOutcome> CaseReader::Outcomes(std::int64_t after_id, std::int64_
     o.id = sqlite3_column_int64(s.stmt, 0);
     o.status = StatusFromString(s.ColumnText(1));
     o.objective = sqlite3_column_double(s.stmt, 2);
-    o.objectives = Doubles(path_, s.ColumnText(3));
-    o.constraints = Doubles(path_, s.ColumnText(4));
-    o.equalities = Doubles(path_, s.ColumnText(5));
+    o.objectives = ColumnDoubles(s, 3);
+    o.constraints = ColumnDoubles(s, 4);
+    o.equalities = ColumnDoubles(s, 5);
     o.recorded_at = sqlite3_column_double(s.stmt, 6);
   }
   return outcomes;

@@ -8,17 +8,14 @@
 #include <unistd.h>
 #endif
 
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
-#include <map>
-#include <nlohmann/json.hpp>
-#include <set>
 
+#include "case_blob.h"
 #include "recorder_sqlite.h"
 #include <railopt/core/error.h>
 
@@ -27,18 +24,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace recorder_detail;
-// Fast JSON writers for the hot path (every evaluation is serialized once):
-// std::to_chars gives the shortest text that reads back to the same double.
-void AppendNumber(std::string* out, double value) {
-  if (!std::isfinite(value)) {
-    *out += "null";
-    return;
-  }
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  out->append(buffer, result.ptr);
-}
 
+// A name as a JSON string (the name lists are JSON arrays of names).
 void AppendString(std::string* out, const std::string& text) {
   *out += '"';
   for (char c : text) {
@@ -49,27 +36,18 @@ void AppendString(std::string* out, const std::string& text) {
   *out += '"';
 }
 
-// The JSON texts into *out, reusing its capacity (the recorder recycles its
-// row buffers: no allocation per case in steady state).
-void AssignNumbers(std::string* out, const std::vector<double>& values) {
-  out->assign(1, '[');
-  for (size_t i = 0; i < values.size(); ++i) {
-    if (i) *out += ',';
-    AppendNumber(out, values[i]);
-  }
-  *out += ']';
+// The values as one blob into *out (case_blob.h), reusing its capacity (the
+// recorder recycles its row buffers: no allocation per case in steady state).
+void AssignDoubles(std::string* out, const std::vector<double>& values) {
+  out->clear();
+  AppendDoubles(out, values.data(), values.size());
 }
 
-// The values of named values as a JSON array (their names are stored once, in
-// name_sets: a metric name is ~25 bytes against ~19 for its value, so this
-// halves what a case writes).
+// The values of named values (their names are stored once, in name_sets: a
+// metric name is ~25 bytes against 8 for its value).
 void AssignValues(std::string* out, const std::vector<std::pair<std::string, double>>& pairs) {
-  out->assign(1, '[');
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    if (i) *out += ',';
-    AppendNumber(out, pairs[i].second);
-  }
-  *out += ']';
+  out->clear();
+  for (const auto& pair : pairs) AppendDoubles(out, &pair.second, 1);
 }
 
 std::string NamesJson(const std::vector<std::string>& names) {
@@ -79,38 +57,6 @@ std::string NamesJson(const std::vector<std::string>& names) {
     AppendString(&out, names[i]);
   }
   return out + "]";
-}
-
-// The view case_values: the scalar columns of a case and one column per input
-// and metric name, picked out of the case's value arrays by its name lists
-// (a name in several lists: a CASE over the list ids). Names equal to a scalar
-// column are left out; a name both an input and a metric reads the metric.
-std::string CaseValuesViewSql(const std::vector<std::vector<std::string>>& name_sets) {
-  static const std::set<std::string> kScalar = {"id",          "status", "reason",     "objective",
-                                                "wall_time_s", "thread", "recorded_at"};
-  std::map<std::string, std::vector<std::pair<size_t, size_t>>> where;  // name -> (id, index)
-  for (size_t set = 0; set < name_sets.size(); ++set) {
-    for (size_t i = 0; i < name_sets[set].size(); ++i) {
-      where[name_sets[set][i]].emplace_back(set + 1, i);
-    }
-  }
-  std::string sql =
-      "DROP VIEW IF EXISTS case_values; CREATE VIEW case_values AS SELECT id, status, reason, "
-      "objective, wall_time_s, thread, recorded_at";
-  for (const auto& [name, places] : where) {
-    if (kScalar.count(name)) continue;
-    auto pick = [&places = places](const char* ids, const char* values) {
-      std::string expr = std::string("CASE ") + ids;
-      for (const auto& [id, index] : places) {
-        expr += " WHEN " + std::to_string(id) + " THEN json_extract(" + values + ", '$[" +
-                std::to_string(index) + "]')";
-      }
-      return expr + " END";
-    };
-    sql += ", coalesce(" + pick("metric_names", "metrics") + ", " + pick("input_names", "inputs") +
-           ") AS " + QuotedIdentifier(name);
-  }
-  return sql + " FROM cases;";
 }
 
 std::atomic<std::uint64_t> g_next_recorder_serial{1};
@@ -174,12 +120,8 @@ std::unique_ptr<CaseRecorder> CaseRecorder::Create(const std::string& directory,
     Exec(db, path,
          "CREATE TABLE railopt_meta(key TEXT PRIMARY KEY, value TEXT);"
          "CREATE TABLE railopt_state(key TEXT PRIMARY KEY, value TEXT);"
-         "CREATE TABLE name_sets(id INTEGER PRIMARY KEY, names TEXT NOT NULL);"
-         "CREATE TABLE cases(id INTEGER PRIMARY KEY, point TEXT NOT NULL,"
-         " input_names INTEGER, inputs TEXT, status TEXT, reason TEXT, metric_names INTEGER,"
-         " metrics TEXT, objective REAL, objectives TEXT, constraints TEXT, equalities TEXT,"
-         " wall_time_s REAL, thread INTEGER, recorded_at REAL);" +
-             std::string(kUniquePointIndexSql) + CaseValuesViewSql({}));
+         "CREATE TABLE name_sets(id INTEGER PRIMARY KEY, names TEXT NOT NULL);" +
+             CasesTableSql("cases") + kUniquePointIndexSql + CaseValuesViewSql({}));
     Statement insert(db, path, "INSERT INTO railopt_meta(key, value) VALUES (?, ?)");
     const std::vector<std::pair<std::string, std::string>> rows = {
         {"schema_version", std::to_string(kSchemaVersion)},
@@ -215,8 +157,11 @@ std::unique_ptr<CaseRecorder> CaseRecorder::OpenForResume(const std::string& dir
   auto folder_lock = std::make_unique<FolderLock>(directory);
   sqlite3* db = OpenDatabase(path, SQLITE_OPEN_READWRITE);
   try {
-    CheckSchema(db, path);
+    const int version = CheckSchema(db, path);
     Exec(db, path, "PRAGMA journal_mode=WAL");
+    // A database of schema 2 (numbers as text) becomes schema 3 before a case
+    // is added to it: one format in a table the writer appends to.
+    if (version < kSchemaVersion) MigrateToBinary(db, path, LoadNameSets(db, path));
     // A database of an earlier version gets the index now; one that already
     // holds duplicate rows (written before it) cannot, and keeps the writer's
     // own check.
@@ -302,25 +247,25 @@ void CaseRecorder::Append(const RecordedCase& c, const Metrics& metrics) {
       metrics.size(), [&metrics](size_t i) -> const std::string& { return metrics.name(i); });
   // The columns rendered into this thread's scratch (capacity kept), then
   // copied into the shared buffer under the lock.
-  thread_local std::array<std::string, kTextColumns> scratch;
-  AssignNumbers(&scratch[0], c.point);
+  thread_local std::array<std::string, kRenderedColumns> scratch;
+  AssignDoubles(&scratch[0], c.point);
   AssignValues(&scratch[1], c.inputs);
   scratch[2] = ToString(c.status);
   scratch[3] = c.reason;
-  AssignNumbers(&scratch[4], metrics.values());
-  AssignNumbers(&scratch[5], c.objectives);
-  AssignNumbers(&scratch[6], c.constraints);
-  AssignNumbers(&scratch[7], c.equalities);
+  AssignDoubles(&scratch[4], metrics.values());
+  AssignDoubles(&scratch[5], c.objectives);
+  AssignDoubles(&scratch[6], c.constraints);
+  AssignDoubles(&scratch[7], c.equalities);
   bool wake = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!writer_error_.empty()) return;  // nothing more can be committed (Flush reports why)
-    std::array<std::size_t, kTextColumns + 1> span;
-    for (int k = 0; k < kTextColumns; ++k) {
+    std::array<std::size_t, kRenderedColumns + 1> span;
+    for (int k = 0; k < kRenderedColumns; ++k) {
       span[static_cast<size_t>(k)] = queue_.text.size();
       queue_.text += scratch[static_cast<size_t>(k)];
     }
-    span[kTextColumns] = queue_.text.size();
+    span[kRenderedColumns] = queue_.text.size();
     queue_.spans.push_back(span);
     queue_.rows.push_back({c.objective, c.wall_time_s, c.thread, input_names, metric_names});
     ++pushed_;
@@ -396,9 +341,9 @@ void CaseRecorder::WriterLoop() {
   try {  // the points already recorded (a resumed study)
     Statement points(db_, path_, "SELECT id, point FROM cases");
     while (points.Next()) {
-      const std::string point = points.ColumnText(1);
-      recorded_points_.emplace(Fnv1a(point.data(), point.size()),
-                               sqlite3_column_int64(points.stmt, 0));
+      const auto* point = static_cast<const char*>(sqlite3_column_blob(points.stmt, 1));
+      const auto size = static_cast<size_t>(sqlite3_column_bytes(points.stmt, 1));
+      recorded_points_.emplace(Fnv1a(point, size), sqlite3_column_int64(points.stmt, 0));
     }
   } catch (const std::exception& e) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -494,22 +439,25 @@ void CaseRecorder::WriteBatch(const Queue& batch,
           86400.0;
   Statement stored_point(db_, path_, "SELECT point FROM cases WHERE id = ?");
   std::int64_t duplicates = 0;
-  // Whether the point (text) is recorded already: its hash in the writer's
-  // map, then the text compared exactly (a hash collision is no duplicate).
+  // Whether the point (its bytes) is recorded already: its hash in the
+  // writer's map, then the bytes compared exactly (a hash collision is no
+  // duplicate).
   auto recorded = [&](std::uint64_t hash, const char* text, size_t size) {
     const auto [first, last] = recorded_points_.equal_range(hash);
     for (auto it = first; it != last; ++it) {
       stored_point.Integer(1, it->second);
-      const bool same = sqlite3_step(stored_point.stmt) == SQLITE_ROW &&
-                        static_cast<size_t>(sqlite3_column_bytes(stored_point.stmt, 0)) == size &&
-                        std::memcmp(sqlite3_column_text(stored_point.stmt, 0), text, size) == 0;
+      const bool same =
+          sqlite3_step(stored_point.stmt) == SQLITE_ROW &&
+          static_cast<size_t>(sqlite3_column_bytes(stored_point.stmt, 0)) == size &&
+          (size == 0 || std::memcmp(sqlite3_column_blob(stored_point.stmt, 0), text, size) == 0);
       sqlite3_reset(stored_point.stmt);
       if (same) return true;
     }
     return false;
   };
-  // Parameter index of each text column.
-  constexpr int kParameter[kTextColumns] = {1, 3, 4, 5, 7, 9, 10, 11};
+  // Parameter index of each rendered column; status and reason are text, the
+  // others blobs of doubles.
+  constexpr int kParameter[kRenderedColumns] = {1, 3, 4, 5, 7, 9, 10, 11};
   for (size_t i = 0; i < batch.size(); ++i) {
     const auto& span = batch.spans[i];
     const char* point = batch.text.data() + span[0];
@@ -519,9 +467,13 @@ void CaseRecorder::WriteBatch(const Queue& batch,
       ++duplicates;
       continue;
     }
-    for (int k = 0; k < kTextColumns; ++k) {
+    for (int k = 0; k < kRenderedColumns; ++k) {
       const size_t begin = span[static_cast<size_t>(k)], end = span[static_cast<size_t>(k) + 1];
-      insert.StaticText(kParameter[k], batch.text.data() + begin, end - begin);
+      if (k == 2 || k == 3) {
+        insert.StaticText(kParameter[k], batch.text.data() + begin, end - begin);
+      } else {
+        insert.StaticBlob(kParameter[k], batch.text.data() + begin, end - begin);
+      }
     }
     insert.Integer(2, batch.rows[i].input_names);
     insert.Integer(6, batch.rows[i].metric_names);

@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <set>
 
+#include "case_blob.h"
 #include <railopt/core/error.h>
 
 namespace railopt::runner {
@@ -55,22 +57,25 @@ nlohmann::json ParseArray(const std::string& path, const std::string& text) {
   return parsed;
 }
 
-std::vector<std::pair<std::string, double>> Named(const Statement& s, const NameSets& sets,
-                                                  int id_column, int values_column) {
+// A case's values (in `values_column`) and the name list (its id in
+// `id_column`) they follow, checked to match.
+struct NamedValues {
+  const Metrics::NameList& names;
+  const std::shared_ptr<const Metrics::NameList>& shared;
+  std::vector<double> values;
+};
+NamedValues Named(const Statement& s, const SharedNameSets& sets, int id_column,
+                  int values_column) {
   const std::int64_t id = sqlite3_column_int64(s.stmt, id_column);
-  const std::vector<double> values = Doubles(s.path_, s.ColumnText(values_column));
+  std::vector<double> values = ColumnDoubles(s, values_column);
   if (id < 1 || id > static_cast<std::int64_t>(sets.size()) ||
-      sets[static_cast<size_t>(id - 1)].size() != values.size()) {
+      sets[static_cast<size_t>(id - 1)]->size() != values.size()) {
     Fail(s.path_, "corrupt case database: case " + std::to_string(sqlite3_column_int64(s.stmt, 0)) +
                       " has " + std::to_string(values.size()) + " values for name list " +
                       std::to_string(id));
   }
-  std::vector<std::pair<std::string, double>> named;
-  named.reserve(values.size());
-  for (size_t i = 0; i < values.size(); ++i) {
-    named.emplace_back(sets[static_cast<size_t>(id - 1)][i], values[i]);
-  }
-  return named;
+  const auto& shared = sets[static_cast<size_t>(id - 1)];
+  return {*shared, shared, std::move(values)};
 }
 
 }  // namespace
@@ -81,15 +86,24 @@ std::string QuotedIdentifier(const std::string& name) {
   return quoted + "\"";
 }
 
-std::vector<double> Doubles(const std::string& path, const std::string& text) {
-  if (text.empty()) return {};
-  std::vector<double> out;
-  for (const nlohmann::json& value : ParseArray(path, text)) {
-    if (!value.is_null() && !value.is_number())
-      Fail(path, "corrupt case database: a stored number is not a number");
-    out.push_back(value.is_null() ? std::numeric_limits<double>::quiet_NaN() : value.get<double>());
+std::vector<double> ColumnDoubles(const Statement& s, int column) {
+  switch (sqlite3_column_type(s.stmt, column)) {
+    case SQLITE_NULL:
+      return {};
+    case SQLITE_BLOB: {
+      const void* data = sqlite3_column_blob(s.stmt, column);  // before its size (SQLite's rule)
+      const auto bytes = static_cast<size_t>(sqlite3_column_bytes(s.stmt, column));
+      if (bytes % 8 != 0) Fail(s.path_, "corrupt case database: a stored list is not of doubles");
+      return DoublesFromBlob(data, bytes);
+    }
+    default: {  // schema 2: a JSON array; "" (never written) is none
+      const std::string text = s.ColumnText(column);
+      std::vector<double> values;
+      if (!text.empty() && !ParseJsonNumbers(text, &values))
+        Fail(s.path_, "corrupt case database: a stored list is not a JSON array of numbers");
+      return values;
+    }
   }
-  return out;
 }
 
 [[noreturn]] void Fail(const std::string& path, const std::string& what) {
@@ -114,6 +128,7 @@ sqlite3* OpenDatabase(const std::string& path, int flags) {
     Fail(path, "cannot open case database: " + message);
   }
   sqlite3_busy_timeout(db, 10000);
+  RegisterCaseFunctions(db);  // the view case_values reads the blobs with railopt_value
   return db;
 }
 
@@ -136,8 +151,7 @@ sqlite3* OpenDatabaseToRead(const std::string& path) {
   return OpenDatabase(uri + "?immutable=1", SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
 }
 
-// Checks that `db` is a railopt case database of a schema this code reads.
-void CheckSchema(sqlite3* db, const std::string& path) {
+int CheckSchema(sqlite3* db, const std::string& path) {
   sqlite3_stmt* stmt = nullptr;
   const int rc = sqlite3_prepare_v2(
       db, "SELECT value FROM railopt_meta WHERE key = 'schema_version'", -1, &stmt, nullptr);
@@ -158,10 +172,12 @@ void CheckSchema(sqlite3* db, const std::string& path) {
     Fail(path, std::string("not a railopt case database, or a damaged one (no schema version: ") +
                    sqlite3_errstr(step) + ")");
   }
-  if (version != kSchemaVersion) {
-    Fail(path, "case database schema version " + std::to_string(version) + ", this railopt reads " +
-                   std::to_string(kSchemaVersion));
+  if (version < kOldestReadableSchemaVersion || version > kSchemaVersion) {
+    Fail(path, "case database schema version " + std::to_string(version) +
+                   ", this railopt reads versions " + std::to_string(kOldestReadableSchemaVersion) +
+                   " to " + std::to_string(kSchemaVersion));
   }
+  return version;
 }
 
 // Every name list, by id (ids are 1, 2, ... in registration order).
@@ -182,20 +198,38 @@ NameSets LoadNameSets(sqlite3* db, const std::string& path) {
   return sets;
 }
 
-// A case's values (JSON array in `values_column`) paired with the names of the
-// list in `id_column`.
-RecordedCase CaseFromRow(const Statement& s, const NameSets& sets) {
+SharedNameSets ShareNameSets(const std::string& path, const NameSets& sets) {
+  SharedNameSets shared;
+  shared.reserve(sets.size());
+  for (const auto& names : sets) {
+    if (std::set<std::string>(names.begin(), names.end()).size() != names.size())
+      Fail(path, "corrupt case database: a name list repeats a name");
+    shared.push_back(Metrics::MakeNameList(names));
+  }
+  return shared;
+}
+
+// The metrics follow their shared list (Metrics' constructor): a case read
+// back allocates no name, and a study of a million cases loads in one vector
+// of values a case instead of a string per metric.
+RecordedCase CaseFromRow(const Statement& s, const SharedNameSets& sets) {
   RecordedCase c;
   c.id = sqlite3_column_int64(s.stmt, 0);
-  c.point = Doubles(s.path_, s.ColumnText(1));
-  c.inputs = Named(s, sets, 2, 3);
+  c.point = ColumnDoubles(s, 1);
+  const NamedValues inputs = Named(s, sets, 2, 3);
+  c.inputs.reserve(inputs.values.size());
+  for (size_t i = 0; i < inputs.values.size(); ++i)
+    c.inputs.emplace_back(inputs.names[i], inputs.values[i]);
   c.status = StatusFromString(s.ColumnText(4));
   c.reason = s.ColumnText(5);
-  for (auto& [name, value] : Named(s, sets, 6, 7)) c.metrics.AddRecorded(name, value);
+  const NamedValues metrics = Named(s, sets, 6, 7);
+  c.metrics = Metrics(metrics.shared);
+  for (size_t i = 0; i < metrics.values.size(); ++i)
+    c.metrics.AddRecorded(metrics.names[i], metrics.values[i]);
   c.objective = sqlite3_column_double(s.stmt, 8);
-  c.objectives = Doubles(s.path_, s.ColumnText(9));
-  c.constraints = Doubles(s.path_, s.ColumnText(10));
-  c.equalities = Doubles(s.path_, s.ColumnText(11));
+  c.objectives = ColumnDoubles(s, 9);
+  c.constraints = ColumnDoubles(s, 10);
+  c.equalities = ColumnDoubles(s, 11);
   c.wall_time_s = sqlite3_column_double(s.stmt, 12);
   c.thread = sqlite3_column_int(s.stmt, 13);
   return c;

@@ -6,6 +6,7 @@
 
 #include <sqlite3.h>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,9 +15,12 @@
 
 namespace railopt::runner::recorder_detail {
 
-// 2: inputs and metrics as JSON arrays of values with their names stored once
-// (table name_sets, view case_values); 1 stored a JSON object per case.
-constexpr int kSchemaVersion = 2;
+// 3: every list of numbers of a case as a blob of little-endian float64
+// (case_blob.h); 2: as JSON arrays of values, with their names stored once
+// (table name_sets, view case_values), read as it is and migrated to 3 when a
+// study is resumed; 1 stored a JSON object per case (refused).
+constexpr int kSchemaVersion = 3;
+constexpr int kOldestReadableSchemaVersion = 2;
 
 [[noreturn]] void Fail(const std::string& path, const std::string& what);
 void Exec(sqlite3* db, const std::string& path, const std::string& sql);
@@ -36,6 +40,11 @@ struct Statement {
   // Text that outlives the step (no copy by SQLite).
   void StaticText(int index, const char* text, size_t size) {
     sqlite3_bind_text(stmt, index, text, static_cast<int>(size), SQLITE_STATIC);
+  }
+  // Bytes that outlive the step (no copy by SQLite); a zero-length blob, not
+  // NULL, for none.
+  void StaticBlob(int index, const char* bytes, size_t size) {
+    sqlite3_bind_blob(stmt, index, size > 0 ? bytes : "", static_cast<int>(size), SQLITE_STATIC);
   }
   void Real(int index, double value) { sqlite3_bind_double(stmt, index, value); }
   void Integer(int index, std::int64_t value) { sqlite3_bind_int64(stmt, index, value); }
@@ -72,22 +81,35 @@ sqlite3* OpenDatabase(const std::string& path, int flags);
 // that SQLite creates no -wal and -shm files beside it.
 sqlite3* OpenDatabaseToRead(const std::string& path);
 
-// Checks that `db` is a railopt case database of a schema this code reads.
-void CheckSchema(sqlite3* db, const std::string& path);
+// Checks that `db` is a railopt case database of a schema this code reads
+// (kOldestReadableSchemaVersion to kSchemaVersion); returns its version.
+int CheckSchema(sqlite3* db, const std::string& path);
 
 using NameSets = std::vector<std::vector<std::string>>;  // id - 1 -> names
 // Every name list, by id (ids are 1, 2, ... in registration order).
 NameSets LoadNameSets(sqlite3* db, const std::string& path);
+
+// case_schema.cc: the CREATE TABLE statement of the cases table (schema 3)
+// under the name `table`; the statements that (re)make the view case_values
+// over `name_sets`; and the migration of a schema-2 database to schema 3 in
+// one transaction (UserError naming `path` if it fails; nothing is changed).
+std::string CasesTableSql(const std::string& table);
+std::string CaseValuesViewSql(const NameSets& name_sets);
+void MigrateToBinary(sqlite3* db, const std::string& path, const NameSets& sets);
 
 // The columns CaseFromRow reads, in order.
 inline constexpr const char* kCaseColumns =
     "id, point, input_names, inputs, status, reason, metric_names, metrics, objective, objectives,"
     " constraints, equalities, wall_time_s, thread";
 
-// The numbers of a JSON array the recorder wrote (null: NaN); "" is none.
-// Anything else is a damaged database (UserError naming `path`).
-std::vector<double> Doubles(const std::string& path, const std::string& text);
-RecordedCase CaseFromRow(const Statement& s, const NameSets& sets);
+// The numbers of column `column` of the statement's row: a blob (schema 3),
+// a JSON array (schema 2, null: NaN) or NULL (none). Anything else is a
+// damaged database (UserError naming the statement's database).
+std::vector<double> ColumnDoubles(const Statement& s, int column);
+// The name lists as cases read back share them (one copy each, not one a case).
+using SharedNameSets = std::vector<std::shared_ptr<const Metrics::NameList>>;
+SharedNameSets ShareNameSets(const std::string& path, const NameSets& sets);
+RecordedCase CaseFromRow(const Statement& s, const SharedNameSets& sets);
 RecorderMetadata ReadMetadata(sqlite3* db, const std::string& path);
 // A study-level state entry (CaseRecorder::SetState), or nullopt.
 std::optional<std::string> ReadState(sqlite3* db, const std::string& path, const std::string& key);

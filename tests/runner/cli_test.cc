@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -450,6 +452,37 @@ TEST(Cli, AGoalOnAMetricTheConfigurationDoesNotComputeExitsWithTwo) {
             0);
 }
 
+// Rewrites every absent metric (NaN) of the case database's metric blobs
+// (little-endian doubles, docs/recorder.md) as 0.
+void ZeroAbsentMetrics(const std::string& database) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(database.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* read = nullptr;
+  sqlite3_stmt* write = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT id, metrics FROM cases", -1, &read, nullptr), SQLITE_OK);
+  ASSERT_EQ(
+      sqlite3_prepare_v2(db, "UPDATE cases SET metrics = ?2 WHERE id = ?1", -1, &write, nullptr),
+      SQLITE_OK);
+  std::vector<std::pair<sqlite3_int64, std::vector<double>>> rows;
+  while (sqlite3_step(read) == SQLITE_ROW) {
+    const auto* bytes = static_cast<const char*>(sqlite3_column_blob(read, 1));
+    std::vector<double> values(static_cast<size_t>(sqlite3_column_bytes(read, 1)) / 8);
+    if (!values.empty()) std::memcpy(values.data(), bytes, 8 * values.size());  // x86: LE
+    for (double& v : values) v = std::isnan(v) ? 0.0 : v;
+    rows.emplace_back(sqlite3_column_int64(read, 0), std::move(values));
+  }
+  for (const auto& [id, values] : rows) {
+    sqlite3_bind_int64(write, 1, id);
+    sqlite3_bind_blob(write, 2, values.data(), static_cast<int>(8 * values.size()),
+                      SQLITE_TRANSIENT);
+    EXPECT_EQ(sqlite3_step(write), SQLITE_DONE);
+    sqlite3_reset(write);
+  }
+  sqlite3_finalize(read);
+  sqlite3_finalize(write);
+  sqlite3_close(db);
+}
+
 // A sweep's recorded cases: an absent metric is an empty CSV cell and "n/a" in
 // the table, while a failed case keeps its status and reason. A database an
 // older railopt wrote, with 0 where the metric was not computed, still reads,
@@ -478,12 +511,7 @@ TEST(Cli, RecordedCasesLeaveAbsentMetricsEmptyAndOldDatabasesWithZeroStillRead) 
   EXPECT_NE(table.out.find("n/a"), std::string::npos) << table.out;
 
   // What an older railopt recorded: 0 in place of every absent metric.
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open((out + "/cases.sqlite").c_str(), &db), SQLITE_OK);
-  EXPECT_EQ(sqlite3_exec(db, "UPDATE cases SET metrics = replace(metrics, 'null', '0')", nullptr,
-                         nullptr, nullptr),
-            SQLITE_OK);
-  sqlite3_close(db);
+  ZeroAbsentMetrics(out + "/cases.sqlite");
   const auto old = RunCli("cases " + out + " --csv", dir);
   ASSERT_EQ(old.exit_code, 0) << old.err;
   EXPECT_EQ(CsvCell(old.out, ok, "critical_speed_mph"), "0");

@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -175,15 +177,29 @@ TEST(Recorder, CasesWithDifferentNameListsReadBackWithTheirOwnNames) {
   EXPECT_EQ(reader->Cases("avg_flow_lbm_s > 0").size(), 1u);
   EXPECT_EQ(reader->Cases("rms_x_in >= 2").size(), 2u);
   EXPECT_EQ(reader->Cases("status = 'unstable'").size(), 1u);
-  // The view is plain SQL, for sqlite3 and other tools.
+  // The view is plain SQL and one function, railopt_value(blob, i), for
+  // sqlite3 and other tools: another program registers it as docs/recorder.md
+  // shows (here written from that description, not railopt's own).
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open_v2(DatabasePath(dir.path()).c_str(), &db, SQLITE_OPEN_READONLY, nullptr),
             SQLITE_OK);
   sqlite3_stmt* stmt = nullptr;
-  ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT \"a.b\", rms_x_in FROM case_values WHERE id = 4", -1,
-                               &stmt, nullptr),
-            SQLITE_OK)
-      << sqlite3_errmsg(db);
+  const char* query = "SELECT \"a.b\", rms_x_in FROM case_values WHERE id = 4";
+  ASSERT_NE(sqlite3_prepare_v2(db, query, -1, &stmt, nullptr), SQLITE_OK);
+  EXPECT_STREQ(sqlite3_errmsg(db), "no such function: railopt_value");
+  sqlite3_create_function(
+      db, "railopt_value", 2, SQLITE_UTF8, nullptr,
+      [](sqlite3_context* context, int, sqlite3_value** argument) {
+        const auto* bytes = static_cast<const unsigned char*>(sqlite3_value_blob(argument[0]));
+        const int index = sqlite3_value_int(argument[1]);
+        if (bytes == nullptr || 8 * index + 8 > sqlite3_value_bytes(argument[0]))
+          return sqlite3_result_null(context);
+        std::uint64_t bits = 0;  // little-endian, whatever the host's order
+        for (int b = 7; b >= 0; --b) bits = bits << 8 | bytes[8 * index + b];
+        sqlite3_result_double(context, std::bit_cast<double>(bits));
+      },
+      nullptr, nullptr);
+  ASSERT_EQ(sqlite3_prepare_v2(db, query, -1, &stmt, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
   ASSERT_EQ(sqlite3_step(stmt), SQLITE_ROW);
   EXPECT_DOUBLE_EQ(sqlite3_column_double(stmt, 0), 4.0);
   EXPECT_DOUBLE_EQ(sqlite3_column_double(stmt, 1), 3.0);

@@ -8,9 +8,11 @@
 // - Stored: the study file (text and SHA-256-like hash), the code version, the
 //   overrides, the seed; per case the unit-box point, inputs, every metric, the
 //   status and failure reason, wall time, thread. Names are stored once: a case
-//   holds its inputs and metrics as JSON arrays of values and the id of their
-//   name lists (table `name_sets`); the view `case_values` has one column per
-//   name (schema version 2, docs/recorder.md).
+//   holds its inputs and metrics as blobs of little-endian doubles and the id
+//   of their name lists (table `name_sets`); the view `case_values` has one
+//   column per name (schema version 3, docs/recorder.md; a database of
+//   version 2, numbers as JSON text, is read as it is and migrated when a
+//   study is resumed).
 // - A killed run (Ctrl-C, SIGTERM, SIGKILL, power cut) loses at most the cases
 //   of the last uncommitted transaction; `railopt resume` replays the study and
 //   takes every recorded point from the database instead of recomputing it.
@@ -121,8 +123,9 @@ class CaseRecorder {
  private:
   CaseRecorder(std::string path, sqlite3* db, RecorderMetadata metadata, Options options,
                std::unique_ptr<FolderLock> lock);
-  // Pending cases, as one contiguous text buffer: each case's eight text
-  // columns are appended to `text` (offsets in `spans`) with its numbers in
+  // Pending cases, as one contiguous byte buffer: each case's eight rendered
+  // columns (six blobs of doubles, the status and reason texts) are appended
+  // to `text` (offsets in `spans`) with its scalar numbers in
   // `rows`. The producers render into a thread-local scratch and append under
   // the lock; the writer swaps the whole queue out. In steady state no case
   // allocates: per-case strings interleaved with the models' own allocations
@@ -135,10 +138,10 @@ class CaseRecorder {
     int input_names = 0, metric_names = 0;  // name_sets ids
   };
   // point, inputs, status, reason, metrics, objectives, constraints, equalities
-  static constexpr int kTextColumns = 8;
+  static constexpr int kRenderedColumns = 8;
   struct Queue {
     std::string text;
-    std::vector<std::array<std::size_t, kTextColumns + 1>> spans;  // column starts, end
+    std::vector<std::array<std::size_t, kRenderedColumns + 1>> spans;  // column starts, end
     std::vector<Row> rows;
     size_t size() const { return rows.size(); }
     bool empty() const { return rows.empty(); }
@@ -169,7 +172,7 @@ class CaseRecorder {
   mutable std::mutex mutex_;
   std::vector<std::vector<std::string>> name_sets_;  // id - 1 -> names; guarded by mutex_
   size_t name_sets_in_database_ = 0;                 // guarded by mutex_
-  // The writer's: hash of a recorded point's text -> its case id. Points are
+  // The writer's: hash of a recorded point's bytes -> its case id. Points are
   // unique in the table; an index on them would take random-order inserts,
   // which at 64 KiB pages dirtied ~20 index pages per transaction (more than
   // half of what a 20 000-case study wrote to the WAL).
