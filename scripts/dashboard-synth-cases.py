@@ -14,7 +14,20 @@ Usage: scripts/dashboard-synth-cases.py SOURCE_FOLDER TARGET_FOLDER N
 import json
 import shutil
 import sqlite3
+import struct
 import sys
+
+
+def shifted_point(point, shift):
+    """The point with `shift` added to its first coordinate: a blob of little-endian doubles
+    (schema 3, docs/recorder.md) or a JSON array (schema 2)."""
+    if isinstance(point, bytes):
+        coordinates = list(struct.unpack("<%dd" % (len(point) // 8), point))
+        coordinates[0] += shift
+        return struct.pack("<%dd" % len(coordinates), *coordinates)
+    coordinates = json.loads(point)
+    coordinates[0] += shift
+    return json.dumps(coordinates)
 
 
 def main():
@@ -32,9 +45,7 @@ def main():
         batch = []
         for row in rows[: total - have]:
             shifted = list(row)
-            coordinates = json.loads(row[point])
-            coordinates[0] += copy * 1e-12
-            shifted[point] = json.dumps(coordinates)
+            shifted[point] = shifted_point(row[point], copy * 1e-12)
             batch.append(shifted)
         db.executemany(insert, batch)
         db.commit()

@@ -7,6 +7,7 @@ import json
 import os
 import shutil
 import sqlite3
+import struct
 import subprocess
 import sys
 import tempfile
@@ -58,9 +59,19 @@ def run_study(study, out, *sets):
     return doc
 
 
+def railopt_value(blob, index):
+    """Value `index` of a case database's blob of little-endian doubles, None for an absent
+    metric (NaN): the SQL function the view case_values reads with (docs/recorder.md)."""
+    if blob is None or index < 0 or 8 * index + 8 > len(blob):
+        return None
+    value = struct.unpack_from("<d", blob, 8 * index)[0]
+    return None if value != value else value
+
+
 def evaluated_cases(out, columns):
     """Every successful search evaluation of the study in OUT, as dicts of `columns`."""
     db = sqlite3.connect(os.path.join(out, "cases.sqlite"))
+    db.create_function("railopt_value", 2, railopt_value, deterministic=True)
     quoted = ", ".join('"%s"' % c for c in columns)
     rows = db.execute("SELECT %s FROM case_values WHERE status = 'ok'" % quoted).fetchall()
     db.close()

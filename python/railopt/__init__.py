@@ -15,6 +15,11 @@ choice, or a ``"NUMBER UNIT"`` string. Bad input raises :class:`UserError`
 evaluate is a status, never an exception. The manual is docs/python.md.
 """
 
+import os as _os
+import sqlite3 as _sqlite3
+import struct as _struct
+import urllib.parse as _urllib_parse
+
 import numpy as _np
 
 from . import _railopt
@@ -22,7 +27,7 @@ from ._railopt import UserError, format_version, git_revision
 
 __version__ = _railopt.__version__
 __all__ = ["Model", "Problem", "Result", "UserError", "run_study", "resume_study", "read_cases",
-           "models"]
+           "connect_cases", "models"]
 
 
 class Result:
@@ -285,6 +290,28 @@ def read_cases(out, where="", frame=None):
     rows = [dict({"id": c["id"], "status": c["status"]}, **c["inputs"], **c["metrics"],
                  reason=c["reason"]) for c in cases]
     return pandas.DataFrame(rows)
+
+
+def _railopt_value(blob, index):
+    """Value ``index`` of a case database's blob of little-endian doubles; None for an absent
+    metric (NaN), a NULL blob or an index past its end (docs/recorder.md)."""
+    if blob is None or index < 0 or 8 * index + 8 > len(blob):
+        return None
+    value = _struct.unpack_from("<d", blob, 8 * index)[0]
+    return None if value != value else value
+
+
+def connect_cases(out):
+    """The case database of the study folder ``out`` as a read-only ``sqlite3`` connection,
+    with the SQL function ``railopt_value`` that its view ``case_values`` reads values with:
+    ``connect_cases("runs/p1").execute("SELECT id, avg_power_kw FROM case_values WHERE
+    rms_front_accel_g < 0.03")`` (docs/recorder.md)."""
+    path = _os.path.abspath(_os.path.join(_os.fspath(out), "cases.sqlite"))
+    if not _os.path.exists(path):
+        raise UserError("%s: no case database (cases.sqlite) in this folder" % _os.fspath(out))
+    db = _sqlite3.connect("file:%s?mode=ro" % _urllib_parse.quote(path), uri=True)
+    db.create_function("railopt_value", 2, _railopt_value, deterministic=True)
+    return db
 
 
 def models():

@@ -45,6 +45,21 @@ def test_read_cases_takes_the_where_condition_of_the_cli(tmp_path):
     assert len(out.strip().splitlines()) == len(chosen) + 1
 
 
+def test_connect_cases_queries_the_view_of_binary_values(tmp_path):
+    railopt.run_study(small_sweep(tmp_path), out=tmp_path / "s", threads=2)
+    everything = railopt.read_cases(tmp_path / "s", frame=False)
+    threshold = sorted(c["metrics"]["rms_front_accel_g"] for c in everything)[10]
+    db = railopt.connect_cases(tmp_path / "s")
+    rows = db.execute("SELECT id, rms_front_accel_g, critical_speed_mph FROM case_values"
+                      " WHERE rms_front_accel_g < ? ORDER BY id", (threshold,)).fetchall()
+    chosen = {c["id"]: c for c in everything if c["metrics"]["rms_front_accel_g"] < threshold}
+    assert [r[0] for r in rows] == sorted(chosen) and len(rows) == 10
+    for id_, accel, critical in rows:
+        assert accel == chosen[id_]["metrics"]["rms_front_accel_g"]  # the same double
+        assert critical is None  # absent: the study does not compute it
+    assert db.execute("SELECT typeof(metrics) FROM cases LIMIT 1").fetchone() == ("blob",)
+
+
 def test_resume_study_completes_a_finished_study_unchanged(tmp_path):
     railopt.run_study(small_sweep(tmp_path), out=tmp_path / "s", threads=2)
     before = railopt.read_cases(tmp_path / "s", frame=False)
