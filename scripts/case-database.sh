@@ -28,12 +28,12 @@ least_of() {  # least_of N COMMAND...: "least_wall_s cpu_s max_rss_mb lines" of 
   local runs=$1 best="" cpu="" rss="" lines=""
   shift
   for _ in $(seq "$runs"); do
-    /usr/bin/time -f "%e %U %S %M" -o "$folder.time" "$@" > "$folder.out" 2> /dev/null
-    read -r wall user sys kb < "$folder.time"
+    /usr/bin/time -f "%e %U %S %M" -o "$folder.query-time" "$@" > "$folder.query-out" 2> /dev/null
+    read -r wall user sys kb < "$folder.query-time"
     if [ -z "$best" ] || [ "$(echo "$wall < $best" | bc)" = 1 ]; then
       best=$wall cpu=$(echo "$user + $sys" | bc) rss=$kb
     fi
-    lines=$(wc -l < "$folder.out")
+    lines=$(wc -l < "$folder.query-out")
   done
   echo "$best $cpu $((rss / 1024)) $lines"
 }
@@ -63,4 +63,4 @@ resume_after() {  # resume_after NAME KEEP: a copy with the cases after KEEP del
 }
 resume_after kill90 $((cases * 9 / 10))
 resume_after last $((cases - 1))
-rm -f "$folder.time" "$folder.out"
+rm -f "$folder.query-time" "$folder.query-out"
