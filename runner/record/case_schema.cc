@@ -49,8 +49,10 @@ std::string CaseValuesViewSql(const NameSets& name_sets) {
 // One transaction: a database killed during it is the schema-2 database it
 // was (SQLite's journal), never half of each. The table is built anew rather
 // than updated in place, so that its columns are declared BLOB and its rows
-// packed; the old table's pages become free pages that the study's next cases
-// reuse (the file does not shrink without a VACUUM).
+// packed. The old table's pages, free after it, would keep the file at the
+// old size plus the new table's (271 MB for 186 000 vehicle cases that take
+// 105 MB): a VACUUM gives them back, best effort (it needs free disk about the
+// database's size; without it the database is as correct, only larger).
 void MigrateToBinary(sqlite3* db, const std::string& path, const NameSets& sets) {
   try {
     Exec(db, path, "BEGIN IMMEDIATE");
@@ -71,6 +73,7 @@ void MigrateToBinary(sqlite3* db, const std::string& path, const NameSets& sets)
     sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
   }
+  sqlite3_exec(db, "VACUUM", nullptr, nullptr, nullptr);
 }
 
 }  // namespace railopt::runner::recorder_detail

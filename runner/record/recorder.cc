@@ -411,22 +411,28 @@ void CaseRecorder::WriterLoop() {
   }
 }
 
+namespace {
+// The name lists from `first_new` on, and the view over all of them.
+void WriteNameSets(sqlite3* db, const std::string& path, const NameSets& name_sets,
+                   size_t first_new) {
+  Statement names(db, path, "INSERT INTO name_sets(id, names) VALUES (?, ?)");
+  for (size_t i = first_new; i < name_sets.size(); ++i) {
+    names.Integer(1, static_cast<std::int64_t>(i) + 1);
+    names.Text(2, NamesJson(name_sets[i]));
+    if (sqlite3_step(names.stmt) != SQLITE_DONE) {
+      Fail(path, std::string("case database error: ") + sqlite3_errmsg(db));
+    }
+    sqlite3_reset(names.stmt);
+  }
+  Exec(db, path, CaseValuesViewSql(name_sets));
+}
+}  // namespace
+
 void CaseRecorder::WriteBatch(const Queue& batch,
                               const std::vector<std::vector<std::string>>& name_sets,
                               size_t first_new_name_set) {
   Exec(db_, path_, "BEGIN");
-  if (!name_sets.empty()) {
-    Statement names(db_, path_, "INSERT INTO name_sets(id, names) VALUES (?, ?)");
-    for (size_t i = first_new_name_set; i < name_sets.size(); ++i) {
-      names.Integer(1, static_cast<std::int64_t>(i) + 1);
-      names.Text(2, NamesJson(name_sets[i]));
-      if (sqlite3_step(names.stmt) != SQLITE_DONE) {
-        Fail(path_, std::string("case database error: ") + sqlite3_errmsg(db_));
-      }
-      sqlite3_reset(names.stmt);
-    }
-    Exec(db_, path_, CaseValuesViewSql(name_sets));
-  }
+  if (!name_sets.empty()) WriteNameSets(db_, path_, name_sets, first_new_name_set);
   Statement insert(db_, path_,
                    "INSERT OR IGNORE INTO cases(point, input_names, inputs, status, reason,"
                    " metric_names, metrics, objective, objectives, constraints, equalities,"

@@ -198,6 +198,7 @@ TEST(RecorderSchema2, ResumeMigratesAndReplaysExactly) {
                       " typeof(metrics) = 'blob' AND typeof(objectives) = 'blob'"),
               std::to_string(kFixtureCases));
     EXPECT_EQ(db.Text("SELECT count(*) FROM sqlite_master WHERE name = 'cases_point'"), "1");
+    EXPECT_EQ(db.Text("PRAGMA freelist_count"), "0") << "the old table's pages given back";
   }
   const std::vector<RecordedCase> cases = CaseReader::Open(run)->Cases();
   ASSERT_EQ(cases.size(), old.size());
@@ -277,16 +278,6 @@ TEST(RecorderSchema2, ARefusedResumeLeavesTheDatabaseAsItWas) {
   EXPECT_EQ(ReadText(run + "/cases.sqlite"), bytes_before);
 }
 
-RecorderMetadata BinaryStudyMeta() {
-  RecorderMetadata m;
-  m.study_path = "/tmp/x.toml";
-  m.study_text = "text";
-  m.study_hash = ContentHash("text");
-  m.code_version = "test";
-  m.kind = "sweep";
-  return m;
-}
-
 // Schema 3: each list is 8 little-endian bytes a value, and every double
 // reads back bit for bit (the shortest text already did; -0, subnormals,
 // infinities and absent metrics too, which the text wrote as null).
@@ -301,7 +292,15 @@ TEST(RecorderBinary, ListsAreLittleEndianDoublesThatReadBackBitForBit) {
   c.metrics.Add("z_in", -kInf);
   c.objectives = {1e308, -2.5};
   {
-    auto recorder = CaseRecorder::Create(dir.path(), BinaryStudyMeta(), false);
+    const RecorderMetadata meta{.study_path = "/tmp/binary.toml",
+                                .study_text = "binary",
+                                .study_hash = ContentHash("binary"),
+                                .code_version = "test",
+                                .kind = "sweep",
+                                .overrides = "",
+                                .seed = 0,
+                                .threads = 1};
+    auto recorder = CaseRecorder::Create(dir.path(), meta, false);
     recorder->Record(c);
     recorder->Flush();
   }
