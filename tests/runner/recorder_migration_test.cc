@@ -25,30 +25,6 @@ using railopt::testing::kOscillatorStudy;
 using railopt::testing::ReadText;
 using railopt::testing::TempDir;
 
-// The study of the fixture (tests/runner/data/recorder-schema2-pareto.sql),
-// byte for byte: resume checks the recorded hash of its text.
-const char* kFixtureStudy = R"([study]
-kind = "pareto"
-model = "osc.toml"
-[[variables]]
-key = "oscillator.stiffness"
-lower = 500.0
-upper = 8000.0
-[[variables]]
-key = "oscillator.damping"
-lower = -50.0
-upper = 400.0
-[objectives]
-metrics = ["rms_displacement_in", "natural_frequency_hz"]
-[[constraints]]
-metric = "damping_ratio"
-max = 0.3
-[optimizer]
-method = "nsga2"
-population = 12
-max_evaluations = 72
-seed = 3
-)";
 constexpr const char* kFixtureFolder = "/tmp/railopt-schema2-fixture";
 constexpr int kFixtureCases = 64;  // 72 evaluations, 8 answered from a parent's
 
@@ -76,11 +52,11 @@ struct SqliteFile {
   sqlite3* db = nullptr;
 };
 
-// The fixture as DIR/run/cases.sqlite, the study files beside it, and the
+// The fixture as DIR/run/cases.sqlite, the study files beside it (the Pareto
+// study as the fixture recorded its text: resume checks its hash), and the
 // recorded paths made DIR's. Returns the study folder.
 std::string LoadFixture(const TempDir& dir) {
   dir.Write("osc.toml", kOscillatorStudy);
-  dir.Write("pareto.toml", kFixtureStudy);
   std::filesystem::create_directories(dir.path() + "/run");
   const std::string sql =
       ReadText(std::string(RAILOPT_SOURCE_DIR) + "/tests/runner/data/recorder-schema2-pareto.sql");
@@ -91,6 +67,9 @@ std::string LoadFixture(const TempDir& dir) {
     db.Exec(std::string("UPDATE ") + table + " SET value = replace(value, '" + kFixtureFolder +
             "', '" + dir.path() + "')");
   }
+  const std::string study = db.Text("SELECT value FROM railopt_meta WHERE key = 'study_text'");
+  EXPECT_NE(study.find("kind = \"pareto\""), std::string::npos) << study;
+  dir.Write("pareto.toml", study);
   return dir.path() + "/run";
 }
 
@@ -264,7 +243,7 @@ TEST(RecorderSchema2, ARefusedResumeLeavesTheDatabaseAsItWas) {
   TempDir dir;
   const std::string run = LoadFixture(dir);
   const std::string bytes_before = ReadText(run + "/cases.sqlite");
-  dir.Write("pareto.toml", std::string(kFixtureStudy) + "# edited\n");
+  dir.Write("pareto.toml", ReadText(dir.path() + "/pareto.toml") + "# edited\n");
   RunOptions options;
   options.out_dir = run;
   options.resume = true;

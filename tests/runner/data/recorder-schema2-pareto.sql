@@ -1,10 +1,11 @@
 -- A case database of schema version 2 (numbers as JSON text), as railopt
 -- d3e71c0 (the last to write it) recorded it: `sqlite3 cases.sqlite .dump` of
 --   railopt run pareto.toml --out run --quiet --threads 2
--- in /tmp/railopt-schema2-fixture, with the osc.toml and pareto.toml of
--- tests/runner/recorder_migration_test.cc (a 72-evaluation NSGA-II study of the
--- oscillator whose negative dampings fail). The test replaces that folder's
--- path with its own.
+-- in /tmp/railopt-schema2-fixture, with osc.toml the kOscillatorStudy of
+-- tests/runner/test_files.h and pareto.toml the study_text below (a
+-- 72-evaluation NSGA-II study of the oscillator whose negative dampings fail).
+-- tests/runner/recorder_migration_test.cc writes both into its own folder and
+-- puts that folder's path in place of this one.
 PRAGMA foreign_keys=OFF;
 BEGIN TRANSACTION;
 CREATE TABLE railopt_meta(key TEXT PRIMARY KEY, value TEXT);
