@@ -51,8 +51,9 @@ std::string CaseValuesViewSql(const NameSets& name_sets) {
 // than updated in place, so that its columns are declared BLOB and its rows
 // packed. The old table's pages, free after it, would keep the file at the
 // old size plus the new table's (271 MB for 186 000 vehicle cases that take
-// 105 MB): a VACUUM gives them back, best effort (it needs free disk about the
-// database's size; without it the database is as correct, only larger).
+// 105 MB): a VACUUM gives them back, best effort (SQLite may need free disk
+// up to twice the database's size; without it the database is as correct,
+// only larger).
 void MigrateToBinary(sqlite3* db, const std::string& path, const NameSets& sets) {
   try {
     Exec(db, path, "BEGIN IMMEDIATE");
