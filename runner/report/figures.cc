@@ -169,6 +169,27 @@ void CloudPlot(Page* page, const StudyFolder& f, const Cloud& cloud,
   page->Figure(plot, cloud.caption);
 }
 
+void CloudStatement(Page* page, const StudyFolder& f, const Selection& selection) {
+  if (!f.cloud.sampled) return;
+  const size_t kept = f.all.size() - f.cloud.sample;
+  std::ostream& out = page->body();
+  out << "<p class=\"dim\" id=\"drawn\">Drawn in the clouds of evaluations: a deterministic "
+         "sample of "
+      << f.cloud.sample << " of " << f.tally.evaluations
+      << " cases (the ids of lowest hash, the same sample at every report of this database) and "
+      << kept << " designs kept beside it from every case (the lowest by each key metric";
+  if (f.cloud.improvements > 0) {
+    out << ", the " << f.cloud.improvements << " evaluations that lowered the best objective";
+  }
+  out << (f.cloud.front_searched ? ", the non-dominated designs)" : ")");
+  const size_t front = selection.front.size();
+  if (front > 0) {
+    out << "; the " << front << (front == 1 ? " front design" : " front designs")
+        << " drawn individually";
+  }
+  out << ". The counts, the front, the tables and the chosen designs are of every case.</p>\n";
+}
+
 void VariablesSection(Page* page, const StudyFolder& f, const std::vector<Design>* front,
                       const std::vector<Chosen>& chosen,
                       const std::vector<std::pair<std::string, ValueOf>>& ys,

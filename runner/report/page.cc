@@ -94,25 +94,19 @@ void Page::Figure(const svg::Plot& plot, const std::string& caption) {
 
 void RunStatistics(std::ostream& out, const StudyFolder& f) {
   out << "<h2 id=\"statistics\">Run statistics</h2>\n<table class=\"stats\">\n";
-  size_t failed = 0, infeasible = 0;
-  double cpu = 0.0;
-  for (const auto& d : f.all) {
-    failed += d.ok ? 0 : 1;
-    infeasible += d.ok && !d.feasible ? 1 : 0;
-    cpu += d.wall_time_s;
-  }
+  const EvaluationTally& t = f.tally;
   StatRow(out, "study kind", f.kind);
   if (!f.status.empty()) StatRow(out, "status", f.status);
-  const size_t evaluations = f.all.size();
+  const size_t evaluations = t.evaluations;
   StatRow(out, f.has_db ? "evaluations recorded" : "cases", std::to_string(evaluations));
-  StatRow(out, "failed evaluations", std::to_string(failed));
-  if (!f.constraints.empty()) StatRow(out, "infeasible evaluations", std::to_string(infeasible));
+  StatRow(out, "failed evaluations", std::to_string(t.failed));
+  if (!f.constraints.empty()) StatRow(out, "infeasible evaluations", std::to_string(t.infeasible));
   const double wall = WallTime(f);
   StatRow(out, "wall time", std::isfinite(wall) ? Fmt(wall, 4) + " s" : "unknown");
   if (std::isfinite(wall) && wall > 0.0 && evaluations > 0) {
     StatRow(out, "evaluations per second", Fmt(static_cast<double>(evaluations) / wall, 4));
   }
-  StatRow(out, "evaluation time (sum over threads)", Fmt(cpu, 4) + " s");
+  StatRow(out, "evaluation time (sum over threads)", Fmt(t.evaluation_time_s, 4) + " s");
   for (const char* key :
        {"termination", "message", "algorithm", "method", "hypervolume", "reference_point",
         "objectives", "replayed_evaluations", "stopped", "constraint_violation", "objective"}) {

@@ -7,6 +7,7 @@
 #include "chosen_section.h"
 #include "verification_section.h"
 #include <railopt/core/error.h>
+#include <railopt/runner/report/figures.h>
 #include <railopt/runner/report/kind_report.h>
 #include <railopt/runner/report/page.h>
 #include <railopt/runner/report/reevaluation.h>
@@ -22,6 +23,10 @@ bool ReportOptions::IsValid(std::string* error) const {
   }
   if (max_chosen < 1) {
     if (error) *error = "max_chosen must be >= 1";
+    return false;
+  }
+  if (cloud_cases < 1) {
+    if (error) *error = "cloud_cases must be >= 1";
     return false;
   }
   return true;
@@ -41,6 +46,7 @@ std::string ReportHtml(const std::string& directory, const ReportOptions& option
     if (!c.has_tables) TablesFromFiles(f, &c);
   }
   Page page;
+  CloudStatement(&page, f, selection);
   kind.WriteSections(&page, f, selection, options);
   VerificationSection(&page, f);
   ChosenSection(&page, f, selection.chosen);

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "evaluation_stream.h"
 #include <railopt/core/error.h>
 #include <railopt/runner/report/report.h>
 #include <railopt/runner/study/study_kind.h>
@@ -14,24 +15,6 @@ namespace railopt::runner::report {
 namespace {
 
 namespace fs = std::filesystem;
-
-Design FromRecord(const RecordedCase& c, double tolerance) {
-  Design d;
-  d.name = "#" + std::to_string(c.id);
-  d.id = c.id;
-  d.inputs = c.inputs;
-  d.ok = c.status == EvaluationStatus::kOk;
-  d.status = ToString(c.status);
-  d.reason = c.reason;
-  d.metrics = c.metrics;
-  d.objective = d.ok ? c.objective : kNaN;
-  d.objectives = c.objectives;
-  d.wall_time_s = c.wall_time_s;
-  d.feasible = d.ok;
-  for (double g : c.constraints) d.feasible = d.feasible && g <= tolerance;
-  for (double h : c.equalities) d.feasible = d.feasible && std::fabs(h) <= tolerance;
-  return d;
-}
 
 Design FromJsonCase(const nlohmann::json& c) {
   Design d;
@@ -112,26 +95,12 @@ void DefineKeyMetrics(StudyFolder* f) {
   };
   for (const auto& m : f->kind_report->GoalMetrics(*f)) add(m);
   for (const auto& c : f->constraints) add(c.metric);
-  static const std::vector<std::string> kHeadline = {
-      "rms_front_accel_g", "rms_rear_accel_g",    "rms_front_stroke_in", "rms_rear_stroke_in",
-      "avg_power_kw",      "rms_accel_g",         "rms_stroke_in",       "avg_flow_lbm_s",
-      "rms_force_lb",      "rms_displacement_in", "rms_velocity_in_s",   "natural_frequency_hz"};
-  std::set<std::string> present;
-  for (const auto& d : f->all) {  // a headline metric no design computes is left out
-    for (const auto& [name, value] : d.metrics.items()) {
-      if (!Metrics::IsAbsent(value)) present.insert(name);
-    }
-  }
-  for (const auto& m : kHeadline) {
-    if (present.count(m) && keys.size() < 6) add(m);
+  const EvaluationTally& tally = f->tally;  // a headline metric no design computes is left out
+  for (const auto& m : HeadlineMetrics()) {
+    if (tally.present_metrics.count(m) && keys.size() < 6) add(m);
   }
   if (keys.empty()) {
-    for (const auto& d : f->all) {
-      for (const auto& [name, value] : d.metrics.items()) {
-        if (keys.size() < 4 && !Metrics::IsAbsent(value)) add(name);
-      }
-      if (!keys.empty()) break;
-    }
+    for (const auto& m : tally.first_metrics) add(m);
   }
   f->key_metrics = keys;
 }
@@ -199,31 +168,37 @@ void FindStudyText(StudyFolder* f, const ReportOptions& options) {
 void ReadEvaluations(StudyFolder* f, const std::vector<RecordedCase>* cases) {
   f->all.clear();
   if (cases) {
-    for (const auto& c : *cases) f->all.push_back(FromRecord(c, f->constraint_tolerance));
+    for (RecordedCase c : *cases)
+      f->all.push_back(FromRecord(std::move(c), f->constraint_tolerance));
   } else {
     f->all = f->result_cases;
   }
-  for (auto& rc : f->result_cases) {
-    for (const auto& d : f->all) {
-      if (d.id != 0 && SameInputs(rc, d)) {
-        rc.id = d.id;
-        rc.feasible = d.feasible;
-        rc.objective = d.objective;
-        rc.objectives = d.objectives;
-        break;
-      }
-    }
+  f->tally = EvaluationTally{};
+  f->cloud = CloudSample{};
+  TwinMatcher twins(&f->result_cases);
+  for (const auto& d : f->all) {
+    f->tally.Add(d);
+    twins.Match(d);
   }
+}
+
+// The variables of a study file that names none: the first design's inputs.
+void VariablesFromInputs(StudyFolder* f) {
   if (f->variables.empty() && !f->all.empty() && f->has_db) {
     for (const auto& [key, value] : f->all.front().inputs) f->variables.push_back({key, "", false});
   }
+}
+
+void KeyMetrics(StudyFolder* f, const ReportOptions& options) {
+  DefineKeyMetrics(f);
+  if (!options.metrics.empty()) f->key_metrics = options.metrics;
 }
 
 void StatusWarnings(StudyFolder* f) {
   const std::optional<StudyStatus> status = ParseStudyStatus(f->status);
   if (status == StudyStatus::kRunning) {
     f->warnings.push_back("the study is still running (or was killed): this report shows the " +
-                          std::to_string(f->all.size()) + " evaluations recorded so far");
+                          std::to_string(f->tally.evaluations) + " evaluations recorded so far");
   } else if (status == StudyStatus::kInterrupted || status == StudyStatus::kBudgetSpent) {
     f->warnings.push_back("the study stopped early (" + f->status + "); `railopt resume " +
                           f->directory + "` continues it");
@@ -258,17 +233,21 @@ StudyFolder LoadFolderOutline(const std::string& directory, const ReportOptions&
 void SetEvaluations(StudyFolder* f, const std::vector<RecordedCase>* cases,
                     const ReportOptions& options) {
   ReadEvaluations(f, cases);
+  VariablesFromInputs(f);
   f->goals.clear();
   f->kind_report->DefineGoals(f);
-  DefineKeyMetrics(f);
-  if (!options.metrics.empty()) f->key_metrics = options.metrics;
+  KeyMetrics(f, options);
 }
 
 StudyFolder LoadFolder(const std::string& directory, const ReportOptions& options) {
   StudyFolder f = LoadFolderOutline(directory, options);
   if (f.has_db) {
-    const std::vector<RecordedCase> cases = CaseReader::Open(directory)->Cases();
-    SetEvaluations(&f, &cases, options);
+    // The goals first: the pass over the cases keeps the designs they need.
+    f.goals.clear();
+    f.kind_report->DefineGoals(&f);
+    StreamEvaluations(&f, *CaseReader::Open(directory), options);
+    VariablesFromInputs(&f);
+    KeyMetrics(&f, options);
   } else {
     SetEvaluations(&f, nullptr, options);
   }

@@ -8,7 +8,7 @@ set(sources study_file_test.cc cli_test.cc cluster_test.cc cases_csv_test.cc
             progress_front_test.cc design_study_test.cc recorder_test.cc run_test.cc
             scenario_study_test.cc sensitivity_study_test.cc
             ride_test_study_test.cc profile_study_test.cc verify_study_test.cc report_test.cc
-            verify_front_test.cc verify_refine_test.cc verify_rules_test.cc)
+            report_scale_test.cc verify_front_test.cc verify_refine_test.cc verify_rules_test.cc)
 if(TARGET railopt_vehicle)
   list(APPEND sources step_check_test.cc gain_search_test.cc verify_vehicle_test.cc
        study_problem_test.cc absent_goals_test.cc)

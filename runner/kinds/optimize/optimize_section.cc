@@ -2,7 +2,9 @@
 // evaluation count with the best feasible value so far, the objective's
 // metrics against each constrained metric, the design variables against the
 // objective and key metrics, the optimizer's answer and each start's best.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include <railopt/runner/report/design_table.h>
@@ -51,9 +53,13 @@ void SearchHistory(Page* page, const StudyFolder& f) {
   best.color = kChosenColor;
   best.line_width = 1.6;
   double so_far = std::numeric_limits<double>::infinity();
+  double last = 0.0;  // the last evaluation's number
   for (size_t i = 0; i < f.all.size(); ++i) {
     const Design& d = f.all[i];
-    const double n = static_cast<double>(i + 1);
+    // The evaluation's number: its case id (above the report's cloud cap
+    // f.all holds a sample of the evaluations, in id order).
+    const double n = static_cast<double>(d.id > 0 ? d.id : static_cast<std::int64_t>(i + 1));
+    last = std::max(last, n);
     if (!d.ok || !std::isfinite(d.objective)) {
       failed.x.push_back(n);
       continue;
@@ -71,7 +77,7 @@ void SearchHistory(Page* page, const StudyFolder& f) {
     }
   }
   if (std::isfinite(so_far)) {
-    best.x.push_back(static_cast<double>(f.all.size()));
+    best.x.push_back(std::max(last, static_cast<double>(f.tally.evaluations)));
     best.y.push_back(so_far);
   }
   for (svg::Series* s : {&feasible, &infeasible, &failed, &best}) {

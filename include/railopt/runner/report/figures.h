@@ -53,6 +53,11 @@ struct Cloud {
 void CloudPlot(Page* page, const StudyFolder& f, const Cloud& cloud,
                const std::vector<Chosen>& chosen);
 
+// Above ReportOptions::cloud_cases evaluations, a paragraph saying what the
+// clouds draw: the sample of how many cases, the designs kept beside it and the
+// front designs drawn individually. Nothing for a cloud of every evaluation.
+void CloudStatement(Page* page, const StudyFolder& f, const Selection& selection);
+
 // One small figure per design variable and (label, value) on the y axis,
 // under "Design variables against <heading>".
 void VariablesSection(Page* page, const StudyFolder& f, const std::vector<Design>* front,

@@ -51,6 +51,12 @@ struct ReportOptions {
   std::string study_path;
   // Most chosen designs re-evaluated and plotted (>= 1).
   int max_chosen = 5;
+  // Above this many recorded evaluations the clouds draw a deterministic
+  // sample of this many, with every design the page shows individually (the
+  // front, the best by each key metric, the search's improvements) kept
+  // exactly; the page says so. Bounds the page's size at any case count
+  // (docs/reports.md). >= 1.
+  int cloud_cases = 10000;
 
   bool IsValid(std::string* error) const;
 };

@@ -8,6 +8,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -83,6 +84,29 @@ struct Goal {
   }
 };
 
+// What every evaluation of the folder adds to the page, whether or not the
+// page keeps the design itself (runner/report/evaluation_stream.cc).
+struct EvaluationTally {
+  size_t evaluations = 0, failed = 0, infeasible = 0;
+  double evaluation_time_s = 0.0;          // summed over threads
+  std::set<std::string> present_metrics;   // computed (not absent) by some design
+  std::vector<std::string> first_metrics;  // the first design with any: its first 4
+  void Add(const Design& d);
+
+ private:
+  std::vector<std::string> names_;  // the last design's metric names
+  std::vector<bool> seen_;          // whether each is in present_metrics
+};
+
+// What the clouds of evaluations draw: every evaluation, or (sampled) a
+// fixed-size deterministic sample and the designs kept beside it.
+struct CloudSample {
+  bool sampled = false;
+  size_t sample = 0;            // cases of the hash sample
+  size_t improvements = 0;      // evaluations that lowered the best feasible objective
+  bool front_searched = false;  // the recorded front kept (no front in the result document)
+};
+
 struct StudyFolder {
   std::string directory;
   bool has_db = false;
@@ -99,7 +123,11 @@ struct StudyFolder {
   std::string name;
   std::string study_text;
   std::string study_path;
-  std::vector<Design> all;           // every evaluation (database), else the JSON cases
+  // Every evaluation (database), else the JSON cases; above
+  // ReportOptions::cloud_cases, the sample and the kept designs (`cloud`).
+  std::vector<Design> all;
+  EvaluationTally tally;  // over every evaluation
+  CloudSample cloud;
   std::vector<Design> result_cases;  // the JSON document's cases
   // [verify]: the database's state "verification", else the result document's.
   std::optional<Verification> verification;
@@ -131,8 +159,8 @@ StudyFolder LoadFolder(const std::string& directory, const ReportOptions& option
 // its evaluations, its database read without writing into the folder
 // (CaseReader::OpenToRead).
 StudyFolder LoadFolderOutline(const std::string& directory, const ReportOptions& options);
-// Sets f->all from `cases` (nullptr: the result document's cases), then the
-// goals and key metrics; may be called again with other cases.
+// Sets f->all and f->tally from `cases` (nullptr: the result document's
+// cases), then the goals and key metrics; may be called again with other cases.
 void SetEvaluations(StudyFolder* f, const std::vector<RecordedCase>* cases,
                     const ReportOptions& options);
 
