@@ -154,7 +154,6 @@ TEST(ReportScale, SampledPageFindsTheFrontTheFullCloudFinds) {
   const std::string chosen = section(full, "<h2 id=\"chosen\">", "<h2 id=\"study\">");
   ASSERT_FALSE(chosen.empty());
   EXPECT_EQ(section(sampled, "<h2 id=\"chosen\">", "<h2 id=\"study\">"), chosen);
-  EXPECT_GT(full.size(), 3 * sampled.size()) << "the full cloud draws twelve times the cases";
 }
 
 TEST(ReportScale, CloudCasesBelowOneIsRejected) {

@@ -90,6 +90,13 @@ void DrawAxisLabels(std::ostream& out, const PlotOptions& options, const Frame& 
                     const Axes& axes);
 void DrawLegend(std::ostream& out, const Frame& frame, const Legend& legend);
 
+// One marker's outline as path data (a subpath: markers of one series can
+// share a path).
+std::string MarkerPath(Marker marker, double x, double y, double size);
+// A series of more markers than this, none with a tooltip, draws them as one
+// path (one element for the browser, not one a marker).
+inline constexpr size_t kMergedMarkers = 3000;
+bool MergedMarkers(const Series& s);
 // One marker's element without its end ("/>", or ">" + title + end tag).
 std::string MarkerSvg(Marker marker, double x, double y, double size, const std::string& color,
                       bool filled, double opacity);

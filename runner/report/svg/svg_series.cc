@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -11,6 +12,49 @@
 #include "svg_parts.h"
 
 namespace railopt::runner::svg::detail {
+
+std::string MarkerPath(Marker marker, double x, double y, double size) {
+  std::ostringstream out;
+  switch (marker) {
+    case Marker::kNone:
+    case Marker::kCircle:  // two half arcs
+      out << "M" << Num(x - size) << " " << Num(y) << "a" << Num(size) << " " << Num(size)
+          << " 0 1 0 " << Num(2 * size) << " 0a" << Num(size) << " " << Num(size) << " 0 1 0 "
+          << Num(-2 * size) << " 0Z";
+      break;
+    case Marker::kSquare: {
+      const double h = 0.9 * size;
+      out << "M" << Num(x - h) << " " << Num(y - h) << "h" << Num(2 * h) << "v" << Num(2 * h) << "h"
+          << Num(-2 * h) << "Z";
+      break;
+    }
+    case Marker::kTriangle: {
+      const double h = 1.2 * size;
+      out << "M" << Num(x) << " " << Num(y - h) << "L" << Num(x + h) << " " << Num(y + 0.8 * h)
+          << "L" << Num(x - h) << " " << Num(y + 0.8 * h) << "Z";
+      break;
+    }
+    case Marker::kDiamond: {
+      const double h = 1.3 * size;
+      out << "M" << Num(x) << " " << Num(y - h) << "L" << Num(x + h) << " " << Num(y) << "L"
+          << Num(x) << " " << Num(y + h) << "L" << Num(x - h) << " " << Num(y) << "Z";
+      break;
+    }
+    case Marker::kCross: {
+      const double h = size;
+      out << "M" << Num(x - h) << " " << Num(y - h) << "L" << Num(x + h) << " " << Num(y + h) << "M"
+          << Num(x - h) << " " << Num(y + h) << "L" << Num(x + h) << " " << Num(y - h);
+      break;
+    }
+  }
+  return out.str();
+}
+
+bool MergedMarkers(const Series& s) {
+  if (std::min(s.x.size(), s.y.size()) <= kMergedMarkers) return false;
+  return std::all_of(s.tooltips.begin(), s.tooltips.end(),
+                     [](const std::string& t) { return t.empty(); });
+}
 
 std::string MarkerSvg(Marker marker, double x, double y, double size, const std::string& color,
                       bool filled, double opacity) {
@@ -30,26 +74,14 @@ std::string MarkerSvg(Marker marker, double x, double y, double size, const std:
           << "\" height=\"" << Num(2 * h) << "\"" << style;
       break;
     }
-    case Marker::kTriangle: {
-      const double h = 1.2 * size;
-      out << "<path d=\"M" << Num(x) << " " << Num(y - h) << "L" << Num(x + h) << " "
-          << Num(y + 0.8 * h) << "L" << Num(x - h) << " " << Num(y + 0.8 * h) << "Z\"" << style;
+    case Marker::kTriangle:
+    case Marker::kDiamond:
+      out << "<path d=\"" << MarkerPath(marker, x, y, size) << "\"" << style;
       break;
-    }
-    case Marker::kDiamond: {
-      const double h = 1.3 * size;
-      out << "<path d=\"M" << Num(x) << " " << Num(y - h) << "L" << Num(x + h) << " " << Num(y)
-          << "L" << Num(x) << " " << Num(y + h) << "L" << Num(x - h) << " " << Num(y) << "Z\""
-          << style;
+    case Marker::kCross:
+      out << "<path d=\"" << MarkerPath(marker, x, y, size) << "\" fill=\"none\" stroke=\"" << color
+          << "\" stroke-width=\"1.6\"";
       break;
-    }
-    case Marker::kCross: {
-      const double h = size;
-      out << "<path d=\"M" << Num(x - h) << " " << Num(y - h) << "L" << Num(x + h) << " "
-          << Num(y + h) << "M" << Num(x - h) << " " << Num(y + h) << "L" << Num(x + h) << " "
-          << Num(y - h) << "\" fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.6\"";
-      break;
-    }
   }
   return out.str();
 }
@@ -118,7 +150,12 @@ void DrawPath(std::ostream& out, const Frame& f, const Series& s, const std::str
 void DrawMarkers(std::ostream& out, const Frame& f, const Series& s, const std::string& opacity) {
   const size_t n = std::min(s.x.size(), s.y.size());
   const Marker marker = s.marker == Marker::kNone ? Marker::kCircle : s.marker;
+  // A large cloud without tooltips is one path of every marker: the same
+  // picture (strokes over every fill where markers overlap), and one element
+  // for the browser to lay out instead of thousands (docs/reports.md).
+  const bool merged = MergedMarkers(s);
   out << "<g" << opacity << ">";
+  std::ostringstream path;
   // A marker on the pixel of one already drawn for this series adds nothing
   // to the picture, only bytes (tens of thousands of evaluations per figure).
   std::set<std::pair<long, long>> drawn;
@@ -129,6 +166,10 @@ void DrawMarkers(std::ostream& out, const Frame& f, const Series& s, const std::
         !drawn.emplace(std::lround(mx), std::lround(my)).second) {
       continue;
     }
+    if (merged) {
+      path << MarkerPath(marker, mx, my, s.marker_size);
+      continue;
+    }
     out << MarkerSvg(marker, mx, my, s.marker_size, s.color, s.filled, 1.0);
     if (i < s.tooltips.size() && !s.tooltips[i].empty()) {
       out << "><title>" << EscapeXml(s.tooltips[i]) << "</title></"
@@ -137,6 +178,12 @@ void DrawMarkers(std::ostream& out, const Frame& f, const Series& s, const std::
     } else {
       out << "/>";
     }
+  }
+  if (merged) {
+    const bool lines = marker == Marker::kCross;
+    out << "<path d=\"" << path.str() << "\" fill=\""
+        << (lines ? "none" : (s.filled ? s.color : "#ffffff")) << "\" stroke=\"" << s.color
+        << "\" stroke-width=\"" << (lines ? "1.6" : "1.2") << "\"/>";
   }
   out << "</g>";
 }
