@@ -13,6 +13,7 @@
 #include "test_files.h"
 #include <railopt/runner/record/recorder.h>
 #include <railopt/runner/report/report.h>
+#include <railopt/runner/report/svg/svg_plot.h>
 
 namespace railopt::runner {
 namespace {
@@ -160,6 +161,45 @@ TEST(ReportScale, CloudCasesBelowOneIsRejected) {
   railopt::testing::TempDir dir;
   const SyntheticFront s = WriteSyntheticFront(dir, "tiny", 200, 4);
   EXPECT_THROW(ReportHtml(s.folder, WithoutModel(0)), UserError);
+}
+
+// A scatter of `n` points on distinct pixels (a grid over the frame), open
+// triangles, with or without a tooltip each.
+std::string ScatterSvg(int n, bool tooltips) {
+  svg::PlotOptions o;
+  o.x_label = "x";
+  o.y_label = "y";
+  svg::Plot plot(o);
+  svg::Series s;
+  s.kind = svg::Series::Kind::kScatter;
+  s.marker = svg::Marker::kTriangle;
+  s.filled = false;
+  s.color = "#E69F00";
+  for (int i = 0; i < n; ++i) {
+    s.x.push_back(i % 80);
+    s.y.push_back(i / 80);
+    // Appended: `"#" + ...` trips GCC 12's -Wrestrict false positive.
+    std::string tooltip = "#";
+    tooltip += std::to_string(i + 1);
+    if (tooltips) s.tooltips.push_back(tooltip);
+  }
+  plot.Add(s);
+  return plot.Svg();
+}
+
+TEST(ReportScale, ALargeCloudWithoutTooltipsIsOnePathOfItsMarkers) {
+  // 4 800 markers (over the 3 000 that merge them), each its own pixel.
+  const std::string merged = ScatterSvg(4800, false);
+  const std::string each = ScatterSvg(4800, true);
+  const std::string small = ScatterSvg(2400, false);
+  // A single marker: the frame's paths (axes, grid) and the marker's.
+  const size_t one = Occurrences(ScatterSvg(1, false), "<path");
+  EXPECT_LE(Occurrences(merged, "<path"), one) << "one path for the markers";
+  EXPECT_GE(Occurrences(each, "<path"), 4800u) << "a marker with a tooltip is an element";
+  EXPECT_GE(Occurrences(small, "<path"), 2400u) << "a small series is drawn as before";
+  // The merged path holds every marker: one closed triangle each.
+  const size_t triangles = Occurrences(merged, "Z");
+  EXPECT_GE(triangles, 4800u);
 }
 
 }  // namespace
