@@ -166,10 +166,6 @@ TEST(ReportScale, CloudCasesBelowOneIsRejected) {
 // A scatter of `n` points on distinct pixels (a grid over the frame), open
 // triangles, with or without a tooltip each.
 std::string ScatterSvg(int n, bool tooltips) {
-  svg::PlotOptions o;
-  o.x_label = "x";
-  o.y_label = "y";
-  svg::Plot plot(o);
   svg::Series s;
   s.kind = svg::Series::Kind::kScatter;
   s.marker = svg::Marker::kTriangle;
@@ -183,6 +179,10 @@ std::string ScatterSvg(int n, bool tooltips) {
     tooltip += std::to_string(i + 1);
     if (tooltips) s.tooltips.push_back(tooltip);
   }
+  svg::PlotOptions o;
+  o.x_label = "x";
+  o.y_label = "y";
+  svg::Plot plot(o);
   plot.Add(s);
   return plot.Svg();
 }
