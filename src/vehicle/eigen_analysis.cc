@@ -6,6 +6,7 @@
 #include <railopt/core/deadline.h>
 #include <railopt/core/error.h>
 #include <railopt/core/units.h>
+#include <railopt/vehicle/critical_speed_continuation.h>
 #include <railopt/vehicle/real_eigenvalues.h>
 
 namespace railopt::vehicle {
@@ -221,6 +222,11 @@ Eigen::MatrixXd StateMatrixOfSpeed::At(double v) const {
   return a_fixed_ + a_inv_v_ / v + a_v_ * v;
 }
 
+Eigen::MatrixXd StateMatrixOfSpeed::DerivativeAt(double v) const {
+  RAILOPT_CHECK(v > 0.0 && std::isfinite(v), "speed must be > 0");
+  return a_v_ - a_inv_v_ / (v * v);
+}
+
 double SpectralAbscissa(const Eigen::MatrixXd& a) { return FastSpectralAbscissa(a); }
 
 std::optional<std::vector<Mode>> OscillatoryModes(const LateralMatrices& m, const ControlGains& g,
@@ -389,6 +395,8 @@ CriticalSpeedResult CriticalSpeed(const VehicleParameters& p, const ModelOptions
   const LateralMatrices m0 = AssembleLateral(p, units::kInPerSecPerMph * 100.0, mo);
   const ControlGains g = LocalController(m0, cv, ca);
   const StateMatrixOfSpeed a_of_v(m0, g, act);
+  if (o.method == CriticalSpeedMethod::kContinuation)
+    return FindCriticalSpeedByContinuation(a_of_v, o);
   return FindCriticalSpeedOfAbscissa([&](double v) { return SpectralAbscissa(a_of_v.At(v)); }, o);
 }
 

@@ -72,6 +72,8 @@ class StateMatrixOfSpeed {
                      const Actuator& actuator);
   // speed in in/s, > 0.
   Eigen::MatrixXd At(double speed_in_per_s) const;
+  // dA/dv = -a_inv_v / v^2 + a_v (1/s per in/s), analytic.
+  Eigen::MatrixXd DerivativeAt(double speed_in_per_s) const;
 
  private:
   Eigen::MatrixXd a_fixed_, a_inv_v_, a_v_;
@@ -99,12 +101,18 @@ std::optional<std::vector<Mode>> OscillatoryModes(const LateralMatrices& m,
                                                   const ControlGains& gains,
                                                   const Actuator& actuator, double f_max_hz);
 
+// How the critical speed is searched: by continuation of the eigenvalues in
+// speed (critical_speed_continuation.h; the scan decides when its checks
+// fail), or by the bracket scan and Brent search alone.
+enum class CriticalSpeedMethod { kContinuation, kScan };
+
 struct CriticalSpeedOptions {
   double v_min_mph = 10.0;      // lowest speed examined, > 0
   double v_max_mph = 1000.0;    // highest speed examined, > v_min
   double growth = 1.25;         // bracketing factor between scanned speeds, > 1: an
                                 // instability window narrower than this ratio can be missed
   double tolerance_mph = 0.05;  // bisection stops at this bracket width, > 0
+  CriticalSpeedMethod method = CriticalSpeedMethod::kContinuation;
   bool IsValid(std::string* error) const;
 };
 
@@ -112,7 +120,13 @@ struct CriticalSpeedResult {
   bool found = false;            // an unstable speed exists in [v_min, v_max]
   bool unstable_at_min = false;  // already unstable at v_min (speed = v_min)
   double speed_mph = 0.0;        // lowest speed at which the system is unstable
-  int evaluations = 0;           // eigenvalue computations used
+  int evaluations = 0;           // full eigenvalue computations used
+  // Continuation only: complex LU factorizations of the eigenvalue tracker, and
+  // whether the answer is the continuation's (false: the scan's, after a failed
+  // check of the continuation, `fallback_reason` says which; empty otherwise).
+  int tracking_factorizations = 0;
+  bool by_continuation = false;
+  std::string fallback_reason;
 };
 
 // Lowest speed with a positive spectral abscissa: geometric scan from v_min
@@ -129,7 +143,8 @@ CriticalSpeedResult FindCriticalSpeed(
     const std::function<Eigen::MatrixXd(double speed_in_per_s)>& matrix_at,
     const CriticalSpeedOptions& options);
 
-// Convenience: critical speed of a design with its gains and rational actuator.
+// Convenience: critical speed of a design with its gains and rational actuator,
+// by options.method.
 CriticalSpeedResult CriticalSpeed(const VehicleParameters& p, const ModelOptions& model_options,
                                   double cv, double ca, const Actuator& actuator,
                                   const CriticalSpeedOptions& options);
