@@ -17,6 +17,7 @@ packages=(
   libsqlite3-dev sqlite3   # case recorder (sqlite3: the CLI, for inspecting cases.sqlite)
   libcpp-httplib-dev       # `railopt serve`, the read-only web dashboard (runner/serve/, docs/dashboard.md)
   libfftw3-dev             # Welch PSDs
+  liblapack-dev            # reference LAPACK: the eigenvalue-solver benchmark's peer (bench/vehicle/eigen_solver_bench.cc)
   libdlib-dev              # kernel ridge regression: the correction surfaces of [verify] refine
   chromium                 # headless browser check of the HTML reports (tests/report_browser_test.sh)
   python3                  # the main job's results script (scripts/full-car-pneumatic.py)

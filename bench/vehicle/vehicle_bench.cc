@@ -1,6 +1,6 @@
 // Speed requirements of the vehicle model: one full evaluation of an active
 // design (all indices, rms converged to 0.1 %) <= 0.5 ms; a critical-speed
-// search <= 2 ms.
+// search <= 0.3 ms.
 #include <benchmark/benchmark.h>
 
 #include <railopt/vehicle/vehicle_model.h>
@@ -31,23 +31,38 @@ void BM_EvaluateActiveFull(benchmark::State& state) {
 }
 BENCHMARK(BM_EvaluateActiveFull)->Unit(benchmark::kMicrosecond);
 
-void BM_CriticalSpeedPassive(benchmark::State& state) {
-  const VehicleParameters p;
-  for (auto _ : state) benchmark::DoNotOptimize(CriticalSpeed(p, {}, 0, 0, {}, {}));
-}
-BENCHMARK(BM_CriticalSpeedPassive)->Unit(benchmark::kMicrosecond);
-
-void BM_CriticalSpeedActiveLag1(benchmark::State& state) {
-  const VehicleDesign d = ActiveDesign();
-  int evaluations = 0;
+// The critical-speed search by continuation (the default), and by the
+// bracket scan and Brent search it replaced (the *Scan variants, for the
+// before/after figures in one run).
+void CriticalSpeedOf(benchmark::State& state, VehicleDesign d, CriticalSpeedMethod method) {
+  d.critical.method = method;
+  CriticalSpeedResult r;
   for (auto _ : state) {
-    const CriticalSpeedResult r = DesignCriticalSpeed(d);
-    evaluations = r.evaluations;
+    r = DesignCriticalSpeed(d);
     benchmark::DoNotOptimize(r);
   }
-  state.counters["eigen_solves"] = evaluations;
+  state.counters["eigen_solves"] = r.evaluations;
+  state.counters["tracking_lu"] = r.tracking_factorizations;
+}
+VehicleDesign PassiveDesign() { return VehicleDesign{}; }
+
+void BM_CriticalSpeedPassive(benchmark::State& state) {
+  CriticalSpeedOf(state, PassiveDesign(), CriticalSpeedMethod::kContinuation);
+}
+BENCHMARK(BM_CriticalSpeedPassive)->Unit(benchmark::kMicrosecond);
+void BM_CriticalSpeedPassiveScan(benchmark::State& state) {
+  CriticalSpeedOf(state, PassiveDesign(), CriticalSpeedMethod::kScan);
+}
+BENCHMARK(BM_CriticalSpeedPassiveScan)->Unit(benchmark::kMicrosecond);
+
+void BM_CriticalSpeedActiveLag1(benchmark::State& state) {
+  CriticalSpeedOf(state, ActiveDesign(), CriticalSpeedMethod::kContinuation);
 }
 BENCHMARK(BM_CriticalSpeedActiveLag1)->Unit(benchmark::kMicrosecond);
+void BM_CriticalSpeedActiveLag1Scan(benchmark::State& state) {
+  CriticalSpeedOf(state, ActiveDesign(), CriticalSpeedMethod::kScan);
+}
+BENCHMARK(BM_CriticalSpeedActiveLag1Scan)->Unit(benchmark::kMicrosecond);
 
 // The frequency response alone (modal path: eigendecomposition + loop), and
 // the reference direct solve it replaced.

@@ -43,6 +43,7 @@ constexpr double kRayleighChange = 1e-8;
 // (the next ones at the last Rayleigh quotient: Rayleigh quotient iteration).
 constexpr int kIterationsPerFactorization = 3;
 constexpr int kFactorizationsPerSpeed = 4;
+constexpr double kSlowContraction = 0.25;
 // Largest speed ratio of one continuation step, most steps of one walk, and
 // most halvings of a step whose mode was not recognized.
 constexpr double kWalkGrowth = 2.0;
@@ -191,6 +192,7 @@ bool EigenvalueTracker::Refine(double speed, Cx sigma, double tolerance,
   for (int f = 0; f < kFactorizationsPerSpeed; ++f) {
     if (!solver_.Factor(a, sigma)) return false;
     ++factorizations_;
+    double last_change = std::numeric_limits<double>::infinity();
     for (int it = 0; it < kIterationsPerFactorization; ++it) {
       if (deflated != nullptr) {
         // The oblique projector I - x_d y_d^H / (y_d^H x_d) commutes with A:
@@ -208,12 +210,19 @@ bool EigenvalueTracker::Refine(double speed, Cx sigma, double tolerance,
       mode->lambda = sigma + y_next.dot(x) / yx_next;
       x = x_next.normalized();
       y = y_next.normalized();
-      if (std::abs(mode->lambda - previous) <= tolerance) {
+      // The changes contract by q per iteration: the error left is about
+      // change q / (1 - q). A slow contraction (another eigenvalue nearly as
+      // close to sigma) moves the shift to the Rayleigh quotient instead.
+      const double change = std::abs(mode->lambda - previous);
+      const double q = change / last_change;
+      if (change <= tolerance && (q < 0.5 ? change * q / (1.0 - q) : change) <= tolerance) {
         mode->speed_in_per_s = speed;
         mode->dlambda_dv = y.dot(a_of_v_.DerivativeAt(speed).cast<Cx>() * x) / y.dot(x);
         return std::isfinite(mode->dlambda_dv.real());
       }
       previous = mode->lambda;
+      last_change = change;
+      if (it > 0 && q > kSlowContraction) break;
     }
     sigma = mode->lambda;
   }
@@ -392,7 +401,8 @@ CriticalSpeedResult ContinuationSearch::Fallback(const std::string& why) {
 CriticalSpeedResult ContinuationSearch::Finish(bool found, double v) {
   CriticalSpeedResult r;
   r.found = found;
-  r.speed_mph = found ? v / mph_ : 0.0;
+  // The range's ends as given (v / mph_ may round off them).
+  r.speed_mph = !found ? 0.0 : v == v_min_ ? o_.v_min_mph : v == v_max_ ? o_.v_max_mph : v / mph_;
   r.evaluations = evaluations_;
   r.tracking_factorizations = tracker_.factorizations();
   r.by_continuation = true;
