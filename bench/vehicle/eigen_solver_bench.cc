@@ -1,7 +1,7 @@
 // The hand-written Francis QR (real_eigenvalues.h) against LAPACK on the
 // thesis designs' closed loops at 100 mph: the passive car (30 states), the
 // local controller with a 3 Hz lag1 actuator (32) and with the pneumatic
-// actuators (34, Table 4.5.1's design at N = 1). Eigenvalues only, as the
+// actuators (34: Table 4.5.1's design with a 20 Hz valve, at N = 1). Eigenvalues only, as the
 // stability checks and the critical speed use them (LAPACK: dgebal + dgehrd +
 // dhseqr('E'), and dgeev('N', 'N')), and with right eigenvectors, as the modal
 // response's decomposition (balancing + RealPseudoEigen; LAPACK: dgeev('N',
@@ -50,6 +50,7 @@ Eigen::MatrixXd DesignMatrix(int which) {
     const SourceLocation here{"<bench>", 1};
     ps.Set("control.law", std::string("local"), here);
     ps.Set("actuator.dynamics", std::string("pneumatic"), here);
+    ps.Set("valve.bandwidth_hz", 20.0, here);  // a spool state per truck: 34 states
     d = DesignFromParameters(ps);
     d.actuator = VehicleActuatorOf(*d.pneumatic, 1.0);
   }
@@ -88,19 +89,23 @@ void BM_EigenvaluesLapackDhseqr(benchmark::State& state) {
 }
 BENCHMARK(BM_EigenvaluesLapackDhseqr)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
-void BM_EigenvaluesLapackDgeev(benchmark::State& state) {
+// dgeev on the design's matrix, with right eigenvectors when `jobvr` is "V".
+void Dgeev(benchmark::State& state, const char* jobvr) {
   const Eigen::MatrixXd a = DesignMatrix(static_cast<int>(state.range(0)));
   const int n = static_cast<int>(a.rows()), lwork = 64 * n, one = 1;
   std::vector<double> wr(n), wi(n), work(lwork);
+  Eigen::MatrixXd vr(n, n);
   for (auto _ : state) {
     Eigen::MatrixXd h = a;
     int info = 0;
-    dgeev_("N", "N", &n, h.data(), &n, wr.data(), wi.data(), nullptr, &one, nullptr, &one,
+    dgeev_("N", jobvr, &n, h.data(), &n, wr.data(), wi.data(), nullptr, &one, vr.data(), &n,
            work.data(), &lwork, &info);
     benchmark::DoNotOptimize(wr.data());
   }
   Label(state, a);
 }
+
+void BM_EigenvaluesLapackDgeev(benchmark::State& state) { Dgeev(state, "N"); }
 BENCHMARK(BM_EigenvaluesLapackDgeev)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
 // As ModalResponse's decomposition (modal_response_build.cc): balance, then
@@ -117,20 +122,7 @@ void BM_EigenvectorsHandWritten(benchmark::State& state) {
 }
 BENCHMARK(BM_EigenvectorsHandWritten)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
-void BM_EigenvectorsLapackDgeev(benchmark::State& state) {
-  const Eigen::MatrixXd a = DesignMatrix(static_cast<int>(state.range(0)));
-  const int n = static_cast<int>(a.rows()), lwork = 64 * n, one = 1;
-  std::vector<double> wr(n), wi(n), work(lwork);
-  Eigen::MatrixXd vr(n, n);
-  for (auto _ : state) {
-    Eigen::MatrixXd h = a;
-    int info = 0;
-    dgeev_("N", "V", &n, h.data(), &n, wr.data(), wi.data(), nullptr, &one, vr.data(), &n,
-           work.data(), &lwork, &info);
-    benchmark::DoNotOptimize(vr.data());
-  }
-  Label(state, a);
-}
+void BM_EigenvectorsLapackDgeev(benchmark::State& state) { Dgeev(state, "V"); }
 BENCHMARK(BM_EigenvectorsLapackDgeev)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

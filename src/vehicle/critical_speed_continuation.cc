@@ -230,21 +230,23 @@ bool EigenvalueTracker::Refine(double speed, Cx sigma, double tolerance,
 }
 
 bool EigenvalueTracker::Seed(double speed, Cx lambda, TrackedEigenvalue* out) {
+  return SeedNear(speed, lambda, nullptr, out);
+}
+
+bool EigenvalueTracker::SeedDeflated(double speed, Cx lambda, const TrackedEigenvalue& deflated,
+                                     TrackedEigenvalue* out) {
+  return SeedNear(speed, lambda, &deflated, out);
+}
+
+bool EigenvalueTracker::SeedNear(double speed, Cx lambda, const TrackedEigenvalue* deflated,
+                                 TrackedEigenvalue* out) {
   const Eigen::Index n = a_of_v_.At(speed).rows();
   // Any start with components along every eigenvector; a shift a little off
   // the eigenvalue keeps the factorization nonsingular.
   out->right = Eigen::VectorXcd::LinSpaced(n, 1.0, 2.0);
   out->left = Eigen::VectorXcd::LinSpaced(n, 2.0, 1.0);
   const Cx sigma = lambda + 1e-8 * (1.0 + std::abs(lambda)) * Cx(1.0, 1.0);
-  return Refine(speed, sigma, kRayleighChange * std::abs(lambda), nullptr, out);
-}
-
-bool EigenvalueTracker::SeedDeflated(double speed, Cx lambda, const TrackedEigenvalue& deflated,
-                                     TrackedEigenvalue* out) {
-  out->right = Eigen::VectorXcd::LinSpaced(deflated.right.size(), 1.0, 2.0);
-  out->left = Eigen::VectorXcd::LinSpaced(deflated.right.size(), 2.0, 1.0);
-  const Cx sigma = lambda + 1e-8 * (1.0 + std::abs(lambda)) * Cx(1.0, 1.0);
-  return Refine(speed, sigma, kRayleighChange * std::abs(lambda), &deflated, out);
+  return Refine(speed, sigma, kRayleighChange * std::abs(lambda), deflated, out);
 }
 
 bool EigenvalueTracker::Follow(const TrackedEigenvalue& from, double speed,

@@ -64,7 +64,7 @@ bool NeedsPneumaticActuator(MetricRequirement* needed) {
   return NotComputed(needed, "actuator.dynamics", "actuator.dynamics = \"pneumatic\"");
 }
 
-// The critical speed is searched only when asked (it costs ~18 eigenvalue solves).
+// The critical speed is searched only when asked (it costs ~0.3-0.5 ms).
 bool CriticalSpeedComputed(const ParameterSet& parameters, std::string_view metric,
                            MetricRequirement* needed) {
   if (metric != "critical_speed_mph" || parameters.Flag("solver.compute_critical_speed"))

@@ -210,7 +210,7 @@ void AddSolverSchema(ParameterSchema* s) {
                              "log-grid density (convergence: docs/vehicle.md)")
              .Range(2.0, 10000.0));
   s->Add(ParameterSpec::Flag("solver.compute_critical_speed", true,
-                             "search the critical speed (~18 eigenvalue solves, ~1 ms); false: "
+                             "search the critical speed (by continuation, ~0.3-0.5 ms); false: "
                              "critical_speed_mph is absent (not computed)"));
   // The search scans up from 10 mph (CriticalSpeedOptions::v_min_mph): an end
   // at or below it leaves nothing to search.

@@ -78,6 +78,8 @@ class EigenvalueTracker {
   int factorizations() const { return factorizations_; }
 
  private:
+  bool SeedNear(double speed, std::complex<double> lambda, const TrackedEigenvalue* deflated,
+                TrackedEigenvalue* out);
   // Inverse iteration at shift sigma (then Rayleigh quotient iteration) until
   // the Rayleigh quotient changes by at most `tolerance` (1/s).
   bool Refine(double speed, std::complex<double> sigma, double tolerance,
