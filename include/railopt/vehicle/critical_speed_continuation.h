@@ -92,8 +92,9 @@ class EigenvalueTracker {
 // Lowest speed with a positive spectral abscissa in [v_min, v_max] (options),
 // by continuation: full eigenvalue solves at v_min and v_max; the rightmost
 // eigenvalue at v_max (when unstable there) followed down to its crossing and
-// the rightmost at v_min (the least-damped mode) followed up to it, each by
-// safeguarded Newton steps on its real part; the lowest crossing is checked by
+// the two rightmost at v_min (the least-damped pair, the second kept apart
+// from the first by deflation) followed up to it, by safeguarded Newton steps
+// on the real part; the lowest crossing is checked by
 // a full solve at its stable end (the spectral abscissa <= 0 there: no other
 // mode crossed below it and stays unstable) and re-seeded from the mode that
 // is unstable there when the check fails (twice at most). The result is the
