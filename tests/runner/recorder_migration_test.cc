@@ -151,8 +151,11 @@ TEST(RecorderSchema2, AnOldDatabaseReadsAsItIsAndIsNotChanged) {
 }
 
 // A resume of the old database, killed (in effect) after 36 of its 64 cases:
-// migrated to schema 3, its 36 cases replayed and the rest evaluated, and the
-// result is the old binary's uninterrupted run, bit for bit.
+// migrated to schema 3, its 36 cases replayed as the old binary wrote them
+// (bit for bit), and the rest evaluated by this code. (Not compared with the
+// old binary's cases beyond 36: this code may round differently, and the
+// search follows its values. That a resume continues exactly as the
+// uninterrupted run of the same code is tests/faults/resume_kill_test.sh's.)
 TEST(RecorderSchema2, ResumeMigratesAndReplaysExactly) {
   TempDir dir;
   const std::string run = LoadFixture(dir);
@@ -181,11 +184,13 @@ TEST(RecorderSchema2, ResumeMigratesAndReplaysExactly) {
   }
   const std::vector<RecordedCase> cases = CaseReader::Open(run)->Cases();
   ASSERT_EQ(cases.size(), old.size());
-  for (size_t i = 0; i < cases.size(); ++i) ExpectCaseEquals(old[i], cases[i]);
-  // And the new view answers as the old one did.
+  for (size_t i = 0; i < 36; ++i) ExpectCaseEquals(old[i], cases[i]);
+  for (size_t i = 36; i < cases.size(); ++i)
+    EXPECT_EQ(cases[i].id, static_cast<std::int64_t>(i + 1));
+  // And the new view answers as the old one did on the replayed cases.
   size_t low_damping = 0;
-  for (const auto& c : old) low_damping += !c.metrics.empty() && c.metrics[3] < 0.1;
-  EXPECT_EQ(CaseReader::Open(run)->Cases("damping_ratio < 0.1").size(), low_damping);
+  for (size_t i = 0; i < 36; ++i) low_damping += !old[i].metrics.empty() && old[i].metrics[3] < 0.1;
+  EXPECT_EQ(CaseReader::Open(run)->Cases("damping_ratio < 0.1 AND id <= 36").size(), low_damping);
 }
 
 // `null`, what schema 2 wrote for an absent metric, is NaN in the blob and

@@ -52,7 +52,7 @@ std::string TimeModel(const TempDir& dir, double duration_s, const std::string& 
                                     std::to_string(duration_s) + "\n" + extra);
 }
 
-RunOptions Quiet() {
+RunOptions QuietOnTwoThreads() {
   RunOptions options;
   options.show_progress = false;
   options.threads = 2;
@@ -71,7 +71,7 @@ TEST(VerifyVehicle, ACylinderOutOfTravelFailsWithTheModelsReason) {
       dir,
       R"(, "actuator.dynamics" = "pneumatic", "actuator.kind" = "cylinder", "actuator.cylinder_area" = 25.0, "actuator.dead_volume" = 1.0, "actuator.line_volume_in3" = 0.0, "bumpstop.stiffness" = 0.0, "valve.bandwidth_hz" = 30.0, "track.scale" = 2.0)",
       "model = \"time.toml\"\ndesigns = \"every-3rd\"\npaired_seeds = true\nduration_min = 0.3\n");
-  const runner::StudyResult result = RunStudy(path, Quiet());
+  const runner::StudyResult result = RunStudy(path, QuietOnTwoThreads());
   ASSERT_TRUE(VerificationOf(result));
   const auto& v = *VerificationOf(result);
   EXPECT_EQ(v.realizations, 2) << "0.3 min over records of 10 s of statistics";
@@ -103,7 +103,7 @@ designs = "every-4th"
 paired_seeds = true
 duration_min = 0.25
 )");
-  const runner::StudyResult result = RunStudy(path, Quiet());
+  const runner::StudyResult result = RunStudy(path, QuietOnTwoThreads());
   ASSERT_TRUE(VerificationOf(result));
   ASSERT_FALSE(VerificationOf(result)->verified.empty());
   EXPECT_EQ(VerificationOf(result)->realizations, 3);
