@@ -111,6 +111,18 @@ if [ -n "$base" ]; then
     done
   done
 fi
+# The peers (bench/peers) and, with RAILOPT_BENCH_MILLION=1, the
+# million-evaluation study (scripts/million-study.sh, about 10 min) write their
+# own results files; their headline figures are quoted below.
+if [ -x "$build/bench/peers/peers_export" ]; then
+  echo "== peers" >&2
+  bash bench/peers/run.sh "$build" --write results/peers.md > /dev/null 2>&1 ||
+    echo "peers: failed (results/peers.md not rewritten)" >&2
+fi
+if [ "${RAILOPT_BENCH_MILLION:-0}" = 1 ]; then
+  echo "== million-evaluation study" >&2
+  bash scripts/million-study.sh "$build" > /dev/null
+fi
 probe_end=$(probe)
 echo "== host probe: ${probe_end:-?} us" >&2
 python3 - "$out" "${probe_start:-?}" "${probe_end:-?}" "$(date -u +%FT%TZ)" <<'PY'
@@ -257,6 +269,19 @@ if os.path.isdir(ba):
             continue
         fmt = (lambda v: f"{v:.2f}x") if unit == "x" else (lambda v: f"{v:.4g} {unit}")
         lines.append(f"| {label} | {fmt(b)} | {fmt(a)} | {a / b:.2f} | {target} |")
+# The peers' and the million-evaluation study's headline figures, from their
+# own results files (their tables and method are there).
+quoted = []
+if os.path.exists("results/peers.md"):
+    quoted += [l.rstrip() for l in open("results/peers.md")
+               if l.startswith("- **numpy over C++") or ("the brief's equal accuracy" in l)]
+if os.path.exists("results/million-study.md"):
+    body = [l.rstrip() for l in open("results/million-study.md")][1:]  # less its title
+    quoted += ["", "From results/million-study.md:"] + body
+if quoted:
+    lines += ["", "## Peers and a million evaluations", "",
+              "From results/peers.md (bench/peers/run.sh, rewritten by this run when "
+              "`peers_export` is built):", ""] + quoted
 # The hand-written history of earlier runs survives a new run.
 history = ""
 if os.path.exists("results/benchmarks.md"):

@@ -14,8 +14,11 @@ big=${RAILOPT_MILLION_EVALUATIONS:-1000000}
 small=20000
 work=${RAILOPT_MILLION_DIR:-/tmp/railopt-million}
 study=studies/pareto-ride-power-stroke.toml
-rm -rf "$work"
+# RAILOPT_MILLION_REUSE=1 keeps the two studies of an earlier run in $work
+# (their table rows come from their own logs) and redoes the steps after them.
+if [ "${RAILOPT_MILLION_REUSE:-0}" != 1 ]; then rm -rf "$work"; fi
 mkdir -p "$work"
+rm -rf "$work/killed"
 common=(--set optimizer.population=200 --threads 2)
 where='rms_front_accel_g < 0.04 AND avg_power_kw < 4'
 
@@ -46,32 +49,37 @@ row() {  # row N DIR: a line of the scale table
     "$(rss_mb "$dir.time")"
 }
 
-echo "== $small evaluations" >&2
-run_study $small "$work/small"
-echo "== $big evaluations" >&2
-run_study "$big" "$work/big"
+for pair in "$small small" "$big big"; do
+  set -- $pair
+  if [ ! -s "$work/$2.time" ] || [ "${RAILOPT_MILLION_REUSE:-0}" != 1 ]; then
+    echo "== $1 evaluations" >&2
+    run_study "$1" "$work/$2"
+  fi
+done
 
-# Resume: the same study killed (SIGKILL) once 90 % of its cases are
-# committed, then resumed; the replay ends at the first progress line that
-# shows every replayed case (the lines come every 2 s: that is the resolution).
+# Resume: the same study killed (SIGKILL) at 90 % of the uninterrupted run's
+# wall time, then resumed to the end (the replay of what was recorded, then the
+# rest); and the replay alone: a copy of the finished study with its last case
+# removed and its status set back to running, as a kill just before the end
+# leaves it.
 echo "== kill at 90 % and resume" >&2
-kill_at=$((big * 9 / 10))
+big_wall=$(wall_s "$work/big.time")
 "$bin" run "$study" "${common[@]}" --quiet --set optimizer.max_evaluations="$big" \
   --out "$work/killed" > /dev/null 2>&1 &
 pid=$!
-until [ -f "$work/killed/cases.sqlite" ] &&
-  [ "$(sqlite3 "$work/killed/cases.sqlite" "SELECT count(*) FROM cases" 2> /dev/null || echo 0)" -ge $kill_at ]; do
-  sleep 1
-done
-kill -9 $pid
+sleep "$(echo "0.9 * $big_wall" | bc -l)"
+kill -9 $pid 2> /dev/null || true
 wait $pid 2> /dev/null || true
 killed_cases=$(cases_of "$work/killed")
-start=$(date +%s.%N)
-timed "$work/resume.time" "$bin" resume "$work/killed" --threads 2 2>&1 > /dev/null |
-  while IFS= read -r line; do echo "$(date +%s.%N) $line"; done > "$work/resume.progress"
-replayed_final=$(grep -o '([0-9]* replayed' "$work/resume.progress" | tail -1 | tr -dc 0-9)
-replay_end=$(grep -m1 "(${replayed_final} replayed" "$work/resume.progress" | cut -d' ' -f1)
-replay_s=$(echo "$replay_end - $start" | bc -l)
+timed "$work/resume.time" "$bin" resume "$work/killed" --threads 2 --quiet > /dev/null
+rm -rf "$work/replay"
+cp -r "$work/big" "$work/replay"
+rm -f "$work/replay/.railopt.lock"
+sqlite3 "$work/replay/cases.sqlite" "DELETE FROM cases WHERE id = (SELECT max(id) FROM cases);
+  UPDATE railopt_state SET value = 'running' WHERE key = 'status';
+  DELETE FROM railopt_state WHERE key = 'summary';"
+replayed_cases=$(cases_of "$work/replay")
+timed "$work/replay.time" "$bin" resume "$work/replay" --threads 2 --quiet > /dev/null
 
 echo "== cases --where" >&2
 timed "$work/where.time" "$bin" cases "$work/big" --where "$where" --csv > "$work/where.csv"
@@ -81,9 +89,30 @@ echo "== report" >&2
 timed "$work/report.time" "$bin" report "$work/big" > /dev/null
 page="$work/big/report.html"
 page_mb=$(echo "$(stat -c %s "$page") / 1048576" | bc -l)
+# Chromium, headless, laying out and painting the page (--screenshot), the
+# best of three, less the same for about:blank (the browser's own start), as
+# scripts/report-scale.sh measures it.
+chromium=$(command -v chromium || command -v chromium-browser || true)
+shot_s() {  # the best of three --screenshot runs of URL, in s
+  local best=999 start end profile
+  for _ in 1 2 3; do
+    profile=$(mktemp -d)
+    start=$(date +%s.%N)
+    timeout 300 "$chromium" --headless --no-sandbox --disable-gpu --no-first-run \
+      --disable-background-networking --disable-component-update --disable-sync \
+      --user-data-dir="$profile" --hide-scrollbars --window-size=1400,3000 \
+      --screenshot="$profile/shot.png" "$1" > /dev/null 2>&1 || true
+    end=$(date +%s.%N)
+    rm -rf "$profile"
+    best=$(echo "t = $end - $start; if (t < $best) t else $best" | bc -l)
+  done
+  echo "$best"
+}
 open_s=n/a
-if [ -x bench/runner/chromium-open-time.sh ]; then
-  open_s=$(bench/runner/chromium-open-time.sh "$page" || echo n/a)
+if [ -n "$chromium" ]; then
+  page_shot=$(shot_s "file://$page")
+  blank_shot=$(shot_s about:blank)
+  open_s=$(printf '%.1f s over about:blank (%.1f s in all)' "$(echo "$page_shot - $blank_shot" | bc -l)" "$page_shot")
 fi
 
 {
@@ -101,9 +130,9 @@ fi
   echo
   echo "| step, on the $big-evaluation study | figure |"
   echo "|---|---:|"
-  echo "| killed (SIGKILL) with cases committed | $killed_cases |"
-  printf '| resume: replay of the %s recorded cases (to the first progress line showing all, 2 s resolution) | %.1f s |\n' "$replayed_final" "$replay_s"
-  printf '| resume: whole run to the end | %.1f s, peak RSS %s MiB |\n' "$(wall_s "$work/resume.time")" "$(rss_mb "$work/resume.time")"
+  echo "| killed (SIGKILL) at 90 % of the run's wall time, cases committed | $killed_cases |"
+  printf '| resume of it to the end (replay, then the rest) | %.1f s, peak RSS %s MiB |\n' "$(wall_s "$work/resume.time")" "$(rss_mb "$work/resume.time")"
+  printf '| replay alone: resume of the finished study less its last case (%s cases) | %.1f s, peak RSS %s MiB |\n' "$replayed_cases" "$(wall_s "$work/replay.time")" "$(rss_mb "$work/replay.time")"
   printf '| `cases --where "%s" --csv` (%s rows) | %.2f s, peak RSS %s MiB |\n' "$where" "$where_rows" "$(wall_s "$work/where.time")" "$(rss_mb "$work/where.time")"
   printf '| `report`: time | %.1f s, peak RSS %s MiB |\n' "$(wall_s "$work/report.time")" "$(rss_mb "$work/report.time")"
   printf '| `report`: page size | %.2f MiB |\n' "$page_mb"

@@ -41,6 +41,14 @@ if(TARGET railopt_pneumatic)
   set_tests_properties(faults_injected PROPERTIES COST 30)
   set_tests_properties(kill_cycles PROPERTIES COST 100)
 endif()
+# The case database read by another SQLite program through railopt's loadable
+# extension (railopt_value).
+if(TARGET railopt_vehicle)
+  add_test(NAME sqlite_extension
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sqlite_extension_test.sh $<TARGET_FILE:railopt>
+                   $<TARGET_FILE:railopt_sqlite> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sqlite_extension PROPERTIES LABELS "unit" TIMEOUT 120)
+endif()
 # The HTML report in a real browser: two small Pareto studies, `railopt report`,
 # then Debian's headless Chromium loads each page (no errors, no network, a
 # screenshot that shows the plots). Skipped (77) only without chromium.

@@ -1,5 +1,7 @@
 #include "case_blob.h"
 
+#include "case_value_function.h"
+
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -20,19 +22,6 @@ void AppendDoubles(std::string* out, const double* values, std::size_t count) {
       const auto bits = std::bit_cast<std::uint64_t>(values[i]);
       for (int b = 0; b < 8; ++b) bytes[8 * i + b] = static_cast<char>(bits >> (8 * b));
     }
-  }
-}
-
-double DoubleInBlob(const void* data, std::size_t index) {
-  const auto* bytes = static_cast<const unsigned char*>(data) + 8 * index;
-  if constexpr (std::endian::native == std::endian::little) {
-    double value;
-    std::memcpy(&value, bytes, 8);
-    return value;
-  } else {
-    std::uint64_t bits = 0;
-    for (int b = 0; b < 8; ++b) bits |= static_cast<std::uint64_t>(bytes[b]) << (8 * b);
-    return std::bit_cast<double>(bits);
   }
 }
 
@@ -82,21 +71,6 @@ bool ParseJsonNumbers(std::string_view text, std::vector<double>* out) {
 
 namespace {
 
-void ValueFunction(sqlite3_context* context, int, sqlite3_value** arguments) {
-  if (sqlite3_value_type(arguments[0]) == SQLITE_NULL) return sqlite3_result_null(context);
-  if (sqlite3_value_type(arguments[0]) != SQLITE_BLOB) {
-    return sqlite3_result_error(context, "railopt_value: the first argument is not a blob", -1);
-  }
-  const void* data = sqlite3_value_blob(arguments[0]);
-  const auto bytes = static_cast<std::size_t>(sqlite3_value_bytes(arguments[0]));
-  const sqlite3_int64 index = sqlite3_value_int64(arguments[1]);
-  if (index < 0 || static_cast<std::size_t>(index) >= bytes / 8)
-    return sqlite3_result_null(context);
-  const double value = DoubleInBlob(data, static_cast<std::size_t>(index));
-  if (std::isnan(value)) return sqlite3_result_null(context);  // an absent metric
-  sqlite3_result_double(context, value);
-}
-
 void PackFunction(sqlite3_context* context, int, sqlite3_value** arguments) {
   if (sqlite3_value_type(arguments[0]) == SQLITE_NULL) return sqlite3_result_null(context);
   const auto* text = reinterpret_cast<const char*>(sqlite3_value_text(arguments[0]));
@@ -117,7 +91,8 @@ void PackFunction(sqlite3_context* context, int, sqlite3_value** arguments) {
 
 void RegisterCaseFunctions(sqlite3* db) {
   constexpr int kFlags = SQLITE_UTF8 | SQLITE_DETERMINISTIC | SQLITE_INNOCUOUS;
-  sqlite3_create_function(db, "railopt_value", 2, kFlags, nullptr, ValueFunction, nullptr, nullptr);
+  sqlite3_create_function(db, "railopt_value", 2, kFlags, nullptr, RailoptValueFunction, nullptr,
+                          nullptr);
   sqlite3_create_function(db, "railopt_pack", 1, kFlags, nullptr, PackFunction, nullptr, nullptr);
 }
 

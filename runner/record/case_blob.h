@@ -10,7 +10,10 @@
 
 #include <sqlite3.h>
 
+#include <bit>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -22,7 +25,18 @@ void AppendDoubles(std::string* out, const double* values, std::size_t count);
 // The values of a blob of `bytes` bytes (a multiple of 8; the caller checks).
 std::vector<double> DoublesFromBlob(const void* data, std::size_t bytes);
 // Value `index` of a blob of `bytes` bytes (index < bytes / 8).
-double DoubleInBlob(const void* data, std::size_t index);
+inline double DoubleInBlob(const void* data, std::size_t index) {
+  const auto* bytes = static_cast<const unsigned char*>(data) + 8 * index;
+  if constexpr (std::endian::native == std::endian::little) {
+    double value;
+    std::memcpy(&value, bytes, 8);
+    return value;
+  } else {
+    std::uint64_t bits = 0;
+    for (int b = 0; b < 8; ++b) bits |= static_cast<std::uint64_t>(bytes[b]) << (8 * b);
+    return std::bit_cast<double>(bits);
+  }
+}
 
 // The numbers of a JSON array as schema version 2 wrote them (`null`: NaN),
 // into *out; false if `text` is not such an array.
