@@ -180,7 +180,7 @@ realization = minimum.get("BM_Realization/pneumatic:1")
 if realization is not None:
     lines.append("| time-domain car: 60 s at a 1 ms output step with pneumatic actuators, one "
                  "core (track synthesis and integration; least of 5 repetitions of "
-                 f"`BM_Realization/pneumatic:1`) | {realization:.4g} ms | <= 200 ms |")
+                 f"`BM_Realization/pneumatic:1`) | {realization:.4g} ms | <= 50 ms |")
 rounds_path = os.path.join(out, "batch_rounds.txt")
 if os.path.exists(rounds_path):
     times = {}  # (model, threads) -> [ms per round]

@@ -258,7 +258,11 @@ void CaseRecorder::Append(const RecordedCase& c, const Metrics& metrics) {
   AssignDoubles(&scratch[7], c.equalities);
   bool wake = false;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (queue_.size() >= kMaxQueued) {
+      wake_.notify_one();
+      flushed_.wait(lock, [this] { return queue_.size() < kMaxQueued || !writer_error_.empty(); });
+    }
     if (!writer_error_.empty()) return;  // nothing more can be committed (Flush reports why)
     std::array<std::size_t, kRenderedColumns + 1> span;
     for (int k = 0; k < kRenderedColumns; ++k) {

@@ -184,6 +184,13 @@ class CaseRecorder {
   std::int64_t pushed_ = 0;
   bool flush_requested_ = false;
   static constexpr size_t kBatchSize = 1024;  // evaluations per transaction at most
+  // Cases queued at most: past it a producer waits for the writer's next
+  // commit. The writer runs at the lowest priority, and with every core
+  // evaluating at thousands of cases a second it would otherwise fall ever
+  // further behind (a million-case study held 550 000 cases uncommitted at 90 %
+  // of its run): the bound keeps what a kill loses, and the memory, to a few
+  // batches.
+  static constexpr size_t kMaxQueued = 8 * kBatchSize;
   std::atomic<std::int64_t> committed_{0};
   Statistics statistics_;  // guarded by mutex_
   bool stop_ = false;
