@@ -150,12 +150,15 @@ void BM_VehicleParetoStudy20k(benchmark::State& state) {
     options.overwrite = true;
   }
   double hypervolume = 0.0;
-  nlohmann::json recorder;
+  double writer = 0.0, render = 0.0;
   const double cpu_before = ProcessCpuSeconds();
   for (auto _ : state) {
     const auto result = runner::RunStudy(study, options);
     hypervolume = (*result.summary)["hypervolume"].get<double>();
-    if (record) recorder = (*result.summary)["recorder"];
+    if (record && result.record) {
+      writer = result.record->writer_cpu_s;
+      render = result.record->render_s;
+    }
   }
   state.counters["hypervolume"] = hypervolume;
   if (record) {
@@ -163,8 +166,6 @@ void BM_VehicleParetoStudy20k(benchmark::State& state) {
     // threads) as a share of the process's CPU over the run: the direct cost,
     // which host noise scales alike in numerator and denominator.
     const double process_cpu_s = ProcessCpuSeconds() - cpu_before;
-    const double writer = recorder["writer_cpu_s"].get<double>();
-    const double render = recorder["render_s"].get<double>();
     state.counters["writer_cpu_s"] = writer;
     state.counters["render_s"] = render;
     state.counters["process_cpu_s"] = process_cpu_s;
