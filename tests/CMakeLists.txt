@@ -42,8 +42,9 @@ if(TARGET railopt_pneumatic)
   set_tests_properties(kill_cycles PROPERTIES COST 100)
 endif()
 # The case database read by another SQLite program through railopt's loadable
-# extension (railopt_value).
-if(TARGET railopt_vehicle)
+# extension (railopt_value). Not in the sanitizer builds: an instrumented
+# extension cannot be loaded by an uninstrumented Python.
+if(TARGET railopt_vehicle AND NOT RAILOPT_SANITIZE AND NOT RAILOPT_FUZZ AND NOT RAILOPT_TSAN)
   add_test(NAME sqlite_extension
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sqlite_extension_test.sh $<TARGET_FILE:railopt>
                    $<TARGET_FILE:railopt_sqlite> ${PROJECT_SOURCE_DIR})
