@@ -380,9 +380,10 @@ double MeanSquareLogTrapezoid(const std::vector<double>& f, const std::vector<do
 }
 
 std::vector<double> LogTrapezoidWeights(const std::vector<double>& f) {
+  const std::vector<double>& dl = LogSteps(f);
   std::vector<double> weight(f.size(), 0.0);
   for (size_t i = 1; i < f.size(); ++i) {
-    const double half = 0.5 * std::log(f[i] / f[i - 1]);
+    const double half = 0.5 * dl[i];
     weight[i] += half * f[i];
     weight[i - 1] += half * f[i - 1];
   }

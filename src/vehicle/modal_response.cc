@@ -47,6 +47,13 @@ struct ModalResponse::Batch {
   Eigen::MatrixXd outputs, dependent, trucks;
 };
 
+// This thread's work matrices, reused by every sweep it runs (their capacity
+// is kept); no sweep runs inside another.
+ModalResponse::Batch& ModalResponse::ThreadBatch() {
+  thread_local Batch batch;
+  return batch;
+}
+
 void ModalResponse::StartBatch(const track::TrackInput* track, const std::vector<double>& f_hz,
                                double noise_psd, Batch* b) const {
   const size_t nf = f_hz.size();
@@ -268,8 +275,7 @@ void ModalResponse::Compute(const track::TrackInput& track, const std::vector<do
                             OutputPsds* out, double command_noise_psd) const {
   RAILOPT_CHECK(ok_, "modal response used without a valid decomposition");
   StartPsds(f_hz, out);
-  // Per thread and kept: its matrices are reused by the next evaluation.
-  thread_local Batch b;
+  Batch& b = ThreadBatch();
   StartBatch(&track, f_hz, command_noise_psd, &b);
   Workspace ws(*this);
   for (int kind = 0; kind < InputKinds(command_noise_psd); ++kind) {
@@ -289,7 +295,7 @@ void ModalResponse::Record(const track::TrackInput& track, const std::vector<dou
   RAILOPT_CHECK(ok_, "modal response used without a valid decomposition");
   RAILOPT_CHECK(coupled_, "a response sweep needs a stroke-coupled actuator");
   const int kinds = InputKinds(command_noise_psd);
-  thread_local Batch b;
+  Batch& b = ThreadBatch();
   StartBatch(&track, f_hz, command_noise_psd, &b);
   sweep->kinds = kinds;
   sweep->frequency_hz = f_hz;
@@ -324,7 +330,7 @@ void ModalResponse::RecordInjections(ResponseSweep* sweep) const {
   RAILOPT_CHECK(coupled_, "a response sweep needs a stroke-coupled actuator");
   const size_t nf = sweep->frequency_hz.size();
   sweep->transfer.resize(nf);
-  thread_local Batch b;
+  Batch& b = ThreadBatch();
   SweepBatch(*sweep, &b);
   for (int k = 0; k < 2; ++k) {
     // A unit injection into truck k's pressure state in the pneumatic
@@ -374,7 +380,7 @@ void ModalResponse::FormPsds(const ResponseSweep& sweep, const Injection& inject
                     (!injected || sweep.transfer.size() == nf),
                 "forming PSDs needs this response's recorded sweep (and injections)");
   StartPsds(sweep.frequency_hz, out);
-  thread_local Batch b;
+  Batch& b = ThreadBatch();
   thread_local std::vector<InjectedResponse> responses;
   SweepBatch(sweep, &b);
   responses.resize(nf);

@@ -174,8 +174,7 @@ void ModalResponse::BuildOutputs(const Eigen::MatrixXd& rows, const Eigen::Vecto
   num_basis_ = static_cast<int>(basis_rows_.size());
   Eigen::MatrixXd basis(num_basis_, n_);
   for (int k = 0; k < num_basis_; ++k) basis.row(k) = rows.row(basis_rows_[static_cast<size_t>(k)]);
-  out_.setZero((num_basis_ + 1) / 2 * 2, n_);                 // padded to pairs (SSE2)
-  out_.topRows(num_basis_) = basis * scale.asDiagonal() * p;  // rows S P
+  out_ = basis * scale.asDiagonal() * p;  // rows S P
   ok_ = out_.allFinite() && input_[0].allFinite() && input_[1].allFinite() &&
         noise_input_.allFinite();
 }

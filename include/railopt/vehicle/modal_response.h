@@ -87,8 +87,8 @@ class ModalResponse {
   // 7-8, force acceleration part 9-10; behind a spool lag the valve areas'
   // state parts 11-12 and acceleration parts 13-14 (the valve commands are
   // truck_rows_). Only an independent subset of them is multiplied per
-  // frequency: out_ holds its rows times S P (padded to an even count),
-  // combine_dependent_ gives the other rows from it.
+  // frequency: out_ holds its rows times S P, combine_dependent_ gives the
+  // other rows from it.
   static constexpr int kOutRows = 11, kAreaRows = 4;
   // Every output at one frequency: Output, then ValveOutput.
   using OutputRow = std::array<std::complex<double>, int{kNumOutputs} + int{kNumValveOutputs}>;
@@ -98,8 +98,9 @@ class ModalResponse {
     explicit Workspace(const ModalResponse& r);
     Eigen::VectorXd z_re, z_im;
   };
-  // Frequency-major work of one sweep (modal_response.cc).
+  // Frequency-major work of one sweep (modal_response.cc), one per thread.
   struct Batch;
+  static Batch& ThreadBatch();
   // The frequencies, phases of the wheelsets' delays, input PSDs (the
   // noise's `noise_psd`) and resolvents of a sweep over f_hz.
   void StartBatch(const track::TrackInput* track, const std::vector<double>& f_hz, double noise_psd,
