@@ -11,6 +11,8 @@
 #   the --where queries, one run for the whole --csv and for each resume;
 #   /usr/bin/time's wall, CPU (user + sys) and max RSS.
 set -euo pipefail
+# shellcheck source=measure-lib.sh
+source "$(dirname "$0")/measure-lib.sh"  # resume_copy
 railopt=$1
 folder=$2
 where=${3:-"rms_front_accel_g < 0.025 AND avg_power_kw < 4.5 AND rms_front_stroke_in < 0.6 AND status = 'ok'"}
@@ -46,12 +48,7 @@ echo "cases --csv (every case, one run): $wall s wall, $cpu s cpu, max RSS $rss 
 
 resume_after() {  # resume_after NAME KEEP: a copy with the cases after KEEP deleted, resumed
   local copy="$folder-$1"
-  rm -rf "$copy"
-  cp -r "$folder" "$copy"
-  rm -f "$copy/.railopt.lock"
-  sqlite3 "$copy/cases.sqlite" "DELETE FROM cases WHERE id > $2;
-    UPDATE railopt_state SET value = 'running' WHERE key = 'status';
-    DELETE FROM railopt_state WHERE key = 'summary';" > /dev/null
+  resume_copy "$folder" "$copy" "$2"
   /usr/bin/time -f "%e %U %S %M" -o "$copy.time" "$railopt" resume "$copy" --quiet --json \
     > "$copy.json" 2> /dev/null || true
   read -r wall user sys kb < "$copy.time"

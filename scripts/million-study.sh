@@ -8,6 +8,8 @@
 # three objectives) with a population of 200; only the evaluation budget differs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# shellcheck source=measure-lib.sh
+source scripts/measure-lib.sh  # best_of_three, browser, resume_copy
 build=${1:-build}
 bin=$(realpath "$build/railopt")
 big=${RAILOPT_MILLION_EVALUATIONS:-1000000}
@@ -72,12 +74,7 @@ kill -9 $pid 2> /dev/null || true
 wait $pid 2> /dev/null || true
 killed_cases=$(cases_of "$work/killed")
 timed "$work/resume.time" "$bin" resume "$work/killed" --threads 2 --quiet > /dev/null
-rm -rf "$work/replay"
-cp -r "$work/big" "$work/replay"
-rm -f "$work/replay/.railopt.lock"
-sqlite3 "$work/replay/cases.sqlite" "DELETE FROM cases WHERE id = (SELECT max(id) FROM cases);
-  UPDATE railopt_state SET value = 'running' WHERE key = 'status';
-  DELETE FROM railopt_state WHERE key = 'summary';"
+resume_copy "$work/big" "$work/replay" $(($(sqlite3 "$work/big/cases.sqlite" "SELECT max(id) FROM cases") - 1))
 replayed_cases=$(cases_of "$work/replay")
 timed "$work/replay.time" "$bin" resume "$work/replay" --threads 2 --quiet > /dev/null
 
@@ -89,29 +86,13 @@ echo "== report" >&2
 timed "$work/report.time" "$bin" report "$work/big" > /dev/null
 page="$work/big/report.html"
 page_mb=$(echo "$(stat -c %s "$page") / 1048576" | bc -l)
-# Chromium, headless, laying out and painting the page (--screenshot), the
-# best of three, less the same for about:blank (the browser's own start), as
+# Headless Chromium laying out and painting the page (--screenshot), the best
+# of three, less the same for about:blank (the browser's own start), as
 # scripts/report-scale.sh measures it.
-chromium=$(command -v chromium || command -v chromium-browser || true)
-shot_s() {  # the best of three --screenshot runs of URL, in s
-  local best=999 start end profile
-  for _ in 1 2 3; do
-    profile=$(mktemp -d)
-    start=$(date +%s.%N)
-    timeout 300 "$chromium" --headless --no-sandbox --disable-gpu --no-first-run \
-      --disable-background-networking --disable-component-update --disable-sync \
-      --user-data-dir="$profile" --hide-scrollbars --window-size=1400,3000 \
-      --screenshot="$profile/shot.png" "$1" > /dev/null 2>&1 || true
-    end=$(date +%s.%N)
-    rm -rf "$profile"
-    best=$(echo "t = $end - $start; if (t < $best) t else $best" | bc -l)
-  done
-  echo "$best"
-}
 open_s=n/a
-if [ -n "$chromium" ]; then
-  page_shot=$(shot_s "file://$page")
-  blank_shot=$(shot_s about:blank)
+if command -v chromium > /dev/null || command -v chromium-browser > /dev/null; then
+  page_shot=$(best_of_three browser screenshot "file://$page")
+  blank_shot=$(best_of_three browser screenshot about:blank)
   open_s=$(printf '%.1f s over about:blank (%.1f s in all)' "$(echo "$page_shot - $blank_shot" | bc -l)" "$page_shot")
 fi
 

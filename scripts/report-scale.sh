@@ -35,32 +35,8 @@ if [ ! -f "$big/cases.sqlite" ]; then
   /usr/bin/python3 "$source_dir/scripts/dashboard-synth-cases.py" "$work/joint" "$big" "$total" >&2
 fi
 
-# Seconds of the fastest of three runs of a command.
-best_of_three() {
-  local best=""
-  for _ in 1 2 3; do
-    local start end
-    start=$(date +%s.%N)
-    "$@" > /dev/null 2>&1 || true
-    end=$(date +%s.%N)
-    best=$(/usr/bin/python3 -c "import sys; t=$end-$start; b='$best'; print(t if not b else min(t, float(b)))")
-  done
-  printf '%.2f' "$best"
-}
-
-browser() {
-  local mode=$1 url=$2 profile
-  profile=$(mktemp -d)
-  local flags=(--headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking
-               --disable-component-update --disable-sync --user-data-dir="$profile"
-               --hide-scrollbars --window-size=1400,3000)
-  if [ "$mode" = screenshot ]; then
-    timeout 300 "$chromium" "${flags[@]}" --screenshot="$profile/shot.png" "$url"
-  else
-    timeout 300 "$chromium" "${flags[@]}" --dump-dom "$url"
-  fi
-  rm -rf "$profile"
-}
+# best_of_three, browser
+source "$source_dir/scripts/measure-lib.sh"
 
 echo "| folder | cases | database | report wall | report peak RSS | page | Chromium screenshot (over about:blank) | Chromium --dump-dom (over about:blank) |"
 echo "|---|---:|---:|---:|---:|---:|---:|---:|"
