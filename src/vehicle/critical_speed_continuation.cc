@@ -56,13 +56,8 @@ constexpr int kMaxReseeds = 2;
 // not converge), the ones of a pair with Im >= 0 only, rightmost first. False
 // when neither gives finite eigenvalues.
 bool RightmostEigenvalues(const Eigen::MatrixXd& a, std::vector<Cx>* rightmost) {
-  Eigen::MatrixXd work = a;
   Eigen::VectorXcd ev;
-  if (!RealEigenvalues(&work, &ev) || !ev.allFinite()) {
-    const Eigen::EigenSolver<Eigen::MatrixXd> es(a, /*computeEigenvectors=*/false);
-    if (es.info() != Eigen::Success || !es.eigenvalues().allFinite()) return false;
-    ev = es.eigenvalues();
-  }
+  if (!EigenvaluesOf(a, &ev) || !ev.allFinite()) return false;
   rightmost->clear();
   for (const Cx& lambda : ev)
     if (lambda.imag() >= 0.0) rightmost->push_back(lambda);

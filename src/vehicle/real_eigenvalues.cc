@@ -463,13 +463,19 @@ bool RealPseudoEigen(const Eigen::MatrixXd& a, Eigen::MatrixXd* p, Eigen::Matrix
   return p->allFinite();
 }
 
-double FastSpectralAbscissa(const Eigen::MatrixXd& a) {
+bool EigenvaluesOf(const Eigen::MatrixXd& a, Eigen::VectorXcd* eigenvalues) {
   Eigen::MatrixXd work = a;
-  Eigen::VectorXcd lambda;
-  if (RealEigenvalues(&work, &lambda) && lambda.allFinite()) return lambda.real().maxCoeff();
+  if (RealEigenvalues(&work, eigenvalues) && eigenvalues->allFinite()) return true;
   Eigen::EigenSolver<Eigen::MatrixXd> es(a, /*computeEigenvectors=*/false);
-  if (es.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
-  return es.eigenvalues().real().maxCoeff();
+  if (es.info() != Eigen::Success) return false;
+  *eigenvalues = es.eigenvalues();
+  return true;
+}
+
+double FastSpectralAbscissa(const Eigen::MatrixXd& a) {
+  Eigen::VectorXcd lambda;
+  if (!EigenvaluesOf(a, &lambda)) return std::numeric_limits<double>::infinity();
+  return lambda.real().maxCoeff();
 }
 
 }  // namespace railopt::vehicle

@@ -45,5 +45,8 @@ bool RealPseudoEigen(const Eigen::MatrixXd& a, Eigen::MatrixXd* p, Eigen::Matrix
 // Largest real part of the eigenvalues of `a` (1/s): the fast path above,
 // Eigen::EigenSolver when it fails to converge, +infinity when both fail.
 double FastSpectralAbscissa(const Eigen::MatrixXd& a);
+// The eigenvalues of `a`: RealEigenvalues' when it converges to finite values,
+// else Eigen::EigenSolver's (false when that fails too).
+bool EigenvaluesOf(const Eigen::MatrixXd& a, Eigen::VectorXcd* eigenvalues);
 
 }  // namespace railopt::vehicle
