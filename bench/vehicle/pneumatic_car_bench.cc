@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <railopt/vehicle/modal_response.h>
+#include <railopt/vehicle/pneumatic_car.h>
 #include <railopt/vehicle/vehicle_model.h>
 
 namespace railopt::vehicle {
@@ -60,6 +62,7 @@ void PneumaticOverIdeal(benchmark::State& state, Set set) {
   using Clock = std::chrono::steady_clock;
   double t_pn = 0.0, t_id = 0.0;
   long failed = 0;
+  double iterations = 0.0;
   for (auto _ : state) {
     for (size_t i = 0; i < pneumatic.size(); ++i) {
       const auto t0 = Clock::now();
@@ -69,6 +72,8 @@ void PneumaticOverIdeal(benchmark::State& state, Set set) {
       const auto t2 = Clock::now();
       benchmark::DoNotOptimize(a);
       failed += b.ok() ? 0 : 1;
+      if (const double* it = b.metrics.Find("equivalent_linearization_iterations"))
+        iterations += *it;
       t_id += std::chrono::duration<double>(t1 - t0).count();
       t_pn += std::chrono::duration<double>(t2 - t1).count();
     }
@@ -78,6 +83,7 @@ void PneumaticOverIdeal(benchmark::State& state, Set set) {
   state.counters["pneumatic_us"] = 1e6 * t_pn / n;
   state.counters["ratio"] = t_pn / t_id;
   state.counters["failed_share"] = static_cast<double>(failed) / n;
+  state.counters["iterations"] = iterations / n;
 }
 void BM_PneumaticOverIdealThesisDesign(benchmark::State& state) {
   PneumaticOverIdeal(state, Set::kThesis);
@@ -116,6 +122,76 @@ void BM_PieceSpectralAbscissaAtGain(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(SpectralAbscissa(StateMatrix(m, d.Gains(m), a)));
 }
 BENCHMARK(BM_PieceSpectralAbscissaAtGain)->Unit(benchmark::kMicrosecond);
+
+// The stages of one pneumatic evaluation of the thesis design, for profiles:
+// the decomposition of the small-signal loop, the recorded sweep, one moment
+// pass of the linearization (a unit injection), the PSDs under it.
+struct Stages {
+  VehicleDesign d;
+  LateralMatrices m;
+  ClosedLoop cl;
+  std::vector<double> f_hz;
+  explicit Stages(const VehicleModel& model)
+      : d(DesignFromParameters(Designs(model, Set::kThesis)[0])) {
+    d.actuator = VehicleActuatorOf(*d.pneumatic, 1.0, d.CommandFilter());
+    m = AssembleLateral(d.vehicle, d.speed_in_per_s, d.model);
+    cl = BuildClosedLoop(m, d.Gains(m), d.actuator);
+    f_hz = d.grid.Build();
+  }
+};
+void BM_StageDecompose(benchmark::State& state) {
+  const Stages s{VehicleModel{}};
+  for (auto _ : state) benchmark::DoNotOptimize(ModalResponse(s.m, s.cl));
+  state.counters["states"] = static_cast<double>(s.cl.a.rows());
+  state.counters["points"] = static_cast<double>(s.f_hz.size());
+}
+BENCHMARK(BM_StageDecompose)->Unit(benchmark::kMicrosecond);
+void BM_StageRecord(benchmark::State& state) {
+  const Stages s{VehicleModel{}};
+  const ModalResponse modal(s.m, s.cl);
+  ResponseSweep sweep;
+  for (auto _ : state) {
+    modal.Record(s.d.MakeTrack(), s.f_hz, &sweep, s.d.CommandNoisePsd());
+    modal.RecordInjections(&sweep);
+  }
+}
+BENCHMARK(BM_StageRecord)->Unit(benchmark::kMicrosecond);
+Injection SomeInjection(const pneumatic::LinearActuator& a) {
+  pneumatic::ActuatorGains g = a.SmallSignalGains();
+  g.valve_gain = 0.5;
+  g.flow_gain *= 0.8;
+  Injection inj;
+  inj.truck[0] = inj.truck[1] = a.InjectionAt(g);
+  return inj;
+}
+void BM_StageMoments(benchmark::State& state) {
+  const Stages s{VehicleModel{}};
+  const ModalResponse modal(s.m, s.cl);
+  ResponseSweep sweep;
+  modal.Record(s.d.MakeTrack(), s.f_hz, &sweep, s.d.CommandNoisePsd());
+  modal.RecordInjections(&sweep);
+  const Injection inj = SomeInjection(*s.d.pneumatic);
+  for (auto _ : state) benchmark::DoNotOptimize(RowMoments(sweep, inj));
+}
+BENCHMARK(BM_StageMoments)->Unit(benchmark::kMicrosecond);
+void BM_StageFormPsds(benchmark::State& state) {
+  const Stages s{VehicleModel{}};
+  const ModalResponse modal(s.m, s.cl);
+  ResponseSweep sweep;
+  modal.Record(s.d.MakeTrack(), s.f_hz, &sweep, s.d.CommandNoisePsd());
+  modal.RecordInjections(&sweep);
+  const Injection inj = SomeInjection(*s.d.pneumatic);
+  OutputPsds psd;
+  for (auto _ : state) modal.FormPsds(sweep, inj, &psd);
+}
+BENCHMARK(BM_StageFormPsds)->Unit(benchmark::kMicrosecond);
+void BM_StageAbscissaUnder(benchmark::State& state) {
+  const Stages s{VehicleModel{}};
+  const ModalResponse modal(s.m, s.cl);
+  const Injection inj = SomeInjection(*s.d.pneumatic);
+  for (auto _ : state) benchmark::DoNotOptimize(modal.SpectralAbscissaUnder(inj));
+}
+BENCHMARK(BM_StageAbscissaUnder)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace railopt::vehicle

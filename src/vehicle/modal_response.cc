@@ -181,12 +181,16 @@ TruckRows ModalResponse::TruckRowsAt(const Batch& b, Eigen::Index i, int kind, b
   // feed (none for an injection).
   const double w2 = b.w[static_cast<size_t>(i)] * b.w[static_cast<size_t>(i)];
   const Cx* ph = b.phase[static_cast<size_t>(i)].data();
+  // A zero part (column -1) reads 0: value - w2 * 0 is the value to the bit.
+  const auto part = [&](int p, Eigen::Index r) {
+    const int c = truck_column_[static_cast<size_t>(p)];
+    return c < 0 ? 0.0 : b.trucks(r, c);
+  };
   TruckRows rows;
   for (int t = 0; t < 2; ++t)
     for (int r = 0; r < kNumTruckRows; ++r) {
       const int row = kNumTruckRows * t + r, acc = row + 2 * kNumTruckRows;
-      Cx value(b.trucks(i, row) - w2 * b.trucks(i, acc),
-               b.trucks(b.nf + i, row) - w2 * b.trucks(b.nf + i, acc));
+      Cx value(part(row, i) - w2 * part(acc, i), part(row, b.nf + i) - w2 * part(acc, b.nf + i));
       if (feed)
         value += kind >= kTrackKinds ? Cx(noise_feed_(row, kind - kTrackKinds))
                                      : TrackFeed(truck_feed_.row(row), ph, kind);
@@ -346,25 +350,24 @@ void ModalResponse::RecordInjections(ResponseSweep* sweep) const {
   }
 }
 
-void ModalResponse::AddInjectedModes(const ResponseSweep& sweep,
-                                     const std::vector<InjectedResponse>& responses, int kind,
-                                     Batch* b) const {
+void ModalResponse::AddInjectedModes(const ResponseSweep& sweep, const InjectedSeries& series,
+                                     int kind, Batch* b) const {
   // The loop under the injection is the recorded one with the injections u
   // added through the pressure states: modes += u (injected modes), per
   // frequency.
   const Eigen::Index nf = b->nf;
-  for (int k = 0; k < 2; ++k) {
-    const Eigen::MatrixXd& inj = sweep.injected_modes[static_cast<size_t>(k)];
+  for (size_t k = 0; k < 2; ++k) {
+    const Eigen::MatrixXd& inj = sweep.injected_modes[k];
+    const double* ur = series.u_re[static_cast<size_t>(kind)][k].data();
+    const double* ui = series.u_im[static_cast<size_t>(kind)][k].data();
     for (Eigen::Index c = 0; c < n_; ++c) {
       double* er = b->modes.col(c).data();
       double* ei = er + nf;
       const double* ir = inj.col(c).data();
       const double* ii = ir + nf;
       for (Eigen::Index i = 0; i < nf; ++i) {
-        const Cx u = responses[static_cast<size_t>(i)]
-                         .injected[static_cast<size_t>(kind)][static_cast<size_t>(k)];
-        er[i] += u.real() * ir[i] - u.imag() * ii[i];
-        ei[i] += u.real() * ii[i] + u.imag() * ir[i];
+        er[i] += ur[i] * ir[i] - ui[i] * ii[i];
+        ei[i] += ur[i] * ii[i] + ui[i] * ir[i];
       }
     }
   }
@@ -381,20 +384,17 @@ void ModalResponse::FormPsds(const ResponseSweep& sweep, const Injection& inject
                 "forming PSDs needs this response's recorded sweep (and injections)");
   StartPsds(sweep.frequency_hz, out);
   Batch& b = ThreadBatch();
-  thread_local std::vector<InjectedResponse> responses;
+  thread_local InjectedSeries series;
   SweepBatch(sweep, &b);
-  responses.resize(nf);
-  for (size_t i = 0; i < nf; ++i) responses[i] = InjectedAt(sweep, i, injection);
+  InjectedSeriesOf(sweep, injection, &series);
   Workspace ws(*this);
   for (int kind = 0; kind < kinds; ++kind) {
-    b.modes = sweep.track_modes[static_cast<size_t>(kind)];
-    if (injected) AddInjectedModes(sweep, responses, kind, &b);
+    const size_t kk = static_cast<size_t>(kind);
+    b.modes = sweep.track_modes[kk];
+    if (injected) AddInjectedModes(sweep, series, kind, &b);
     OutputProducts(&b);
     for (Eigen::Index i = 0; i < b.nf; ++i)
-      AddOutputsAt(
-          b, i, kind,
-          CommandsOfRows(responses[static_cast<size_t>(i)].rows[static_cast<size_t>(kind)]), &ws,
-          out);
+      AddOutputsAt(b, i, kind, series.commands[kk][static_cast<size_t>(i)], &ws, out);
   }
   CheckFinite(out);
   out->modal = true;

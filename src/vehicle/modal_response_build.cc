@@ -213,9 +213,7 @@ void ModalResponse::BuildTruckRows(const LateralMatrices& m, const ClosedLoop& c
     truck_feed_.row(base + kStrokeRow) = m.stroke_u[static_cast<size_t>(k)].transpose();
   }
   const Eigen::MatrixXd sp = scale.asDiagonal() * p;
-  truck_rows_.resize(2 * 2 * kNumTruckRows, n_);
-  truck_rows_.topRows(2 * kNumTruckRows) = state * sp;
-  truck_rows_.bottomRows(2 * kNumTruckRows) = acc * sp.topRows(kDof);
+  IndexTruckRows(state, acc, sp);
   // The bound's rows: a with its x'' part through the x'' rows of A (the
   // injection does not enter them), p, y and y' = the stroke row on x'.
   const Eigen::MatrixXd a_rows = state + acc * cl.a.middleRows(kDof, kDof);
@@ -229,6 +227,37 @@ void ModalResponse::BuildTruckRows(const LateralMatrices& m, const ClosedLoop& c
   }
   bound_rows_ = bound * sp;
   ok_ = ok_ && truck_rows_.allFinite() && bound_rows_.allFinite();
+}
+
+// The distinct nonzero rows of [state; acc] in modal coordinates (the
+// acceleration parts through the x'' part of S P), and where each of the
+// kTruckParts rows reads its value; a copy reads its original's column,
+// so that its value is the same to the bit.
+void ModalResponse::IndexTruckRows(const Eigen::MatrixXd& state, const Eigen::MatrixXd& acc,
+                                   const Eigen::MatrixXd& sp) {
+  constexpr int kHalf = 2 * kNumTruckRows;
+  std::vector<int> distinct;  // part index r: state row r, or acc row r - kHalf
+  const auto row = [&](int r) -> Eigen::RowVectorXd {
+    return r < kHalf ? Eigen::RowVectorXd(state.row(r)) : Eigen::RowVectorXd(acc.row(r - kHalf));
+  };
+  for (int r = 0; r < kTruckParts; ++r) {
+    const Eigen::RowVectorXd z = row(r);
+    truck_column_[static_cast<size_t>(r)] = -1;
+    if (z.isZero(0.0)) continue;
+    for (size_t c = 0; c < distinct.size(); ++c)
+      if ((distinct[c] < kHalf) == (r < kHalf) && row(distinct[c]) == z)
+        truck_column_[static_cast<size_t>(r)] = static_cast<int>(c);
+    if (truck_column_[static_cast<size_t>(r)] >= 0) continue;
+    truck_column_[static_cast<size_t>(r)] = static_cast<int>(distinct.size());
+    distinct.push_back(r);
+  }
+  const Eigen::MatrixXd modal_state = state * sp, modal_acc = acc * sp.topRows(kDof);
+  truck_rows_.resize(static_cast<Eigen::Index>(distinct.size()), n_);
+  for (size_t c = 0; c < distinct.size(); ++c) {
+    const int r = distinct[c];
+    truck_rows_.row(static_cast<Eigen::Index>(c)) =
+        r < kHalf ? modal_state.row(r) : modal_acc.row(r - kHalf);
+  }
 }
 
 namespace {

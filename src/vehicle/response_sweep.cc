@@ -16,14 +16,6 @@ Cx Signal(const pneumatic::PressureInjection& c, const TruckRows& r, int k, doub
          Cx(c.nu, w * c.mu) * row[kStrokeRow];
 }
 
-// rows + u0 t0 + u1 t1, truck by truck.
-TruckRows Combine(const TruckRows& rows, Cx u0, const TruckRows& t0, Cx u1, const TruckRows& t1) {
-  TruckRows out;
-  for (size_t k = 0; k < 2; ++k)
-    for (size_t r = 0; r < kNumTruckRows; ++r)
-      out[k][r] = rows[k][r] + u0 * t0[k][r] + u1 * t1[k][r];
-  return out;
-}
 }  // namespace
 
 bool Injection::IsZero() const {
@@ -32,46 +24,45 @@ bool Injection::IsZero() const {
   return true;
 }
 
-namespace {
-// The loop under `injection` at frequency i (`injected`: the injection is not
-// zero), kind by kind: visit(kind, u0, u1, rows), the injections u (per
-// truck) it adds to the recorded loop and its rows. One 2x2 inverse per
-// frequency serves every kind.
-template <class Visit>
-void VisitInjected(const ResponseSweep& sw, size_t i, const Injection& injection, bool injected,
-                   Visit&& visit) {
-  const size_t kinds = static_cast<size_t>(sw.kinds);
-  if (!injected) {  // the recorded loop itself (no injections needed)
-    for (size_t kind = 0; kind < kinds; ++kind) visit(kind, Cx(0.0), Cx(0.0), sw.rows[i][kind]);
-    return;
-  }
-  const double w = units::kTwoPi * sw.frequency_hz[i];
-  const std::array<TruckRows, 2>& t = sw.transfer[i];
-  // u = (I - T)^-1 s, T(k, j) truck k's signal per unit injection at truck j.
-  const Cx a = 1.0 - Signal(injection.truck[0], t[0], 0, w),
-           b = -Signal(injection.truck[0], t[1], 0, w), c = -Signal(injection.truck[1], t[0], 1, w),
-           d = 1.0 - Signal(injection.truck[1], t[1], 1, w);
-  const Cx det = a * d - b * c;
-  const Cx inverse = std::conj(det) / std::norm(det);  // one real division
-  for (size_t kind = 0; kind < kinds; ++kind) {
-    const TruckRows& r = sw.rows[i][kind];
-    const Cx s0 = Signal(injection.truck[0], r, 0, w), s1 = Signal(injection.truck[1], r, 1, w);
-    const Cx u0 = (d * s0 - b * s1) * inverse, u1 = (a * s1 - c * s0) * inverse;
-    visit(kind, u0, u1, Combine(r, u0, t[0], u1, t[1]));
-  }
-}
-}  // namespace
-
-InjectedResponse InjectedAt(const ResponseSweep& sw, size_t i, const Injection& injection) {
+void InjectedSeriesOf(const ResponseSweep& sw, const Injection& injection, InjectedSeries* out) {
   const bool injected = !injection.IsZero();
   RAILOPT_CHECK(!injected || sw.transfer.size() == sw.frequency_hz.size(),
                 "an injection needs the sweep's recorded injections");
-  InjectedResponse out;
-  VisitInjected(sw, i, injection, injected, [&](size_t kind, Cx u0, Cx u1, const TruckRows& rows) {
-    out.injected[kind] = {u0, u1};
-    out.rows[kind] = rows;
-  });
-  return out;
+  const size_t nf = sw.frequency_hz.size(), kinds = static_cast<size_t>(sw.kinds);
+  for (size_t kind = 0; kind < kinds; ++kind) {
+    for (size_t k = 0; k < 2; ++k) {
+      out->u_re[kind][k].assign(nf, 0.0);
+      out->u_im[kind][k].assign(nf, 0.0);
+    }
+    out->commands[kind].resize(nf);
+  }
+  for (size_t i = 0; i < nf; ++i) {
+    if (!injected) {  // the recorded loop itself
+      for (size_t kind = 0; kind < kinds; ++kind)
+        for (size_t k = 0; k < 2; ++k) out->commands[kind][i][k] = sw.rows[i][kind][k][kCommandRow];
+      continue;
+    }
+    const double w = units::kTwoPi * sw.frequency_hz[i];
+    const std::array<TruckRows, 2>& t = sw.transfer[i];
+    // u = (I - T)^-1 s, T(k, j) truck k's signal per unit injection at truck j.
+    const Cx a = 1.0 - Signal(injection.truck[0], t[0], 0, w),
+             b = -Signal(injection.truck[0], t[1], 0, w),
+             c = -Signal(injection.truck[1], t[0], 1, w),
+             d = 1.0 - Signal(injection.truck[1], t[1], 1, w);
+    const Cx det = a * d - b * c;
+    const Cx inverse = std::conj(det) / std::norm(det);  // one real division
+    for (size_t kind = 0; kind < kinds; ++kind) {
+      const TruckRows& r = sw.rows[i][kind];
+      const Cx s0 = Signal(injection.truck[0], r, 0, w), s1 = Signal(injection.truck[1], r, 1, w);
+      const Cx u[2] = {(d * s0 - b * s1) * inverse, (a * s1 - c * s0) * inverse};
+      for (size_t k = 0; k < 2; ++k) {
+        out->u_re[kind][k][i] = u[k].real();
+        out->u_im[kind][k][i] = u[k].imag();
+        out->commands[kind][i][k] =
+            r[k][kCommandRow] + u[0] * t[0][k][kCommandRow] + u[1] * t[1][k][kCommandRow];
+      }
+    }
+  }
 }
 
 std::array<std::vector<Cx>, 2> ValveLoopGains(const ResponseSweep& sw, const Injection& injection) {
@@ -184,7 +175,7 @@ void AddMoments(const TruckRows& r, Z u0, const TruckRows* t0, Z u1, const Truck
 std::array<TruckMoments, 2> RowMoments(const ResponseSweep& sw, const Injection& injection) {
   // MeanSquareLogTrapezoid with its weights recorded (no logarithm here: the
   // linearization calls this once per iteration). The loop under the
-  // injection as InjectedAt forms it.
+  // injection as InjectedSeriesOf forms it.
   std::array<TruckMoments, 2> m{};
   const bool injected = !injection.IsZero();
   RAILOPT_CHECK(!injected || sw.transfer.size() == sw.frequency_hz.size(),

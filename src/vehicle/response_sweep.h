@@ -57,14 +57,17 @@ struct ResponseSweep {
   Eigen::MatrixXd resolvent;
 };
 
-// At frequency i, for every recorded input kind: the injections u (per
-// truck) that the loop under `injection` adds to the recorded one, and its
-// rows. One 2x2 inverse per frequency serves every kind.
-struct InjectedResponse {
-  std::array<std::array<std::complex<double>, 2>, kMaxInputKinds> injected;  // [kind][truck]
-  std::array<TruckRows, kMaxInputKinds> rows;                                // [kind]
+// For every recorded input kind, at every frequency of the sweep: the
+// injections u (per truck) that the loop under `injection` adds to the
+// recorded one, frequency-major so that adding their modal coordinates is a
+// pass over contiguous arrays, and the valve commands of the loop's rows.
+// One 2x2 inverse per frequency serves every kind. Vectors keep their
+// capacity from one call to the next.
+struct InjectedSeries {
+  std::array<std::array<std::vector<double>, 2>, kMaxInputKinds> u_re, u_im;  // [kind][truck][i]
+  std::array<std::vector<std::array<std::complex<double>, 2>>, kMaxInputKinds> commands;
 };
-InjectedResponse InjectedAt(const ResponseSweep& sweep, size_t i, const Injection& injection);
+void InjectedSeriesOf(const ResponseSweep& sweep, const Injection& injection, InjectedSeries* out);
 
 // Second moments of one truck's rows under an injection: mean squares of the
 // command and the unit-gain area (in^4), the pressure state (psi^2) and the

@@ -52,7 +52,7 @@ class ModalResponse {
   void RecordInjections(ResponseSweep* sweep) const;
   // The PSDs of every output of the loop under `injection` (zero: the loop
   // decomposed), from this response's recorded sweep: the recorded modal
-  // coordinates plus those of the injections (InjectedAt), then the output
+  // coordinates plus those of the injections (InjectedSeriesOf), then the output
   // rows. The valve areas are the unit-gain areas (kAreaRow): the caller
   // scales them by each truck's valve gain.
   void FormPsds(const ResponseSweep& sweep, const Injection& injection, OutputPsds* out) const;
@@ -120,8 +120,8 @@ class ModalResponse {
   // Adds the outputs at frequency i of input kind `kind` to out.
   void AddOutputsAt(const Batch& b, Eigen::Index i, int kind, const Commands& commands,
                     Workspace* ws, OutputPsds* out) const;
-  void AddInjectedModes(const ResponseSweep& sweep, const std::vector<InjectedResponse>& responses,
-                        int kind, Batch* b) const;
+  void AddInjectedModes(const ResponseSweep& sweep, const InjectedSeries& series, int kind,
+                        Batch* b) const;
   // Output PSDs sized to f_hz and zeroed.
   void StartPsds(const std::vector<double>& f_hz, OutputPsds* out) const;
   // The construction's steps: the modal blocks, the modal input columns, the
@@ -135,6 +135,8 @@ class ModalResponse {
                     const Eigen::MatrixXd& p);
   void BuildTruckRows(const LateralMatrices& m, const ClosedLoop& cl, const Eigen::VectorXd& scale,
                       const Eigen::MatrixXd& p);
+  void IndexTruckRows(const Eigen::MatrixXd& state, const Eigen::MatrixXd& acc,
+                      const Eigen::MatrixXd& sp);
   void Outputs(double w, const std::complex<double>* phase, int kind, const Eigen::VectorXd& z_re,
                const Eigen::VectorXd& z_im, const Commands& commands,
                std::complex<double>* y) const;
@@ -155,10 +157,15 @@ class ModalResponse {
   // feeds to the forces (2 x 2), the valve outputs (ValveOutput x 2) and the
   // trucks' rows (pneumatic convention, 8 x 2).
   Eigen::MatrixXd noise_input_, noise_force_, noise_valve_, noise_feed_;
-  // The trucks' rows (TruckRow order, front then rear; pneumatic convention)
-  // times S P: state parts (rows 0-7) and acceleration parts (rows 8-15), and
-  // their direct track feeds (8 x kTrackInputs).
-  Eigen::Matrix<double, 2 * 2 * kNumTruckRows, Eigen::Dynamic> truck_rows_;
+  // The trucks' rows (TruckRow order, front then rear; pneumatic convention):
+  // state parts (rows 0-7) and acceleration parts (rows 8-15). Many are zero
+  // (no acceleration part of the pressure and the stroke) or copies (an
+  // instantaneous valve's area is its command): truck_rows_ holds the distinct
+  // nonzero ones times S P, truck_column_ the column of each of the 16 in
+  // TruckProducts (-1: zero). Their direct track feeds: 8 x kTrackInputs.
+  static constexpr int kTruckParts = 2 * 2 * kNumTruckRows;
+  Eigen::MatrixXd truck_rows_;
+  std::array<int, kTruckParts> truck_column_{};
   Eigen::MatrixXd truck_feed_;
   // For InjectionGainBound: per truck the rows of a (its x'' part through the
   // x'' rows of A), p, y and y' on the modal states (rows 4 k + 0..3), and
