@@ -14,6 +14,7 @@
 #include <railopt/runner/record/recorder.h>
 #include <railopt/runner/record/recording_problem.h>
 #include <railopt/runner/report/report.h>
+#include <railopt/runner/study/case_listing.h>
 #include <railopt/runner/study/listings.h>
 #include <railopt/runner/study/output.h>
 #include <railopt/runner/study/run.h>
@@ -151,9 +152,12 @@ int Inspect(const Commands& c, const Arguments& a) {
     runner::WriteReport(a.directory, runner::ReportOptions{});
     std::cerr << "railopt: wrote " << a.directory << "/report.html\n";
   } else {
-    const auto cases = runner::CaseReader::Open(a.directory)->Cases(a.where);
-    std::cout << (a.json ? runner::CasesJson(cases).dump(2) + "\n"
-                         : runner::CasesTable(cases, a.csv));
+    const auto reader = runner::CaseReader::Open(a.directory);
+    const runner::CaseSource cases = runner::CasesOf(*reader, a.where);
+    if (a.json)
+      runner::WriteCasesJson(cases, std::cout);
+    else
+      runner::WriteCasesTable(cases, a.csv, std::cout);
   }
   return runner::kExitSuccess;
 }

@@ -138,6 +138,13 @@ struct Stages {
     cl = BuildClosedLoop(m, d.Gains(m), d.actuator);
     f_hz = d.grid.Build();
   }
+  // The small-signal loop's recorded sweep, its injections included.
+  ResponseSweep Sweep(const ModalResponse& modal) const {
+    ResponseSweep sweep;
+    modal.Record(d.MakeTrack(), f_hz, &sweep, d.CommandNoisePsd());
+    modal.RecordInjections(&sweep);
+    return sweep;
+  }
 };
 void BM_StageDecompose(benchmark::State& state) {
   const Stages s{VehicleModel{}};
@@ -167,9 +174,7 @@ Injection SomeInjection(const pneumatic::LinearActuator& a) {
 void BM_StageMoments(benchmark::State& state) {
   const Stages s{VehicleModel{}};
   const ModalResponse modal(s.m, s.cl);
-  ResponseSweep sweep;
-  modal.Record(s.d.MakeTrack(), s.f_hz, &sweep, s.d.CommandNoisePsd());
-  modal.RecordInjections(&sweep);
+  const ResponseSweep sweep = s.Sweep(modal);
   const Injection inj = SomeInjection(*s.d.pneumatic);
   for (auto _ : state) benchmark::DoNotOptimize(RowMoments(sweep, inj));
 }
@@ -177,9 +182,7 @@ BENCHMARK(BM_StageMoments)->Unit(benchmark::kMicrosecond);
 void BM_StageFormPsds(benchmark::State& state) {
   const Stages s{VehicleModel{}};
   const ModalResponse modal(s.m, s.cl);
-  ResponseSweep sweep;
-  modal.Record(s.d.MakeTrack(), s.f_hz, &sweep, s.d.CommandNoisePsd());
-  modal.RecordInjections(&sweep);
+  const ResponseSweep sweep = s.Sweep(modal);
   const Injection inj = SomeInjection(*s.d.pneumatic);
   OutputPsds psd;
   for (auto _ : state) modal.FormPsds(sweep, inj, &psd);

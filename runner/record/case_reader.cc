@@ -164,6 +164,13 @@ std::string QuoteColumnNames(const std::string& where, const std::vector<std::st
 }
 
 std::vector<RecordedCase> CaseReader::Cases(const std::string& condition) const {
+  std::vector<RecordedCase> cases;
+  ForEachCase(condition, [&cases](RecordedCase&& c) { cases.push_back(std::move(c)); });
+  return cases;
+}
+
+void CaseReader::ForEachCase(const std::string& condition,
+                             const std::function<void(RecordedCase&&)>& visit) const {
   std::string sql = std::string("SELECT ") + kCaseColumns + " FROM cases";
   std::string where = condition;
   if (!where.empty()) {
@@ -189,18 +196,16 @@ std::vector<RecordedCase> CaseReader::Cases(const std::string& condition) const 
   sqlite3_finalize(stmt);
   const SharedNameSets sets = ShareNameSets(path_, LoadNameSets(db_, path_));
   Statement s(db_, path_, sql);
-  std::vector<RecordedCase> cases;
   if (where.empty()) {
-    while (s.Next()) cases.push_back(CaseFromRow(s, sets));
-    return cases;
+    while (s.Next()) visit(CaseFromRow(s, sets));
+    return;
   }
   // An error while SQLite evaluates the condition (an integer overflow in
   // abs(), malformed JSON given to a JSON function) is the condition's; it
   // must not read as fewer cases, nor as a damaged file.
   int rc = SQLITE_ROW;
-  while ((rc = sqlite3_step(s.stmt)) == SQLITE_ROW) cases.push_back(CaseFromRow(s, sets));
+  while ((rc = sqlite3_step(s.stmt)) == SQLITE_ROW) visit(CaseFromRow(s, sets));
   if (rc != SQLITE_DONE) BadCondition(condition, sqlite3_errmsg(db_));
-  return cases;
 }
 
 namespace {

@@ -16,6 +16,17 @@ Cx Signal(const pneumatic::PressureInjection& c, const TruckRows& r, int k, doub
          Cx(c.nu, w * c.mu) * row[kStrokeRow];
 }
 
+// I - T at frequency i, row by row: [a b; c d], T(k, j) truck k's injection
+// signal per unit injection at truck j.
+struct LoopMatrix {
+  Cx a, b, c, d;
+};
+LoopMatrix LoopMatrixAt(const ResponseSweep& sw, size_t i, const Injection& injection) {
+  const double w = units::kTwoPi * sw.frequency_hz[i];
+  const std::array<TruckRows, 2>& t = sw.transfer[i];
+  return {1.0 - Signal(injection.truck[0], t[0], 0, w), -Signal(injection.truck[0], t[1], 0, w),
+          -Signal(injection.truck[1], t[0], 1, w), 1.0 - Signal(injection.truck[1], t[1], 1, w)};
+}
 }  // namespace
 
 bool Injection::IsZero() const {
@@ -44,11 +55,8 @@ void InjectedSeriesOf(const ResponseSweep& sw, const Injection& injection, Injec
     }
     const double w = units::kTwoPi * sw.frequency_hz[i];
     const std::array<TruckRows, 2>& t = sw.transfer[i];
-    // u = (I - T)^-1 s, T(k, j) truck k's signal per unit injection at truck j.
-    const Cx a = 1.0 - Signal(injection.truck[0], t[0], 0, w),
-             b = -Signal(injection.truck[0], t[1], 0, w),
-             c = -Signal(injection.truck[1], t[0], 1, w),
-             d = 1.0 - Signal(injection.truck[1], t[1], 1, w);
+    // u = (I - T)^-1 s.
+    const auto [a, b, c, d] = LoopMatrixAt(sw, i, injection);
     const Cx det = a * d - b * c;
     const Cx inverse = std::conj(det) / std::norm(det);  // one real division
     for (size_t kind = 0; kind < kinds; ++kind) {
@@ -70,15 +78,11 @@ std::array<std::vector<Cx>, 2> ValveLoopGains(const ResponseSweep& sw, const Inj
   std::array<std::vector<Cx>, 2> loop;
   for (auto& l : loop) l.resize(sw.frequency_hz.size());
   for (size_t i = 0; i < sw.frequency_hz.size(); ++i) {
-    const double w = units::kTwoPi * sw.frequency_hz[i];
     const std::array<TruckRows, 2>& t = sw.transfer[i];
     // (I - T_signal)^-1: an added injection e at truck k moves the injections
     // by its column k, and the valve term of truck k by (1 + alpha) times the
     // area's response to them.
-    const Cx a = 1.0 - Signal(injection.truck[0], t[0], 0, w),
-             b = -Signal(injection.truck[0], t[1], 0, w),
-             c = -Signal(injection.truck[1], t[0], 1, w),
-             d = 1.0 - Signal(injection.truck[1], t[1], 1, w);
+    const auto [a, b, c, d] = LoopMatrixAt(sw, i, injection);
     const Cx inverse = 1.0 / (a * d - b * c);
     const Cx m[2][2] = {{d * inverse, -b * inverse}, {-c * inverse, a * inverse}};
     for (size_t k = 0; k < 2; ++k) {

@@ -4,7 +4,7 @@
 # and so are those of models absent from it: a TSan build without the vehicle
 # and pneumatic physics runs the recorder and study tests over the analytic
 # oscillator.
-set(sources study_file_test.cc cli_test.cc cluster_test.cc cases_csv_test.cc
+set(sources study_file_test.cc cli_test.cc cluster_test.cc cases_csv_test.cc case_listing_test.cc
             progress_front_test.cc design_study_test.cc recorder_test.cc run_test.cc
             scenario_study_test.cc sensitivity_study_test.cc
             ride_test_study_test.cc profile_study_test.cc verify_study_test.cc report_test.cc

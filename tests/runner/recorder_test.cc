@@ -27,16 +27,7 @@ using railopt::testing::kOscillatorStudy;
 using railopt::testing::TempDir;
 using railopt::testing::WriteOscillatorStudy;
 
-RecorderMetadata Meta() {
-  RecorderMetadata m;
-  m.study_path = "/tmp/x.toml";
-  m.study_text = "text";
-  m.study_hash = ContentHash("text");
-  m.code_version = "test";
-  m.kind = "sweep";
-  m.seed = 7;
-  return m;
-}
+RecorderMetadata Meta() { return railopt::testing::TestRecorderMetadata(); }
 
 RecordedCase Case(double x, double metric) {
   RecordedCase c;

@@ -10,9 +10,22 @@
 #include <string>
 
 #include <railopt/core/error.h>
+#include <railopt/runner/record/recorder.h>
 #include <railopt/runner/study/run.h>
 
 namespace railopt::testing {
+
+// The metadata of a case database written by a test (no study behind it).
+inline runner::RecorderMetadata TestRecorderMetadata() {
+  runner::RecorderMetadata m;
+  m.study_path = "/tmp/x.toml";
+  m.study_text = "text";
+  m.study_hash = runner::ContentHash("text");
+  m.code_version = "test";
+  m.kind = "sweep";
+  m.seed = 7;
+  return m;
+}
 
 // The message of the UserError that running the study file at `path` throws
 // ("" when it runs).

@@ -22,6 +22,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -236,6 +237,11 @@ class CaseReader {
   // (by its name, e.g. `rms_front_accel_g < 0.05 AND status = 'ok'`); names
   // that are not SQL identifiers (max(NAME), NAME@SCENARIO) as written.
   std::vector<RecordedCase> Cases(const std::string& where = "") const;
+  // The same cases one at a time, without holding them: a listing of a
+  // million cases in constant memory. UserError for a bad condition (before
+  // the first visit when SQLite can tell; else where it evaluates it).
+  void ForEachCase(const std::string& where,
+                   const std::function<void(RecordedCase&&)>& visit) const;
   std::int64_t Count() const;
 
   // Opened without writing anything into the folder (recorder_sqlite.h,

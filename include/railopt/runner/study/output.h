@@ -6,6 +6,7 @@
 #include <string>
 
 #include <railopt/runner/record/recorder.h>
+#include <railopt/runner/study/case_listing.h>  // CasesTable
 #include <railopt/runner/study/run.h>
 #include <railopt/runner/study/study_file.h>
 
@@ -51,11 +52,6 @@ void WriteStudyOutputs(StudyResult* result, const std::string& directory,
 }  // namespace railopt::runner
 
 #include <railopt/runner/record/recorder.h>
+#include <railopt/runner/study/case_listing.h>  // CasesTable
 
-namespace railopt::runner {
-
-// `railopt cases`: the recorded cases of a study folder as CSV (every input and
-// metric as a column) or as an aligned text table.
-std::string CasesTable(const std::vector<RecordedCase>& cases, bool csv);
-
-}  // namespace railopt::runner
+namespace railopt::runner {}  // namespace railopt::runner
