@@ -75,7 +75,14 @@ std::unique_ptr<CaseRecorder> ReopenRecorder(const StudySpec& spec, const std::s
     }
   }
   auto recorder = CaseRecorder::OpenForResume(directory);
-  for (auto& c : recorder->LoadCases()) monitor->replay.emplace(PointKey(c.point), std::move(c));
+  // The replay answers a point with the record's outcome (FromRecord): its
+  // point is the key, and its inputs are not read again.
+  recorder->ForEachRecordedCase([monitor](RecordedCase&& c) {
+    std::string key = PointKey(c.point);
+    c.point = {};
+    c.inputs = {};
+    monitor->replay.emplace(std::move(key), std::move(c));
+  });
   if (show_progress) {
     std::fprintf(stderr, "[railopt] resuming: %zu evaluations recorded in %s\n",
                  monitor->replay.size(), directory.c_str());

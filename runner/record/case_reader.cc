@@ -14,12 +14,10 @@ namespace railopt::runner {
 
 using namespace recorder_detail;
 
-std::vector<RecordedCase> CaseRecorder::LoadCases() const {
+void CaseRecorder::ForEachRecordedCase(const std::function<void(RecordedCase&&)>& visit) const {
   const SharedNameSets sets = ShareNameSets(path_, LoadNameSets(db_, path_));
   Statement s(db_, path_, std::string("SELECT ") + kCaseColumns + " FROM cases ORDER BY id");
-  std::vector<RecordedCase> cases;
-  while (s.Next()) cases.push_back(CaseFromRow(s, sets));
-  return cases;
+  while (s.Next()) visit(CaseFromRow(s, sets));
 }
 
 std::unique_ptr<CaseReader> CaseReader::Open(const std::string& directory) {

@@ -106,8 +106,9 @@ class CaseRecorder {
   std::optional<std::string> State(const std::string& key);
 
   const RecorderMetadata& metadata() const { return metadata_; }
-  // Cases already in the database (for resume), in evaluation order.
-  std::vector<RecordedCase> LoadCases() const;
+  // Cases already in the database (for resume), in evaluation order, one at
+  // a time: a resume keeps of each only what its replay needs.
+  void ForEachRecordedCase(const std::function<void(RecordedCase&&)>& visit) const;
   std::int64_t committed() const { return committed_.load(); }
 
   // What recording has cost so far (SUNDIALS-style integrator statistics).
