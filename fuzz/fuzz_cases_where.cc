@@ -7,7 +7,7 @@
 #include "harness.h"
 #include "temp_dir.h"
 #include <railopt/runner/record/recorder.h>
-#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/case_listing.h>
 
 namespace {
 

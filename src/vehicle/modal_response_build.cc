@@ -235,29 +235,24 @@ void ModalResponse::BuildTruckRows(const LateralMatrices& m, const ClosedLoop& c
 // so that its value is the same to the bit.
 void ModalResponse::IndexTruckRows(const Eigen::MatrixXd& state, const Eigen::MatrixXd& acc,
                                    const Eigen::MatrixXd& sp) {
-  constexpr int kHalf = 2 * kNumTruckRows;
-  std::vector<int> distinct;  // part index r: state row r, or acc row r - kHalf
-  const auto row = [&](int r) -> Eigen::RowVectorXd {
-    return r < kHalf ? Eigen::RowVectorXd(state.row(r)) : Eigen::RowVectorXd(acc.row(r - kHalf));
+  std::vector<Eigen::RowVectorXd> distinct;  // in modal coordinates
+  const auto index = [&](const Eigen::MatrixXd& rows, const Eigen::MatrixXd& modal, int first) {
+    for (int r = 0; r < rows.rows(); ++r) {
+      int& column = truck_column_[static_cast<size_t>(first + r)];
+      column = -1;
+      if (rows.row(r).isZero(0.0)) continue;
+      for (int q = 0; q < r && column < 0; ++q)
+        if (rows.row(q) == rows.row(r)) column = truck_column_[static_cast<size_t>(first + q)];
+      if (column >= 0) continue;
+      column = static_cast<int>(distinct.size());
+      distinct.push_back(modal.row(r));
+    }
   };
-  for (int r = 0; r < kTruckParts; ++r) {
-    const Eigen::RowVectorXd z = row(r);
-    truck_column_[static_cast<size_t>(r)] = -1;
-    if (z.isZero(0.0)) continue;
-    for (size_t c = 0; c < distinct.size(); ++c)
-      if ((distinct[c] < kHalf) == (r < kHalf) && row(distinct[c]) == z)
-        truck_column_[static_cast<size_t>(r)] = static_cast<int>(c);
-    if (truck_column_[static_cast<size_t>(r)] >= 0) continue;
-    truck_column_[static_cast<size_t>(r)] = static_cast<int>(distinct.size());
-    distinct.push_back(r);
-  }
-  const Eigen::MatrixXd modal_state = state * sp, modal_acc = acc * sp.topRows(kDof);
+  index(state, state * sp, 0);
+  index(acc, acc * sp.topRows(kDof), 2 * kNumTruckRows);
   truck_rows_.resize(static_cast<Eigen::Index>(distinct.size()), n_);
-  for (size_t c = 0; c < distinct.size(); ++c) {
-    const int r = distinct[c];
-    truck_rows_.row(static_cast<Eigen::Index>(c)) =
-        r < kHalf ? modal_state.row(r) : modal_acc.row(r - kHalf);
-  }
+  for (size_t c = 0; c < distinct.size(); ++c)
+    truck_rows_.row(static_cast<Eigen::Index>(c)) = distinct[c];
 }
 
 namespace {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include <railopt/runner/record/recorder.h>
-#include <railopt/runner/study/output.h>
+#include <railopt/runner/study/case_listing.h>
 
 namespace railopt::runner {
 namespace {

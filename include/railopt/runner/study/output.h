@@ -6,7 +6,6 @@
 #include <string>
 
 #include <railopt/runner/record/recorder.h>
-#include <railopt/runner/study/case_listing.h>  // CasesTable
 #include <railopt/runner/study/run.h>
 #include <railopt/runner/study/study_file.h>
 
@@ -50,8 +49,3 @@ void WriteStudyOutputs(StudyResult* result, const std::string& directory,
                        const std::string& command);
 
 }  // namespace railopt::runner
-
-#include <railopt/runner/record/recorder.h>
-#include <railopt/runner/study/case_listing.h>  // CasesTable
-
-namespace railopt::runner {}  // namespace railopt::runner
